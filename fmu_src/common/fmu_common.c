@@ -1,0 +1,194 @@
+/* fmu_common.c -- helpers of fmu_common.h: state checks, logging, buffers. */
+#include "fmu_common.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { FMU_MSG_SIZE = 1024 };
+
+static const char *const category_names[FMU_LOG_N] = {
+    "logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError",
+    "logStatusFatal", "logCalls", "logSolver"};
+
+const char *fmu_log_category_name(fmu_log_category cat) {
+    return (cat >= 0 && cat < FMU_LOG_N) ? category_names[cat] : "logAll";
+}
+
+static const char *state_name(unsigned state) {
+    switch (state) {
+    case FMU_ST_INSTANTIATED: return "instantiated";
+    case FMU_ST_INIT_MODE: return "initializationMode";
+    case FMU_ST_STEP_COMPLETE: return "stepComplete";
+    case FMU_ST_STEP_FAILED: return "stepFailed";
+    case FMU_ST_TERMINATED: return "terminated";
+    case FMU_ST_ERROR: return "error";
+    case FMU_ST_FATAL: return "fatal";
+    default: return "unknown";
+    }
+}
+
+static fmu_log_category status_category(fmi2Status status) {
+    switch (status) {
+    case fmi2Warning: return FMU_LOG_WARNING;
+    case fmi2Discard: return FMU_LOG_DISCARD;
+    case fmi2Error: return FMU_LOG_ERROR;
+    case fmi2Fatal: return FMU_LOG_FATAL;
+    default: return FMU_LOG_EVENTS;
+    }
+}
+
+void *fmu_alloc(const fmi2CallbackFunctions *cb, size_t n, size_t size) {
+    if (cb != NULL && cb->allocateMemory != NULL) return cb->allocateMemory(n, size);
+    return calloc(n, size);
+}
+
+void fmu_free(const fmi2CallbackFunctions *cb, void *p) {
+    if (p == NULL) return;
+    if (cb != NULL && cb->freeMemory != NULL) cb->freeMemory(p);
+    else free(p);
+}
+
+static void vlog_raw(const fmi2CallbackFunctions *cb, const char *name, fmi2Status status,
+                     const char *category, const char *fmt, va_list ap) {
+    char msg[FMU_MSG_SIZE];
+    if (cb == NULL || cb->logger == NULL) return;
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    /* the host gets a finished message: no conversions left to expand */
+    cb->logger(cb->componentEnvironment, name != NULL ? name : "?", status, category, msg);
+}
+
+static void log_raw(const fmi2CallbackFunctions *cb, const char *name, fmi2Status status,
+                    const char *category, const char *fmt, ...) FMU_PRINTF(5, 6);
+static void log_raw(const fmi2CallbackFunctions *cb, const char *name, fmi2Status status,
+                    const char *category, const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    vlog_raw(cb, name, status, category, fmt, ap);
+    va_end(ap);
+}
+
+int fmu_instantiate_check(fmi2String instance_name, fmi2Type fmu_type, fmi2String guid,
+                          const char *expected_guid, const fmi2CallbackFunctions *functions) {
+    const char *cat = category_names[FMU_LOG_ERROR];
+    if (functions == NULL || functions->logger == NULL) return -1;
+    if (instance_name == NULL || instance_name[0] == '\0') {
+        log_raw(functions, "?", fmi2Error, cat, "fmi2Instantiate: missing instance name");
+        return -1;
+    }
+    if (fmu_type != fmi2CoSimulation) {
+        log_raw(functions, instance_name, fmi2Error, cat,
+                "fmi2Instantiate: only fmi2CoSimulation is supported");
+        return -1;
+    }
+    if (guid == NULL || strcmp(guid, expected_guid) != 0) {
+        log_raw(functions, instance_name, fmi2Error, cat,
+                "fmi2Instantiate: GUID '%s' does not match '%s'",
+                guid != NULL ? guid : "(null)", expected_guid);
+        return -1;
+    }
+    return 0;
+}
+
+int fmu_base_init(fmu_base *b, fmi2String instance_name,
+                  const fmi2CallbackFunctions *functions, fmi2Boolean logging_on) {
+    size_t n = strlen(instance_name) + 1;
+    b->cb = *functions;
+    b->instance_name = (char *)fmu_alloc(functions, n, 1);
+    if (b->instance_name == NULL) return -1;
+    memcpy(b->instance_name, instance_name, n);
+    b->state = FMU_ST_INSTANTIATED;
+    b->log_mask = logging_on ? (1u << FMU_LOG_N) - 1u : 0u;
+    b->time = 0.0;
+    b->terminated = fmi2False;
+    return 0;
+}
+
+void fmu_base_free(fmu_base *b) {
+    fmu_free(&b->cb, b->instance_name);
+    b->instance_name = NULL;
+}
+
+int fmu_log_enabled(const fmu_base *b, fmu_log_category cat) {
+    return cat >= 0 && cat < FMU_LOG_N && (b->log_mask & (1u << cat)) != 0;
+}
+
+void fmu_log(const fmu_base *b, fmi2Status status, fmu_log_category cat, const char *fmt, ...) {
+    va_list ap;
+    if (status < fmi2Error && !fmu_log_enabled(b, cat)) return;
+    va_start(ap, fmt);
+    vlog_raw(&b->cb, b->instance_name, status, fmu_log_category_name(cat), fmt, ap);
+    va_end(ap);
+}
+
+void fmu_log_status(const fmu_base *b, fmi2Status status, const char *fn, const char *fmt, ...) {
+    char msg[FMU_MSG_SIZE];
+    va_list ap;
+    fmu_log_category cat = status_category(status);
+    if (status < fmi2Error && !fmu_log_enabled(b, cat)) return;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    fmu_log(b, status, cat, "%s: %s", fn, msg);
+}
+
+int fmu_check_state(fmu_base *b, const char *fn, unsigned allowed) {
+    if ((b->state & allowed) != 0) return 0;
+    fmu_log(b, fmi2Error, FMU_LOG_ERROR, "%s: illegal call sequence (state %s)", fn,
+            state_name(b->state));
+    return -1;
+}
+
+int fmu_check_array_args(const fmu_base *b, const char *fn, const fmi2ValueReference vr[],
+                         size_t nvr, const void *values) {
+    if (nvr == 0) return 0;
+    if (vr == NULL || values == NULL) {
+        fmu_log(b, fmi2Error, FMU_LOG_ERROR, "%s: NULL %s with nvr = %lu", fn,
+                vr == NULL ? "vr" : "value", (unsigned long)nvr);
+        return -1;
+    }
+    return 0;
+}
+
+int fmu_check_vr_range(const fmu_base *b, const char *fn, const char *type_name,
+                       fmi2ValueReference vr, fmi2ValueReference first,
+                       fmi2ValueReference count) {
+    if (vr >= first && vr - first < count) return 0;
+    fmu_log(b, fmi2Error, FMU_LOG_ERROR, "%s: unknown value reference %u of type %s", fn,
+            (unsigned)vr, type_name);
+    return -1;
+}
+
+fmi2Status fmu_finish(fmu_base *b, const char *fn, fmi2Status status) {
+    if (status == fmi2Fatal) b->state = FMU_ST_FATAL;
+    else if (status == fmi2Error) b->state = FMU_ST_ERROR;
+    if (fmu_log_enabled(b, FMU_LOG_CALLS))
+        log_raw(&b->cb, b->instance_name, status, category_names[FMU_LOG_CALLS],
+                "%s -> %s", fn,
+                status == fmi2OK ? "fmi2OK" : status == fmi2Warning ? "fmi2Warning"
+                : status == fmi2Discard ? "fmi2Discard" : status == fmi2Error ? "fmi2Error"
+                : status == fmi2Fatal ? "fmi2Fatal" : "fmi2Pending");
+    return status;
+}
+
+void fmu_buf_put(fmu_buf *buf, const void *src, size_t n) {
+    if (!buf->ok) return;
+    if (buf->data != NULL) {
+        if (n > buf->size - buf->pos) {
+            buf->ok = 0;
+            return;
+        }
+        memcpy(buf->data + buf->pos, src, n);
+    }
+    buf->pos += n;
+}
+
+void fmu_buf_get(fmu_buf *buf, void *dst, size_t n) {
+    if (!buf->ok || buf->data == NULL || n > buf->size - buf->pos) {
+        buf->ok = 0;
+        return;
+    }
+    memcpy(dst, buf->data + buf->pos, n);
+    buf->pos += n;
+}

@@ -1,0 +1,111 @@
+/* fmu_common_fmi2.c -- the FMI 2.0 functions that are the same for every FMU
+   built on fmu_common.h (instance struct starting with an fmu_base). */
+#include <string.h>
+
+#include "fmu_common.h"
+
+const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+
+const char *fmi2GetVersion(void) { return fmi2Version; }
+
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
+                               const fmi2String categories[]) {
+    size_t i;
+    unsigned mask = 0;
+    FMU_BEGIN(c, "fmi2SetDebugLogging", FMU_MASK_SET_DEBUG_LOGGING);
+    if (nCategories == 0) {
+        FMU_BASE->log_mask = loggingOn ? (1u << FMU_LOG_N) - 1u : 0u;
+    } else {
+        if (categories == NULL) FMU_FAIL(fmi2Error, "NULL categories with nCategories > 0");
+        for (i = 0; i < nCategories; i++) {
+            int k, found = 0;
+            if (categories[i] == NULL) FMU_FAIL(fmi2Error, "NULL category name");
+            if (strcmp(categories[i], "logAll") == 0) {
+                mask |= (1u << FMU_LOG_N) - 1u;
+                continue;
+            }
+            for (k = 0; k < FMU_LOG_N; k++) {
+                if (strcmp(categories[i], fmu_log_category_name((fmu_log_category)k)) == 0) {
+                    mask |= 1u << k;
+                    found = 1;
+                }
+            }
+            if (!found) FMU_FAIL(fmi2Error, "unknown log category '%s'", categories[i]);
+        }
+        if (loggingOn) FMU_BASE->log_mask |= mask;
+        else FMU_BASE->log_mask &= ~mask;
+    }
+    FMU_END();
+}
+
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                         fmi2String value[]) {
+    FMU_BEGIN(c, "fmi2GetString", FMU_MASK_GET);
+    if (fmu_check_array_args(FMU_BASE, FMU_FN, vr, nvr, value)) FMU_CHECK(fmi2Error);
+    if (nvr > 0) FMU_CHECK(fmu_check_vr_range(FMU_BASE, FMU_FN, "String", vr[0], 0, 0)
+                               ? fmi2Error : fmi2OK);
+    FMU_END();
+}
+
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                         const fmi2String value[]) {
+    FMU_BEGIN(c, "fmi2SetString", FMU_MASK_SET);
+    if (fmu_check_array_args(FMU_BASE, FMU_FN, vr, nvr, value)) FMU_CHECK(fmi2Error);
+    if (nvr > 0) FMU_CHECK(fmu_check_vr_range(FMU_BASE, FMU_FN, "String", vr[0], 0, 0)
+                               ? fmi2Error : fmi2OK);
+    FMU_END();
+}
+
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],
+                                        size_t nUnknown, const fmi2ValueReference vKnown_ref[],
+                                        size_t nKnown, const fmi2Real dvKnown[],
+                                        fmi2Real dvUnknown[]) {
+    FMU_BEGIN(c, "fmi2GetDirectionalDerivative", FMU_MASK_DIRECTIONAL);
+    (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown;
+    (void)dvKnown; (void)dvUnknown;
+    FMU_FAIL(fmi2Error, "not provided (providesDirectionalDerivative is false)");
+    FMU_END();
+}
+
+fmi2Status fmi2CancelStep(fmi2Component c) {
+    FMU_BEGIN(c, "fmi2CancelStep", FMU_MASK_CANCEL_STEP);
+    FMU_END();
+}
+
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
+    FMU_BEGIN(c, "fmi2GetStatus", FMU_MASK_GET_STATUS);
+    (void)value;
+    FMU_FAIL(fmi2Discard, "status kind %d not provided (doStep is synchronous)", (int)s);
+    FMU_END();
+}
+
+fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
+    FMU_BEGIN(c, "fmi2GetRealStatus", FMU_MASK_GET_STATUS);
+    if (value == NULL) FMU_FAIL(fmi2Error, "NULL value");
+    if (s != fmi2LastSuccessfulTime)
+        FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);
+    *value = FMU_BASE->time;
+    FMU_END();
+}
+
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
+    FMU_BEGIN(c, "fmi2GetIntegerStatus", FMU_MASK_GET_STATUS);
+    (void)value;
+    FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);
+    FMU_END();
+}
+
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
+    FMU_BEGIN(c, "fmi2GetBooleanStatus", FMU_MASK_GET_STATUS);
+    if (value == NULL) FMU_FAIL(fmi2Error, "NULL value");
+    if (s != fmi2Terminated) FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);
+    *value = FMU_BASE->terminated;
+    FMU_END();
+}
+
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
+    FMU_BEGIN(c, "fmi2GetStringStatus", FMU_MASK_GET_STATUS);
+    (void)value;
+    FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);
+    FMU_END();
+}
