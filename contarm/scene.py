@@ -1,0 +1,393 @@
+"""Scene files (TOML) -> a typed, validated ``Scene``.
+
+A scene names the simulation units (an FMU file, or the Python twin of the PID FMU), their
+parameters, the input signals, the connections, the communication step, the stop time, the
+recorded variables, the plots and the metrics. Layout (see ``scenarios/*.toml``)::
+
+    name = "fig7"              # optional; default: the file's stem
+    title = "..."
+    stop_time = 1.0            # [s]
+    step = 1e-5                # [s] communication step
+    algorithm = "gauss-seidel" # or "jacobi"
+    extrapolate_inputs = false # first-order input extrapolation where a slave can interpolate
+    rollback = true            # on fmi2Discard: restore the states and halve the step
+    record_every = 1           # record every n-th communication point
+
+    [units.arm]                # one table per unit, in stepping order
+    fmu = "../build/ContinuumArm.fmu"   # relative to this file; or python = "JointPID"
+    [units.arm.parameters]
+    in_water = true
+
+    [inputs]                   # input signals: "unit.variable" = {type = ..., ...}
+    "arm.tau_e[1]" = { type = "step", t0 = 0.2, before = 0.0, after = 25.0 }
+
+    [connections]              # "unit.input" = "unit.output"
+    "pid.y[1]" = "arm.l[1]"
+
+    [record]
+    variables = ["arm.l[1]", "arm.phi"]
+
+    [[plots]]                  # one panel each, stacked as in the paper's figure
+    title = "..."; ylabel = "..."; variables = [...]; references = ["pid.r[1]"]
+
+    [metrics]
+    step_time = 0.2
+    variables = ["arm.l[1]", "arm.phi"]
+    [metrics.paper."arm.l[1]"] # the paper's numbers, for the summary
+    overshoot = 25.66
+
+Every error is a ``SceneError`` that names the file, the key and what was expected.
+Checks against the FMUs' model descriptions (names, causality) are done by the master.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from . import signals as sig
+from .pid import PIDParams
+
+ALGORITHMS = ("gauss-seidel", "jacobi")
+PYTHON_UNITS = ("JointPID",)
+METRIC_NAMES = ("overshoot", "rise_time", "settling_time", "final", "initial", "peak")
+
+
+class SceneError(ValueError):
+    """A scene file is invalid; the message names the file, the key and what was expected."""
+
+
+@dataclass(frozen=True)
+class UnitSpec:
+    name: str
+    fmu: Path | None                  # an FMU file, or
+    python: str | None                # the name of a Python unit ("JointPID")
+    parameters: dict[str, float | int | bool]
+
+
+@dataclass(frozen=True)
+class PlotSpec:
+    title: str
+    ylabel: str
+    variables: tuple[str, ...]
+    references: tuple[str, ...] = ()
+    labels: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class MetricsSpec:
+    step_time: float
+    variables: tuple[str, ...]
+    paper: dict[str, dict[str, float]] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Scene:
+    path: Path
+    name: str
+    title: str
+    stop_time: float
+    step: float
+    algorithm: str
+    extrapolate_inputs: bool
+    rollback: bool
+    record_every: int
+    units: tuple[UnitSpec, ...]
+    inputs: dict[str, sig.Signal]
+    connections: dict[str, str]          # destination input -> source output
+    record: tuple[str, ...]
+    plots: tuple[PlotSpec, ...]
+    metrics: MetricsSpec | None
+    start_time: float = 0.0
+
+    def unit(self, name: str) -> UnitSpec:
+        for u in self.units:
+            if u.name == name:
+                return u
+        raise KeyError(name)
+
+
+class _Ctx:
+    """Error reporting with the file name and a dotted key path."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+
+    def fail(self, key: str, expected: str, got: Any = dataclasses.MISSING) -> SceneError:
+        what = "" if got is dataclasses.MISSING else f", got {got!r} ({type(got).__name__})"
+        return SceneError(f"{self.path}: key '{key}': expected {expected}{what}")
+
+    def table(self, d: Any, key: str) -> dict[str, Any]:
+        if not isinstance(d, dict):
+            raise self.fail(key, "a table", d)
+        return d
+
+    def keys(self, d: dict[str, Any], key: str, allowed: tuple[str, ...],
+             required: tuple[str, ...] = ()) -> None:
+        for k in d:
+            if k not in allowed:
+                where = f"{key}.{k}" if key else k
+                raise self.fail(where, "one of the keys " + ", ".join(allowed) +
+                                " (unknown key)")
+        for k in required:
+            if k not in d:
+                where = f"{key}.{k}" if key else k
+                raise self.fail(where, "this key to be present (missing)")
+
+    def number(self, d: dict[str, Any], key: str, path: str, default: float | None = None,
+               positive: bool = False) -> float:
+        if key not in d:
+            if default is None:
+                raise self.fail(path, "a number (missing)")
+            return default
+        v = d[key]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise self.fail(path, "a finite number", v)
+        if positive and v <= 0:
+            raise self.fail(path, "a positive number", v)
+        return float(v)
+
+    def boolean(self, d: dict[str, Any], key: str, path: str, default: bool) -> bool:
+        v = d.get(key, default)
+        if not isinstance(v, bool):
+            raise self.fail(path, "true or false", v)
+        return v
+
+    def string(self, d: dict[str, Any], key: str, path: str, default: str | None = None) -> str:
+        if key not in d:
+            if default is None:
+                raise self.fail(path, "a string (missing)")
+            return default
+        v = d[key]
+        if not isinstance(v, str):
+            raise self.fail(path, "a string", v)
+        return v
+
+    def strings(self, d: dict[str, Any], key: str, path: str,
+                default: tuple[str, ...] | None = None) -> tuple[str, ...]:
+        if key not in d:
+            if default is None:
+                raise self.fail(path, "a list of strings (missing)")
+            return default
+        v = d[key]
+        if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
+            raise self.fail(path, "a list of strings", v)
+        return tuple(v)
+
+    def numbers(self, d: dict[str, Any], key: str, path: str,
+                default: tuple[float, ...] | None = None) -> tuple[float, ...]:
+        if key not in d:
+            if default is None:
+                raise self.fail(path, "a list of numbers (missing)")
+            return default
+        v = d[key]
+        if not isinstance(v, list) or not all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+            raise self.fail(path, "a list of numbers", v)
+        return tuple(float(x) for x in v)
+
+    def varname(self, s: Any, path: str) -> str:
+        if not isinstance(s, str) or "." not in s or s.startswith(".") or s.endswith("."):
+            raise self.fail(path, "a variable name 'unit.variable'", s)
+        return s
+
+
+_SIGNAL_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    # type: (allowed keys besides 'type', required keys)
+    "constant": (("value",), ("value",)),
+    "step": (("t0", "before", "after"), ("t0", "after")),
+    "ramp": (("slope", "t0", "t1", "offset", "after"), ("slope",)),
+    "table": (("times", "values"), ("times", "values")),
+    "sines": (("amplitudes", "frequencies", "phases", "offset"), ("amplitudes", "frequencies")),
+}
+
+
+def _signal(ctx: _Ctx, d: Any, path: str) -> sig.Signal:
+    if isinstance(d, (int, float)) and not isinstance(d, bool):
+        return sig.Constant(float(d))
+    d = ctx.table(d, path)
+    kind = ctx.string(d, "type", f"{path}.type")
+    if kind not in _SIGNAL_KEYS:
+        raise ctx.fail(f"{path}.type", "one of " + ", ".join(_SIGNAL_KEYS), kind)
+    allowed, required = _SIGNAL_KEYS[kind]
+    ctx.keys(d, path, ("type",) + allowed, required)
+    p = lambda k: f"{path}.{k}"  # noqa: E731
+    try:
+        if kind == "constant":
+            return sig.Constant(ctx.number(d, "value", p("value")))
+        if kind == "step":
+            return sig.Step(t0=ctx.number(d, "t0", p("t0")),
+                            before=ctx.number(d, "before", p("before"), 0.0),
+                            after=ctx.number(d, "after", p("after")))
+        if kind == "ramp":
+            after = ctx.number(d, "after", p("after")) if "after" in d else None
+            t1 = ctx.number(d, "t1", p("t1")) if "t1" in d else math.inf
+            return sig.Ramp(slope=ctx.number(d, "slope", p("slope")),
+                            t0=ctx.number(d, "t0", p("t0"), 0.0), t1=t1,
+                            offset=ctx.number(d, "offset", p("offset"), 0.0), after=after)
+        if kind == "table":
+            return sig.Table(times=ctx.numbers(d, "times", p("times")),
+                             values=ctx.numbers(d, "values", p("values")))
+        return sig.Sines(amplitudes=ctx.numbers(d, "amplitudes", p("amplitudes")),
+                         frequencies=ctx.numbers(d, "frequencies", p("frequencies")),
+                         phases=ctx.numbers(d, "phases", p("phases"), ()),
+                         offset=ctx.number(d, "offset", p("offset"), 0.0))
+    except ValueError as exc:
+        if isinstance(exc, SceneError):
+            raise
+        raise ctx.fail(path, f"a valid {kind} signal ({exc})") from None
+
+
+def _unit(ctx: _Ctx, name: str, d: Any, base: Path) -> UnitSpec:
+    path = f"units.{name}"
+    d = ctx.table(d, path)
+    ctx.keys(d, path, ("fmu", "python", "parameters"))
+    if ("fmu" in d) == ("python" in d):
+        raise ctx.fail(path, "exactly one of the keys 'fmu' (an FMU file) or 'python'")
+    params_raw = ctx.table(d.get("parameters", {}), f"{path}.parameters")
+    params: dict[str, float | int | bool] = {}
+    for k, v in params_raw.items():
+        if not isinstance(v, (bool, int, float)) or (isinstance(v, float) and not math.isfinite(v)):
+            raise ctx.fail(f"{path}.parameters.{k}", "a finite number or a boolean", v)
+        params[k] = v
+    fmu: Path | None = None
+    python: str | None = None
+    if "fmu" in d:
+        fmu = (base / ctx.string(d, "fmu", f"{path}.fmu")).resolve()
+        if not fmu.is_file():
+            raise ctx.fail(f"{path}.fmu", "an existing FMU file (build it with "
+                           "'bash scripts/build.sh')", str(fmu))
+    else:
+        python = ctx.string(d, "python", f"{path}.python")
+        if python not in PYTHON_UNITS:
+            raise ctx.fail(f"{path}.python", "one of " + ", ".join(PYTHON_UNITS), python)
+        known = {f.name: f.type for f in dataclasses.fields(PIDParams)}
+        for k, v in params.items():
+            if k not in known:
+                raise ctx.fail(f"{path}.parameters.{k}",
+                               "a JointPID parameter: " + ", ".join(known))
+            if k == "derivative_on_measurement" and not isinstance(v, bool):
+                raise ctx.fail(f"{path}.parameters.{k}", "true or false", v)
+            if k != "derivative_on_measurement" and isinstance(v, bool):
+                raise ctx.fail(f"{path}.parameters.{k}", "a number", v)
+    return UnitSpec(name=name, fmu=fmu, python=python, parameters=params)
+
+
+TOP_KEYS = ("name", "title", "stop_time", "step", "start_time", "algorithm",
+            "extrapolate_inputs", "rollback", "record_every", "units", "inputs",
+            "connections", "record", "plots", "metrics")
+
+
+def load_scene(path: str | Path) -> Scene:
+    """Read and validate a scene file."""
+    path = Path(path)
+    ctx = _Ctx(path)
+    try:
+        with open(path, "rb") as f:
+            doc = tomllib.load(f)
+    except FileNotFoundError:
+        raise SceneError(f"{path}: no such scene file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise SceneError(f"{path}: not valid TOML: {exc}") from None
+    return parse_scene(doc, path)
+
+
+def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
+    ctx = _Ctx(path)
+    ctx.keys(doc, "", TOP_KEYS, ("stop_time", "step", "units"))
+    base = path.parent
+    start = ctx.number(doc, "start_time", "start_time", 0.0)
+    stop = ctx.number(doc, "stop_time", "stop_time", positive=True)
+    if stop <= start:
+        raise ctx.fail("stop_time", f"a number > start_time = {start}", stop)
+    step = ctx.number(doc, "step", "step", positive=True)
+    algorithm = ctx.string(doc, "algorithm", "algorithm", "gauss-seidel")
+    if algorithm not in ALGORITHMS:
+        raise ctx.fail("algorithm", "one of " + ", ".join(ALGORITHMS), algorithm)
+    every = doc.get("record_every", 1)
+    if isinstance(every, bool) or not isinstance(every, int) or every < 1:
+        raise ctx.fail("record_every", "an integer >= 1", every)
+
+    units_raw = ctx.table(doc["units"], "units")
+    if not units_raw:
+        raise ctx.fail("units", "at least one unit")
+    units = tuple(_unit(ctx, n, d, base) for n, d in units_raw.items())
+    names = {u.name for u in units}
+
+    def check_unit(var: str, key: str) -> str:
+        ctx.varname(var, key)
+        unit = var.split(".", 1)[0]
+        if unit not in names:
+            raise ctx.fail(key, "a variable of one of the units " + ", ".join(sorted(names)),
+                           var)
+        return var
+
+    inputs_raw = ctx.table(doc.get("inputs", {}), "inputs")
+    inputs = {check_unit(k, f"inputs.{k}"): _signal(ctx, v, f'inputs."{k}"')
+              for k, v in inputs_raw.items()}
+    conns_raw = ctx.table(doc.get("connections", {}), "connections")
+    connections: dict[str, str] = {}
+    for dst, src in conns_raw.items():
+        key = f'connections."{dst}"'
+        check_unit(dst, key)
+        if not isinstance(src, str):
+            raise ctx.fail(key, "a source variable 'unit.output'", src)
+        check_unit(src, key)
+        if dst in inputs:
+            raise ctx.fail(key, "an input driven by one source only (it is also in [inputs])")
+        connections[dst] = src
+
+    rec_raw = ctx.table(doc.get("record", {}), "record")
+    ctx.keys(rec_raw, "record", ("variables",), ("variables",))
+    record = tuple(check_unit(v, "record.variables")
+                   for v in ctx.strings(rec_raw, "variables", "record.variables"))
+
+    plots_raw = doc.get("plots", [])
+    if not isinstance(plots_raw, list):
+        raise ctx.fail("plots", "an array of tables [[plots]]", plots_raw)
+    plots = []
+    for j, pd in enumerate(plots_raw):
+        key = f"plots[{j}]"
+        pd = ctx.table(pd, key)
+        ctx.keys(pd, key, ("title", "ylabel", "variables", "references", "labels"),
+                 ("ylabel", "variables"))
+        vars_ = ctx.strings(pd, "variables", f"{key}.variables")
+        refs = ctx.strings(pd, "references", f"{key}.references", ())
+        for v in vars_ + refs:
+            if v not in record:
+                raise ctx.fail(f"{key}.variables", f"variables listed in record.variables", v)
+        labels = ctx.strings(pd, "labels", f"{key}.labels", ())
+        if labels and len(labels) != len(vars_):
+            raise ctx.fail(f"{key}.labels", f"{len(vars_)} labels, one per variable", labels)
+        plots.append(PlotSpec(title=ctx.string(pd, "title", f"{key}.title", ""),
+                              ylabel=ctx.string(pd, "ylabel", f"{key}.ylabel"),
+                              variables=vars_, references=refs, labels=labels))
+
+    metrics: MetricsSpec | None = None
+    if "metrics" in doc:
+        md = ctx.table(doc["metrics"], "metrics")
+        ctx.keys(md, "metrics", ("step_time", "variables", "paper"), ("step_time", "variables"))
+        mvars = ctx.strings(md, "variables", "metrics.variables")
+        for v in mvars:
+            if v not in record:
+                raise ctx.fail("metrics.variables", "variables listed in record.variables", v)
+        paper_raw = ctx.table(md.get("paper", {}), "metrics.paper")
+        paper: dict[str, dict[str, float]] = {}
+        for v, t in paper_raw.items():
+            t = ctx.table(t, f'metrics.paper."{v}"')
+            ctx.keys(t, f'metrics.paper."{v}"', METRIC_NAMES)
+            paper[v] = {k: ctx.number(t, k, f'metrics.paper."{v}".{k}') for k in t}
+        metrics = MetricsSpec(step_time=ctx.number(md, "step_time", "metrics.step_time"),
+                              variables=mvars, paper=paper)
+
+    return Scene(path=path, name=ctx.string(doc, "name", "name", path.stem),
+                 title=ctx.string(doc, "title", "title", ""), stop_time=stop, step=step,
+                 algorithm=algorithm,
+                 extrapolate_inputs=ctx.boolean(doc, "extrapolate_inputs",
+                                                "extrapolate_inputs", False),
+                 rollback=ctx.boolean(doc, "rollback", "rollback", True),
+                 record_every=every, units=units, inputs=inputs, connections=connections,
+                 record=record, plots=tuple(plots), metrics=metrics, start_time=start)
