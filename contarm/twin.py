@@ -295,14 +295,18 @@ def _kin_msf(p: ArmParams, q: AnyArray, xi: FloatArray) -> _Kin:
     A = curve_matrix(p)
     mv, dmv_u = _monomials(B, q @ A.T)
     dmv = dmv_u @ A                                                 # (..., nmon, 3) d/dq_k
-    R = np.einsum("nijm,...m->...nij", Rc, mv)
-    pos = np.einsum("nim,...m->...ni", Pc, mv)
-    dR = np.einsum("nijm,...mk->...nijk", Rc, dmv)                 # (..., n, 3, 3, 3)
-    dpos = np.einsum("nim,...mk->...nik", Pc, dmv)
+    n = xi.size
+    lead = mv.shape[:-1]
+    R = (mv @ Rc.reshape(n * 9, -1).T).reshape(*lead, n, 3, 3)
+    pos = (mv @ Pc.reshape(n * 3, -1).T).reshape(*lead, n, 3)
+    dmv_k = np.swapaxes(dmv, -1, -2)                                # (..., 3, nmon)
+    dR = (dmv_k @ Rc.reshape(n * 9, -1).T).reshape(*lead, 3, n, 3, 3)
+    dR = np.moveaxis(dR, -4, -3)                                    # (..., n, k, 3, 3)
+    dpos = np.swapaxes((dmv_k @ Pc.reshape(n * 3, -1).T).reshape(*lead, 3, n, 3), -3, -2)
+    dpos = np.swapaxes(dpos, -1, -2)                                # (..., n, 3, k)
     Rt = np.swapaxes(R, -1, -2)
     v = Rt @ dpos
-    RtdR = np.einsum("...ji,...jlk->...kil", R, dR)                 # (..., n, k, 3, 3)
-    omega = np.swapaxes(_vee_skew(RtdR), -1, -2)                    # (..., n, 3, k)
+    omega = np.swapaxes(_vee_skew(Rt[..., None, :, :] @ dR), -1, -2)   # (..., n, 3, k)
     return _Kin(R, pos, dpos, np.concatenate([v, omega], axis=-2))
 
 
