@@ -1,0 +1,56 @@
+/*
+ * pid_law.h -- the sampled three-channel joint PID of MODEL.md sections 7 and 9.
+ * No FMI dependency. The same law, operation for operation, as contarm/pid.py
+ * (read its docstring for the definition). Per channel i, with the inputs held
+ * over each communication step [t_k, t_k + h_k):
+ *
+ *   e = r - y;  v = derivative_on_measurement ? -y : e
+ *   D = 0 before the first step; else
+ *       T_f == 0: Kd*(v - v_prev)/h_prev            (backward difference)
+ *       T_f  > 0: Kd/T_f*(v - x)                    (filter Kd*s/(T_f*s + 1))
+ *   u_raw = Kp*e + Ki*I + D;  u = min(max(u_raw, u_min), u_max)
+ *   step h: I += h*e unless saturated outward (u_raw > u_max and Ki*e > 0, or
+ *           u_raw < u_min and Ki*e < 0);  x = v + (x - v)*exp(-h/T_f)
+ *           (x = v first, before the first step);  v_prev = v;  h_prev = h.
+ */
+#ifndef PID_LAW_H
+#define PID_LAW_H
+
+#include <stddef.h>
+
+#define PID_N 3
+
+typedef struct {
+    double Kp, Ki, Kd;              /* [N/m], [N/(m s)], [N s/m] */
+    double u_min, u_max;            /* [N] */
+    double T_f;                     /* [s], 0 = no derivative filter */
+    int derivative_on_measurement;  /* 0: D acts on e; 1: on -y */
+} pid_params;
+
+typedef struct {
+    double integral[PID_N];  /* integral of e [m s] */
+    double v_prev[PID_N];    /* derivative signal at the start of the last step */
+    double x_filt[PID_N];    /* derivative filter state */
+    double h_prev;           /* last step [s] */
+    int started;             /* 0 until the first step */
+} pid_state;
+
+/* Table defaults: Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50], T_f 0, D on the error. */
+void pid_params_default(pid_params *p);
+
+/* Writes up to `size` bytes of "name = value is invalid because ..." messages,
+   separated by "; ", into msg. Returns the number of invalid values (0: valid). */
+int pid_params_validate(const pid_params *p, char *msg, size_t size);
+
+/* Zero state (no step taken). */
+void pid_state_reset(pid_state *s);
+
+/* u[i] for the inputs r, y and the state; also u_raw if non-NULL. */
+void pid_output(const pid_params *p, const pid_state *s, const double r[PID_N],
+                const double y[PID_N], double u[PID_N], double u_raw[PID_N]);
+
+/* Advances the state over a step h > 0 with r, y held. */
+void pid_step(const pid_params *p, pid_state *s, const double r[PID_N],
+              const double y[PID_N], double h);
+
+#endif /* PID_LAW_H */
