@@ -1,0 +1,174 @@
+"""JointPID FMU: modelDescription agrees with the C table, validation, bad input, FMU state."""
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from test_pid_law import PIDFMU, ROOT, build_pid_fmu
+
+
+@pytest.fixture(scope="module")
+def pid_fmu_path() -> Path:
+    return build_pid_fmu()
+
+
+def c_table() -> list[dict[str, str]]:
+    text = (ROOT / "fmu_src" / "pid" / "pid_variables.h").read_text()
+    rows = re.findall(r'PID_VAR\("([^"]+)",\s*(\d+),\s*(\w+),\s*(\w+),\s*(\w+),\s*"([^"]*)",'
+                      r'\s*"([^"]*)",\s*"([^"]*)",', text)
+    keys = ("name", "vr", "type", "causality", "variability", "initial", "start", "unit")
+    return [dict(zip(keys, r)) for r in rows]
+
+
+def test_model_description_agrees_with_c_table(pid_fmu_path: Path) -> None:
+    table = c_table()
+    assert [r["name"] for r in table] == ["r[1]", "r[2]", "r[3]", "y[1]", "y[2]", "y[3]",
+                                          "u[1]", "u[2]", "u[3]", "Kp", "Ki", "Kd", "u_min",
+                                          "u_max", "T_f", "derivative_on_measurement"]
+    with zipfile.ZipFile(pid_fmu_path) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    svs = root.find("ModelVariables").findall("ScalarVariable")
+    assert len(svs) == len(table)
+    for sv, row in zip(svs, table):
+        typ = next(iter(sv))
+        assert sv.get("name") == row["name"]
+        assert sv.get("valueReference") == row["vr"]
+        assert typ.tag == row["type"]
+        assert sv.get("causality") == row["causality"]
+        assert sv.get("variability") == row["variability"]
+        assert (sv.get("initial") or "") == row["initial"]
+        assert (typ.get("start") or "") == row["start"]
+        assert (typ.get("unit") or "") == row["unit"]
+    index = {r["name"]: str(i + 1) for i, r in enumerate(table)}
+    outs = root.find("ModelStructure").find("Outputs").findall("Unknown")
+    assert [(u.get("index"), u.get("dependencies")) for u in outs] == [
+        (index[f"u[{i}]"], f"{index[f'r[{i}]']} {index[f'y[{i}]']}") for i in (1, 2, 3)]
+    # the defaults of the table are those of MODEL.md section 7
+    start = {r["name"]: r["start"] for r in table}
+    assert (start["Kp"], start["Ki"], start["Kd"], start["u_min"], start["u_max"]) == \
+        ("20000", "40000", "100", "0", "50")
+
+
+def test_fmpy_validate_is_clean(pid_fmu_path: Path) -> None:
+    out = subprocess.run([sys.executable, "-m", "fmpy", "validate", str(pid_fmu_path)],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "No problems found" in out.stdout
+
+
+def test_exports_only_fmi2(pid_fmu_path: Path, tmp_path: Path) -> None:
+    with zipfile.ZipFile(pid_fmu_path) as z:
+        z.extract("binaries/linux64/JointPID.so", tmp_path)
+    so = tmp_path / "binaries/linux64/JointPID.so"
+    syms = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True,
+                          text=True, check=True).stdout.split("\n")
+    names = [l.split()[-1] for l in syms if l.strip() and l.split()[1] in "TtDdBbRr"]
+    assert names and all(n.startswith("fmi2") for n in names), names
+    assert len(names) == 34
+
+
+def _messages(f: PIDFMU) -> str:
+    return " | ".join(m for _, m in f.messages)
+
+
+def test_nan_input_is_an_error_naming_it(pid_fmu_path: Path) -> None:
+    f = PIDFMU(pid_fmu_path)
+    try:
+        with pytest.raises(FMICallException) as exc:
+            f.fmu.setReal([f.vr["y[2]"]], [float("nan")])
+        assert exc.value.status == 3
+        assert "y[2] = nan is not finite" in _messages(f)
+    finally:
+        f.close()
+
+
+@pytest.mark.parametrize("name,value,function,text", [
+    ("T_f", -1.0, "fmi2ExitInitializationMode", "invalid parameters: T_f = -1 must be >= 0"),
+    ("u_min", 80.0, "fmi2ExitInitializationMode",
+     "invalid parameters: u_min = 80 must be <= u_max = 50"),
+    ("Kd", float("inf"), "fmi2SetReal", "Kd = inf is not finite"),
+])
+def test_invalid_parameter_rejected_with_message(pid_fmu_path: Path, name: str, value: float,
+                                                 function: str, text: str) -> None:
+    f = PIDFMU.__new__(PIDFMU)
+    with pytest.raises(FMICallException) as exc:
+        PIDFMU.__init__(f, pid_fmu_path, {name: value})
+    assert exc.value.status == 3
+    assert exc.value.function == function
+    assert text in _messages(f)
+    f.fmu.freeInstance()
+
+
+def test_wrong_calls_are_errors(pid_fmu_path: Path) -> None:
+    f = PIDFMU(pid_fmu_path)
+    try:
+        with pytest.raises(FMICallException):
+            f.fmu.getReal([99])
+        assert "unknown value reference 99 of type Real" in _messages(f)
+    finally:
+        f.close()
+    f = PIDFMU(pid_fmu_path)
+    try:
+        with pytest.raises(FMICallException):
+            f.fmu.setReal([f.vr["Kp"]], [1.0])
+        assert "parameter Kp is fixed" in _messages(f)
+    finally:
+        f.close()
+    f = PIDFMU(pid_fmu_path)
+    try:
+        with pytest.raises(FMICallException):
+            f.fmu.doStep(0.5, 1e-3)
+        assert "currentCommunicationPoint = 0.5, but the FMU is at t = 0" in _messages(f)
+    finally:
+        f.close()
+    f = PIDFMU(pid_fmu_path)
+    try:
+        with pytest.raises(FMICallException):
+            f.fmu.doStep(0.0, -1e-3)
+        assert "communicationStepSize = -0.001 must be positive" in _messages(f)
+        with pytest.raises(FMICallException):   # the instance is now in the error state
+            f.fmu.doStep(0.0, 1e-3)
+        assert "illegal call sequence" in _messages(f)
+    finally:
+        f.fmu.freeInstance()
+
+
+def _run(f: PIDFMU, n: int, k0: int = 0) -> list[list[float]]:
+    out = []
+    for k in range(k0, k0 + n):
+        f.set_inputs([0.031, 0.01, 0.0], [0.03 - 1e-3 * (k % 7), 0.009 + 1e-4 * k, 0.0])
+        out.append(f.outputs())
+        f.do_step(1e-4)
+    return out
+
+
+def test_state_get_set_and_serialise(pid_fmu_path: Path) -> None:
+    f = PIDFMU(pid_fmu_path, {"T_f": 1e-3})
+    try:
+        _run(f, 20)
+        state = f.fmu.getFMUstate()
+        t0 = f.t
+        ref = _run(f, 30, 20)
+        f.fmu.setFMUstate(state)
+        f.t = t0
+        assert _run(f, 30, 20) == ref                      # bit-identical continuation
+        blob = f.fmu.serializeFMUstate(state)
+        assert len(blob) == 4 * 3 + 8 * 8 + 8 * 15 + 4 * 4      # header, scalars, arrays
+        state2 = f.fmu.deSerializeFMUstate(blob)
+        f.fmu.setFMUstate(state2)
+        f.t = t0
+        assert _run(f, 30, 20) == ref
+        bad = bytearray(blob)
+        bad[0] ^= 0xFF
+        with pytest.raises(FMICallException):
+            f.fmu.deSerializeFMUstate(bytes(bad))
+        assert "not a JointPID state of version 1" in _messages(f)
+    finally:
+        f.fmu.freeInstance()
