@@ -86,6 +86,7 @@ typedef struct {
     double xi[ARM_MAX_QUAD];      /* quadrature nodes on [0, 1] */
     double w[ARM_MAX_QUAD];       /* and weights */
     double A[3][3];               /* u = (s - L0, a, b) = A q */
+    double B[3][3];               /* q = B u, the exact inverse of A */
     /* Scalar shape functions of y = xi^2 phi^2, as polynomials in msf mode:
        index 0 f1 (rotation), 1 f2 (rotation), 2 f1 (L0 part of p), 3 f1
        (extension part of p), 4 f2 (L0 part), 5 f2 (extension part). */
@@ -108,6 +109,13 @@ arm_shape arm_shape_of(const arm_model *model, const double q[ARM_NQ]);
 /* Pose of the slice at xi in [0, 1]: R row-major 3x3, p [m]. */
 void arm_pose(const arm_model *model, const double q[ARM_NQ], double xi,
               double R[9], double p[3]);
+
+/*
+ * Body Jacobian of the slice at xi, 6x3 row-major: rows (v, omega) of its
+ * body twist per unit qdot (MODEL.md section 3).
+ */
+void arm_body_jacobian(const arm_model *model, const double q[ARM_NQ], double xi,
+                       double J[6 * ARM_NQ]);
 
 /* The terms of the equation of motion at one state. */
 typedef struct {

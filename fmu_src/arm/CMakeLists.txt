@@ -1,0 +1,33 @@
+# The dynamics core: plain C99, no FMI, no SUNDIALS.
+set(ARM_CORE_SOURCES
+    params.c quadrature.c shape_functions.c kinematics.c
+    inertia.c potential.c fluid.c linalg.c dynamics.c)
+list(TRANSFORM ARM_CORE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+
+set(ARM_CORE_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes)
+
+# Linked into the FMU: static, position independent, hidden.
+add_library(arm_core STATIC ${ARM_CORE_SOURCES})
+target_include_directories(arm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(arm_core PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+    POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
+target_compile_options(arm_core PRIVATE ${ARM_CORE_WARNINGS})
+target_link_libraries(arm_core PUBLIC m)
+
+# For the Python tests (ctypes) and the core benchmark.
+add_library(arm_core_shared SHARED ${ARM_CORE_SOURCES})
+target_include_directories(arm_core_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(arm_core_shared PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+    OUTPUT_NAME arm_core LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/lib)
+target_compile_options(arm_core_shared PRIVATE ${ARM_CORE_WARNINGS})
+target_link_libraries(arm_core_shared PUBLIC m)
+
+# C-level test of the core under AddressSanitizer and UBSan.
+add_executable(arm_core_ctest ${CMAKE_SOURCE_DIR}/tests/c/test_arm_core.c ${ARM_CORE_SOURCES})
+target_include_directories(arm_core_ctest PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(arm_core_ctest PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/bin)
+target_compile_options(arm_core_ctest PRIVATE ${ARM_CORE_WARNINGS}
+    -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+target_link_options(arm_core_ctest PRIVATE -fsanitize=address,undefined)
+target_link_libraries(arm_core_ctest PRIVATE m)

@@ -1,0 +1,183 @@
+/*
+ * dynamics.c -- the equation of motion assembled from the modules
+ * (MODEL.md section 6), and the model's set-up.
+ *
+ * One pass over the quadrature nodes computes every integral; the terms are
+ * formed in u = (sigma, a, b) and mapped to joint space with the constant A.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "arm_internal.h"
+
+int arm_model_init(arm_model *model, const arm_params *p, char *msg, size_t msg_size)
+{
+    int problems = arm_params_validate(p, msg, msg_size);
+    if (problems) return problems;
+    memset(model, 0, sizeof *model);
+    model->p = *p;
+    model->n_quad = p->n_quad;
+    arm_gauss_legendre(p->n_quad, model->xi, model->w);
+    const double r = p->r, sqrt3 = sqrt(3.0);
+    const double A[3][3] = {
+        {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0},
+        {-2.0 / (3.0 * r), 1.0 / (3.0 * r), 1.0 / (3.0 * r)},
+        {0.0, -1.0 / (sqrt3 * r), 1.0 / (sqrt3 * r)},
+    };
+    /* B in closed form, not by inverting A: its rows are exactly symmetric, so
+       equal joint forces give exactly zero bending forces in u and the straight
+       arm stays exactly straight (MODEL.md section 6). */
+    const double B[3][3] = {
+        {1.0, -r, 0.0},
+        {1.0, 0.5 * r, -0.5 * sqrt3 * r},
+        {1.0, 0.5 * r, 0.5 * sqrt3 * r},
+    };
+    memcpy(model->A, A, sizeof A);
+    memcpy(model->B, B, sizeof B);
+    arm_shape_functions_init(model);
+    return 0;
+}
+
+/* The integrals over the backbone that the terms are made of. */
+typedef struct {
+    arm_inertia_integrals inertia;
+    double Ig, dIg[3];   /* int -g . p dxi and its u-gradient */
+    double tau_u[3];     /* fluid forces in u */
+} backbone_integrals;
+
+static void integrate_backbone(const arm_model *model, const double u[3], const double udot[3],
+                               int with_derivatives, int with_fluid, backbone_integrals *bi)
+{
+    memset(bi, 0, sizeof *bi);
+    const double s = model->p.L0 + u[0];
+    arm_pose_jet pose;
+    arm_jacobian_jet bj;
+    for (int n = 0; n < model->n_quad; n++) {
+        arm_pose_jet_at(model, u, model->xi[n], &pose);
+        arm_body_jacobian_of(&pose, &bj);
+        arm_inertia_accumulate(model, &bj, model->w[n], with_derivatives, &bi->inertia);
+        arm_gravity_accumulate(&model->p, &pose, model->w[n], &bi->Ig, bi->dIg);
+        if (with_fluid) arm_fluid_slice_accumulate(&model->p, s, &bj.J[0][0], udot, model->w[n], bi->tau_u);
+    }
+    if (with_fluid) {
+        arm_pose_jet_at(model, u, 1.0, &pose);
+        arm_body_jacobian_of(&pose, &bj);
+        arm_fluid_top_accumulate(&model->p, &bj.J[0][0], udot, bi->tau_u);
+    }
+}
+
+/* dP_gb/du + dP_b/du: gravity-buoyancy is mu_gb(s) * int -g.p dxi. */
+static void potential_force_u(const arm_params *p, const double u[3],
+                              const backbone_integrals *bi, double G_u[3])
+{
+    arm_bending_potential(p, u, G_u);
+    const double s = p->L0 + u[0];
+    const double mu = arm_effective_mass(p, s);
+    for (int k = 0; k < 3; k++) G_u[k] += mu * bi->dIg[k];
+    G_u[0] += arm_effective_mass_ds(p) * bi->Ig;
+}
+
+/* The terms in u that both the full evaluation and qddot need. */
+typedef struct {
+    double u[3], udot[3];
+    backbone_integrals bi;
+    double M_u[3][3], dM_u[3][3][3], C_u[3][3], G_u[3];
+} u_space_terms;
+
+static void eval_u_space_terms(const arm_model *model, const double q[ARM_NQ],
+                               const double qdot[ARM_NQ], u_space_terms *t)
+{
+    arm_u_of_q(model, q, t->u);
+    arm_u_of_q(model, qdot, t->udot);
+    integrate_backbone(model, t->u, t->udot, 1, model->p.in_water, &t->bi);
+    arm_inertia_mass_matrix_u(model, t->u, &t->bi.inertia, t->M_u, t->dM_u);
+    arm_coriolis_matrix(t->dM_u, t->udot, t->C_u);
+    potential_force_u(&model->p, t->u, &t->bi, t->G_u);
+}
+
+void arm_eval_terms(const arm_model *model, const double q[ARM_NQ], const double qdot[ARM_NQ],
+                    arm_terms *terms, double dM[ARM_NQ][ARM_NQ][ARM_NQ])
+{
+    const arm_params *p = &model->p;
+    const double *A = &model->A[0][0];
+    u_space_terms t;
+    eval_u_space_terms(model, q, qdot, &t);
+
+    arm_mat3_congruence(A, &t.M_u[0][0], &terms->M[0][0]);
+    arm_mat3_congruence(A, &t.C_u[0][0], &terms->C[0][0]);
+    arm_mat3_transpose_apply(A, t.G_u, terms->G);
+    arm_mat3_transpose_apply(A, t.bi.tau_u, terms->tau_D);
+    for (int i = 0; i < 3; i++) {
+        terms->Cqdot[i] = terms->C[i][0] * qdot[0] + terms->C[i][1] * qdot[1] + terms->C[i][2] * qdot[2];
+        terms->F_elastic[i] = arm_elastic_force(p, q[i]);
+        terms->G[i] += terms->F_elastic[i];
+        terms->D_qdot[i] = p->d * qdot[i];
+    }
+    if (!dM) return;
+    /* dM_q/dq_k = sum_j A_jk A^T (dM_u/du_j) A */
+    double dM_q[3][3][3];
+    for (int j = 0; j < 3; j++) arm_mat3_congruence(A, &t.dM_u[j][0][0], &dM_q[j][0][0]);
+    for (int k = 0; k < 3; k++) {
+        for (int a = 0; a < 3; a++) {
+            for (int b = 0; b < 3; b++) {
+                dM[k][a][b] = model->A[0][k] * dM_q[0][a][b] + model->A[1][k] * dM_q[1][a][b]
+                            + model->A[2][k] * dM_q[2][a][b];
+            }
+        }
+    }
+}
+
+/*
+ * Solved in u: M_u uddot = B^T (joint-space forces) + (forces in u), then
+ * qddot = B uddot. No transform of M is needed, and the exact symmetry of B
+ * keeps symmetric motions exactly symmetric.
+ */
+int arm_qddot(const arm_model *model, const double q[ARM_NQ], const double qdot[ARM_NQ],
+              const double tau_e[ARM_NQ], double qddot[ARM_NQ])
+{
+    const arm_params *p = &model->p;
+    u_space_terms t;
+    eval_u_space_terms(model, q, qdot, &t);
+
+    double joint[3], rhs[3], uddot[3];
+    for (int i = 0; i < 3; i++) joint[i] = tau_e[i] - p->d * qdot[i] - arm_elastic_force(p, q[i]);
+    arm_mat3_transpose_apply(&model->B[0][0], joint, rhs);
+    for (int i = 0; i < 3; i++) {
+        double Cu = t.C_u[i][0] * t.udot[0] + t.C_u[i][1] * t.udot[1] + t.C_u[i][2] * t.udot[2];
+        rhs[i] += t.bi.tau_u[i] - Cu - t.G_u[i];
+    }
+    if (arm_mat3_solve_spd(&t.M_u[0][0], rhs, uddot) != 0) {
+        qddot[0] = qddot[1] = qddot[2] = NAN;
+        return -1;
+    }
+    for (int i = 0; i < 3; i++) {
+        qddot[i] = model->B[i][0] * uddot[0] + model->B[i][1] * uddot[1] + model->B[i][2] * uddot[2];
+    }
+    return 0;
+}
+
+arm_energy arm_energy_of(const arm_model *model, const double q[ARM_NQ], const double qdot[ARM_NQ])
+{
+    const arm_params *p = &model->p;
+    double u[3], udot[3];
+    arm_u_of_q(model, q, u);
+    arm_u_of_q(model, qdot, udot);
+    backbone_integrals bi;
+    integrate_backbone(model, u, udot, 0, 0, &bi);
+    double M_u[3][3], M[3][3];
+    arm_inertia_mass_matrix_u(model, u, &bi.inertia, M_u, NULL);
+    arm_mat3_congruence(&model->A[0][0], &M_u[0][0], &M[0][0]);
+
+    arm_energy e;
+    e.E_kin = 0.0;
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) e.E_kin += 0.5 * qdot[i] * M[i][j] * qdot[j];
+    }
+    double grad[3];
+    e.P_gb = arm_effective_mass(p, p->L0 + u[0]) * bi.Ig;
+    e.P_b = arm_bending_potential(p, u, grad);
+    e.P_e = 0.0;
+    for (int i = 0; i < 3; i++) e.P_e += arm_elastic_potential(p, q[i]);
+    e.E_pot = e.P_gb + e.P_b + e.P_e;
+    return e;
+}

@@ -1,0 +1,113 @@
+/*
+ * shape_functions.c -- f1(x) = sin(x)/x and f2(x) = (1 - cos x)/x^2 as
+ * functions of y = x^2, with two derivatives in y.
+ *
+ * Both are even in x, so as functions of y they are entire: the kinematics
+ * never divides by phi and is smooth through the straight arm.
+ *
+ * Exact mode: the Taylor series below Y_SWITCH, where the closed forms lose
+ * digits to cancellation, and the closed forms above it. Y_SWITCH = 1 keeps
+ * the series short (terms up to y^13 leave < 1e-20) and the closed forms'
+ * second derivatives accurate to a few ulps.
+ *
+ * msf mode: the paper's modal form is the Taylor polynomial of T(xi, q) of
+ * total degree <= N in q. Every entry of T is a monomial in (s - L0, a, b)
+ * times one of the series below, of y^k which has degree 2k. Truncating T by
+ * total degree therefore truncates each series at its own k, depending on the
+ * degree of the monomial it multiplies (1 for f1 in R, 2 for f2 in R, ...).
+ * That makes the msf polynomial exact and cheap to evaluate, with no
+ * multivariate coefficient tables.
+ */
+#include <math.h>
+
+#include "arm_internal.h"
+
+enum { SERIES_TERMS = 14 };
+static const double Y_SWITCH = 1.0;
+
+/* Degree in u of the monomial that each shape function multiplies. */
+static const int monomial_degree[ARM_SF_COUNT] = {
+    [ARM_SF_F1_ROT] = 1,      /* f1 * a in R[0][2] */
+    [ARM_SF_F2_ROT] = 2,      /* f2 * a^2 in R[0][0] */
+    [ARM_SF_F1_POS_L0] = 0,   /* L0 * f1 in p_z */
+    [ARM_SF_F1_POS_EXT] = 1,  /* sigma * f1 in p_z */
+    [ARM_SF_F2_POS_L0] = 1,   /* L0 * f2 * a in p_x */
+    [ARM_SF_F2_POS_EXT] = 2,  /* sigma * f2 * a in p_x */
+};
+/* 0 for the f1 family, 1 for the f2 family. */
+static const int family[ARM_SF_COUNT] = {0, 1, 0, 0, 1, 1};
+
+/* k-th Taylor coefficient in y: (-1)^k / (2k+1)! for f1, (-1)^k / (2k+2)! for f2. */
+static double series_coefficient(int fam, int k)
+{
+    double c = 1.0;
+    int top = 2 * k + 1 + fam;
+    for (int i = 2; i <= top; i++) c /= i;
+    return (k % 2) ? -c : c;
+}
+
+void arm_shape_functions_init(arm_model *model)
+{
+    int exact = model->p.kinematics == ARM_KINEMATICS_EXACT;
+    for (int f = 0; f < ARM_SF_COUNT; f++) {
+        int n;
+        if (exact) {
+            n = SERIES_TERMS;  /* the series branch below Y_SWITCH */
+        } else {
+            /* terms with 2k + degree <= N */
+            int room = model->p.msf_order - monomial_degree[f];
+            n = room < 0 ? 0 : room / 2 + 1;
+        }
+        model->n_coef[f] = n;
+        for (int k = 0; k <= ARM_MAX_MSF_ORDER; k++) {
+            model->coef[f][k] = k < n ? series_coefficient(family[f], k) : 0.0;
+        }
+    }
+}
+
+/* Horner for a polynomial in y with its first two derivatives. */
+static void polynomial_eval(const double *c, int n, double y, double out[3])
+{
+    double v = 0.0, d1 = 0.0, d2 = 0.0;
+    for (int k = n - 1; k >= 0; k--) {
+        d2 = d2 * y + 2.0 * d1;
+        d1 = d1 * y + v;
+        v = v * y + c[k];
+    }
+    out[0] = v;
+    out[1] = d1;
+    out[2] = d2;
+}
+
+static void exact_eval(const arm_model *model, double y, double f1[3], double f2[3])
+{
+    if (y < Y_SWITCH) {
+        polynomial_eval(model->coef[ARM_SF_F1_ROT], SERIES_TERMS, y, f1);
+        polynomial_eval(model->coef[ARM_SF_F2_ROT], SERIES_TERMS, y, f2);
+        return;
+    }
+    double x = sqrt(y), sx = sin(x), cx = cos(x);
+    double x2 = y, x3 = x2 * x, x4 = x2 * x2, x5 = x4 * x, x6 = x4 * x2;
+    f1[0] = sx / x;
+    f1[1] = (x * cx - sx) / (2.0 * x3);
+    f1[2] = (3.0 * sx - 3.0 * x * cx - x2 * sx) / (4.0 * x5);
+    f2[0] = (1.0 - cx) / x2;
+    f2[1] = (0.5 * x * sx - 1.0 + cx) / x4;
+    f2[2] = (x2 * cx - 5.0 * x * sx + 8.0 - 8.0 * cx) / (4.0 * x6);
+}
+
+void arm_shape_functions_eval(const arm_model *model, double y, double f[ARM_SF_COUNT][3])
+{
+    if (model->p.kinematics == ARM_KINEMATICS_EXACT) {
+        double f1[3], f2[3];
+        exact_eval(model, y, f1, f2);
+        for (int i = 0; i < 3; i++) {
+            f[ARM_SF_F1_ROT][i] = f[ARM_SF_F1_POS_L0][i] = f[ARM_SF_F1_POS_EXT][i] = f1[i];
+            f[ARM_SF_F2_ROT][i] = f[ARM_SF_F2_POS_L0][i] = f[ARM_SF_F2_POS_EXT][i] = f2[i];
+        }
+        return;
+    }
+    for (int k = 0; k < ARM_SF_COUNT; k++) {
+        polynomial_eval(model->coef[k], model->n_coef[k], y, f[k]);
+    }
+}

@@ -1,0 +1,52 @@
+"""Shared fixtures: the C core's binding, and random states of the arm."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from contarm.params import ArmParams
+
+
+@pytest.fixture(scope="session")
+def core():
+    from contarm import core as core_module
+    core_module.lib()  # fails clearly if the library has not been built
+    return core_module
+
+
+def random_states(n: int, seed: int = 1, p: ArmParams = ArmParams()) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(q, qdot) inside and beyond the limits, plus the special configurations
+    of the core issue: exactly straight, near-straight (phi ~ 1e-9, 1e-5) and
+    maximum bending (phi >= 3.2)."""
+    rng = np.random.default_rng(seed)
+    span = p.l_max - p.l_min
+    states = []
+    for i in range(n):
+        kind = i % 6
+        qdot = rng.normal(scale=0.3, size=3)
+        if kind == 0:      # inside the limits
+            q = rng.uniform(p.l_min, p.l_max, size=3)
+        elif kind == 1:    # beyond them
+            q = rng.uniform(p.l_min - 0.3 * span, p.l_max + 0.3 * span, size=3)
+        elif kind == 2:    # exactly straight
+            q = np.full(3, rng.uniform(p.l_min, p.l_max))
+        elif kind == 3:    # near-straight, phi ~ 1e-9 or 1e-5
+            phi = 1e-9 if i % 12 == 3 else 1e-5
+            q = np.full(3, rng.uniform(p.l_min, p.l_max)) + _bend(p, phi, rng.uniform(-np.pi, np.pi))
+        elif kind == 4:    # maximum bending: one actuator at l_max or beyond
+            q = np.zeros(3)
+            q[rng.integers(3)] = p.l_max * rng.uniform(1.0, 1.05)
+        else:              # strongly bent, phi >= 3.2, any plane
+            q = np.full(3, 0.015) + _bend(p, rng.uniform(3.2, 3.5), rng.uniform(-np.pi, np.pi))
+        states.append((q, qdot))
+    return states
+
+
+def _bend(p: ArmParams, phi: float, theta: float) -> np.ndarray:
+    """Joint offsets with zero mean that give bending angle phi in plane theta."""
+    a, b = phi * np.cos(theta), phi * np.sin(theta)
+    # invert a = (l2 + l3 - 2 l1)/(3r), b = (l3 - l2)/(sqrt(3) r) with l1 + l2 + l3 = 0
+    l1 = -a * p.r
+    l2 = p.r * (a / 2 - np.sqrt(3) * b / 2)
+    l3 = p.r * (a / 2 + np.sqrt(3) * b / 2)
+    return np.array([l1, l2, l3])
