@@ -398,6 +398,14 @@ class Result:
     def column(self, name: str) -> np.ndarray:
         return self.values[:, self.names.index(name)]
 
+    def write_csv(self, path: Path) -> Path:
+        """time and the recorded variables; the header gives each unit in brackets."""
+        path.parent.mkdir(parents=True, exist_ok=True)
+        head = ["time [s]"] + [f"{n} [{u}]" if u else n for n, u in zip(self.names, self.units)]
+        data = np.column_stack([self.time, self.values])
+        np.savetxt(path, data, delimiter=",", header=",".join(head), comments="", fmt="%.10g")
+        return path
+
 
 def make_units(scene: Scene) -> list[Any]:
     """Read the units' descriptions, check the scene against them, then instantiate."""

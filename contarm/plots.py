@@ -1,0 +1,56 @@
+"""PNG figures laid out like the paper's: one panel per ``[[plots]]`` entry, stacked, time on
+the shared x axis; reference signals dashed."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from .master import Result  # noqa: E402
+from .scene import Scene  # noqa: E402
+
+
+def _label(var: str) -> str:
+    """'arm.l[1]' -> 'l1', 'arm.phi' -> 'phi', 'pid.r[1]' -> 'r1'."""
+    name = var.split(".", 1)[1]
+    name = name.replace("[", "").replace("]", "")
+    greek = {"phi": r"$\phi$", "theta": r"$\theta$"}
+    if name in greek:
+        return greek[name]
+    if name.startswith("tau_e"):
+        return r"$\tau_{e," + name[5:] + "}$"
+    if len(name) >= 2 and name[-1].isdigit():
+        return f"${name[:-1]}_{name[-1]}$"
+    return name
+
+
+def plot_scene(scene: Scene, result: Result, path: Path) -> Path:
+    n = len(scene.plots)
+    if n == 0:
+        raise ValueError(f"{scene.path}: no [[plots]] to draw")
+    fig, axes = plt.subplots(n, 1, figsize=(6.4, 2.4 * n + 0.6), sharex=True, squeeze=False)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, spec in zip(axes[:, 0], scene.plots):
+        for j, var in enumerate(spec.variables):
+            label = spec.labels[j] if spec.labels else _label(var)
+            ax.plot(result.time, result.column(var), color=colors[j % len(colors)], lw=1.4,
+                    label=label)
+        for j, var in enumerate(spec.references):
+            ax.plot(result.time, result.column(var), color="k", ls="--", lw=1.0,
+                    label=_label(var) + " (reference)")
+        ax.set_ylabel(spec.ylabel)
+        if spec.title:
+            ax.set_title(spec.title, fontsize=10)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+    axes[-1, 0].set_xlabel("time [s]")
+    axes[-1, 0].set_xlim(result.time[0], result.time[-1])
+    fig.suptitle(scene.title or scene.name, fontsize=11)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
