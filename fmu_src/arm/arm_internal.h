@@ -121,6 +121,8 @@ void arm_fluid_top_accumulate(const arm_params *p, const double *J,
 void arm_mat3_transpose_apply(const double *A, const double x[3], double y[3]);
 /* B = A^T X A. */
 void arm_mat3_congruence(const double *A, const double *X, double *B);
+/* The same for symmetric X, with B exactly symmetric. */
+void arm_mat3_congruence_symmetric(const double *A, const double *X, double *B);
 /* Solves S x = b for symmetric positive definite S; returns -1 if not SPD. */
 int arm_mat3_solve_spd(const double *S, const double b[3], double x[3]);
 

@@ -103,7 +103,7 @@ void arm_eval_terms(const arm_model *model, const double q[ARM_NQ], const double
     u_space_terms t;
     eval_u_space_terms(model, q, qdot, &t);
 
-    arm_mat3_congruence(A, &t.M_u[0][0], &terms->M[0][0]);
+    arm_mat3_congruence_symmetric(A, &t.M_u[0][0], &terms->M[0][0]);
     arm_mat3_congruence(A, &t.C_u[0][0], &terms->C[0][0]);
     arm_mat3_transpose_apply(A, t.G_u, terms->G);
     arm_mat3_transpose_apply(A, t.bi.tau_u, terms->tau_D);
@@ -116,7 +116,7 @@ void arm_eval_terms(const arm_model *model, const double q[ARM_NQ], const double
     if (!dM) return;
     /* dM_q/dq_k = sum_j A_jk A^T (dM_u/du_j) A */
     double dM_q[3][3][3];
-    for (int j = 0; j < 3; j++) arm_mat3_congruence(A, &t.dM_u[j][0][0], &dM_q[j][0][0]);
+    for (int j = 0; j < 3; j++) arm_mat3_congruence_symmetric(A, &t.dM_u[j][0][0], &dM_q[j][0][0]);
     for (int k = 0; k < 3; k++) {
         for (int a = 0; a < 3; a++) {
             for (int b = 0; b < 3; b++) {
@@ -166,7 +166,7 @@ arm_energy arm_energy_of(const arm_model *model, const double q[ARM_NQ], const d
     integrate_backbone(model, u, udot, 0, 0, &bi);
     double M_u[3][3], M[3][3];
     arm_inertia_mass_matrix_u(model, u, &bi.inertia, M_u, NULL);
-    arm_mat3_congruence(&model->A[0][0], &M_u[0][0], &M[0][0]);
+    arm_mat3_congruence_symmetric(&model->A[0][0], &M_u[0][0], &M[0][0]);
 
     arm_energy e;
     e.E_kin = 0.0;

@@ -23,6 +23,14 @@ void arm_mat3_congruence(const double *A, const double *X, double *B)
     }
 }
 
+void arm_mat3_congruence_symmetric(const double *A, const double *X, double *B)
+{
+    arm_mat3_congruence(A, X, B);
+    for (int i = 0; i < 3; i++) {
+        for (int j = i + 1; j < 3; j++) B[3 * j + i] = B[3 * i + j];
+    }
+}
+
 int arm_mat3_solve_spd(const double *S, const double b[3], double x[3])
 {
     /* Cholesky S = L L^T; the "not positive" test also catches NaN. */
