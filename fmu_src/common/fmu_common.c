@@ -116,7 +116,7 @@ int fmu_log_enabled(const fmu_base *b, fmu_log_category cat) {
 
 void fmu_log(const fmu_base *b, fmi2Status status, fmu_log_category cat, const char *fmt, ...) {
     va_list ap;
-    if (status < fmi2Error && !fmu_log_enabled(b, cat)) return;
+    if (status < fmi2Discard && !fmu_log_enabled(b, cat)) return;
     va_start(ap, fmt);
     vlog_raw(&b->cb, b->instance_name, status, fmu_log_category_name(cat), fmt, ap);
     va_end(ap);
@@ -126,7 +126,7 @@ void fmu_log_status(const fmu_base *b, fmi2Status status, const char *fn, const 
     char msg[FMU_MSG_SIZE];
     va_list ap;
     fmu_log_category cat = status_category(status);
-    if (status < fmi2Error && !fmu_log_enabled(b, cat)) return;
+    if (status < fmi2Discard && !fmu_log_enabled(b, cat)) return;
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);

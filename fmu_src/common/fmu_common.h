@@ -24,8 +24,8 @@
  *
  * Logging: fmu_log formats the message itself and hands the host logger a
  * finished string (hosts such as fmpy cannot expand varargs). Messages of
- * status fmi2Error and fmi2Fatal are always passed on; the others only when
- * their category is enabled (fmi2Instantiate's loggingOn enables all,
+ * status fmi2Discard, fmi2Error and fmi2Fatal are always passed on; the
+ * others only when their category is enabled (fmi2Instantiate's loggingOn enables all,
  * fmi2SetDebugLogging chooses).
  *
  * fmu_common_fmi2.c defines the FMI functions that are the same for every
@@ -133,7 +133,7 @@ void fmu_base_free(fmu_base *b);
 #define FMU_PRINTF(f, a)
 #endif
 
-/* Formats and logs if the category is enabled (always for >= fmi2Error). */
+/* Formats and logs if the category is enabled (always for >= fmi2Discard). */
 void fmu_log(const fmu_base *b, fmi2Status status, fmu_log_category cat,
              const char *fmt, ...) FMU_PRINTF(4, 5);
 

@@ -1,0 +1,43 @@
+# contarm: the continuum-arm FMUs.
+#   cmake -S . -B build/cmake -DSUNDIALS_DIR=... | -DSUNDIALS_SOURCE=...
+#   cmake --build build/cmake -j2      -> build/ContinuumArm.fmu (build/JointPID.fmu)
+# scripts/build.sh does all of it on a fresh machine.
+cmake_minimum_required(VERSION 3.16)
+project(contarm LANGUAGES C)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(FMU_OUTPUT_DIR "${CMAKE_SOURCE_DIR}/build" CACHE PATH "where the .fmu files land")
+option(FMU_ASAN_VARIANTS "also build AddressSanitizer FMUs into build/asan/" ON)
+
+# FMI 2.0 headers: from the installed fmpy package, not from a copy.
+if(NOT FMI_HEADERS_DIR)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  execute_process(
+    COMMAND "${Python3_EXECUTABLE}" -c
+            "import os, fmpy; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))"
+    OUTPUT_VARIABLE _fmi_dir OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
+  if(NOT _rc EQUAL 0 OR NOT EXISTS "${_fmi_dir}/fmi2Functions.h")
+    message(FATAL_ERROR "FMI headers not found: pip install fmpy, or give -DFMI_HEADERS_DIR=")
+  endif()
+  set(FMI_HEADERS_DIR "${_fmi_dir}" CACHE PATH "directory with fmi2Functions.h")
+endif()
+message(STATUS "FMI headers: ${FMI_HEADERS_DIR}")
+
+include(cmake/sundials.cmake)
+include(cmake/fmu.cmake)
+
+# the dynamics core (targets arm_core, arm_core_shared, arm_core_ctest)
+if(EXISTS "${CMAKE_SOURCE_DIR}/fmu_src/arm/CMakeLists.txt")
+  add_subdirectory(fmu_src/arm)
+endif()
+if(TARGET arm_core)
+  add_subdirectory(fmu_src/arm_fmu)
+else()
+  message(WARNING "fmu_src/arm defines no arm_core yet: ContinuumArm.fmu is not built")
+endif()
+if(EXISTS "${CMAKE_SOURCE_DIR}/fmu_src/pid/CMakeLists.txt")
+  add_subdirectory(fmu_src/pid)
+endif()

@@ -1,0 +1,208 @@
+# add_fmu(): builds an FMI 2.0 Co-Simulation FMU for linux64 from C sources.
+#
+#   add_fmu(NAME JointPID
+#           SOURCES fmu_src/pid/pid_fmu.c ...          # the FMU's own .c files
+#           HEADERS fmu_src/pid/pid.h ...              # copied into sources/ too
+#           MODEL_DESCRIPTION path/to/modelDescription.xml
+#           [INCLUDE_DIRS dir ...]
+#           [LINK_LIBRARIES arm_core SUNDIALS::cvode_static ...]
+#           [DOCUMENTATION path/to/index.html]         # default: a stub page
+#           [LICENSES file ...]                        # into documentation/licenses/
+#           [EXTERNAL_LIBRARIES "name version" ...]     # listed in buildDescription.xml
+#           [DEPENDS target-or-file ...])              # e.g. a generated XML
+#
+# Every FMU gets fmu_src/common/ (the shared FMI glue), the FMI headers of
+# fmpy (FMI_HEADERS_DIR), -std=c99 -Wall -Wextra -Wpedantic -Werror,
+# -fvisibility=hidden and -Wl,--exclude-libs,ALL, so that only fmi2* is
+# exported. The result is ${FMU_OUTPUT_DIR}/NAME.fmu (build/NAME.fmu) with
+#   modelDescription.xml, binaries/linux64/NAME.so,
+#   sources/ (every .c and .h, relative to fmu_src/, and buildDescription.xml),
+#   documentation/index.html, documentation/licenses/.
+# With FMU_ASAN_VARIANTS=ON (default) a second FMU, built with
+# AddressSanitizer and with the sources of linked in-tree libraries compiled
+# in, lands in ${FMU_OUTPUT_DIR}/asan/NAME.fmu (load it with LD_PRELOAD of
+# libasan).
+
+set(FMU_COMMON_DIR "${CMAKE_SOURCE_DIR}/fmu_src/common")
+set(FMU_COMMON_SOURCES "${FMU_COMMON_DIR}/fmu_common.c" "${FMU_COMMON_DIR}/fmu_common_fmi2.c")
+set(FMU_COMMON_HEADERS "${FMU_COMMON_DIR}/fmu_common.h")
+set(FMU_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+set(FMU_CMAKE_DIR "${CMAKE_CURRENT_LIST_DIR}")
+
+function(_fmu_rel out file)
+  file(RELATIVE_PATH _rel "${CMAKE_SOURCE_DIR}/fmu_src" "${file}")
+  if(_rel MATCHES "^\\.\\.")
+    get_filename_component(_rel "${file}" NAME)
+  endif()
+  set(${out} "${_rel}" PARENT_SCOPE)
+endfunction()
+
+function(_fmu_abs out)
+  set(_list)
+  foreach(_f IN LISTS ARGN)
+    get_filename_component(_a "${_f}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+    list(APPEND _list "${_a}")
+  endforeach()
+  set(${out} "${_list}" PARENT_SCOPE)
+endfunction()
+
+function(add_fmu)
+  cmake_parse_arguments(FMU "" "NAME;MODEL_DESCRIPTION;DOCUMENTATION"
+    "SOURCES;HEADERS;INCLUDE_DIRS;LINK_LIBRARIES;LICENSES;EXTERNAL_LIBRARIES;DEPENDS" ${ARGN})
+  if(NOT FMU_NAME OR NOT FMU_SOURCES OR NOT FMU_MODEL_DESCRIPTION)
+    message(FATAL_ERROR "add_fmu: NAME, SOURCES and MODEL_DESCRIPTION are required")
+  endif()
+  if(NOT FMI_HEADERS_DIR)
+    message(FATAL_ERROR "add_fmu: FMI_HEADERS_DIR is not set")
+  endif()
+  _fmu_abs(_own_sources ${FMU_SOURCES})
+  _fmu_abs(_own_headers ${FMU_HEADERS})
+  _fmu_abs(_incs ${FMU_INCLUDE_DIRS})
+  set(_all_sources ${FMU_COMMON_SOURCES} ${_own_sources})
+  set(_all_headers ${FMU_COMMON_HEADERS} ${_own_headers})
+
+  # in-tree libraries: their sources travel in sources/ and into the ASan build
+  set(_tree_sources)
+  set(_tree_incs)
+  set(_ext_libs)
+  foreach(_lib IN LISTS FMU_LINK_LIBRARIES)
+    if(TARGET ${_lib})
+      get_target_property(_imported ${_lib} IMPORTED)
+    else()
+      set(_imported TRUE)
+    endif()
+    if(_imported)
+      list(APPEND _ext_libs ${_lib})
+    else()
+      get_target_property(_srcs ${_lib} SOURCES)
+      get_target_property(_sdir ${_lib} SOURCE_DIR)
+      foreach(_s IN LISTS _srcs)
+        get_filename_component(_a "${_s}" ABSOLUTE BASE_DIR "${_sdir}")
+        list(APPEND _tree_sources "${_a}")
+        get_filename_component(_d "${_a}" DIRECTORY)
+        list(APPEND _tree_incs "${_d}")
+      endforeach()
+    endif()
+  endforeach()
+  list(REMOVE_DUPLICATES _tree_incs)
+  foreach(_d IN LISTS _tree_incs)
+    file(GLOB _h "${_d}/*.h")
+    list(APPEND _all_headers ${_h})
+  endforeach()
+  foreach(_s IN LISTS _own_sources)
+    get_filename_component(_d "${_s}" DIRECTORY)
+    list(APPEND _incs "${_d}")
+  endforeach()
+  list(REMOVE_DUPLICATES _incs)
+  list(REMOVE_DUPLICATES _all_headers)
+
+  set(_bin_dir "${CMAKE_BINARY_DIR}/fmu_bin/${FMU_NAME}")
+  set(_variants "")
+  if(FMU_ASAN_VARIANTS)
+    set(_variants "asan")
+  endif()
+  foreach(_variant "" ${_variants})
+    if(_variant STREQUAL "")
+      set(_tgt ${FMU_NAME})
+      set(_out "${FMU_OUTPUT_DIR}/${FMU_NAME}.fmu")
+      set(_srcs ${_all_sources})
+      set(_links ${FMU_LINK_LIBRARIES})
+      set(_extra_c)
+      set(_extra_l)
+    else()
+      set(_tgt ${FMU_NAME}_asan)
+      set(_out "${FMU_OUTPUT_DIR}/asan/${FMU_NAME}.fmu")
+      set(_srcs ${_all_sources} ${_tree_sources})
+      set(_links ${_ext_libs})
+      set(_extra_c -fsanitize=address -fno-omit-frame-pointer -g -O1)
+      set(_extra_l -fsanitize=address)
+    endif()
+    add_library(${_tgt} MODULE ${_srcs})
+    target_include_directories(${_tgt} PRIVATE ${FMU_COMMON_DIR} ${FMI_HEADERS_DIR} ${_incs}
+                               ${_tree_incs})
+    target_compile_options(${_tgt} PRIVATE ${FMU_WARNINGS} ${_extra_c})
+    target_link_libraries(${_tgt} PRIVATE ${_links} m)
+    target_link_options(${_tgt} PRIVATE -Wl,--exclude-libs,ALL -Wl,-z,defs ${_extra_l})
+    set_target_properties(${_tgt} PROPERTIES
+      PREFIX "" OUTPUT_NAME ${FMU_NAME}
+      LIBRARY_OUTPUT_DIRECTORY "${_bin_dir}/${_variant}"
+      C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+      C_VISIBILITY_PRESET hidden POSITION_INDEPENDENT_CODE ON)
+
+    # manifest of the FMU's files
+    set(_m "${FMU_MODEL_DESCRIPTION}|modelDescription.xml\n")
+    string(APPEND _m "$<TARGET_FILE:${_tgt}>|binaries/linux64/${FMU_NAME}.so\n")
+    if(FMU_DOCUMENTATION)
+      string(APPEND _m "${FMU_DOCUMENTATION}|documentation/index.html\n")
+    else()
+      set(_stub "${CMAKE_BINARY_DIR}/fmu_doc/${FMU_NAME}/index.html")
+      file(WRITE "${_stub}" "<!DOCTYPE html><html><body><h1>${FMU_NAME}</h1></body></html>\n")
+      string(APPEND _m "${_stub}|documentation/index.html\n")
+    endif()
+    foreach(_l IN LISTS FMU_LICENSES)
+      get_filename_component(_ln "${_l}" NAME)
+      string(APPEND _m "${_l}|documentation/licenses/${_ln}\n")
+    endforeach()
+    set(_bd_files "")
+    set(_bd_incs "")
+    foreach(_s IN LISTS _all_sources _tree_sources)
+      _fmu_rel(_r "${_s}")
+      string(APPEND _m "${_s}|sources/${_r}\n")
+      string(APPEND _bd_files "      <SourceFile name=\"${_r}\"/>\n")
+    endforeach()
+    foreach(_h IN LISTS _all_headers)
+      _fmu_rel(_r "${_h}")
+      string(APPEND _m "${_h}|sources/${_r}\n")
+    endforeach()
+    set(_inc_rel)
+    foreach(_d IN LISTS FMU_COMMON_DIR _incs _tree_incs)
+      _fmu_rel(_r "${_d}/x")
+      get_filename_component(_r "${_r}" DIRECTORY)
+      if(_r STREQUAL "")
+        set(_r ".")
+      endif()
+      list(APPEND _inc_rel "${_r}")
+    endforeach()
+    list(REMOVE_DUPLICATES _inc_rel)
+    foreach(_r IN LISTS _inc_rel)
+      string(APPEND _bd_incs "      <IncludeDirectory name=\"${_r}\"/>\n")
+    endforeach()
+    set(_bd_libs "    <Library name=\"m\" external=\"true\" description=\"C maths library\"/>\n")
+    foreach(_x IN LISTS FMU_EXTERNAL_LIBRARIES)
+      separate_arguments(_xs UNIX_COMMAND "${_x}")
+      list(GET _xs 0 _xn)
+      list(LENGTH _xs _xl)
+      set(_xv "")
+      if(_xl GREATER 1)
+        list(GET _xs 1 _xv)
+        set(_xv " version=\"${_xv}\"")
+      endif()
+      string(APPEND _bd_libs "    <Library name=\"${_xn}\"${_xv} external=\"true\"/>\n")
+    endforeach()
+    set(_bd "${CMAKE_BINARY_DIR}/fmu_doc/${FMU_NAME}/buildDescription.xml")
+    file(WRITE "${_bd}"
+"<?xml version=\"1.0\" encoding=\"UTF-8\"?>
+<fmiBuildDescription fmiVersion=\"3.0\">
+  <BuildConfiguration modelIdentifier=\"${FMU_NAME}\" platform=\"x86_64-linux\"
+    description=\"C99; the FMI 2.0 headers come from the importer\">
+    <SourceFileSet language=\"C99\" compiler=\"gcc\"
+      compilerOptions=\"-std=c99 -O2 -fPIC -fvisibility=hidden\">
+${_bd_files}${_bd_incs}    </SourceFileSet>
+${_bd_libs}  </BuildConfiguration>
+</fmiBuildDescription>
+")
+    string(APPEND _m "${_bd}|sources/buildDescription.xml\n")
+    set(_manifest "${CMAKE_BINARY_DIR}/fmu_doc/${FMU_NAME}/manifest${_variant}.txt")
+    file(GENERATE OUTPUT "${_manifest}" CONTENT "${_m}")
+
+    add_custom_command(OUTPUT "${_out}"
+      COMMAND "${CMAKE_COMMAND}" "-DMANIFEST=${_manifest}"
+              "-DSTAGE=${CMAKE_BINARY_DIR}/fmu_stage/${FMU_NAME}${_variant}"
+              "-DOUT=${_out}" -P "${FMU_CMAKE_DIR}/package_fmu.cmake"
+      DEPENDS ${_tgt} "${_manifest}" "${FMU_MODEL_DESCRIPTION}" ${FMU_DOCUMENTATION}
+              ${FMU_LICENSES} ${_all_sources} ${_all_headers} ${_tree_sources} ${FMU_DEPENDS}
+              "${FMU_CMAKE_DIR}/package_fmu.cmake"
+      COMMENT "Packaging ${_out}" VERBATIM)
+    add_custom_target(${_tgt}_fmu ALL DEPENDS "${_out}")
+  endforeach()
+endfunction()

@@ -1,0 +1,326 @@
+/* integrator.c -- CVODE (BDF, Adams) and fixed-step RK4 for the arm FMU. */
+#include "integrator.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+/* Most internal steps CVODE may take within one communication step. */
+enum { ARM_INTEG_MAX_STEPS = 100000 };
+
+static void input_at(const arm_integ *integ, double t, double tau[ARM_NQ]) {
+    int i;
+    for (i = 0; i < ARM_NQ; i++) tau[i] = integ->tau[i] + integ->dtau[i] * (t - integ->t_tau);
+}
+
+int arm_integ_rhs(const arm_integ *integ, double t, const double y[ARM_INTEG_NY],
+                  double ydot[ARM_INTEG_NY]) {
+    double tau[ARM_NQ];
+    int i, rc;
+    input_at(integ, t, tau);
+    for (i = 0; i < ARM_NQ; i++) ydot[i] = y[ARM_NQ + i];
+    rc = arm_qddot(integ->model, y, y + ARM_NQ, tau, ydot + ARM_NQ);
+    if (rc != 0) return 1;
+    for (i = 0; i < ARM_INTEG_NY; i++)
+        if (!isfinite(ydot[i])) return 1;
+    return 0;
+}
+
+static int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data) {
+    /* 1: recoverable (CVODE retries with a smaller step) */
+    return arm_integ_rhs((const arm_integ *)user_data, t, N_VGetArrayPointer(y),
+                         N_VGetArrayPointer(ydot));
+}
+
+static int cvode_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data) {
+    const arm_integ *integ = (const arm_integ *)user_data;
+    const double *l = N_VGetArrayPointer(y);
+    int i;
+    (void)t;
+    for (i = 0; i < ARM_NQ; i++) {
+        g[2 * i] = l[i] - integ->model->p.l_max;
+        g[2 * i + 1] = l[i] - integ->model->p.l_min;
+    }
+    return 0;
+}
+
+#if SUNDIALS_VERSION_MAJOR >= 7
+static void cvode_error(int line, const char *func, const char *file, const char *msg,
+                        SUNErrCode code, void *user_data, SUNContext ctx) {
+    arm_integ *integ = (arm_integ *)user_data;
+    (void)line; (void)file; (void)ctx;
+    snprintf(integ->msg, sizeof integ->msg, "CVODE %s (%d): %s", func, (int)code, msg);
+    if (integ->log) integ->log(integ->log_ctx, 1, integ->msg);
+}
+#else
+static void cvode_error(int code, const char *module, const char *function, char *msg,
+                        void *user_data) {
+    arm_integ *integ = (arm_integ *)user_data;
+    if (code < 0) {
+        snprintf(integ->msg, sizeof integ->msg, "%s %s (%d): %s", module, function, code, msg);
+        if (integ->log) integ->log(integ->log_ctx, 1, integ->msg);
+    } else if (integ->log) {
+        char buf[ARM_INTEG_MSG];
+        snprintf(buf, sizeof buf, "%s %s warning: %s", module, function, msg);
+        integ->log(integ->log_ctx, 0, buf);
+    }
+}
+#endif
+
+static void stats_add(arm_integ_stats *a, const arm_integ_stats *b) {
+    a->steps += b->steps;
+    a->rhs_evals += b->rhs_evals;
+    a->jac_evals += b->jac_evals;
+    a->err_test_fails += b->err_test_fails;
+}
+
+/* CVODE's counters since its last (re)initialisation. */
+static arm_integ_stats cvode_counts(const arm_integ *integ) {
+    arm_integ_stats s;
+    long nfe = 0, nfe_ls = 0;
+    memset(&s, 0, sizeof s);
+    if (integ->cvode == NULL || !integ->counts_valid) return s;
+    CVodeGetNumSteps(integ->cvode, &s.steps);
+    CVodeGetNumRhsEvals(integ->cvode, &nfe);
+    CVodeGetNumLinRhsEvals(integ->cvode, &nfe_ls);
+    CVodeGetNumJacEvals(integ->cvode, &s.jac_evals);
+    CVodeGetNumErrTestFails(integ->cvode, &s.err_test_fails);
+    s.rhs_evals = nfe + nfe_ls;
+    return s;
+}
+
+arm_integ_stats arm_integ_get_stats(const arm_integ *integ) {
+    arm_integ_stats s = integ->stats;
+    if (integ->solver != ARM_SOLVER_RK4) {
+        arm_integ_stats c = cvode_counts(integ);
+        s = integ->cvode_acc;
+        s.restarts = integ->stats.restarts;
+        s.roots = integ->stats.roots;
+        stats_add(&s, &c);
+    }
+    return s;
+}
+
+#define CV_TRY(call)                                                                      \
+    do {                                                                                  \
+        int rc_ = (call);                                                                 \
+        if (rc_ < 0) {                                                                    \
+            if (integ->msg[0] == '\0')                                                    \
+                snprintf(integ->msg, sizeof integ->msg, "%s failed (%d)", #call, rc_);    \
+            return -1;                                                                    \
+        }                                                                                 \
+    } while (0)
+
+int arm_integ_create(arm_integ *integ, double t0, const double y0[ARM_INTEG_NY]) {
+    SUNContext ctx = NULL;
+    N_Vector nv;
+    SUNMatrix A;
+    SUNLinearSolver LS;
+    integ->msg[0] = '\0';
+    integ->t = t0;
+    memcpy(integ->y, y0, sizeof integ->y);
+    memset(&integ->stats, 0, sizeof integ->stats);
+    memset(&integ->cvode_acc, 0, sizeof integ->cvode_acc);
+    integ->need_restart = 0;
+    integ->counts_valid = 1;
+    if (integ->solver == ARM_SOLVER_RK4) return 0;
+
+#if SUNDIALS_VERSION_MAJOR >= 7
+    CV_TRY(SUNContext_Create(SUN_COMM_NULL, &ctx));
+#else
+    CV_TRY(SUNContext_Create(NULL, &ctx));
+#endif
+    integ->sunctx = ctx;
+#if SUNDIALS_VERSION_MAJOR >= 7
+    SUNContext_ClearErrHandlers(ctx);
+    CV_TRY(SUNContext_PushErrHandler(ctx, cvode_error, integ));
+#endif
+    nv = N_VNew_Serial(ARM_INTEG_NY, ctx);
+    if (nv == NULL) {
+        snprintf(integ->msg, sizeof integ->msg, "N_VNew_Serial failed");
+        return -1;
+    }
+    integ->nv_y = nv;
+    memcpy(N_VGetArrayPointer(nv), y0, sizeof integ->y);
+    integ->cvode = CVodeCreate(integ->solver == ARM_SOLVER_ADAMS ? CV_ADAMS : CV_BDF, ctx);
+    if (integ->cvode == NULL) {
+        snprintf(integ->msg, sizeof integ->msg, "CVodeCreate failed");
+        return -1;
+    }
+#if SUNDIALS_VERSION_MAJOR < 7
+    CV_TRY(CVodeSetErrHandlerFn(integ->cvode, cvode_error, integ));
+#endif
+    CV_TRY(CVodeInit(integ->cvode, cvode_rhs, t0, nv));
+    CV_TRY(CVodeSetUserData(integ->cvode, integ));
+    CV_TRY(CVodeSStolerances(integ->cvode, integ->rtol, integ->atol));
+    CV_TRY(CVodeSetMaxNumSteps(integ->cvode, ARM_INTEG_MAX_STEPS));
+    if (integ->h_max > 0) CV_TRY(CVodeSetMaxStep(integ->cvode, integ->h_max));
+    A = SUNDenseMatrix(ARM_INTEG_NY, ARM_INTEG_NY, ctx);
+    if (A == NULL) {
+        snprintf(integ->msg, sizeof integ->msg, "SUNDenseMatrix failed");
+        return -1;
+    }
+    integ->mat = A;
+    LS = SUNLinSol_Dense(nv, A, ctx);
+    if (LS == NULL) {
+        snprintf(integ->msg, sizeof integ->msg, "SUNLinSol_Dense failed");
+        return -1;
+    }
+    integ->ls = LS;
+    CV_TRY(CVodeSetLinearSolver(integ->cvode, LS, A));
+    if (integ->limit_events) CV_TRY(CVodeRootInit(integ->cvode, ARM_INTEG_NROOTS, cvode_roots));
+    return 0;
+}
+
+void arm_integ_free(arm_integ *integ) {
+    if (integ->cvode != NULL) CVodeFree(&integ->cvode);
+    if (integ->ls != NULL) SUNLinSolFree((SUNLinearSolver)integ->ls);
+    if (integ->mat != NULL) SUNMatDestroy((SUNMatrix)integ->mat);
+    if (integ->nv_y != NULL) N_VDestroy((N_Vector)integ->nv_y);
+    if (integ->sunctx != NULL) {
+        SUNContext ctx = (SUNContext)integ->sunctx;
+        SUNContext_Free(&ctx);
+    }
+    integ->cvode = integ->ls = integ->mat = integ->nv_y = integ->sunctx = NULL;
+}
+
+void arm_integ_set_state(arm_integ *integ, double t, const double y[ARM_INTEG_NY]) {
+    integ->t = t;
+    memcpy(integ->y, y, sizeof integ->y);
+    integ->need_restart = 1;
+}
+
+void arm_integ_restore(arm_integ *integ, double t, const double y[ARM_INTEG_NY],
+                       const arm_integ_stats *stats) {
+    arm_integ_set_state(integ, t, y);
+    integ->stats = *stats;
+    integ->cvode_acc = *stats;
+    integ->counts_valid = 0; /* CVODE's counters belong to the abandoned run */
+}
+
+static int state_finite(const double y[ARM_INTEG_NY]) {
+    int i;
+    for (i = 0; i < ARM_INTEG_NY; i++)
+        if (!isfinite(y[i])) return 0;
+    return 1;
+}
+
+static arm_integ_result advance_rk4(arm_integ *integ, double t_end) {
+    const int n = integ->rk4_substeps;
+    const double t0 = integ->t, H = t_end - t0;
+    double y[ARM_INTEG_NY], k1[ARM_INTEG_NY], k2[ARM_INTEG_NY], k3[ARM_INTEG_NY],
+        k4[ARM_INTEG_NY], tmp[ARM_INTEG_NY];
+    int j, i;
+    memcpy(y, integ->y, sizeof y);
+    for (j = 0; j < n; j++) {
+        const double t = t0 + H * j / n, h = H / n;
+        int bad = arm_integ_rhs(integ, t, y, k1);
+        for (i = 0; i < ARM_INTEG_NY; i++) tmp[i] = y[i] + 0.5 * h * k1[i];
+        bad |= arm_integ_rhs(integ, t + 0.5 * h, tmp, k2);
+        for (i = 0; i < ARM_INTEG_NY; i++) tmp[i] = y[i] + 0.5 * h * k2[i];
+        bad |= arm_integ_rhs(integ, t + 0.5 * h, tmp, k3);
+        for (i = 0; i < ARM_INTEG_NY; i++) tmp[i] = y[i] + h * k3[i];
+        bad |= arm_integ_rhs(integ, t + h, tmp, k4);
+        integ->stats.rhs_evals += 4;
+        for (i = 0; i < ARM_INTEG_NY; i++)
+            tmp[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        if (bad || !state_finite(tmp)) {
+            snprintf(integ->msg, sizeof integ->msg,
+                     "RK4: non-finite right-hand side or state at t = %.17g (h = %g); "
+                     "increase rk4_substeps", t, h);
+            return ARM_INTEG_DISCARD; /* integ->y, integ->t: still the step's start */
+        }
+        memcpy(y, tmp, sizeof y);
+        integ->stats.steps++;
+    }
+    memcpy(integ->y, y, sizeof y);
+    integ->t = t_end;
+    return ARM_INTEG_OK;
+}
+
+static int cvode_restart(arm_integ *integ) {
+    arm_integ_stats c = cvode_counts(integ);
+    stats_add(&integ->cvode_acc, &c);
+    memcpy(N_VGetArrayPointer((N_Vector)integ->nv_y), integ->y, sizeof integ->y);
+    if (CVodeReInit(integ->cvode, integ->t, (N_Vector)integ->nv_y) < 0) return -1;
+    /* CVODE zeroes its counters here and its linear solver's at the next CVode */
+    integ->counts_valid = 1;
+    integ->stats.restarts++;
+    return 0;
+}
+
+static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
+    N_Vector nv = (N_Vector)integ->nv_y;
+    integ->msg[0] = '\0';
+    if (integ->need_restart) {
+        if (cvode_restart(integ) != 0) return ARM_INTEG_ERROR;
+        integ->need_restart = 0;
+    }
+    if (CVodeSetStopTime(integ->cvode, t_end) < 0) return ARM_INTEG_ERROR;
+    for (;;) {
+        sunrealtype tret = integ->t;
+        int flag = CVode(integ->cvode, t_end, nv, &tret, CV_NORMAL);
+        if (flag < 0) {
+            /* CVODE leaves y at the last successful internal time */
+            const double *y = N_VGetArrayPointer(nv);
+            if (state_finite(y) && tret >= integ->t && tret <= t_end) {
+                memcpy(integ->y, y, sizeof integ->y);
+                integ->t = tret;
+            }
+            integ->need_restart = 1;
+            if (integ->msg[0] == '\0')
+                snprintf(integ->msg, sizeof integ->msg, "CVode failed with flag %d (%s)",
+                         flag, CVodeGetReturnFlagName(flag));
+            switch (flag) {
+            case CV_TOO_MUCH_WORK: case CV_TOO_MUCH_ACC: case CV_ERR_FAILURE:
+            case CV_CONV_FAILURE: case CV_LSETUP_FAIL: case CV_LSOLVE_FAIL:
+            case CV_RHSFUNC_FAIL: case CV_REPTD_RHSFUNC_ERR: case CV_UNREC_RHSFUNC_ERR:
+            case CV_FIRST_RHSFUNC_ERR: case CV_TOO_CLOSE:
+                return ARM_INTEG_DISCARD;
+            default:
+                return ARM_INTEG_ERROR;
+            }
+        }
+        memcpy(integ->y, N_VGetArrayPointer(nv), sizeof integ->y);
+        integ->t = tret;
+        if (!state_finite(integ->y)) {
+            snprintf(integ->msg, sizeof integ->msg, "non-finite state at t = %.17g", tret);
+            return ARM_INTEG_ERROR;
+        }
+        if (flag == CV_ROOT_RETURN) {
+            int roots[ARM_INTEG_NROOTS], k;
+            char buf[ARM_INTEG_MSG];
+            size_t used = 0;
+            CVodeGetRootInfo(integ->cvode, roots);
+            integ->stats.roots++;
+            used += (size_t)snprintf(buf, sizeof buf, "limit event at t = %.17g:", tret);
+            for (k = 0; k < ARM_INTEG_NROOTS && used < sizeof buf; k++)
+                if (roots[k] != 0)
+                    used += (size_t)snprintf(buf + used, sizeof buf - used, " l[%d] %s %s",
+                                             k / 2 + 1, roots[k] > 0 ? "rises through" : "falls through",
+                                             k % 2 == 0 ? "l_max" : "l_min");
+            if (integ->log) integ->log(integ->log_ctx, 0, buf);
+            if (tret >= t_end) {
+                integ->need_restart = 1; /* the law switches here: restart next step */
+                break;
+            }
+            if (cvode_restart(integ) != 0) return ARM_INTEG_ERROR;
+            if (CVodeSetStopTime(integ->cvode, t_end) < 0) return ARM_INTEG_ERROR;
+            continue;
+        }
+        break; /* CV_SUCCESS or CV_TSTOP_RETURN: at t_end */
+    }
+    integ->t = t_end;
+    return ARM_INTEG_OK;
+}
+
+arm_integ_result arm_integ_advance(arm_integ *integ, double t_end) {
+    if (integ->solver == ARM_SOLVER_RK4) return advance_rk4(integ, t_end);
+    return advance_cvode(integ, t_end);
+}
