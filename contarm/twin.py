@@ -81,12 +81,18 @@ def _series_coefficients() -> tuple[FloatArray, FloatArray, FloatArray]:
 
 
 _C1, _C2, _C3 = _series_coefficients()
+_DN = np.arange(1, _N_SERIES)
+# columns: f1, f2, f3, df1/dy, df2/dy as power series in y
+_SERIES = np.stack([_C1, _C2, _C3, np.append(_DN * _C1[1:], 0.0), np.append(_DN * _C2[1:], 0.0)],
+                   axis=1)
 
 
-def _horner(c: FloatArray, y: AnyArray) -> AnyArray:
-    out = np.zeros_like(y) + c[-1]
-    for ck in c[-2::-1]:
-        out = out * y + ck
+def _powers(y: AnyArray) -> AnyArray:
+    """y^0 .. y^(_N_SERIES-1) along a new last axis."""
+    out = np.empty(y.shape + (_N_SERIES,), dtype=y.dtype)
+    out[..., 0] = 1.0
+    for k in range(1, _N_SERIES):
+        out[..., k] = out[..., k - 1] * y
     return out
 
 
@@ -100,13 +106,7 @@ def shape_functions(y: ArrayLike) -> tuple[AnyArray, AnyArray, AnyArray, AnyArra
     dtype = np.result_type(y.dtype, np.float64)
     y = y.astype(dtype)
     small = y.real < SERIES_Y
-    n = np.arange(1, _N_SERIES)
-    # series
-    s1 = _horner(_C1, y)
-    s2 = _horner(_C2, y)
-    s3 = _horner(_C3, y)
-    s1d = _horner(n * _C1[1:], y)
-    s2d = _horner(n * _C2[1:], y)
+    s1, s2, s3, s1d, s2d = np.moveaxis(_powers(np.where(small, y, 0.0)) @ _SERIES, -1, 0)
     # closed form, evaluated on a safe argument where the series is used
     ys = np.where(small, SERIES_Y + 1.0, y)
     x = np.sqrt(ys)
