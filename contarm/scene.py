@@ -391,3 +391,17 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
                  rollback=ctx.boolean(doc, "rollback", "rollback", True),
                  record_every=every, units=units, inputs=inputs, connections=connections,
                  record=record, plots=tuple(plots), metrics=metrics, start_time=start)
+
+
+def with_python_pid(scene: Scene) -> Scene:
+    """The same scene with every JointPID FMU replaced by the Python controller (same law)."""
+    units = tuple(
+        UnitSpec(u.name, None, "JointPID", u.parameters)
+        if u.fmu is not None and u.fmu.stem == "JointPID" else u for u in scene.units)
+    return dataclasses.replace(scene, units=units)
+
+
+def with_step(scene: Scene, step: float, record_step: float | None = None) -> Scene:
+    """The same scene at another communication step (recorded every ``record_step``)."""
+    every = 1 if record_step is None else max(1, int(round(record_step / step)))
+    return dataclasses.replace(scene, step=step, record_every=every)
