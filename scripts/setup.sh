@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# Installs what the project needs on a fresh Debian machine; does nothing that
+# is already done (idempotent). Run as root (or with the tools present).
+#   - apt: gcc, make, cmake, python3 with pip and venv, dpkg-dev (apt-get source)
+#   - pip: fmpy numpy scipy matplotlib pytest, and this repository (pip install -e .)
+#   - SUNDIALS CVODE (static, PIC) into build/deps/sundials, from Debian's
+#     source package (scripts/fetch_sundials.sh), unless SUNDIALS_DIR is given
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
+cd "$ROOT"
+
+log() { echo "setup: $*" >&2; }
+
+# ---- system packages ----
+missing=()
+command -v gcc >/dev/null 2>&1 || missing+=(gcc libc6-dev)
+command -v make >/dev/null 2>&1 || missing+=(make)
+command -v cmake >/dev/null 2>&1 || missing+=(cmake)
+command -v dpkg-source >/dev/null 2>&1 || missing+=(dpkg-dev)
+command -v xz >/dev/null 2>&1 || missing+=(xz-utils)
+if [[ -z "$PYTHON" ]]; then missing+=(python3 python3-pip python3-venv); fi
+if [[ ${#missing[@]} -gt 0 ]]; then
+    if ! command -v apt-get >/dev/null 2>&1 || [[ $(id -u) -ne 0 ]]; then
+        log "missing ${missing[*]}; install them (needs root and apt-get)"
+        exit 1
+    fi
+    log "apt-get install ${missing[*]}"
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}" ca-certificates >&2
+    source "$ROOT/scripts/env.sh"
+fi
+
+# ---- Python packages ----
+externally_managed() {
+    "$PYTHON" - <<'PY'
+import os, sys, sysconfig
+marker = os.path.join(sysconfig.get_paths()["stdlib"], "EXTERNALLY-MANAGED")
+sys.exit(0 if os.path.exists(marker) and sys.prefix == sys.base_prefix else 1)
+PY
+}
+if externally_managed; then
+    # a system Python that pip may not touch: use a venv in build/venv
+    if [[ ! -x "$ROOT/build/venv/bin/python" ]]; then
+        if ! "$PYTHON" -m venv --help >/dev/null 2>&1 || ! "$PYTHON" -c "import ensurepip" 2>/dev/null; then
+            log "apt-get install python3-venv"
+            apt-get update -qq && apt-get install -y -qq --no-install-recommends python3-venv >&2
+        fi
+        log "creating the venv build/venv"
+        "$PYTHON" -m venv "$ROOT/build/venv"
+    fi
+    PYTHON="$ROOT/build/venv/bin/python"
+    export PYTHON
+fi
+if ! "$PYTHON" -m pip --version >/dev/null 2>&1; then
+    log "installing pip"
+    "$PYTHON" -m ensurepip --upgrade >/dev/null 2>&1 || {
+        apt-get update -qq && apt-get install -y -qq --no-install-recommends python3-pip >&2; }
+fi
+if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest" 2>/dev/null; then
+    log "pip install fmpy numpy scipy matplotlib pytest"
+    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest >&2
+fi
+here_pkg=$(cd / && "$PYTHON" -c "import contarm, os; print(os.path.dirname(os.path.dirname(os.path.abspath(contarm.__file__))))" 2>/dev/null || true)
+if [[ "$here_pkg" != "$ROOT" ]] || ! "$PYTHON" -m pip show contarm >/dev/null 2>&1; then
+    log "pip install -e ."
+    if "$PYTHON" -c "import setuptools, sys; sys.exit(int(setuptools.__version__.split('.')[0]) < 61)" 2>/dev/null; then
+        "$PYTHON" -m pip install -q --no-build-isolation --no-deps -e "$ROOT" >&2
+    else
+        "$PYTHON" -m pip install -q -e "$ROOT" >&2
+    fi
+fi
+
+# ---- SUNDIALS ----
+if [[ -n "${SUNDIALS_DIR:-}" ]]; then
+    log "using SUNDIALS_DIR=$SUNDIALS_DIR"
+elif [[ ! -f "$SUNDIALS_CONFIG_DIR/SUNDIALSConfig.cmake" ]]; then
+    tarball="${SUNDIALS_SOURCE:-}"
+    if [[ -z "$tarball" ]]; then
+        log "fetching the SUNDIALS source package"
+        tarball=$(bash "$ROOT/scripts/fetch_sundials.sh" "$ROOT/build/deps/src")
+    fi
+    log "building CVODE from $tarball"
+    cmake -DSUNDIALS_SOURCE="$tarball" -DSUNDIALS_PREFIX="$SUNDIALS_PREFIX" \
+          -P "$ROOT/cmake/build_sundials.cmake" >&2
+fi
+log "ready (python: $PYTHON)"
