@@ -1,17 +1,20 @@
 # The dynamics core: plain C99, no FMI, no SUNDIALS.
 set(ARM_CORE_SOURCES
     params.c quadrature.c shape_functions.c kinematics.c
-    inertia.c potential.c fluid.c linalg.c dynamics.c)
+    inertia.c velocity_terms.c potential.c fluid.c linalg.c dynamics.c)
 list(TRANSFORM ARM_CORE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
 set(ARM_CORE_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes)
+# -O3 whatever the build type: the integrand loops gain ~30 % fewer instructions
+# from it (bench/bench_core.c); IEEE semantics are kept (no -ffast-math).
+set(ARM_CORE_OPT -O3)
 
 # Linked into the FMU: static, position independent, hidden.
 add_library(arm_core STATIC ${ARM_CORE_SOURCES})
 target_include_directories(arm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(arm_core PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
     POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
-target_compile_options(arm_core PRIVATE ${ARM_CORE_WARNINGS})
+target_compile_options(arm_core PRIVATE ${ARM_CORE_WARNINGS} ${ARM_CORE_OPT})
 target_link_libraries(arm_core PUBLIC m)
 
 # For the Python tests (ctypes) and the core benchmark.
@@ -19,7 +22,7 @@ add_library(arm_core_shared SHARED ${ARM_CORE_SOURCES})
 target_include_directories(arm_core_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(arm_core_shared PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
     OUTPUT_NAME arm_core LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/lib)
-target_compile_options(arm_core_shared PRIVATE ${ARM_CORE_WARNINGS})
+target_compile_options(arm_core_shared PRIVATE ${ARM_CORE_WARNINGS} ${ARM_CORE_OPT})
 target_link_libraries(arm_core_shared PUBLIC m)
 
 # C-level test of the core under AddressSanitizer and UBSan.
@@ -31,3 +34,10 @@ target_compile_options(arm_core_ctest PRIVATE ${ARM_CORE_WARNINGS}
     -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 target_link_options(arm_core_ctest PRIVATE -fsanitize=address,undefined)
 target_link_libraries(arm_core_ctest PRIVATE m)
+
+# ns per qddot evaluation; run through `python -m contarm.bench_core`.
+add_executable(arm_core_bench ${CMAKE_SOURCE_DIR}/bench/bench_core.c)
+target_link_libraries(arm_core_bench PRIVATE arm_core)
+set_target_properties(arm_core_bench PROPERTIES C_STANDARD 99
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/bin)
+target_compile_options(arm_core_bench PRIVATE ${ARM_CORE_WARNINGS} ${ARM_CORE_OPT})

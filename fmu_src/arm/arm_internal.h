@@ -50,6 +50,15 @@ typedef struct {
 void arm_pose_jet_at(const arm_model *model, const double u[3], double xi,
                      arm_pose_jet *pose);
 
+/* The same with derivatives along udot only, to second order (see djet). */
+typedef struct {
+    djet R[9];
+    djet p[3];
+} arm_pose_djet;
+
+void arm_pose_djet_at(const arm_model *model, const double u[3], const double udot[3],
+                      double xi, arm_pose_djet *pose);
+
 /*
  * Body Jacobian J (6x3, rows v then omega) with respect to u, and dJ[j] its
  * derivative with respect to u_j.
@@ -89,14 +98,31 @@ double arm_section_mass_ds(const arm_params *p);
 double arm_added_mass_coefficient(const arm_params *p, double s);
 double arm_added_mass_coefficient_ds(const arm_params *p);
 
+/* --- velocity_terms.c -------------------------------------------------- */
+
+/*
+ * The integrals the equation of motion needs at one state, with the Coriolis
+ * terms already contracted with the velocity: C_u udot = Mdot udot -
+ * 1/2 grad(udot^T M udot), from the pose's derivatives along udot only.
+ */
+typedef struct {
+    double M_u[3][3];   /* upper triangle accumulated, mirrored at the end */
+    double Cu[3];       /* C_u udot */
+    double Ig, dIg[3];  /* int -g . p dxi and its u-gradient */
+    double tau_u[3];    /* fluid forces in u */
+} arm_velocity_integrals;
+
+void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
+                                 const double udot[3], arm_velocity_integrals *acc);
+
 /* --- potential.c ------------------------------------------------------- */
 
 /* mu_gb(s) = m(s) - rho_env pi r^2 s: the effective mass of eq. (10). */
 double arm_effective_mass(const arm_params *p, double s);
 double arm_effective_mass_ds(const arm_params *p);
-/* Adds weight * (-g . p) and its u-gradient to Ig and dIg. */
-void arm_gravity_accumulate(const arm_params *p, const arm_pose_jet *pose, double weight,
-                            double *Ig, double dIg[3]);
+/* Adds weight * (-g . pos) and its u-gradient to Ig, dIg; dpos[3k + e] = d pos_e/du_k. */
+void arm_gravity_accumulate(const arm_params *p, const double pos[3], const double *dpos,
+                            double weight, double *Ig, double dIg[3]);
 /* P_b and its u-gradient. */
 double arm_bending_potential(const arm_params *p, const double u[3], double grad_u[3]);
 /* Elastic energy of one actuator, the integral of F from 0 to l. */

@@ -56,7 +56,12 @@ static void integrate_backbone(const arm_model *model, const double u[3], const 
         arm_pose_jet_at(model, u, model->xi[n], &pose);
         arm_body_jacobian_of(&pose, &bj);
         arm_inertia_accumulate(model, &bj, model->w[n], with_derivatives, &bi->inertia);
-        arm_gravity_accumulate(&model->p, &pose, model->w[n], &bi->Ig, bi->dIg);
+        double pos[3], dpos[3][3];
+        for (int e = 0; e < 3; e++) {
+            pos[e] = pose.p[e].v;
+            for (int k = 0; k < 3; k++) dpos[k][e] = pose.p[e].g[k];
+        }
+        arm_gravity_accumulate(&model->p, pos, &dpos[0][0], model->w[n], &bi->Ig, bi->dIg);
         if (with_fluid) arm_fluid_slice_accumulate(&model->p, s, &bj.J[0][0], udot, model->w[n], bi->tau_u);
     }
     if (with_fluid) {
@@ -136,17 +141,20 @@ int arm_qddot(const arm_model *model, const double q[ARM_NQ], const double qdot[
               const double tau_e[ARM_NQ], double qddot[ARM_NQ])
 {
     const arm_params *p = &model->p;
-    u_space_terms t;
-    eval_u_space_terms(model, q, qdot, &t);
+    double u[3], udot[3];
+    arm_u_of_q(model, q, u);
+    arm_u_of_q(model, qdot, udot);
+    arm_velocity_integrals vi;
+    arm_velocity_integrals_eval(model, u, udot, &vi);
+    backbone_integrals gravity = {.Ig = vi.Ig, .dIg = {vi.dIg[0], vi.dIg[1], vi.dIg[2]}};
+    double G_u[3];
+    potential_force_u(p, u, &gravity, G_u);
 
     double joint[3], rhs[3], uddot[3];
     for (int i = 0; i < 3; i++) joint[i] = tau_e[i] - p->d * qdot[i] - arm_elastic_force(p, q[i]);
     arm_mat3_transpose_apply(&model->B[0][0], joint, rhs);
-    for (int i = 0; i < 3; i++) {
-        double Cu = t.C_u[i][0] * t.udot[0] + t.C_u[i][1] * t.udot[1] + t.C_u[i][2] * t.udot[2];
-        rhs[i] += t.bi.tau_u[i] - Cu - t.G_u[i];
-    }
-    if (arm_mat3_solve_spd(&t.M_u[0][0], rhs, uddot) != 0) {
+    for (int i = 0; i < 3; i++) rhs[i] += vi.tau_u[i] - vi.Cu[i] - G_u[i];
+    if (arm_mat3_solve_spd(&vi.M_u[0][0], rhs, uddot) != 0) {
         qddot[0] = qddot[1] = qddot[2] = NAN;
         return -1;
     }

@@ -102,8 +102,8 @@ void arm_shape_functions_eval(const arm_model *model, double y, double f[ARM_SF_
         double f1[3], f2[3];
         exact_eval(model, y, f1, f2);
         for (int i = 0; i < 3; i++) {
-            f[ARM_SF_F1_ROT][i] = f[ARM_SF_F1_POS_L0][i] = f[ARM_SF_F1_POS_EXT][i] = f1[i];
-            f[ARM_SF_F2_ROT][i] = f[ARM_SF_F2_POS_L0][i] = f[ARM_SF_F2_POS_EXT][i] = f2[i];
+            f[ARM_SF_F1_POS_L0][i] = f[ARM_SF_F1_POS_EXT][i] = f[ARM_SF_F1_ROT][i] = f1[i];
+            f[ARM_SF_F2_POS_L0][i] = f[ARM_SF_F2_POS_EXT][i] = f[ARM_SF_F2_ROT][i] = f2[i];
         }
         return;
     }

@@ -1,0 +1,66 @@
+"""Benchmark of the dynamics core: ns per qddot evaluation, C against the numpy twin.
+
+    python -m contarm.bench_core [--evals N]
+
+The C side is timed inside C (build/bin/arm_core_bench, median of 7 runs over
+64 cycling states) so that no ctypes overhead is counted; the twin is timed
+in the same run, on the same configurations, with time.perf_counter.
+"""
+from __future__ import annotations
+
+import argparse
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import twin
+from .params import KINEMATICS_EXACT, KINEMATICS_MSF, ArmParams
+
+BENCH = Path(__file__).resolve().parent.parent / "build" / "bin" / "arm_core_bench"
+CONFIGS = {
+    "exact-air": ArmParams(kinematics=KINEMATICS_EXACT),
+    "exact-water": ArmParams(kinematics=KINEMATICS_EXACT, in_water=True),
+    "msf-air": ArmParams(kinematics=KINEMATICS_MSF),
+    "msf-water": ArmParams(kinematics=KINEMATICS_MSF, in_water=True),
+}
+
+
+def c_ns_per_eval(evals: int) -> dict[str, float]:
+    if not BENCH.exists():
+        raise SystemExit(f"{BENCH} not found: run `bash scripts/build.sh` first")
+    out = subprocess.run([str(BENCH), str(evals)], check=True, capture_output=True, text=True).stdout
+    return {name: float(ns) for name, ns in (line.split() for line in out.splitlines())}
+
+
+def twin_ns_per_eval(p: ArmParams, evals: int) -> float:
+    rng = np.random.default_rng(12345)
+    states = [(rng.uniform(0, 0.044, 3), rng.uniform(-0.5, 0.5, 3)) for _ in range(16)]
+    tau = np.array([25.0, 0.0, 0.0])
+    twin.qddot(p, *states[0], tau)  # warm caches (quadrature, msf coefficients)
+    times = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for k in range(evals):
+            q, qdot = states[k % len(states)]
+            twin.qddot(p, q, qdot, tau)
+        times.append((time.perf_counter() - t0) / evals * 1e9)
+    return float(np.median(times))
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--evals", type=int, default=20000, help="C evaluations per repetition")
+    parser.add_argument("--twin-evals", type=int, default=200, help="twin evaluations per repetition")
+    args = parser.parse_args(argv)
+    c = c_ns_per_eval(args.evals)
+    print(f"qddot evaluation, n_quad = {ArmParams().n_quad} (median of repetitions)")
+    print(f"{'configuration':<14} {'C [ns]':>10} {'numpy twin [ns]':>16} {'twin / C':>9}")
+    for name, p in CONFIGS.items():
+        t = twin_ns_per_eval(p, args.twin_evals)
+        print(f"{name:<14} {c[name]:>10.0f} {t:>16.0f} {t / c[name]:>8.0f}x", flush=True)
+
+
+if __name__ == "__main__":
+    main()
