@@ -1,0 +1,145 @@
+"""The ContinuumArm FMU under AddressSanitizer (build/asan/ContinuumArm.fmu).
+
+- 1000 instantiate / initialise / step / get-set-state / free cycles from a small C
+  host built with -fsanitize=address, with LeakSanitizer on: no error, no leak;
+- the whole behaviour test file (tests/test_fmu_behaviour.py) in a subprocess
+  with libasan preloaded into Python, against the sanitizer build.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from test_fmu_helpers import ROOT
+
+ASAN_FMU = ROOT / "build" / "asan" / "ContinuumArm.fmu"
+
+HOST_C = r"""
+#include <dlfcn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "fmi2Functions.h"
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                   fmi2String category, fmi2String message, ...) {
+    (void)env; (void)name; (void)category;
+    if (status >= fmi2Error) fprintf(stderr, "log: %s\n", message);
+}
+
+#define LOAD(name) name##TYPE *name = (name##TYPE *)dlsym(lib, #name); \
+    if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
+
+int main(int argc, char **argv) {
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    const char *guid = argv[2];
+    int cycles = atoi(argv[3]), i, k;
+    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    if (argc < 4 || !lib) { fprintf(stderr, "dlopen: %s\n", dlerror()); return 2; }
+    LOAD(fmi2Instantiate) LOAD(fmi2FreeInstance) LOAD(fmi2SetupExperiment)
+    LOAD(fmi2EnterInitializationMode) LOAD(fmi2ExitInitializationMode) LOAD(fmi2DoStep)
+    LOAD(fmi2SetReal) LOAD(fmi2GetReal) LOAD(fmi2GetFMUstate) LOAD(fmi2SetFMUstate)
+    LOAD(fmi2FreeFMUstate) LOAD(fmi2SerializedFMUstateSize) LOAD(fmi2SerializeFMUstate)
+    LOAD(fmi2DeSerializeFMUstate) LOAD(fmi2Reset) LOAD(fmi2Terminate) LOAD(fmi2SetInteger)
+    for (i = 0; i < cycles; i++) {
+        fmi2Component c = fmi2Instantiate("cycle", fmi2CoSimulation, guid, "", &cb, 0, 0);
+        fmi2ValueReference tau = 0, l1 = 3, solver = 0;
+        fmi2Real f = 25.0, l = 0.0;
+        fmi2FMUstate s = NULL, s2 = NULL;
+        size_t n = 0;
+        char *buf;
+        fmi2Integer kind = i % 3;
+        if (!c) { fprintf(stderr, "instantiate failed at %d\n", i); return 1; }
+        if (i % 7 == 0) { fmi2FreeInstance(c); continue; } /* free right away */
+        fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
+        solver = (fmi2ValueReference)atoi(argv[4]);
+        fmi2SetInteger(c, &solver, 1, &kind);
+        fmi2EnterInitializationMode(c);
+        if (fmi2ExitInitializationMode(c) != fmi2OK) return 1;
+        fmi2SetReal(c, &tau, 1, &f);
+        for (k = 0; k < 3; k++)
+            if (fmi2DoStep(c, k * 1e-3, 1e-3, 1) != fmi2OK) return 1;
+        fmi2GetFMUstate(c, &s);
+        fmi2SerializedFMUstateSize(c, s, &n);
+        buf = (char *)malloc(n);
+        fmi2SerializeFMUstate(c, s, (fmi2Byte *)buf, n);
+        fmi2DeSerializeFMUstate(c, (const fmi2Byte *)buf, n, &s2);
+        free(buf);
+        fmi2DoStep(c, 3e-3, 1e-3, 0);
+        fmi2SetFMUstate(c, s2);
+        fmi2DoStep(c, 3e-3, 1e-3, 0);
+        fmi2FreeFMUstate(c, &s);
+        fmi2FreeFMUstate(c, &s2);
+        fmi2GetReal(c, &l1, 1, &l);
+        if (i % 5 == 0) {
+            fmi2Reset(c);
+            fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
+            fmi2EnterInitializationMode(c);
+            fmi2ExitInitializationMode(c);
+            fmi2DoStep(c, 0.0, 1e-3, 0);
+        }
+        fmi2Terminate(c);
+        fmi2FreeInstance(c);
+    }
+    dlclose(lib);
+    printf("cycles done\n");
+    return 0;
+}
+"""
+
+
+def _libasan() -> str:
+    out = subprocess.run(["gcc", "-print-file-name=libasan.so"], capture_output=True,
+                         text=True, check=True).stdout.strip()
+    return os.path.realpath(out)
+
+
+@pytest.fixture(scope="module")
+def asan_fmu(tmp_path_factory) -> Path:
+    if not ASAN_FMU.exists():
+        pytest.fail(f"{ASAN_FMU} is missing: run scripts/build.sh (FMU_ASAN_VARIANTS=ON)")
+    d = tmp_path_factory.mktemp("asan_fmu")
+    with zipfile.ZipFile(ASAN_FMU) as z:
+        z.extractall(d)
+    return d
+
+
+def test_1000_instantiate_free_cycles_under_asan(asan_fmu, tmp_path):
+    import fmpy
+    from fmpy import read_model_description
+    md = read_model_description(str(ASAN_FMU))
+    solver_vr = next(v.valueReference for v in md.modelVariables if v.name == "solver")
+    fmi = Path(fmpy.__file__).parent / "c-code"
+    src = tmp_path / "host.c"
+    src.write_text(HOST_C)
+    exe = tmp_path / "host"
+    subprocess.run(["gcc", "-std=c99", "-g", "-fsanitize=address", "-fno-omit-frame-pointer",
+                    f"-I{fmi}", str(src), "-o", str(exe), "-ldl"], check=True)
+    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:halt_on_error=1",
+               LSAN_OPTIONS="exitcode=23")
+    so = asan_fmu / "binaries" / "linux64" / "ContinuumArm.so"
+    r = subprocess.run([str(exe), str(so), md.guid, "1000", str(solver_vr)], env=env,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-4000:]
+    assert "cycles done" in r.stdout
+    assert "AddressSanitizer" not in r.stderr and "LeakSanitizer" not in r.stderr
+
+
+@pytest.mark.slow
+def test_behaviour_tests_pass_against_the_asan_build():
+    env = dict(os.environ,
+               LD_PRELOAD=_libasan(),
+               ASAN_OPTIONS="detect_leaks=0:halt_on_error=1:verify_asan_link_order=0",
+               CONTARM_FMU=str(ASAN_FMU), CONTARM_ASAN="1")
+    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                        str(ROOT / "tests" / "test_fmu_behaviour.py")],
+                       cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])
+    assert "AddressSanitizer" not in r.stderr
+    assert " passed" in r.stdout
