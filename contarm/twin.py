@@ -230,7 +230,7 @@ def _pmul(B: _Basis, x: FloatArray, y: FloatArray) -> FloatArray:
 
 @lru_cache(maxsize=64)
 def _msf_coefficients(order: int, L0: float, xi: tuple[float, ...]) -> tuple[FloatArray, FloatArray]:
-    """Coefficients of T_Phi in u = (s - L0, a, b): R (n, 3, 3, nmon), p (n, 3, nmon).
+    """Coefficients of T_Phi in u = (s - L0, a, b): R as (nmon, n*9), p as (nmon, n*3).
 
     T_Phi is the Taylor polynomial of T(xi, q) of total degree <= order (MODEL.md section 2),
     composed by truncated polynomial arithmetic from the series of f1, f2.
@@ -272,7 +272,8 @@ def _msf_coefficients(order: int, L0: float, xi: tuple[float, ...]) -> tuple[Flo
     pos = [mul(s, xs**2 * mul(f2, a)), mul(s, xs**2 * mul(f2, b)), mul(s, xs * f1)]
     Rc = np.stack([np.stack(row, axis=1) for row in R], axis=1)   # (n, 3, 3, nmon)
     Pc = np.stack(pos, axis=1)                                     # (n, 3, nmon)
-    return Rc, Pc
+    # as matrices (nmon, 9 n) and (nmon, 3 n) for evaluation by matrix products
+    return np.ascontiguousarray(Rc.reshape(n * 9, -1).T), np.ascontiguousarray(Pc.reshape(n * 3, -1).T)
 
 
 def _monomials(B: _Basis, u: AnyArray) -> tuple[AnyArray, AnyArray]:
@@ -288,22 +289,27 @@ def _monomials(B: _Basis, u: AnyArray) -> tuple[AnyArray, AnyArray]:
     return mv, np.stack(dcols, axis=-1)
 
 
+def _dot(x: AnyArray, m: FloatArray) -> AnyArray:
+    """x @ m for real m, with complex x split so that BLAS does the work."""
+    if np.iscomplexobj(x):
+        return (x.real @ m) + 1j * (x.imag @ m)
+    return x @ m
+
+
 def _kin_msf(p: ArmParams, q: AnyArray, xi: FloatArray) -> _Kin:
     """Modal (msf) kinematics: the truncated Taylor polynomial T_Phi, exact derivatives."""
     B = _basis(p.msf_order)
-    Rc, Pc = _msf_coefficients(p.msf_order, float(p.L0), tuple(float(v) for v in xi))
+    Rm, Pm = _msf_coefficients(p.msf_order, float(p.L0), tuple(float(v) for v in xi))
     A = curve_matrix(p)
     mv, dmv_u = _monomials(B, q @ A.T)
     dmv = dmv_u @ A                                                 # (..., nmon, 3) d/dq_k
     n = xi.size
     lead = mv.shape[:-1]
-    R = (mv @ Rc.reshape(n * 9, -1).T).reshape(*lead, n, 3, 3)
-    pos = (mv @ Pc.reshape(n * 3, -1).T).reshape(*lead, n, 3)
+    R = _dot(mv, Rm).reshape(*lead, n, 3, 3)
+    pos = _dot(mv, Pm).reshape(*lead, n, 3)
     dmv_k = np.swapaxes(dmv, -1, -2)                                # (..., 3, nmon)
-    dR = (dmv_k @ Rc.reshape(n * 9, -1).T).reshape(*lead, 3, n, 3, 3)
-    dR = np.moveaxis(dR, -4, -3)                                    # (..., n, k, 3, 3)
-    dpos = np.swapaxes((dmv_k @ Pc.reshape(n * 3, -1).T).reshape(*lead, 3, n, 3), -3, -2)
-    dpos = np.swapaxes(dpos, -1, -2)                                # (..., n, 3, k)
+    dR = np.moveaxis(_dot(dmv_k, Rm).reshape(*lead, 3, n, 3, 3), -4, -3)   # (..., n, k, 3, 3)
+    dpos = np.moveaxis(_dot(dmv_k, Pm).reshape(*lead, 3, n, 3), -3, -1)    # (..., n, 3, k)
     Rt = np.swapaxes(R, -1, -2)
     v = Rt @ dpos
     omega = np.swapaxes(_vee_skew(Rt[..., None, :, :] @ dR), -1, -2)   # (..., n, 3, k)
