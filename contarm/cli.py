@@ -15,14 +15,17 @@ from typing import Any
 from .master import MasterError, print_progress, run_scene
 from .metrics import scene_metrics, summary_markdown
 from .plots import plot_scene
-from .scene import SceneError, load_scene
+from .scene import Scene, SceneError, load_scene, with_python_pid, with_step
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def run_one(scene_path: Path, out: Path, quiet: bool = False) -> dict[str, Any]:
+def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool = False
+            ) -> dict[str, Any]:
     """Run a scene and write its CSV, PNG and metrics JSON; returns the metrics record."""
     scene = load_scene(scene_path)
+    if python_pid:
+        scene = with_python_pid(scene)
     if not quiet:
         print(f"[{scene.name}] {scene.title} (step {scene.step:g} s, stop {scene.stop_time:g} s, "
               f"{scene.algorithm})", file=sys.stderr)
@@ -47,7 +50,7 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False) -> dict[str, Any]:
     return record
 
 
-def run_all(scenarios: Path, out: Path, quiet: bool = False) -> Path:
+def run_all(scenarios: Path, out: Path, quiet: bool = False, python_pid: bool = False) -> Path:
     files = sorted(scenarios.glob("*.toml"))
     if not files:
         raise SceneError(f"{scenarios}: no scene files (*.toml)")
@@ -55,7 +58,7 @@ def run_all(scenarios: Path, out: Path, quiet: bool = False) -> Path:
     for j, f in enumerate(files):
         if not quiet:
             print(f"== scene {j + 1}/{len(files)}: {f.name}", file=sys.stderr)
-        rec = run_one(f, out, quiet)
+        rec = run_one(f, out, quiet, python_pid)
         results[rec["scene"]] = rec
     out.mkdir(parents=True, exist_ok=True)
     path = out / "summary.md"
@@ -63,6 +66,67 @@ def run_all(scenarios: Path, out: Path, quiet: bool = False) -> Path:
     if not quiet:
         print(f"summary: {path}", file=sys.stderr)
     return path
+
+
+def step_sweep(scene: Scene, steps: list[float], stop: float | None = None,
+               record_step: float = 1e-3, quiet: bool = False) -> str:
+    """Runs a scene at each communication step (the smallest is the reference) and returns a
+    Markdown table: wall time, bounded, the total variation of the first recorded force over
+    the last 70 % of the run against the reference's (a limit cycle against the clamp shows as
+    a large ratio), and the largest differences of l[1..3] and phi from the reference on the
+    common record grid."""
+    import dataclasses
+
+    import numpy as np
+
+    from .master import MasterError
+
+    steps = sorted(steps)
+    stop = stop if stop is not None else scene.stop_time
+    grid = max(record_step, max(steps))
+    for h in steps:
+        if abs(grid / h - round(grid / h)) > 1e-6:
+            raise MasterError(f"step {h:g} does not divide the record grid {grid:g}")
+    runs: dict[float, Any] = {}
+    for h in steps:
+        n = int(round(stop / grid))
+        sc = dataclasses.replace(with_step(scene, h, grid), stop_time=n * grid)
+        if not quiet:
+            print(f"  step {h:g} s ...", file=sys.stderr, flush=True)
+        try:
+            runs[h] = run_scene(sc)
+        except MasterError as exc:
+            runs[h] = exc
+    ref = runs[steps[0]]
+    if isinstance(ref, Exception):
+        raise MasterError(f"the reference step {steps[0]} failed: {ref}")
+    lcols = [n for n in ref.names if n.startswith("arm.l[")]
+    ucol = next((n for n in ref.names if n.startswith("pid.u[") or n.startswith("arm.tau_e[")),
+                None)
+    late = ref.time > 0.3 * ref.time[-1]
+
+    def tv(res: Any) -> float:
+        if ucol is None:
+            return float("nan")
+        return float(np.abs(np.diff(res.column(ucol)[late])).sum())
+
+    tv_ref = tv(ref)
+    lines = [f"Scene `{scene.name}`, {ref.time[-1]:g} s, reference step {steps[0]:g} s, "
+             f"compared on a {grid:g} s grid.", "",
+             f"| step [s] | wall [s] | max abs l [m] | TV of `{ucol}` late / reference | "
+             "max diff l [m] | max diff phi [rad] |", "|---|---|---|---|---|---|"]
+    for h in steps:
+        res = runs[h]
+        if isinstance(res, Exception):
+            lines.append(f"| {h:g} | | failed: {str(res)[:80]} | | | |")
+            continue
+        lmax = float(np.abs(np.column_stack([res.column(c) for c in lcols])).max())
+        dl = max(float(np.abs(res.column(c) - ref.column(c)).max()) for c in lcols)
+        dphi = float(np.abs(res.column("arm.phi") - ref.column("arm.phi")).max())
+        ratio = tv(res) / tv_ref if tv_ref > 0 else float("nan")
+        lines.append(f"| {h:g} | {res.wall_time:.1f} | {lmax:.4g} | {ratio:.3g} | {dl:.2e} | "
+                     f"{dphi:.2e} |")
+    return "\n".join(lines) + "\n"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -79,12 +143,33 @@ def main(argv: list[str] | None = None) -> int:
                    help="directory of scene files (scenarios/)")
     a.add_argument("--out", type=Path, default=ROOT / "out", help="output directory (out/)")
     a.add_argument("--quiet", action="store_true", help="no progress output")
+    for p in (r, a):
+        p.add_argument("--python-pid", action="store_true",
+                       help="replace the JointPID FMU by the Python controller (same law)")
+    st = sub.add_parser("steps", help="run a scene at several communication steps and "
+                        "compare with the smallest (stability and accuracy)")
+    st.add_argument("scene", type=Path)
+    st.add_argument("--steps", type=float, nargs="+", required=True)
+    st.add_argument("--stop", type=float, default=None, help="stop time (default: the scene's)")
+    st.add_argument("--grid", type=float, default=1e-3, help="comparison grid [s] (1e-3); "
+                    "every step must divide it")
+    st.add_argument("--python-pid", action="store_true")
+    st.add_argument("--out", type=Path, default=ROOT / "out")
     args = ap.parse_args(argv)
     try:
         if args.cmd == "run":
-            run_one(args.scene, args.out, args.quiet)
+            run_one(args.scene, args.out, args.quiet, args.python_pid)
+        elif args.cmd == "run-all":
+            run_all(args.scenarios, args.out, args.quiet, args.python_pid)
         else:
-            run_all(args.scenarios, args.out, args.quiet)
+            scene = load_scene(args.scene)
+            if args.python_pid:
+                scene = with_python_pid(scene)
+            table = step_sweep(scene, args.steps, args.stop, args.grid)
+            d = args.out / scene.name
+            d.mkdir(parents=True, exist_ok=True)
+            (d / "steps.md").write_text(table)
+            print(table)
     except (SceneError, MasterError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
