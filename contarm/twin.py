@@ -151,7 +151,11 @@ class _Kin:
 
 
 def _kin_exact(p: ArmParams, q: AnyArray, xi: FloatArray) -> _Kin:
-    """Closed-form kinematics (section 2) and analytic body Jacobian (section 3)."""
+    """Closed-form kinematics (section 2) and analytic body Jacobian (section 3).
+
+    omega = J_r(w) dw/dq with the SO(3) right Jacobian J_r = I - f2 [w]x + f3 [w]x^2;
+    v = R^T dp/dq with dp/dq differentiated by hand (chain rule through y = x^2).
+    """
     A = curve_matrix(p)
     u = q @ A.T                                   # (..., 3)
     s = (p.L0 + u[..., 0])[..., None]             # (..., 1)
