@@ -22,7 +22,6 @@ outputs that feed connections.
 """
 from __future__ import annotations
 
-import copy
 import math
 import shutil
 import sys
@@ -32,6 +31,7 @@ from pathlib import Path
 from typing import Any, Callable, Protocol, Sequence
 
 import numpy as np
+from fmpy.fmi1 import FMICallException
 
 from .pid import N_CHANNELS, JointPID, PIDParams
 from .scene import Scene, UnitSpec
@@ -149,8 +149,6 @@ class FMUUnit:
         self.fmu.setRealInputDerivatives(vrs, [1] * len(vrs), values)
 
     def do_step(self, t: float, h: float) -> None:
-        from fmpy.fmi1 import FMICallException
-
         try:
             self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         except FMICallException as exc:
@@ -203,7 +201,7 @@ class PythonPIDUnit:
         self.name = name
         self.variables = dict(PID_VARIABLES)
         self.pid = JointPID()
-        self._saved: JointPID | None = None
+        self._saved: tuple[Any, ...] | None = None
         self._t = 0.0
 
     def setup(self, start: float, stop: float, parameters: dict[str, float | int | bool]
@@ -241,13 +239,15 @@ class PythonPIDUnit:
         self._t = t + h
 
     def save_state(self) -> None:
-        self._saved = copy.deepcopy(self.pid)
-        self._saved_t = self._t
+        p = self.pid
+        self._saved = (list(p.r), list(p.y), list(p.integral), list(p.v_prev), list(p.x_filt),
+                       p.h_prev, p.started, p.time, self._t)
 
     def restore_state(self) -> None:
         assert self._saved is not None
-        self.pid = copy.deepcopy(self._saved)
-        self._t = self._saved_t
+        p = self.pid
+        r, y, i, v, x, p.h_prev, p.started, p.time, self._t = self._saved
+        p.r, p.y, p.integral, p.v_prev, p.x_filt = list(r), list(y), list(i), list(v), list(x)
 
     def close(self) -> None:
         pass
