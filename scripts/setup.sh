@@ -57,17 +57,15 @@ if ! "$PYTHON" -m pip --version >/dev/null 2>&1; then
         apt-get update -qq && apt-get install -y -qq --no-install-recommends python3-pip >&2; }
 fi
 if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest" 2>/dev/null; then
-    log "pip install fmpy numpy scipy matplotlib pytest"
-    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest >&2
+    log "pip install fmpy numpy scipy matplotlib pytest sympy"
+    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy >&2
 fi
 here_pkg=$(cd / && "$PYTHON" -c "import contarm, os; print(os.path.dirname(os.path.dirname(os.path.abspath(contarm.__file__))))" 2>/dev/null || true)
 if [[ "$here_pkg" != "$ROOT" ]] || ! "$PYTHON" -m pip show contarm >/dev/null 2>&1; then
     log "pip install -e ."
-    if "$PYTHON" -c "import setuptools, sys; sys.exit(int(setuptools.__version__.split('.')[0]) < 61)" 2>/dev/null; then
-        "$PYTHON" -m pip install -q --no-build-isolation --no-deps -e "$ROOT" >&2
-    else
+    # offline first (the installed setuptools and wheel), else pip's isolated build
+    "$PYTHON" -m pip install -q --no-build-isolation --no-deps -e "$ROOT" >/dev/null 2>&1 ||
         "$PYTHON" -m pip install -q -e "$ROOT" >&2
-    fi
 fi
 
 # ---- SUNDIALS ----

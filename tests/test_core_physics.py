@@ -133,6 +133,20 @@ def test_mass_eigenvalues_of_the_straight_arm(core):
     assert ev[1] == pytest.approx(ev[2], rel=1e-12) and 0.3 < ev[1] < 0.7
 
 
+@pytest.mark.parametrize("p", MODES, ids=MODE_IDS)
+def test_fast_qddot_solves_the_full_equation_of_motion(core, p):
+    """arm_qddot (generated planar kernel, turned by theta) against the terms of
+    arm_eval_terms (jets with full Hessians, no turning): two computations."""
+    arm = core.Arm(p)
+    for q, qdot in random_states(200, seed=9):
+        tau = np.array([25.0, 0.0, 7.0])
+        t = arm.terms(q, qdot)
+        qdd = arm.qddot(q, qdot, tau)
+        forces = [tau, t["tau_D"], -t["Cqdot"], -t["D_qdot"], -t["G"], -t["M"] @ qdd]
+        scale = max(np.abs(f).max() for f in forces)
+        assert np.abs(sum(forces)).max() <= 1e-12 * scale
+
+
 def test_fluid_forces_dissipate(core):
     arm = core.Arm(WATER.with_(added_mass=True))
     for q, qdot in random_states(300, seed=6):

@@ -61,7 +61,7 @@ static void integrate_backbone(const arm_model *model, const double u[3], const 
             pos[e] = pose.p[e].v;
             for (int k = 0; k < 3; k++) dpos[k][e] = pose.p[e].g[k];
         }
-        arm_gravity_accumulate(&model->p, pos, &dpos[0][0], model->w[n], &bi->Ig, bi->dIg);
+        arm_gravity_accumulate(model->p.g_vec, pos, &dpos[0][0], model->w[n], &bi->Ig, bi->dIg);
         if (with_fluid) arm_fluid_slice_accumulate(&model->p, s, &bj.J[0][0], udot, model->w[n], bi->tau_u);
     }
     if (with_fluid) {
@@ -71,15 +71,15 @@ static void integrate_backbone(const arm_model *model, const double u[3], const 
     }
 }
 
-/* dP_gb/du + dP_b/du: gravity-buoyancy is mu_gb(s) * int -g.p dxi. */
-static void potential_force_u(const arm_params *p, const double u[3],
-                              const backbone_integrals *bi, double G_u[3])
+/* dP_gb/du + dP_b/du, with Ig = int -g.p dxi: P_gb = mu_gb(s) Ig. */
+static void potential_force_u(const arm_params *p, const double u[3], double Ig,
+                              const double dIg[3], double G_u[3])
 {
     arm_bending_potential(p, u, G_u);
     const double s = p->L0 + u[0];
     const double mu = arm_effective_mass(p, s);
-    for (int k = 0; k < 3; k++) G_u[k] += mu * bi->dIg[k];
-    G_u[0] += arm_effective_mass_ds(p) * bi->Ig;
+    for (int k = 0; k < 3; k++) G_u[k] += mu * dIg[k];
+    G_u[0] += arm_effective_mass_ds(p) * Ig;
 }
 
 /* The terms in u that both the full evaluation and qddot need. */
@@ -97,7 +97,7 @@ static void eval_u_space_terms(const arm_model *model, const double q[ARM_NQ],
     integrate_backbone(model, t->u, t->udot, 1, model->p.in_water, &t->bi);
     arm_inertia_mass_matrix_u(model, t->u, &t->bi.inertia, t->M_u, t->dM_u);
     arm_coriolis_matrix(t->dM_u, t->udot, t->C_u);
-    potential_force_u(&model->p, t->u, &t->bi, t->G_u);
+    potential_force_u(&model->p, t->u, t->bi.Ig, t->bi.dIg, t->G_u);
 }
 
 void arm_eval_terms(const arm_model *model, const double q[ARM_NQ], const double qdot[ARM_NQ],
@@ -146,9 +146,8 @@ int arm_qddot(const arm_model *model, const double q[ARM_NQ], const double qdot[
     arm_u_of_q(model, qdot, udot);
     arm_velocity_integrals vi;
     arm_velocity_integrals_eval(model, u, udot, &vi);
-    backbone_integrals gravity = {.Ig = vi.Ig, .dIg = {vi.dIg[0], vi.dIg[1], vi.dIg[2]}};
     double G_u[3];
-    potential_force_u(p, u, &gravity, G_u);
+    potential_force_u(p, u, vi.Ig, vi.dIg, G_u);
 
     double joint[3], rhs[3], uddot[3];
     for (int i = 0; i < 3; i++) joint[i] = tau_e[i] - p->d * qdot[i] - arm_elastic_force(p, q[i]);

@@ -26,10 +26,9 @@ static inline jet jet_const(double v)
     return r;
 }
 
-/* The independent variable number k with value v (direction: see djet). */
-static inline jet jet_var(double v, int k, double direction)
+/* The independent variable number k with value v. */
+static inline jet jet_var(double v, int k)
 {
-    (void)direction;
     jet r = jet_const(v);
     r.g[k] = 1.0;
     return r;
@@ -92,68 +91,6 @@ static inline jet jet_compose(jet x, double f, double df, double d2f)
             r.h[n] = df * x.h[n] + d2f * x.g[i] * x.g[j];
         }
     }
-    return r;
-}
-
-/*
- * A cheaper jet for the equation of motion: the gradient, and the first and
- * second derivatives along one direction (the current velocity udot). The
- * Coriolis terms need the Hessian of the pose only contracted with udot, so
- * this carries 6 numbers instead of 10 and multiplies in 13 flops, not 31.
- */
-typedef struct {
-    double v;
-    double g[3];
-    double d1, d2;
-} djet;
-
-static inline djet djet_const(double v)
-{
-    djet r = {v, {0, 0, 0}, 0, 0};
-    return r;
-}
-
-/* Variable k, moving at rate `direction` (its component of udot). */
-static inline djet djet_var(double v, int k, double direction)
-{
-    djet r = djet_const(v);
-    r.g[k] = 1.0;
-    r.d1 = direction;
-    return r;
-}
-
-static inline djet djet_add(djet x, djet y)
-{
-    djet r = {x.v + y.v, {x.g[0] + y.g[0], x.g[1] + y.g[1], x.g[2] + y.g[2]},
-              x.d1 + y.d1, x.d2 + y.d2};
-    return r;
-}
-
-static inline djet djet_scale(djet x, double c)
-{
-    djet r = {c * x.v, {c * x.g[0], c * x.g[1], c * x.g[2]}, c * x.d1, c * x.d2};
-    return r;
-}
-
-static inline djet djet_lin2(djet x, double c, djet y, double d)
-{
-    return djet_add(djet_scale(x, c), djet_scale(y, d));
-}
-
-static inline djet djet_mul(djet x, djet y)
-{
-    djet r;
-    r.v = x.v * y.v;
-    for (int i = 0; i < 3; i++) r.g[i] = x.v * y.g[i] + x.g[i] * y.v;
-    r.d1 = x.v * y.d1 + x.d1 * y.v;
-    r.d2 = x.v * y.d2 + 2.0 * x.d1 * y.d1 + x.d2 * y.v;
-    return r;
-}
-
-static inline djet djet_compose(djet x, double f, double df, double d2f)
-{
-    djet r = {f, {df * x.g[0], df * x.g[1], df * x.g[2]}, df * x.d1,
-              df * x.d2 + d2f * x.d1 * x.d1};
     return r;
 }
 

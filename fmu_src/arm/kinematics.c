@@ -36,29 +36,62 @@ arm_shape arm_shape_of(const arm_model *model, const double q[ARM_NQ])
     return shape;
 }
 
-/* The pose formula, once for each jet type (see pose_formula.h). */
-#define POSE_JET jet
-#define POSE_OP(name) jet_##name
-#define POSE_RESULT arm_pose_jet
-#define POSE_FUNCTION pose_with_hessian
-#include "pose_formula.h"
-
-#define POSE_JET djet
-#define POSE_OP(name) djet_##name
-#define POSE_RESULT arm_pose_djet
-#define POSE_FUNCTION pose_along_velocity
-#include "pose_formula.h"
+static jet jet_one_minus(jet x)
+{
+    return jet_lin2(jet_const(1.0), 1.0, x, -1.0);
+}
 
 void arm_pose_jet_at(const arm_model *model, const double u[3], double xi, arm_pose_jet *pose)
 {
-    const double no_direction[3] = {0, 0, 0};
-    pose_with_hessian(model, u, no_direction, xi, pose);
-}
+    const jet sigma = jet_var(u[0], 0);
+    const jet a = jet_var(u[1], 1);
+    const jet b = jet_var(u[2], 2);
+    const double xi2 = xi * xi;
 
-void arm_pose_djet_at(const arm_model *model, const double u[3], const double udot[3],
-                      double xi, arm_pose_djet *pose)
-{
-    pose_along_velocity(model, u, udot, xi, pose);
+    const jet aa = jet_mul(a, a), ab = jet_mul(a, b), bb = jet_mul(b, b);
+    const jet y = jet_scale(jet_add(aa, bb), xi2);
+
+    /* exact mode: the six shape functions are two, f1 and f2 */
+    const int exact = model->p.kinematics == ARM_KINEMATICS_EXACT;
+    double f[ARM_SF_COUNT][3];
+    arm_shape_functions_eval(model, y.v, f);
+    jet F[ARM_SF_COUNT];
+    for (int k = 0; k < (exact ? 2 : ARM_SF_COUNT); k++) {
+        F[k] = jet_compose(y, f[k][0], f[k][1], f[k][2]);
+    }
+
+    const jet F1 = jet_scale(F[ARM_SF_F1_ROT], xi);
+    const jet F2 = jet_scale(F[ARM_SF_F2_ROT], xi2);
+    const jet F1a = jet_mul(F1, a), F1b = jet_mul(F1, b);
+    const jet F2aa = jet_mul(F2, aa), F2ab = jet_mul(F2, ab);
+    const jet F2bb = jet_mul(F2, bb);
+
+    pose->R[0] = jet_one_minus(F2aa);
+    pose->R[1] = jet_scale(F2ab, -1.0);
+    pose->R[2] = F1a;
+    pose->R[3] = pose->R[1];
+    pose->R[4] = jet_one_minus(F2bb);
+    pose->R[5] = F1b;
+    pose->R[6] = jet_scale(F1a, -1.0);
+    pose->R[7] = jet_scale(F1b, -1.0);
+    pose->R[8] = jet_one_minus(jet_add(F2aa, F2bb));
+
+    /* g_i = L0 f_i + sigma f_i, each f_i its own series in msf mode */
+    const double L0 = model->p.L0;
+    jet g1, g2;
+    if (exact) {
+        const jet s = jet_add(sigma, jet_const(L0));
+        g1 = jet_mul(s, F[ARM_SF_F1_ROT]);
+        g2 = jet_mul(s, F2);
+    } else {
+        g1 = jet_add(jet_scale(F[ARM_SF_F1_POS_L0], L0),
+                          jet_mul(sigma, F[ARM_SF_F1_POS_EXT]));
+        g2 = jet_scale(jet_add(jet_scale(F[ARM_SF_F2_POS_L0], L0),
+                                         jet_mul(sigma, F[ARM_SF_F2_POS_EXT])), xi2);
+    }
+    pose->p[0] = jet_mul(a, g2);
+    pose->p[1] = jet_mul(b, g2);
+    pose->p[2] = jet_scale(g1, xi);
 }
 
 void arm_pose(const arm_model *model, const double q[ARM_NQ], double xi, double R[9], double p[3])

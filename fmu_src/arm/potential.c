@@ -20,11 +20,11 @@ double arm_effective_mass_ds(const arm_params *p)
     return arm_section_mass_ds(p) - rho_env * PI * p->r * p->r;
 }
 
-void arm_gravity_accumulate(const arm_params *p, const double pos[3], const double *dpos,
+void arm_gravity_accumulate(const double g_vec[3], const double pos[3], const double *dpos,
                             double weight, double *Ig, double dIg[3])
 {
     for (int e = 0; e < 3; e++) {
-        const double g = -p->g_vec[e] * weight;
+        const double g = -g_vec[e] * weight;
         *Ig += g * pos[e];
         for (int k = 0; k < 3; k++) dIg[k] += g * dpos[3 * k + e];
     }

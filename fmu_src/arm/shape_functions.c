@@ -7,7 +7,7 @@
  *
  * Exact mode: the Taylor series below Y_SWITCH, where the closed forms lose
  * digits to cancellation, and the closed forms above it. Y_SWITCH = 1 keeps
- * the series short (terms up to y^13 leave < 1e-20) and the closed forms'
+ * the series short (12 terms leave < 1e-23) and the closed forms'
  * second derivatives accurate to a few ulps.
  *
  * msf mode: the paper's modal form is the Taylor polynomial of T(xi, q) of
@@ -22,7 +22,7 @@
 
 #include "arm_internal.h"
 
-enum { SERIES_TERMS = 14 };
+enum { SERIES_TERMS = 12 };  /* the 13th term is below 1e-23 at y = 1, even in f'' */
 static const double Y_SWITCH = 1.0;
 
 /* Degree in u of the monomial that each shape function multiplies. */
@@ -86,25 +86,21 @@ static void exact_eval(const arm_model *model, double y, double f1[3], double f2
         polynomial_eval(model->coef[ARM_SF_F2_ROT], SERIES_TERMS, y, f2);
         return;
     }
-    double x = sqrt(y), sx = sin(x), cx = cos(x);
-    double x2 = y, x3 = x2 * x, x4 = x2 * x2, x5 = x4 * x, x6 = x4 * x2;
-    f1[0] = sx / x;
-    f1[1] = (x * cx - sx) / (2.0 * x3);
-    f1[2] = (3.0 * sx - 3.0 * x * cx - x2 * sx) / (4.0 * x5);
-    f2[0] = (1.0 - cx) / x2;
-    f2[1] = (0.5 * x * sx - 1.0 + cx) / x4;
-    f2[2] = (x2 * cx - 5.0 * x * sx + 8.0 - 8.0 * cx) / (4.0 * x6);
+    /* one division: every closed form divides by a power of x */
+    const double x = sqrt(y), sx = sin(x), cx = cos(x), xsx = x * sx, xcx = x * cx;
+    const double i1 = 1.0 / x, i2 = i1 * i1, i3 = i2 * i1, i4 = i2 * i2, i5 = i4 * i1, i6 = i4 * i2;
+    f1[0] = sx * i1;
+    f1[1] = 0.5 * (xcx - sx) * i3;
+    f1[2] = 0.25 * (3.0 * sx - 3.0 * xcx - y * sx) * i5;
+    f2[0] = (1.0 - cx) * i2;
+    f2[1] = (0.5 * xsx - 1.0 + cx) * i4;
+    f2[2] = 0.25 * (y * cx - 5.0 * xsx + 8.0 - 8.0 * cx) * i6;
 }
 
 void arm_shape_functions_eval(const arm_model *model, double y, double f[ARM_SF_COUNT][3])
 {
     if (model->p.kinematics == ARM_KINEMATICS_EXACT) {
-        double f1[3], f2[3];
-        exact_eval(model, y, f1, f2);
-        for (int i = 0; i < 3; i++) {
-            f[ARM_SF_F1_POS_L0][i] = f[ARM_SF_F1_POS_EXT][i] = f[ARM_SF_F1_ROT][i] = f1[i];
-            f[ARM_SF_F2_POS_L0][i] = f[ARM_SF_F2_POS_EXT][i] = f[ARM_SF_F2_ROT][i] = f2[i];
-        }
+        exact_eval(model, y, f[ARM_SF_F1_ROT], f[ARM_SF_F2_ROT]);
         return;
     }
     for (int k = 0; k < ARM_SF_COUNT; k++) {

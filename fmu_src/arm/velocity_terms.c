@@ -2,77 +2,23 @@
  * velocity_terms.c -- the fast path of the equation of motion: M_u, C_u udot,
  * gravity and fluid integrals in one pass over the backbone.
  *
- * With V = J udot the body twist, Jd = dJ/dt and H_i = dV/du_i (udot fixed),
- *   Mdot udot           = int J^T L' sdot V + Jd^T L V + J^T L (Jd udot)
- *   1/2 d/du_i (V^T L V) = 1/2 delta_{i,sigma} V^T L' V + H_i^T L V
- * where L = m(s) Lambda_disc + mu_a(s) Pi is the slice inertia, L' = dL/ds.
- * In Jd - H the Hessian of p cancels and that of R drops out (see below),
- * and Jd udot needs only the second derivative of the pose along udot: the
- * djet. So C udot costs a fraction of the full Christoffel tensor.
+ * The arm is symmetric about the base z axis: the configuration (s, a, b) is
+ * the planar one (s, phi, 0) turned by theta, and its body twists turn with
+ * it (the slice inertia and the fluid law are symmetric about the backbone).
+ * So every integrand is evaluated in the x-z plane, where most entries of the
+ * pose and its derivatives vanish (planar_slice.c, generated), with the
+ * velocity and gravity turned into the plane, and the results are turned
+ * back with T = diag(1, Q(theta)) acting on (a, b):
+ *     M_u = T M_plane T^T,  C_u udot = T (C udot)_plane,  f_u = T f_plane.
+ *
+ * The Coriolis terms come contracted with udot, as
+ *     C_u udot = Mdot udot - 1/2 grad_u (udot^T M_u udot),
+ * which needs the pose's second derivatives only along udot.
  */
+#include <math.h>
 #include <string.h>
 
 #include "arm_internal.h"
-
-/* vee(X^T Y) for row-major 3x3 X and Y. */
-static void vee_xty(const double X[9], const double Y[9], double out[3])
-{
-    double x21 = 0, x12 = 0, x02 = 0, x20 = 0, x10 = 0, x01 = 0;
-    for (int m = 0; m < 3; m++) {
-        const double *xr = X + 3 * m, *yr = Y + 3 * m;
-        x21 += xr[2] * yr[1];
-        x12 += xr[1] * yr[2];
-        x02 += xr[0] * yr[2];
-        x20 += xr[2] * yr[0];
-        x10 += xr[1] * yr[0];
-        x01 += xr[0] * yr[1];
-    }
-    out[0] = 0.5 * (x21 - x12);
-    out[1] = 0.5 * (x02 - x20);
-    out[2] = 0.5 * (x10 - x01);
-}
-
-/* X^T y for row-major 3x3 X. */
-static void xt_y(const double X[9], const double y[3], double out[3])
-{
-    for (int i = 0; i < 3; i++) out[i] = X[i] * y[0] + X[3 + i] * y[1] + X[6 + i] * y[2];
-}
-
-/* The parts of a djet pose as plain arrays. */
-typedef struct {
-    double R[9], dR[3][9], Rd[9], Rdd[9];
-    double p[3], dp[3][3], pd[3], pdd[3];
-} pose_parts;
-
-static void unpack(const arm_pose_djet *pose, pose_parts *pp)
-{
-    for (int e = 0; e < 9; e++) {
-        pp->R[e] = pose->R[e].v;
-        for (int k = 0; k < 3; k++) pp->dR[k][e] = pose->R[e].g[k];
-        pp->Rd[e] = pose->R[e].d1;
-        pp->Rdd[e] = pose->R[e].d2;
-    }
-    for (int e = 0; e < 3; e++) {
-        pp->p[e] = pose->p[e].v;
-        for (int k = 0; k < 3; k++) pp->dp[k][e] = pose->p[e].g[k];
-        pp->pd[e] = pose->p[e].d1;
-        pp->pdd[e] = pose->p[e].d2;
-    }
-}
-
-/* Body Jacobian J (6x3) from the pose parts. R does not depend on sigma. */
-static void body_jacobian(const pose_parts *pp, double J[6][3])
-{
-    for (int k = 0; k < 3; k++) {
-        double v[3], w[3] = {0, 0, 0};
-        xt_y(pp->R, pp->dp[k], v);
-        if (k > 0) vee_xty(pp->R, pp->dR[k], w);
-        for (int i = 0; i < 3; i++) {
-            J[i][k] = v[i];
-            J[3 + i][k] = w[i];
-        }
-    }
-}
 
 /* Slice inertia diagonal L = m Lambda_disc + mu_a Pi, for coefficients m, mu_a. */
 static void slice_inertia(double r, double m, double mu_a, double L[6])
@@ -84,56 +30,17 @@ static void slice_inertia(double r, double m, double mu_a, double L[6])
     L[5] = 0.5 * r2 * m;
 }
 
-static void accumulate_slice(const arm_model *model, const pose_parts *pp, const double udot[3],
-                             const double L[6], const double dL[6], double weight, double s,
-                             arm_velocity_integrals *acc)
+/* v = T x for T = diag(1, [[c, -sn], [sn, c]]), and its transpose. */
+static void turn(double c, double sn, const double x[3], double v[3])
 {
-    double J[6][3];
-    body_jacobian(pp, J);
+    v[0] = x[0];
+    v[1] = c * x[1] - sn * x[2];
+    v[2] = sn * x[1] + c * x[2];
+}
 
-    double V[6];
-    for (int r = 0; r < 6; r++) V[r] = J[r][0] * udot[0] + J[r][1] * udot[1] + J[r][2] * udot[2];
-
-    /* Jd udot = (Rd^T pd + R^T pdd, vee(R^T Rdd)); vee(Rd^T Rd) = 0, symmetric */
-    double A[6], t[3];
-    xt_y(pp->Rd, pp->pd, A);
-    xt_y(pp->R, pp->pdd, t);
-    for (int i = 0; i < 3; i++) A[i] += t[i];
-    vee_xty(pp->R, pp->Rdd, A + 3);
-
-    /* (Jd - H)[:, k] = (Rd^T dp_k - dR_k^T pd, 2 vee(Rd^T dR_k)) */
-    double D[6][3];
-    for (int k = 0; k < 3; k++) {
-        double a[3], b[3], w[3] = {0, 0, 0};
-        xt_y(pp->Rd, pp->dp[k], a);
-        xt_y(pp->dR[k], pp->pd, b);
-        if (k > 0) vee_xty(pp->Rd, pp->dR[k], w);
-        for (int i = 0; i < 3; i++) {
-            D[i][k] = a[i] - b[i];
-            D[3 + i][k] = 2.0 * w[i];
-        }
-    }
-
-    double LV[6], force[6], VdLV = 0.0;
-    for (int r = 0; r < 6; r++) {
-        LV[r] = L[r] * V[r];
-        force[r] = udot[0] * dL[r] * V[r] + L[r] * A[r];  /* L' sdot V + L Jd udot */
-        VdLV += V[r] * dL[r] * V[r];
-    }
-    for (int i = 0; i < 3; i++) {
-        for (int k = i; k < 3; k++) {
-            double m = 0.0;
-            for (int r = 0; r < 6; r++) m += L[r] * J[r][i] * J[r][k];
-            acc->M_u[i][k] += weight * m;
-        }
-        double c = 0.0;
-        for (int r = 0; r < 6; r++) c += J[r][i] * force[r] + D[r][i] * LV[r];
-        acc->Cu[i] += weight * c;
-    }
-    acc->Cu[0] -= 0.5 * weight * VdLV;
-
-    arm_gravity_accumulate(&model->p, pp->p, &pp->dp[0][0], weight, &acc->Ig, acc->dIg);
-    if (model->p.in_water) arm_fluid_slice_accumulate(&model->p, s, &J[0][0], udot, weight, acc->tau_u);
+static void turn_back(double c, double sn, const double x[3], double v[3])
+{
+    turn(c, -sn, x, v);
 }
 
 void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
@@ -141,27 +48,74 @@ void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
 {
     const arm_params *p = &model->p;
     const double s = p->L0 + u[0];
-    double L[6], dL[6];
-    slice_inertia(p->r, arm_section_mass(p, s), arm_added_mass_coefficient(p, s), L);
-    slice_inertia(p->r, arm_section_mass_ds(p), arm_added_mass_coefficient_ds(p), dL);
+    const double phi = hypot(u[1], u[2]);
+    const double c = phi > 0.0 ? u[1] / phi : 1.0, sn = phi > 0.0 ? u[2] / phi : 0.0;
+    const int nq = model->n_quad, fluid = p->in_water;
 
-    memset(acc, 0, sizeof *acc);
-    arm_pose_djet pose;
-    pose_parts pp;
-    for (int n = 0; n < model->n_quad; n++) {
-        arm_pose_djet_at(model, u, udot, model->xi[n], &pose);
-        unpack(&pose, &pp);
-        accumulate_slice(model, &pp, udot, L, dL, model->w[n], s, acc);
+    arm_planar_in in;
+    in.n = nq + fluid;  /* with the tip last when the top plate needs it */
+    in.L0 = p->L0;
+    in.sigma = u[0];
+    in.a = phi;
+    turn_back(c, sn, udot, in.udot);
+    slice_inertia(p->r, arm_section_mass(p, s), arm_added_mass_coefficient(p, s), in.L);
+    slice_inertia(p->r, arm_section_mass_ds(p), arm_added_mass_coefficient_ds(p), in.dL);
+    const int n_functions = p->kinematics == ARM_KINEMATICS_EXACT ? 2 : ARM_SF_COUNT;
+    for (int j = 0; j < in.n; j++) {
+        const double xi = j < nq ? model->xi[j] : 1.0;
+        double f[ARM_SF_COUNT][3];
+        arm_shape_functions_eval(model, xi * xi * phi * phi, f);
+        in.xi[j] = xi;
+        for (int k = 0; k < n_functions; k++) {
+            for (int o = 0; o < 3; o++) in.f[k][o][j] = f[k][o];
+        }
     }
-    acc->M_u[1][0] = acc->M_u[0][1];
-    acc->M_u[2][0] = acc->M_u[0][2];
-    acc->M_u[2][1] = acc->M_u[1][2];
+    arm_planar_out out;
+    if (n_functions == 2) arm_planar_slices_exact(&in, &out);
+    else arm_planar_slices_msf(&in, &out);
 
-    if (p->in_water) {
-        double J[6][3];
-        arm_pose_djet_at(model, u, udot, 1.0, &pose);
-        unpack(&pose, &pp);
-        body_jacobian(&pp, J);
-        arm_fluid_top_accumulate(p, &J[0][0], udot, acc->tau_u);
+    /* gravity in the plane's frame: Q^T g */
+    const double g[3] = {c * p->g_vec[0] + sn * p->g_vec[1], -sn * p->g_vec[0] + c * p->g_vec[1],
+                         p->g_vec[2]};
+    double M[6] = {0}, Cu[3] = {0}, dIg[3] = {0}, tau[3] = {0}, Ig = 0.0;
+    for (int j = 0; j < nq; j++) {
+        const double w = model->w[j];
+        for (int e = 0; e < 6; e++) M[e] += w * out.M[e][j];
+        for (int i = 0; i < 3; i++) Cu[i] += w * out.Cu[i][j];
+        for (int e = 0; e < 3; e++) {
+            Ig -= w * g[e] * out.pos[e][j];
+            for (int k = 0; k < 3; k++) dIg[k] -= w * g[e] * out.dpos[3 * k + e][j];
+        }
+        if (fluid) {
+            double J[6][3];
+            for (int r = 0; r < 6; r++) {
+                for (int k = 0; k < 3; k++) J[r][k] = out.J[r][k][j];
+            }
+            arm_fluid_slice_accumulate(p, s, &J[0][0], in.udot, w, tau);
+            if (j == nq - 1) {  /* and the top plate at the tip node */
+                for (int r = 0; r < 6; r++) {
+                    for (int k = 0; k < 3; k++) J[r][k] = out.J[r][k][nq];
+                }
+                arm_fluid_top_accumulate(p, &J[0][0], in.udot, tau);
+            }
+        }
     }
+
+    /* turn back: M_u = T M T^T */
+    const double Mp[3][3] = {{M[0], M[1], M[2]}, {M[1], M[3], M[4]}, {M[2], M[4], M[5]}};
+    double TM[3][3];
+    for (int k = 0; k < 3; k++) {
+        const double col[3] = {Mp[0][k], Mp[1][k], Mp[2][k]};
+        double t[3];
+        turn(c, sn, col, t);
+        for (int i = 0; i < 3; i++) TM[i][k] = t[i];
+    }
+    for (int i = 0; i < 3; i++) turn(c, sn, TM[i], acc->M_u[i]);
+    for (int i = 0; i < 3; i++) {
+        for (int k = i + 1; k < 3; k++) acc->M_u[k][i] = acc->M_u[i][k];
+    }
+    turn(c, sn, Cu, acc->Cu);
+    turn(c, sn, dIg, acc->dIg);
+    turn(c, sn, tau, acc->tau_u);
+    acc->Ig = Ig;
 }
