@@ -340,6 +340,11 @@
       causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
+    <!-- 60 -->
+    <ScalarVariable name="overstep" valueReference="59" description="CVODE may step past communication points and interpolate while the input is unchanged (off: it stops at each communication point)"
+      causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

@@ -9,7 +9,8 @@
 #           [DOCUMENTATION path/to/index.html]         # default: a stub page
 #           [LICENSES file ...]                        # into documentation/licenses/
 #           [EXTERNAL_LIBRARIES "name version" ...]     # listed in buildDescription.xml
-#           [DEPENDS target-or-file ...])              # e.g. a generated XML
+#           [DEPENDS target-or-file ...])              # the target that generates
+#                                                      # the XML, if it is generated
 #
 # Every FMU gets fmu_src/common/ (the shared FMI glue), the FMI headers of
 # fmpy (FMI_HEADERS_DIR), -std=c99 -Wall -Wextra -Wpedantic -Werror,
@@ -195,11 +196,20 @@ ${_bd_libs}  </BuildConfiguration>
     set(_manifest "${CMAKE_BINARY_DIR}/fmu_doc/${FMU_NAME}/manifest${_variant}.txt")
     file(GENERATE OUTPUT "${_manifest}" CONTENT "${_m}")
 
+    # files made by custom commands are reached through the DEPENDS targets: listing
+    # them here too would run their rule once per FMU variant, in parallel
+    set(_file_deps)
+    foreach(_f IN LISTS FMU_MODEL_DESCRIPTION FMU_DOCUMENTATION)
+      get_source_file_property(_is_gen "${_f}" GENERATED)
+      if(NOT _is_gen)
+        list(APPEND _file_deps "${_f}")
+      endif()
+    endforeach()
     add_custom_command(OUTPUT "${_out}"
       COMMAND "${CMAKE_COMMAND}" "-DMANIFEST=${_manifest}"
               "-DSTAGE=${CMAKE_BINARY_DIR}/fmu_stage/${FMU_NAME}${_variant}"
               "-DOUT=${_out}" -P "${FMU_CMAKE_DIR}/package_fmu.cmake"
-      DEPENDS ${_tgt} "${_manifest}" "${FMU_MODEL_DESCRIPTION}" ${FMU_DOCUMENTATION}
+      DEPENDS ${_tgt} "${_manifest}" ${_file_deps}
               ${FMU_LICENSES} ${_all_sources} ${_all_headers} ${_tree_sources} ${FMU_DEPENDS}
               "${FMU_CMAKE_DIR}/package_fmu.cmake"
       COMMENT "Packaging ${_out}" VERBATIM)

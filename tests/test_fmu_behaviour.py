@@ -449,3 +449,29 @@ def test_wrong_guid_gives_no_instance():
 def test_directional_derivatives_and_output_derivatives_are_not_provided(arm):
     arm.init()
     fails(ERROR, arm.fmu.getDirectionalDerivative, [arm.vr("l[1]")], [arm.vr("tau_e[1]")], [1.0])
+
+
+def test_overstep_interpolates_and_takes_fewer_steps():
+    runs = {}
+    for over in (False, True):
+        a = Arm().init(in_water=True, overstep=over, rtol=1e-8, atol=1e-12)
+        runs[over] = (water_scene(a, t_end=1.0), a.get("n_steps"))
+        a.free()
+    (stop, n_stop), (over, n_over) = runs[False], runs[True]
+    assert np.abs(stop[:, 1:4] - over[:, 1:4]).max() < 1e-7
+    assert n_over < 0.8 * n_stop
+
+
+def test_overstep_never_passes_the_stop_time(arm):
+    arm.fmu.setupExperiment(startTime=0.0, stopTime=0.0105)
+    arm.set(overstep=True, in_water=True)
+    arm.fmu.enterInitializationMode()
+    arm.fmu.exitInitializationMode()
+    arm.set(tau_e_1=25.0)
+    t = 0.0
+    for _ in range(10):
+        arm.fmu.doStep(t, 1e-3)
+        t += 1e-3
+    arm.fmu.doStep(t, 0.0005)
+    fails(ERROR, arm.fmu.doStep, t + 0.0005, 1e-3)
+    assert "passes the stop time" in arm.log.text()

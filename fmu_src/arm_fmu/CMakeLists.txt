@@ -32,4 +32,4 @@ add_fmu(NAME ContinuumArm
         LINK_LIBRARIES arm_core ${SUNDIALS_CVODE_LIBS}
         LICENSES ${SUNDIALS_LICENSE_FILES}
         EXTERNAL_LIBRARIES "sundials_cvode ${SUNDIALS_VERSION_FOUND}"
-        DEPENDS ContinuumArm_generated)
+        DEPENDS ContinuumArm_generated "${CMAKE_CURRENT_SOURCE_DIR}/doc/index.html.in")

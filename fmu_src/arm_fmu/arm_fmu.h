@@ -26,7 +26,11 @@ typedef struct {
     double stop_time;
     arm_model model;             /* valid from fmi2ExitInitializationMode on */
     arm_integ integ;             /* created in fmi2ExitInitializationMode */
+    int stale;                   /* ARM_FMU_STALE_* groups of outputs not yet computed */
 } arm_instance;
+
+/* Output groups computed on demand (a doStep only copies l and ldot). */
+enum { ARM_FMU_STALE_SHAPE = 1, ARM_FMU_STALE_ENERGY = 2 };
 
 /* Parameters from the variable values. */
 void arm_fmu_params(const arm_instance *inst, arm_params *p);
@@ -35,8 +39,14 @@ void arm_fmu_params(const arm_instance *inst, arm_params *p);
    "name = value: reason" lines into msg. */
 int arm_fmu_check_solver(const arm_instance *inst, char *msg, size_t size);
 
-/* Recomputes the outputs from the integrator state; 0, or -1 if not finite. */
+/* Recomputes every output from the integrator state; 0, or -1 if not finite. */
 int arm_fmu_update_outputs(arm_instance *inst);
+/* Copies l, ldot from the integrator state and marks the other outputs stale. */
+void arm_fmu_update_state_outputs(arm_instance *inst);
+/* The stale groups an output vr belongs to (0 for l, ldot, non-outputs). */
+int arm_fmu_outputs_needed(arm_fmu_vr vr);
+/* Computes the stale groups among `groups`; 0, or -1 if an output is not finite. */
+int arm_fmu_refresh_outputs(arm_instance *inst, int groups);
 
 /* FMU state snapshots (state.c). */
 size_t arm_fmu_state_size(void);

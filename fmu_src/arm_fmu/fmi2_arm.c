@@ -154,6 +154,9 @@ static fmi2Status create_integrator(arm_instance *inst, const char *fn, double t
     g->h_max = inst->v[VR_H_MAX];
     g->rk4_substeps = (int)inst->v[VR_RK4_SUBSTEPS];
     g->limit_events = inst->v[VR_LIMIT_EVENTS] != 0;
+    g->overstep = inst->v[VR_OVERSTEP] != 0;
+    g->t_stop_defined = inst->stop_time_defined;
+    g->t_stop = inst->stop_time;
     g->model = &inst->model;
     g->log = integ_log;
     g->log_ctx = inst;
@@ -211,7 +214,7 @@ static int is_output(arm_fmu_vr vr) { return arm_fmu_vars[vr].causality == ARM_F
 static fmi2Status get_values(arm_instance *inst, const char *fn, arm_fmu_type type,
                              const fmi2ValueReference vr[], size_t nvr, void *value) {
     size_t i;
-    int need_outputs = 0;
+    int need_outputs = 0, groups = 0;
     if (fmu_check_array_args(&inst->base, fn, vr, nvr, value) != 0) return fmi2Error;
     for (i = 0; i < nvr; i++) {
         if (fmu_check_vr_range(&inst->base, fn, type_name(type), vr[i], 0, VR_COUNT) != 0)
@@ -224,10 +227,15 @@ static fmi2Status get_values(arm_instance *inst, const char *fn, arm_fmu_type ty
             return fmi2Error;
         }
         if (is_output((arm_fmu_vr)vr[i])) need_outputs = 1;
+        groups |= arm_fmu_outputs_needed((arm_fmu_vr)vr[i]);
     }
     if (need_outputs && inst->base.state == FMU_ST_INIT_MODE) {
         fmi2Status st = init_mode_outputs(inst, fn);
         if (st != fmi2OK) return st;
+    } else if ((groups & inst->stale) != 0 && arm_fmu_refresh_outputs(inst, groups) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs at t = %.17g",
+                       inst->base.time);
+        return fmi2Error;
     }
     for (i = 0; i < nvr; i++) {
         double x = inst->v[vr[i]];
@@ -397,8 +405,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     memset(inst->dtau, 0, sizeof inst->dtau); /* derivatives hold for one step */
     if (res == ARM_INTEG_ERROR) FMU_FAIL(fmi2Error, "at t = %.17g: %s", g->t, g->msg);
     inst->base.time = res == ARM_INTEG_OK ? t_end : g->t;
-    if (arm_fmu_update_outputs(inst) != 0)
-        FMU_FAIL(fmi2Error, "non-finite outputs at t = %.17g", inst->base.time);
+    arm_fmu_update_state_outputs(inst); /* the rest on demand (the state is finite) */
     if (res == ARM_INTEG_DISCARD) {
         FMU_BASE->state = FMU_ST_STEP_FAILED;
         FMU_FAIL(fmi2Discard,

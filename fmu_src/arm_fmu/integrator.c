@@ -38,6 +38,31 @@ static int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data) 
                          N_VGetArrayPointer(ydot));
 }
 
+/* Difference-quotient Jacobian, as CVODE's own but without its per-call
+   vector allocations (doStep allocates nothing). */
+static int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user_data,
+                     N_Vector tmp1, N_Vector tmp2, N_Vector tmp3) {
+    arm_integ *integ = (arm_integ *)user_data;
+    const double *y0 = N_VGetArrayPointer(y), *f0 = N_VGetArrayPointer(fy);
+    const double srur = 1.4901161193847656e-08; /* sqrt(DBL_EPSILON) */
+    double yy[ARM_INTEG_NY], f1[ARM_INTEG_NY];
+    int i, j;
+    (void)tmp1; (void)tmp2; (void)tmp3;
+    memcpy(yy, y0, sizeof yy);
+    for (j = 0; j < ARM_INTEG_NY; j++) {
+        const double scale = j < ARM_NQ ? 1e-3 : 1e-2; /* [m], [m/s] */
+        double *col = SUNDenseMatrix_Column(J, j);
+        double dy;
+        yy[j] = y0[j] + srur * fmax(fabs(y0[j]), scale);
+        dy = yy[j] - y0[j];
+        integ->jac_rhs_evals++;
+        if (arm_integ_rhs(integ, t, yy, f1) != 0) return 1;
+        for (i = 0; i < ARM_INTEG_NY; i++) col[i] = (f1[i] - f0[i]) / dy;
+        yy[j] = y0[j];
+    }
+    return 0;
+}
+
 static int cvode_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data) {
     const arm_integ *integ = (const arm_integ *)user_data;
     const double *l = N_VGetArrayPointer(y);
@@ -103,6 +128,7 @@ arm_integ_stats arm_integ_get_stats(const arm_integ *integ) {
         s.restarts = integ->stats.restarts;
         s.roots = integ->stats.roots;
         stats_add(&s, &c);
+        s.rhs_evals += integ->jac_rhs_evals;
     }
     return s;
 }
@@ -127,6 +153,7 @@ int arm_integ_create(arm_integ *integ, double t0, const double y0[ARM_INTEG_NY])
     memcpy(integ->y, y0, sizeof integ->y);
     memset(&integ->stats, 0, sizeof integ->stats);
     memset(&integ->cvode_acc, 0, sizeof integ->cvode_acc);
+    integ->jac_rhs_evals = 0;
     integ->need_restart = 0;
     integ->counts_valid = 1;
     if (integ->solver == ARM_SOLVER_RK4) return 0;
@@ -174,6 +201,7 @@ int arm_integ_create(arm_integ *integ, double t0, const double y0[ARM_INTEG_NY])
     }
     integ->ls = LS;
     CV_TRY(CVodeSetLinearSolver(integ->cvode, LS, A));
+    CV_TRY(CVodeSetJacFn(integ->cvode, cvode_jac));
     if (integ->limit_events) CV_TRY(CVodeRootInit(integ->cvode, ARM_INTEG_NROOTS, cvode_roots));
     return 0;
 }
@@ -202,6 +230,7 @@ void arm_integ_restore(arm_integ *integ, double t, const double y[ARM_INTEG_NY],
     integ->stats = *stats;
     integ->cvode_acc = *stats;
     integ->counts_valid = 0; /* CVODE's counters belong to the abandoned run */
+    integ->jac_rhs_evals = 0;  /* included in stats */
 }
 
 static int state_finite(const double y[ARM_INTEG_NY]) {
@@ -255,6 +284,14 @@ static int cvode_restart(arm_integ *integ) {
     return 0;
 }
 
+/* The stop time of the next CVode call: the communication point, or in
+   overstep mode only the experiment's stop time. */
+static int set_stop(arm_integ *integ, double t_end) {
+    if (!integ->overstep) return CVodeSetStopTime(integ->cvode, t_end);
+    if (integ->t_stop_defined) return CVodeSetStopTime(integ->cvode, integ->t_stop);
+    return 0;
+}
+
 static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
     N_Vector nv = (N_Vector)integ->nv_y;
     integ->msg[0] = '\0';
@@ -262,7 +299,7 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
         if (cvode_restart(integ) != 0) return ARM_INTEG_ERROR;
         integ->need_restart = 0;
     }
-    if (CVodeSetStopTime(integ->cvode, t_end) < 0) return ARM_INTEG_ERROR;
+    if (set_stop(integ, t_end) < 0) return ARM_INTEG_ERROR;
     for (;;) {
         sunrealtype tret = integ->t;
         int flag = CVode(integ->cvode, t_end, nv, &tret, CV_NORMAL);
@@ -311,10 +348,10 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
                 break;
             }
             if (cvode_restart(integ) != 0) return ARM_INTEG_ERROR;
-            if (CVodeSetStopTime(integ->cvode, t_end) < 0) return ARM_INTEG_ERROR;
+            if (set_stop(integ, t_end) < 0) return ARM_INTEG_ERROR;
             continue;
         }
-        break; /* CV_SUCCESS or CV_TSTOP_RETURN: at t_end */
+        break; /* CV_SUCCESS (interpolated in overstep mode) or CV_TSTOP_RETURN: at t_end */
     }
     integ->t = t_end;
     return ARM_INTEG_OK;

@@ -1,7 +1,7 @@
 /*
  * integrator.h -- time integration of the arm's equation of motion for the
  * FMU: CVODE BDF or Adams (Newton iteration, dense linear solver, Jacobian by
- * CVODE's difference quotients) or fixed-step explicit RK4.
+ * difference quotients computed here without allocation) or fixed-step explicit RK4.
  *
  * State y = (l[1..3], ldot[1..3]). The input over a step is linear:
  * tau_e(t) = tau + dtau * (t - t_tau).
@@ -39,6 +39,9 @@ typedef struct {
     double rtol, atol, h_max;
     int rk4_substeps;
     int limit_events;
+    int overstep;       /* CVODE may step past t_end and interpolate */
+    int t_stop_defined; /* the experiment's stop time, never passed */
+    double t_stop;
     /* the model and the logger (not owned) */
     const arm_model *model;
     arm_integ_log_fn log;
@@ -49,6 +52,7 @@ typedef struct {
     double tau[ARM_NQ], dtau[ARM_NQ], t_tau;
     int need_restart;
     int counts_valid;          /* CVODE's counters belong to this run */
+    long jac_rhs_evals;        /* RHS evaluations of the difference-quotient Jacobian */
     arm_integ_stats stats;     /* totals since creation */
     arm_integ_stats cvode_acc; /* totals up to CVODE's last (re)initialisation */
     char msg[ARM_INTEG_MSG];   /* last solver error message */

@@ -104,7 +104,10 @@
     X(RK4_SUBSTEPS, "rk4_substeps", I, PAR, FIXED, EXACT, "", ARM_FMU_DEFAULT_RK4_SUBSTEPS,  \
       "RK4 steps per communication step (solver 2)")                                         \
     X(LIMIT_EVENTS, "limit_events", B, PAR, FIXED, EXACT, "", 1,                             \
-      "locate limit crossings by rootfinding and restart the solver there (CVODE)")
+      "locate limit crossings by rootfinding and restart the solver there (CVODE)")          \
+    X(OVERSTEP, "overstep", B, PAR, FIXED, EXACT, "", 0,                                     \
+      "CVODE may step past communication points and interpolate while the input is "         \
+      "unchanged (off: it stops at each communication point)")
 
 typedef enum {
 #define ARM_FMU_X_ENUM(id, name, type, caus, var, init, unit, start, desc) VR_##id,

@@ -1,0 +1,304 @@
+"""Benchmark of the ContinuumArm FMU on the Fig. 5 water scene (issue 3, item 8).
+
+    python -m contarm.bench_fmu [--fmu build/ContinuumArm.fmu] [--repeat 5] [--no-twin]
+
+Scene: in water, tau_e = (25, 0, 0) N from t = 0.2 s, 1 s, communication step 1 ms,
+rtol 1e-6. Prints
+  (a) the real-time factor timed inside the process around the doStep calls: by a small
+      C host (clock_gettime around each fmi2DoStep) and from Python through fmpy/ctypes;
+  (b) the real-time factor end to end with fmpy.simulate_fmu (extract, instantiate, input
+      table, output recording);
+  (c) the numpy twin with scipy solve_ivp (Radau, LSODA) at matched accuracy: the largest
+      rtol whose max error in l is no worse than the FMU's, both against a tight reference;
+  (d) heap bytes held by one instance and per instance with 1000 live instances, and the
+      number of malloc/calloc/realloc calls inside doStep after the first step (the C host
+      counts them by wrapping glibc's allocator).
+"""
+from __future__ import annotations
+
+import argparse
+import ctypes
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_FMU = ROOT / "build" / "ContinuumArm.fmu"
+
+T_END, H, T_STEP, FORCE, RTOL = 1.0, 1e-3, 0.2, 25.0, 1e-6
+
+HOST_C = r"""
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <malloc.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "fmi2Functions.h"
+
+/* glibc's allocator, wrapped: counts calls and live bytes of the whole process */
+extern void *__libc_malloc(size_t);
+extern void *__libc_calloc(size_t, size_t);
+extern void *__libc_realloc(void *, size_t);
+extern void __libc_free(void *);
+static long n_alloc = 0;
+static long long live = 0;
+void *malloc(size_t n) { void *p = __libc_malloc(n); n_alloc++; if (p) live += malloc_usable_size(p); return p; }
+void *calloc(size_t a, size_t b) { void *p = __libc_calloc(a, b); n_alloc++; if (p) live += malloc_usable_size(p); return p; }
+void *realloc(void *q, size_t n) {
+    long long before = q ? (long long)malloc_usable_size(q) : 0;
+    void *p = __libc_realloc(q, n); n_alloc++;
+    if (p) live += (long long)malloc_usable_size(p) - before;
+    return p;
+}
+void free(void *p) { if (p) live -= malloc_usable_size(p); __libc_free(p); }
+
+static void logger(fmi2ComponentEnvironment e, fmi2String n, fmi2Status s, fmi2String c,
+                   fmi2String m, ...) { (void)e; (void)n; (void)c; if (s >= fmi2Warning) fprintf(stderr, "%s\n", m); }
+static void *cb_calloc(size_t a, size_t b) { return calloc(a, b); }
+static void cb_free(void *p) { free(p); }
+
+static double now(void) { struct timespec ts; clock_gettime(CLOCK_MONOTONIC, &ts); return ts.tv_sec + 1e-9 * ts.tv_nsec; }
+
+#define LOAD(name) static name##TYPE *name; name = (name##TYPE *)dlsym(lib, #name); \
+    if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
+
+int main(int argc, char **argv) {
+    void *lib;
+    const char *guid = argv[2];
+    fmi2ValueReference vr_tau = (fmi2ValueReference)atoi(argv[3]);
+    fmi2ValueReference vr_l1 = (fmi2ValueReference)atoi(argv[4]);
+    fmi2ValueReference vr_water = (fmi2ValueReference)atoi(argv[5]);
+    fmi2ValueReference vr_over = (fmi2ValueReference)atoi(argv[13]);
+    fmi2Boolean over = (fmi2Boolean)atoi(argv[14]);
+    int repeat = atoi(argv[6]), n_live = atoi(argv[7]);
+    double rtol = atof(argv[8]), t_end = atof(argv[9]), h = atof(argv[10]);
+    double t_step = atof(argv[11]), force = atof(argv[12]);
+    int steps = (int)(t_end / h + 0.5), r, k;
+    double best = 1e30, l1 = 0;
+    long allocs_in_steps = -1;
+    fmi2CallbackFunctions cb = {logger, cb_calloc, cb_free, NULL, NULL};
+    fmi2Boolean water = fmi2True;
+    fmi2Component *many;
+    long long live0, live1;
+    if (argc < 15) return 2;
+    lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 2; }
+    LOAD(fmi2Instantiate) LOAD(fmi2FreeInstance) LOAD(fmi2SetupExperiment)
+    LOAD(fmi2EnterInitializationMode) LOAD(fmi2ExitInitializationMode) LOAD(fmi2DoStep)
+    LOAD(fmi2SetReal) LOAD(fmi2GetReal) LOAD(fmi2SetBoolean)
+    for (r = 0; r < repeat; r++) {
+        fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, guid, "", &cb, 0, 0);
+        double total = 0, f = 0;
+        long a0 = 0;
+        fmi2SetupExperiment(c, 1, rtol, 0.0, 0, 0.0);
+        fmi2SetBoolean(c, &vr_water, 1, &water);
+        fmi2SetBoolean(c, &vr_over, 1, &over);
+        fmi2EnterInitializationMode(c);
+        if (fmi2ExitInitializationMode(c) != fmi2OK) return 1;
+        for (k = 0; k < steps; k++) {
+            double t = k * h, t0;
+            f = t >= t_step - 1e-12 ? force : 0.0;
+            fmi2SetReal(c, &vr_tau, 1, &f);
+            if (k == 1) a0 = n_alloc;
+            t0 = now();
+            if (fmi2DoStep(c, t, h, fmi2True) != fmi2OK) return 1;
+            total += now() - t0;
+            fmi2GetReal(c, &vr_l1, 1, &l1);
+        }
+        if (r == 0) allocs_in_steps = n_alloc - a0;
+        if (total < best) best = total;
+        fmi2FreeInstance(c);
+    }
+    printf("{\"doStep_seconds\": %.9g, \"steps\": %d, \"l1_end\": %.17g, \"allocs_after_first_step\": %ld", best, steps, l1, allocs_in_steps);
+    /* memory: one instance, then n_live live ones (initialised, one step taken) */
+    many = (fmi2Component *)calloc((size_t)n_live, sizeof *many);
+    for (r = 0; r < 2; r++) {
+        int n = r == 0 ? 1 : n_live, i;
+        live0 = live;
+        for (i = 0; i < n; i++) {
+            many[i] = fmi2Instantiate("m", fmi2CoSimulation, guid, "", &cb, 0, 0);
+            fmi2SetupExperiment(many[i], 1, rtol, 0.0, 0, 0.0);
+            fmi2SetBoolean(many[i], &vr_water, 1, &water);
+            fmi2EnterInitializationMode(many[i]);
+            fmi2ExitInitializationMode(many[i]);
+            fmi2DoStep(many[i], 0.0, h, fmi2True);
+        }
+        live1 = live;
+        printf(", \"%s\": %.1f", r == 0 ? "bytes_one_instance" : "bytes_per_instance_of_many",
+               (double)(live1 - live0) / n);
+        for (i = 0; i < n; i++) fmi2FreeInstance(many[i]);
+        printf(", \"%s\": %lld", r == 0 ? "bytes_left_after_free_one" : "bytes_left_after_free_many", live - live0);
+    }
+    printf(", \"n_live\": %d}\n", n_live);
+    free(many);
+    return 0;
+}
+"""
+
+
+def _fmu_files(fmu: Path) -> tuple[Any, Path]:
+    from fmpy import extract, read_model_description
+    md = read_model_description(str(fmu))
+    return md, Path(extract(str(fmu), tempfile.mkdtemp(prefix="bench_fmu_")))
+
+
+def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False) -> dict[str, Any]:
+    """(a) and (d): the C host, compiled on first use into build/bench/."""
+    import fmpy
+    md, unzip_dir = _fmu_files(fmu)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    exe = ROOT / "build" / "bench" / "bench_fmu_host"
+    exe.parent.mkdir(parents=True, exist_ok=True)
+    src = exe.with_suffix(".c")
+    if not exe.exists() or not src.exists() or src.read_text() != HOST_C:
+        src.write_text(HOST_C)
+        subprocess.run(["gcc", "-std=c99", "-O2", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+                        str(src), "-o", str(exe), "-ldl"], check=True)
+    so = unzip_dir / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
+    out = subprocess.run([str(exe), str(so), md.guid, str(vr["tau_e[1]"]), str(vr["l[1]"]),
+                          str(vr["in_water"]), str(repeat), str(n_live), str(RTOL), str(T_END),
+                          str(H), str(T_STEP), str(FORCE), str(vr["overstep"]),
+                          str(int(overstep))],
+                         capture_output=True, text=True, check=True).stdout
+    return json.loads(out)
+
+
+def fmpy_in_process(fmu: Path, repeat: int, rtol: float = RTOL, atol: float | None = None,
+                    overstep: bool = False) -> tuple[float, np.ndarray, dict[str, int]]:
+    """(a) from Python: perf_counter around each doStep through fmpy; also the l trajectory."""
+    from fmpy.fmi2 import FMU2Slave
+    md, unzip_dir = _fmu_files(fmu)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    best, traj, stats = np.inf, np.empty(0), {}
+    l_vr = [vr["l[1]"], vr["l[2]"], vr["l[3]"]]
+    stat_names = ["n_steps", "n_rhs_evals", "n_jac_evals", "n_err_test_fails", "n_restarts"]
+    for _ in range(repeat):
+        f = FMU2Slave(guid=md.guid, unzipDirectory=str(unzip_dir),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="b")
+        f.instantiate()
+        f.setupExperiment(tolerance=rtol, startTime=0.0)
+        f.setBoolean([vr["in_water"], vr["overstep"]], [True, overstep])
+        if atol is not None:
+            f.setReal([vr["atol"]], [atol])
+        f.enterInitializationMode()
+        f.exitInitializationMode()
+        n = int(round(T_END / H))
+        rows = [f.getReal(l_vr)]
+        total = 0.0
+        do_step = f.doStep
+        for k in range(n):
+            t = k * H
+            f.setReal([vr["tau_e[1]"]], [FORCE if t >= T_STEP - 1e-12 else 0.0])
+            t0 = time.perf_counter()
+            do_step(t, H)
+            total += time.perf_counter() - t0
+            rows.append(f.getReal(l_vr))
+        stats = dict(zip(stat_names, f.getInteger([vr[s] for s in stat_names])))
+        f.terminate()
+        f.freeInstance()
+        best = min(best, total)
+        traj = np.array(rows)
+    return best, traj, stats
+
+
+def fmpy_end_to_end(fmu: Path, repeat: int) -> float:
+    """(b): fmpy.simulate_fmu with an input table, outputs recorded every step."""
+    from fmpy import simulate_fmu
+    sig = np.array([(0.0, 0.0, 0.0, 0.0), (T_STEP, 0.0, 0.0, 0.0), (T_STEP, FORCE, 0.0, 0.0),
+                    (T_END, FORCE, 0.0, 0.0)],
+                   dtype=[("time", float), ("tau_e[1]", float), ("tau_e[2]", float),
+                          ("tau_e[3]", float)])
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        simulate_fmu(str(fmu), stop_time=T_END, step_size=H, output_interval=H,
+                     relative_tolerance=RTOL, start_values={"in_water": True}, input=sig,
+                     output=["l[1]", "l[2]", "l[3]", "phi"])
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def twin_matched(target_err: float, ref: np.ndarray, methods: tuple[str, ...] = ("Radau", "LSODA")
+                 ) -> dict[str, dict[str, float]]:
+    """(c): for each method, the largest rtol in 1e-3..1e-10 whose error is <= target_err."""
+    from contarm import twin
+    from contarm.params import ArmParams
+    p = ArmParams(in_water=True)
+    t = np.linspace(0.0, T_END, int(round(T_END / H)) + 1)
+    out: dict[str, dict[str, float]] = {}
+    for method in methods:
+        for rtol in [10.0 ** -k for k in range(3, 11)]:
+            t0 = time.perf_counter()
+            _, Y, info = twin.simulate_piecewise(p, t, np.zeros(6), [T_STEP],
+                                                 [[0, 0, 0], [FORCE, 0, 0]], method=method,
+                                                 rtol=rtol, atol=rtol * 1e-4)
+            wall = time.perf_counter() - t0
+            err = float(np.abs(Y[:, :3] - ref).max())
+            if err <= target_err:
+                out[method] = {"rtol": rtol, "wall": wall, "err": err, "nfev": info["nfev"]}
+                break
+        else:
+            out[method] = {"rtol": float("nan"), "wall": float("nan"), "err": err, "nfev": 0}
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--live", type=int, default=1000, help="instances for the memory figure")
+    ap.add_argument("--no-twin", action="store_true", help="skip the scipy comparison")
+    args = ap.parse_args(argv)
+    if not args.fmu.exists():
+        print(f"{args.fmu} is missing: run scripts/build.sh", file=sys.stderr)
+        return 1
+    print(f"Fig. 5 water scene: {T_END:g} s, step of ({FORCE:g}, 0, 0) N at {T_STEP:g} s, "
+          f"communication step {H * 1e3:g} ms, rtol {RTOL:g}; best of {args.repeat}")
+    host = c_host(args.fmu, args.repeat, args.live)
+    trajs = {}
+    for over in (False, True):
+        label = "overstep=1 (interpolate)" if over else "overstep=0 (stop at each point)"
+        h = host if not over else c_host(args.fmu, args.repeat, 1, overstep=True)
+        print(f"{label}:")
+        print(f"(a) doStep timed in a C host:      {h['doStep_seconds'] * 1e3:8.2f} ms  "
+              f"real-time factor {T_END / h['doStep_seconds']:7.0f}x  "
+              f"({h['doStep_seconds'] / h['steps'] * 1e6:.2f} us per doStep)")
+        py, traj, stats = fmpy_in_process(args.fmu, args.repeat, overstep=over)
+        trajs[over] = traj
+        print(f"(a) doStep timed in Python (fmpy):  {py * 1e3:8.2f} ms  "
+              f"real-time factor {T_END / py:7.0f}x  (ctypes call included)")
+        print(f"    solver statistics: {stats}")
+    traj = trajs[False]
+    e2e = fmpy_end_to_end(args.fmu, args.repeat)
+    print(f"(b) fmpy.simulate_fmu end to end (overstep=0):   {e2e * 1e3:8.2f} ms  "
+          f"real-time factor {T_END / e2e:7.0f}x")
+    print(f"(d) heap per instance: one {host['bytes_one_instance'] / 1024:.1f} kB, "
+          f"{host['n_live']} live {host['bytes_per_instance_of_many'] / 1024:.1f} kB each; "
+          f"left after free: {host['bytes_left_after_free_one']} B / "
+          f"{host['bytes_left_after_free_many']} B")
+    print(f"    allocations inside doStep after the first step: "
+          f"{host['allocs_after_first_step']}")
+    if not args.no_twin:
+        _, ref, _ = fmpy_in_process(args.fmu, 1, rtol=1e-12, atol=1e-14)
+        err = float(np.abs(traj - ref).max())
+        err_over = float(np.abs(trajs[True] - ref).max())
+        print(f"(c) accuracy of the FMU at rtol {RTOL:g}: max |l - l_ref| = {err:.2e} m "
+              f"(overstep=1: {err_over:.2e} m; reference: the FMU at rtol 1e-12)")
+        for method, r in twin_matched(err, ref).items():
+            print(f"    numpy twin, solve_ivp {method:5s} rtol {r['rtol']:.0e}: "
+                  f"{r['wall'] * 1e3:8.1f} ms  real-time factor {T_END / r['wall']:6.1f}x  "
+                  f"(error {r['err']:.2e} m, {r['nfev']} RHS evaluations)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
