@@ -15,17 +15,38 @@ from typing import Any
 from .master import MasterError, print_progress, run_scene
 from .metrics import scene_metrics, summary_markdown
 from .plots import plot_scene
-from .scene import Scene, SceneError, load_scene, with_python_pid, with_step
+from .scene import (Scene, SceneError, load_scene, with_parameters, with_python_pid,
+                    with_step)
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool = False
-            ) -> dict[str, Any]:
+def parse_sets(items: list[str]) -> dict[str, float | int | bool]:
+    """["arm.C_n=0.6", "arm.in_water=false"] -> {"arm.C_n": 0.6, "arm.in_water": False}."""
+    out: dict[str, float | int | bool] = {}
+    for item in items:
+        key, sep, val = item.partition("=")
+        if not sep or "." not in key:
+            raise SceneError(f"--set {item!r}: expected unit.parameter=value")
+        low = val.strip().lower()
+        if low in ("true", "false"):
+            out[key] = low == "true"
+        else:
+            try:
+                out[key] = int(val) if val.strip().lstrip("-").isdigit() else float(val)
+            except ValueError:
+                raise SceneError(f"--set {item!r}: value is not a number or a boolean") from None
+    return out
+
+
+def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool = False,
+            sets: dict[str, float | int | bool] | None = None) -> dict[str, Any]:
     """Run a scene and write its CSV, PNG and metrics JSON; returns the metrics record."""
     scene = load_scene(scene_path)
     if python_pid:
         scene = with_python_pid(scene)
+    if sets:
+        scene = with_parameters(scene, sets)
     if not quiet:
         print(f"[{scene.name}] {scene.title} (step {scene.step:g} s, stop {scene.stop_time:g} s, "
               f"{scene.algorithm})", file=sys.stderr)
@@ -38,11 +59,16 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
                               "stop_time": scene.stop_time, "algorithm": scene.algorithm,
                               "wall_time_s": result.wall_time, "steps": result.steps,
                               "halvings": result.halvings, "metrics": {}, "paper": {}}
+    record["extremes"] = {n: [float(result.column(n).min()), float(result.column(n).max())]
+                          for n in result.names}
     if scene.metrics is not None:
         cols = {v: result.column(v) for v in scene.metrics.variables}
         record["step_time"] = scene.metrics.step_time
         record["metrics"] = scene_metrics(result.time, cols, scene.metrics.step_time)
         record["paper"] = scene.metrics.paper
+        record["notes"] = scene.metrics.notes
+    if sets:
+        record["parameters_set"] = sets
     (d / f"{scene.name}_metrics.json").write_text(json.dumps(record, indent=2) + "\n")
     if not quiet:
         print(f"[{scene.name}] {result.steps} steps in {result.wall_time:.1f} s -> {d}",
@@ -146,6 +172,8 @@ def main(argv: list[str] | None = None) -> int:
     for p in (r, a):
         p.add_argument("--python-pid", action="store_true",
                        help="replace the JointPID FMU by the Python controller (same law)")
+    r.add_argument("--set", action="append", default=[], metavar="UNIT.PARAM=VALUE",
+                   help="change a unit parameter, e.g. --set arm.C_n=0.6 (repeatable)")
     st = sub.add_parser("steps", help="run a scene at several communication steps and "
                         "compare with the smallest (stability and accuracy)")
     st.add_argument("scene", type=Path)
@@ -158,7 +186,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         if args.cmd == "run":
-            run_one(args.scene, args.out, args.quiet, args.python_pid)
+            run_one(args.scene, args.out, args.quiet, args.python_pid, parse_sets(args.set))
         elif args.cmd == "run-all":
             run_all(args.scenarios, args.out, args.quiet, args.python_pid)
         else:

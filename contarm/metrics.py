@@ -87,27 +87,8 @@ _LABELS = {"overshoot": ("overshoot", "%"), "rise_time": ("rise time 10-90 %", "
            "settling_time": ("settling time (2 %)", "s"), "final": ("steady state", "")}
 
 
-def _explain(scene: str, var: str, metric: str, ours: float, paper: float) -> str:
-    """One sentence on a difference between our number and the paper's."""
-    if paper == 0.0:
-        close = abs(ours) < 0.5
-    else:
-        close = abs(ours - paper) <= 0.15 * abs(paper)
-    if close:
-        return "Agrees within 15 % of the paper's figure."
-    if metric == "overshoot" and scene.startswith("fig5"):
-        return ("The paper's model uses the msf kinematics, its own fluid coefficients and an "
-                "unstated integrator; MODEL.md fixes these (exact kinematics, cross-flow drag "
-                "with C_n = 1.2, top-plate drag), so the damping of the first swing differs.")
-    if metric in ("settling_time", "rise_time") and scene.startswith("fig7"):
-        return ("Our PID acts on the sampled error at the communication step of the scene "
-                "with the force clamped to [0, 50] N; the paper does not state its sampling "
-                "or integrator, and with the clamp the rise is limited by the 50 N maximum.")
-    if metric in ("settling_time", "rise_time"):
-        return ("The paper reads these off its plot of the open loop; our response is the "
-                "MODEL.md model under the same 25 N step, so a different overshoot and decay "
-                "change the 2 % band and the 10-90 % crossing times.")
-    return "The paper's number is read off its plot; the models differ as described above."
+def _agrees(ours: float, paper: float) -> bool:
+    return abs(ours) < 0.5 if paper == 0.0 else abs(ours - paper) <= 0.15 * abs(paper)
 
 
 def summary_markdown(results: dict[str, dict[str, Any]]) -> str:
@@ -121,21 +102,29 @@ def summary_markdown(results: dict[str, dict[str, Any]]) -> str:
     for scene, res in results.items():
         metrics = res.get("metrics") or {}
         paper = res.get("paper") or {}
+        notes = res.get("notes") or {}
         for var, m in metrics.items():
             if m is None:
-                lines.append(f"| {scene} | `{var}` | step | (no step) | | The variable does "
-                             "not move, as the paper reports for this scene. |")
+                lines.append(f"| {scene} | `{var}` | step | (no step) | | |")
                 continue
-            wanted = paper.get(var, {})
             for metric in ("overshoot", "rise_time", "settling_time", "final"):
                 label, unit = _LABELS[metric]
                 ours = m[metric]
-                if metric not in wanted and metric != "final":
-                    continue
-                ptxt = f"{wanted[metric]:g} {unit}".strip() if metric in wanted else "-"
-                note = (_explain(scene, var, metric, ours, wanted[metric]) if metric in wanted
-                        else "The paper gives no number; ours for reference.")
-                fmt = f"{ours:.4g} {unit}".strip()
-                lines.append(f"| {scene} | `{var}` | {label} | {fmt} | {ptxt} | {note} |")
+                want = paper.get(var, {}).get(metric)
+                ptxt = "-" if want is None else f"{want:g} {unit}".strip()
+                note = notes.get(var, {}).get(metric, "")
+                if not note and want is not None:
+                    note = ("Agrees within 15 % of the paper's number." if _agrees(ours, want)
+                            else "Differs from the paper's number (no explanation recorded).")
+                lines.append(f"| {scene} | `{var}` | {label} | {ours:.4g} {unit} | {ptxt} | "
+                             f"{note} |".replace("  |", " |"))
+    others = {k: v for k, v in results.items() if not v.get("metrics")}
+    if others:
+        lines += ["", "Scenes without a step (extremes over the run):", "",
+                  "| scene | variable | min | max |", "|---|---|---|---|"]
+        for scene, res in others.items():
+            for var, (lo, hi) in (res.get("extremes") or {}).items():
+                if var.startswith("arm."):
+                    lines.append(f"| {scene} | `{var}` | {lo:.4g} | {hi:.4g} |")
     lines.append("")
     return "\n".join(lines)

@@ -82,6 +82,7 @@ class MetricsSpec:
     step_time: float
     variables: tuple[str, ...]
     paper: dict[str, dict[str, float]] = field(default_factory=dict)
+    notes: dict[str, dict[str, str]] = field(default_factory=dict)   # one sentence per row
 
 
 @dataclass(frozen=True)
@@ -369,7 +370,8 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
     metrics: MetricsSpec | None = None
     if "metrics" in doc:
         md = ctx.table(doc["metrics"], "metrics")
-        ctx.keys(md, "metrics", ("step_time", "variables", "paper"), ("step_time", "variables"))
+        ctx.keys(md, "metrics", ("step_time", "variables", "paper", "notes"),
+                 ("step_time", "variables"))
         mvars = ctx.strings(md, "variables", "metrics.variables")
         for v in mvars:
             if v not in record:
@@ -380,8 +382,14 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
             t = ctx.table(t, f'metrics.paper."{v}"')
             ctx.keys(t, f'metrics.paper."{v}"', METRIC_NAMES)
             paper[v] = {k: ctx.number(t, k, f'metrics.paper."{v}".{k}') for k in t}
+        notes_raw = ctx.table(md.get("notes", {}), "metrics.notes")
+        notes: dict[str, dict[str, str]] = {}
+        for v, t in notes_raw.items():
+            t = ctx.table(t, f'metrics.notes."{v}"')
+            ctx.keys(t, f'metrics.notes."{v}"', METRIC_NAMES)
+            notes[v] = {k: ctx.string(t, k, f'metrics.notes."{v}".{k}') for k in t}
         metrics = MetricsSpec(step_time=ctx.number(md, "step_time", "metrics.step_time"),
-                              variables=mvars, paper=paper)
+                              variables=mvars, paper=paper, notes=notes)
 
     return Scene(path=path, name=ctx.string(doc, "name", "name", path.stem),
                  title=ctx.string(doc, "title", "title", ""), stop_time=stop, step=step,
@@ -399,6 +407,18 @@ def with_python_pid(scene: Scene) -> Scene:
         UnitSpec(u.name, None, "JointPID", u.parameters)
         if u.fmu is not None and u.fmu.stem == "JointPID" else u for u in scene.units)
     return dataclasses.replace(scene, units=units)
+
+
+def with_parameters(scene: Scene, changes: dict[str, float | int | bool]) -> Scene:
+    """The same scene with unit parameters changed: ``{"arm.C_n": 0.6}``."""
+    units = []
+    for u in scene.units:
+        mine = {k.split(".", 1)[1]: v for k, v in changes.items() if k.split(".", 1)[0] == u.name}
+        units.append(dataclasses.replace(u, parameters={**u.parameters, **mine}))
+    unknown = {k.split(".", 1)[0] for k in changes} - {u.name for u in scene.units}
+    if unknown:
+        raise SceneError(f"{scene.path}: --set names unknown units: {', '.join(sorted(unknown))}")
+    return dataclasses.replace(scene, units=tuple(units))
 
 
 def with_step(scene: Scene, step: float, record_step: float | None = None) -> Scene:
