@@ -1,7 +1,7 @@
 """Command line: ``python -m contarm run SCENE.toml`` and ``python -m contarm run-all``.
 
 For each scene, writes into ``OUT/<scene>/``: ``<scene>.csv`` (time and the recorded variables,
-units in the header), ``<scene>.png`` (the figure), ``<scene>_metrics.json``; ``run-all`` also
+units in the header), ``<scene>.png`` (the figure), ``metrics.json``; ``run-all`` also
 writes ``OUT/summary.md`` (our numbers beside the paper's).
 """
 from __future__ import annotations
@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from .master import MasterError, print_progress, run_scene
-from .metrics import scene_metrics, summary_markdown
+from .metrics import energy_drift, scene_metrics, summary_markdown
 from .plots import plot_scene
 from .scene import (Scene, SceneError, load_scene, with_parameters, with_python_pid,
                     with_step)
@@ -59,6 +59,7 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
                               "stop_time": scene.stop_time, "algorithm": scene.algorithm,
                               "wall_time_s": result.wall_time, "steps": result.steps,
                               "halvings": result.halvings, "metrics": {}, "paper": {}}
+    record["energy"] = energy_drift(result.time, {n: result.column(n) for n in result.names})
     record["extremes"] = {n: [float(result.column(n).min()), float(result.column(n).max())]
                           for n in result.names}
     if scene.metrics is not None:
@@ -69,7 +70,7 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
         record["notes"] = scene.metrics.notes
     if sets:
         record["parameters_set"] = sets
-    (d / f"{scene.name}_metrics.json").write_text(json.dumps(record, indent=2) + "\n")
+    (d / "metrics.json").write_text(json.dumps(record, indent=2) + "\n")
     if not quiet:
         print(f"[{scene.name}] {result.steps} steps in {result.wall_time:.1f} s -> {d}",
               file=sys.stderr)

@@ -403,7 +403,7 @@ class Result:
         path.parent.mkdir(parents=True, exist_ok=True)
         head = ["time [s]"] + [f"{n} [{u}]" if u else n for n, u in zip(self.names, self.units)]
         data = np.column_stack([self.time, self.values])
-        np.savetxt(path, data, delimiter=",", header=",".join(head), comments="", fmt="%.10g")
+        np.savetxt(path, data, delimiter=",", header=",".join(head), comments="", fmt="%.15g")
         return path
 
 

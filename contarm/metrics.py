@@ -81,6 +81,27 @@ def scene_metrics(t: np.ndarray, columns: dict[str, np.ndarray], step_time: floa
     return out
 
 
+def energy_drift(t: np.ndarray, columns: dict[str, np.ndarray]) -> dict[str, float] | None:
+    """With no damping and no fluid, H = E_kin + E_pot - tau_e . l is conserved while tau_e is
+    constant (MODEL.md section 6). Over the samples after the last change of tau_e: the range
+    of H, and that range over the largest E_kin. None unless E_kin, E_pot, tau_e[1..3] and
+    l[1..3] of the arm are all recorded."""
+    names = ["arm.E_kin", "arm.E_pot"] + [f"arm.tau_e[{i}]" for i in (1, 2, 3)] + \
+        [f"arm.l[{i}]" for i in (1, 2, 3)]
+    if not all(n in columns for n in names):
+        return None
+    tau = np.column_stack([columns[f"arm.tau_e[{i}]"] for i in (1, 2, 3)])
+    l = np.column_stack([columns[f"arm.l[{i}]"] for i in (1, 2, 3)])
+    changed = np.flatnonzero(np.any(tau[1:] != tau[:-1], axis=1))
+    k0 = int(changed[-1]) + 1 if changed.size else 0
+    h = columns["arm.E_kin"] + columns["arm.E_pot"] - np.sum(tau * l, axis=1)
+    h = h[k0:]
+    ek = float(np.max(columns["arm.E_kin"][k0:]))
+    rng = float(h.max() - h.min())
+    return {"from_time": float(t[k0]), "H_range_J": rng, "E_kin_max_J": ek,
+            "relative": rng / ek if ek > 0 else float("nan")}
+
+
 # ---- the summary against the paper -------------------------------------------------------
 
 _LABELS = {"overshoot": ("overshoot", "%"), "rise_time": ("rise time 10-90 %", "s"),
@@ -118,6 +139,14 @@ def summary_markdown(results: dict[str, dict[str, Any]]) -> str:
                             else "Differs from the paper's number (no explanation recorded).")
                 lines.append(f"| {scene} | `{var}` | {label} | {ours:.4g} {unit} | {ptxt} | "
                              f"{note} |".replace("  |", " |"))
+    drift = {k: v["energy"] for k, v in results.items() if v.get("energy")}
+    if drift:
+        lines += ["", "Energy balance (no damping, no fluid): H = E_kin + E_pot - tau_e . l while "
+                  "tau_e is constant:", "", "| scene | from t [s] | range of H [J] | max E_kin [J] "
+                  "| range / max E_kin |", "|---|---|---|---|---|"]
+        for k, e in drift.items():
+            lines.append(f"| {k} | {e['from_time']:g} | {e['H_range_J']:.3g} | "
+                         f"{e['E_kin_max_J']:.3g} | {e['relative']:.2e} |")
     others = {k: v for k, v in results.items() if not v.get("metrics")}
     if others:
         lines += ["", "Scenes without a step (extremes over the run):", "",
