@@ -157,7 +157,7 @@ def kernel(name: str, exact: bool) -> str:
                                ("f2_pos_l0", "f2_rot"), ("f2_pos_ext", "f2_rot"))}
         outputs = {k: v.xreplace(fs) for k, v in outputs.items()}
     used = sorted({str(sym) for e in outputs.values() for sym in e.free_symbols})
-    lines = [f"\nvoid {name}(const arm_planar_in *restrict in, arm_planar_out *restrict out)\n{{\n"]
+    lines = [f"\nARM_VECTOR_CLONES\nvoid {name}(const arm_planar_in *restrict in, arm_planar_out *restrict out)\n{{\n"]
     lines.append("    const double L0 = in->L0, sigma = in->sigma, a = in->a;\n")
     lines.append("    const double ud0 = in->udot[0], ud1 = in->udot[1], ud2 = in->udot[2];\n")
     for r in range(6):

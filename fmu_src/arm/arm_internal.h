@@ -114,6 +114,17 @@ typedef struct {
     double dpos[9][ARM_PLANAR_MAX];   /* d pos_e / du_k at [3k + e] */
 } arm_planar_out;
 
+/*
+ * The integrand loops are compiled twice, for AVX2 and for baseline x86-64,
+ * and the loader picks one for the processor (GCC target_clones). Both keep
+ * IEEE order (no FMA contraction in C99 mode), so results are bit-identical.
+ */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(ARM_NO_CLONES)
+#define ARM_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define ARM_VECTOR_CLONES
+#endif
+
 /* Exact mode (f1 and f2 only) and msf mode (all six shape functions). */
 void arm_planar_slices_exact(const arm_planar_in *restrict in, arm_planar_out *restrict out);
 void arm_planar_slices_msf(const arm_planar_in *restrict in, arm_planar_out *restrict out);
@@ -157,6 +168,9 @@ void arm_fluid_slice_accumulate(const arm_params *p, double s, const double *J,
 /* Adds J_v(1)^T F_top of the top plate. */
 void arm_fluid_top_accumulate(const arm_params *p, const double *J,
                               const double udot[3], double tau_u[3]);
+/* The slice forces of n planar slices at once, weights w (velocity_terms.c). */
+void arm_fluid_planar_accumulate(const arm_params *p, double s, const arm_planar_out *out,
+                                 int n, const double udot[3], const double w[], double tau_u[3]);
 
 /* --- linalg.c ---------------------------------------------------------- */
 

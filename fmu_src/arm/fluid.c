@@ -19,21 +19,50 @@ static void body_velocity(const double *J, const double udot[3], double v[3])
     for (int i = 0; i < 3; i++) v[i] = J[3 * i] * udot[0] + J[3 * i + 1] * udot[1] + J[3 * i + 2] * udot[2];
 }
 
+/* Force per unit xi on a slice of body velocity v, c = -rho/2 dA/dxi. */
+static inline void slice_force(const arm_params *p, double c, const double v[3], double f[3])
+{
+    const double U = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const double vn = sqrt(v[0] * v[0] + v[1] * v[1]);
+    const double lateral = c * (p->C_n * vn + p->C_f * U), axial = c * p->C_f * U;
+    f[0] = lateral * v[0];
+    f[1] = lateral * v[1];
+    f[2] = axial * v[2];
+}
+
+static double slice_force_coefficient(const arm_params *p, double s)
+{
+    return -0.5 * p->rho_w * PI * p->r * s;  /* dA = pi r s dxi */
+}
+
 void arm_fluid_slice_accumulate(const arm_params *p, double s, const double *J,
                                 const double udot[3], double weight, double tau_u[3])
 {
-    double v[3];
+    double v[3], f[3];
     body_velocity(J, udot, v);
-    const double U = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    const double vn = sqrt(v[0] * v[0] + v[1] * v[1]);
-    const double area = PI * p->r * s;  /* dA per unit xi */
-    const double c = -0.5 * p->rho_w * area * weight;
-    const double f[3] = {
-        c * (p->C_n * vn * v[0] + p->C_f * U * v[0]),
-        c * (p->C_n * vn * v[1] + p->C_f * U * v[1]),
-        c * (p->C_f * U * v[2]),
-    };
+    slice_force(p, weight * slice_force_coefficient(p, s), v, f);
     for (int k = 0; k < 3; k++) tau_u[k] += J[k] * f[0] + J[3 + k] * f[1] + J[6 + k] * f[2];
+}
+
+ARM_VECTOR_CLONES
+void arm_fluid_planar_accumulate(const arm_params *p, double s, const arm_planar_out *out,
+                                 int n, const double udot[3], const double w[], double tau_u[3])
+{
+    const double c = slice_force_coefficient(p, s);
+    double t[3][ARM_PLANAR_MAX];
+    for (int j = 0; j < n; j++) {
+        double v[3], f[3];
+        for (int i = 0; i < 3; i++) {
+            v[i] = out->J[i][0][j] * udot[0] + out->J[i][1][j] * udot[1] + out->J[i][2][j] * udot[2];
+        }
+        slice_force(p, w[j] * c, v, f);
+        for (int k = 0; k < 3; k++) {
+            t[k][j] = out->J[0][k][j] * f[0] + out->J[1][k][j] * f[1] + out->J[2][k][j] * f[2];
+        }
+    }
+    for (int k = 0; k < 3; k++) {
+        for (int j = 0; j < n; j++) tau_u[k] += t[k][j];
+    }
 }
 
 void arm_fluid_top_accumulate(const arm_params *p, const double *J,

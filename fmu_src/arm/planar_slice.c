@@ -10,6 +10,7 @@
  */
 #include "arm_internal.h"
 
+ARM_VECTOR_CLONES
 void arm_planar_slices_exact(const arm_planar_in *restrict in, arm_planar_out *restrict out)
 {
     const double L0 = in->L0, sigma = in->sigma, a = in->a;
@@ -185,6 +186,7 @@ void arm_planar_slices_exact(const arm_planar_in *restrict in, arm_planar_out *r
     }
 }
 
+ARM_VECTOR_CLONES
 void arm_planar_slices_msf(const arm_planar_in *restrict in, arm_planar_out *restrict out)
 {
     const double L0 = in->L0, sigma = in->sigma, a = in->a;

@@ -103,7 +103,15 @@ void arm_shape_functions_eval(const arm_model *model, double y, double f[ARM_SF_
         exact_eval(model, y, f[ARM_SF_F1_ROT], f[ARM_SF_F2_ROT]);
         return;
     }
-    for (int k = 0; k < ARM_SF_COUNT; k++) {
+    /* the same family and monomial degree give the same truncation: the
+       extension parts equal the rotation's series (see monomial_degree) */
+    static const int distinct[4] = {ARM_SF_F1_ROT, ARM_SF_F2_ROT, ARM_SF_F1_POS_L0, ARM_SF_F2_POS_L0};
+    for (int i = 0; i < 4; i++) {
+        const int k = distinct[i];
         polynomial_eval(model->coef[k], model->n_coef[k], y, f[k]);
+    }
+    for (int i = 0; i < 3; i++) {
+        f[ARM_SF_F1_POS_EXT][i] = f[ARM_SF_F1_ROT][i];
+        f[ARM_SF_F2_POS_EXT][i] = f[ARM_SF_F2_ROT][i];
     }
 }

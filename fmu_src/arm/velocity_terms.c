@@ -86,19 +86,14 @@ void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
             Ig -= w * g[e] * out.pos[e][j];
             for (int k = 0; k < 3; k++) dIg[k] -= w * g[e] * out.dpos[3 * k + e][j];
         }
-        if (fluid) {
-            double J[6][3];
-            for (int r = 0; r < 6; r++) {
-                for (int k = 0; k < 3; k++) J[r][k] = out.J[r][k][j];
-            }
-            arm_fluid_slice_accumulate(p, s, &J[0][0], in.udot, w, tau);
-            if (j == nq - 1) {  /* and the top plate at the tip node */
-                for (int r = 0; r < 6; r++) {
-                    for (int k = 0; k < 3; k++) J[r][k] = out.J[r][k][nq];
-                }
-                arm_fluid_top_accumulate(p, &J[0][0], in.udot, tau);
-            }
+    }
+    if (fluid) {
+        arm_fluid_planar_accumulate(p, s, &out, nq, in.udot, model->w, tau);
+        double J_tip[6][3];  /* the top plate, at the extra node nq = the tip */
+        for (int r = 0; r < 6; r++) {
+            for (int k = 0; k < 3; k++) J_tip[r][k] = out.J[r][k][nq];
         }
+        arm_fluid_top_accumulate(p, &J_tip[0][0], in.udot, tau);
     }
 
     /* turn back: M_u = T M T^T */
