@@ -33,7 +33,8 @@ set_target_properties(arm_core_ctest PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRE
 target_compile_options(arm_core_ctest PRIVATE ${ARM_CORE_WARNINGS}
     -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 target_link_options(arm_core_ctest PRIVATE -fsanitize=address,undefined)
-target_link_libraries(arm_core_ctest PRIVATE m)
+find_package(Threads REQUIRED)
+target_link_libraries(arm_core_ctest PRIVATE m Threads::Threads)
 
 # ns per qddot evaluation; run through `python -m contarm.bench_core`.
 add_executable(arm_core_bench ${CMAKE_SOURCE_DIR}/bench/bench_core.c)

@@ -5,6 +5,7 @@
  * no writes outside the caller's buffers). Exit status 0 means all passed.
  */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -102,8 +103,58 @@ static void check_states(const arm_params *p, unsigned long long seed)
     }
 }
 
+/* Several threads share one const model: their results equal a serial run's, bit for bit. */
+enum { THREADS = 4, THREAD_STATES = 300 };
+
+typedef struct {
+    const arm_model *model;
+    double qddot[THREAD_STATES][3];
+} thread_job;
+
+static void state_number(int n, double q[3], double qdot[3])
+{
+    for (int i = 0; i < 3; i++) {
+        q[i] = 0.044 * sin(1.0 + n * 0.37 + i * 1.3) * sin(1.0 + n * 0.37 + i * 1.3);
+        qdot[i] = cos(n * 0.11 + i);
+    }
+}
+
+static void *thread_run(void *arg)
+{
+    thread_job *job = arg;
+    const double tau[3] = {25.0, 0.0, 10.0};
+    for (int n = 0; n < THREAD_STATES; n++) {
+        double q[3], qdot[3];
+        state_number(n, q, qdot);
+        arm_qddot(job->model, q, qdot, tau, job->qddot[n]);
+    }
+    return NULL;
+}
+
+static void check_threads(void)
+{
+    arm_params p;
+    arm_params_default(&p);
+    p.in_water = 1;
+    arm_model model;
+    arm_model_init(&model, &p, NULL, 0);
+    static thread_job serial, jobs[THREADS];
+    serial.model = &model;
+    thread_run(&serial);
+    pthread_t threads[THREADS];
+    for (int t = 0; t < THREADS; t++) {
+        jobs[t].model = &model;
+        CHECK(pthread_create(&threads[t], NULL, thread_run, &jobs[t]) == 0, "pthread_create");
+    }
+    for (int t = 0; t < THREADS; t++) {
+        pthread_join(threads[t], NULL);
+        CHECK(memcmp(jobs[t].qddot, serial.qddot, sizeof serial.qddot) == 0, "thread %d differs", t);
+    }
+}
+
 int main(void)
 {
+    check_threads();
     check_validation();
     arm_params p;
     arm_params_default(&p);
