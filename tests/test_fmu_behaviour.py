@@ -59,6 +59,8 @@ def test_water_scene_matches_numpy_twin(arm):
     fmu = water_scene(arm, names=STATE)
     Y = _twin_water(fmu[:, 0])
     err = np.abs(fmu[:, 1:4] - Y[:, :3]).max()
+    print(f"Fig. 5 water scene, FMU (CVODE BDF, rtol 1e-10) vs numpy twin (Radau, rtol 1e-10): "
+          f"max |l_fmu - l_twin| = {err:.2e} m")
     assert err < 1e-7, f"max |l_fmu - l_twin| = {err:.3e} m"
     assert np.abs(fmu[:, 4:7] - Y[:, 3:]).max() < 1e-5
     assert fmu[-1, 1] > 0.02  # the step really moved the arm
