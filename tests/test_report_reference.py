@@ -1,0 +1,65 @@
+"""Reference solutions (issue 5, item 1), on shortened horizons so that the test stays fast.
+
+The full references (1 s, rtol 1e-12) are `python -m contarm.reference`."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from contarm import reference as R
+from contarm.fmudrive import ARM_FMU, PID_FMU
+
+pytestmark = pytest.mark.skipif(not (ARM_FMU.exists() and PID_FMU.exists()),
+                                reason="FMUs not built")
+
+
+def test_fig5_fmu_vs_twin_short():
+    """FMU (CVODE) against the numpy twin (Radau) through the input jump, 0.26 s."""
+    from contarm import twin
+
+    f = R.fig5_fmu(rtol=1e-10, atol=1e-14)
+    grid = R.GRID[R.GRID <= 0.26 + 1e-12]
+    t, Y, _ = twin.simulate_piecewise(R.WATER, grid, np.zeros(6), [R.T_STEP],
+                                      [[0, 0, 0], list(R.TAU_STEP)], rtol=1e-10, atol=1e-14)
+    n = len(grid)
+    assert np.allclose(f["t"][:n], t)
+    assert np.abs(f["l"][:n] - Y[:, :3]).max() < 1e-8
+
+
+def test_fig7_cosim_equals_monolithic_sampled():
+    """The co-simulation and the one-program sampled loop are the same discrete system."""
+    stop = 0.21
+    a = R.fig7_cosim(step=1e-5, rtol=1e-12, stop=stop)
+    b = R.fig7_sampled(h=1e-5, stop=stop)
+    assert np.allclose(a["t"], b["t"])
+    assert np.abs(a["l"] - b["l"]).max() < 1e-9
+    # the step happened: l1 moved
+    assert b["l"][-1, 0] > 1e-3
+
+
+def test_continuous_limit_is_the_sampled_limit():
+    """The sampled loop approaches the continuous-time loop, at first order in h."""
+    stop = 0.3       # past the saturated phase (u1 = 50 N is the same in both)
+    c = R.fig7_continuous(stop=stop)
+    e = []
+    for h in (4e-5, 2e-5):
+        s = R.fig7_sampled(h=h, stop=stop, rtol=1e-10)
+        e.append(np.abs(s["l"] - c["l"]).max())
+    assert e[1] < e[0]
+    assert 1.7 < e[0] / e[1] < 2.3
+
+
+def test_sampled_pid_matches_python_pid():
+    """The vectorised law here equals contarm.pid (the FMU's law) on a random sequence."""
+    from contarm.pid import JointPID, PIDParams
+
+    rng = np.random.default_rng(3)
+    for T_f, dom in ((0.0, False), (1e-3, True)):
+        a = R.SampledPID(**{**R.PID_DEFAULT, "T_f": T_f, "derivative_on_measurement": dom})
+        b = JointPID(PIDParams(T_f=T_f, derivative_on_measurement=dom))
+        for _ in range(50):
+            r, y, h = rng.normal(size=3) * 1e-3, rng.normal(size=3) * 1e-3, rng.uniform(1e-5, 1e-3)
+            b.set_inputs(list(r), list(y))
+            assert np.allclose(a.output(r, y), b.outputs(), rtol=0, atol=1e-12)
+            a.step(r, y, h)
+            b.do_step(h)
