@@ -75,8 +75,7 @@ typedef struct {
 
 void arm_inertia_clear(arm_inertia_integrals *acc);
 void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj,
-                            double weight, int with_derivatives,
-                            arm_inertia_integrals *acc);
+                            double weight, arm_inertia_integrals *acc);
 /* M_u and dM_u/du_j from the integrals and the q-dependent mass coefficients. */
 void arm_inertia_mass_matrix_u(const arm_model *model, const double u[3],
                                const arm_inertia_integrals *acc,

@@ -46,7 +46,7 @@ typedef struct {
 } backbone_integrals;
 
 static void integrate_backbone(const arm_model *model, const double u[3], const double udot[3],
-                               int with_derivatives, int with_fluid, backbone_integrals *bi)
+                               int with_fluid, backbone_integrals *bi)
 {
     memset(bi, 0, sizeof *bi);
     const double s = model->p.L0 + u[0];
@@ -55,7 +55,7 @@ static void integrate_backbone(const arm_model *model, const double u[3], const 
     for (int n = 0; n < model->n_quad; n++) {
         arm_pose_jet_at(model, u, model->xi[n], &pose);
         arm_body_jacobian_of(&pose, &bj);
-        arm_inertia_accumulate(model, &bj, model->w[n], with_derivatives, &bi->inertia);
+        arm_inertia_accumulate(model, &bj, model->w[n], &bi->inertia);
         double pos[3], dpos[3][3];
         for (int e = 0; e < 3; e++) {
             pos[e] = pose.p[e].v;
@@ -94,7 +94,7 @@ static void eval_u_space_terms(const arm_model *model, const double q[ARM_NQ],
 {
     arm_u_of_q(model, q, t->u);
     arm_u_of_q(model, qdot, t->udot);
-    integrate_backbone(model, t->u, t->udot, 1, model->p.in_water, &t->bi);
+    integrate_backbone(model, t->u, t->udot, model->p.in_water, &t->bi);
     arm_inertia_mass_matrix_u(model, t->u, &t->bi.inertia, t->M_u, t->dM_u);
     arm_coriolis_matrix(t->dM_u, t->udot, t->C_u);
     potential_force_u(&model->p, t->u, t->bi.Ig, t->bi.dIg, t->G_u);
@@ -169,19 +169,16 @@ arm_energy arm_energy_of(const arm_model *model, const double q[ARM_NQ], const d
     double u[3], udot[3];
     arm_u_of_q(model, q, u);
     arm_u_of_q(model, qdot, udot);
-    backbone_integrals bi;
-    integrate_backbone(model, u, udot, 0, 0, &bi);
-    double M_u[3][3], M[3][3];
-    arm_inertia_mass_matrix_u(model, u, &bi.inertia, M_u, NULL);
-    arm_mat3_congruence_symmetric(&model->A[0][0], &M_u[0][0], &M[0][0]);
+    arm_velocity_integrals vi;
+    arm_velocity_integrals_eval(model, u, udot, &vi);
 
     arm_energy e;
-    e.E_kin = 0.0;
+    e.E_kin = 0.0;  /* K = udot^T M_u udot / 2, the same in u as in q */
     for (int i = 0; i < 3; i++) {
-        for (int j = 0; j < 3; j++) e.E_kin += 0.5 * qdot[i] * M[i][j] * qdot[j];
+        for (int j = 0; j < 3; j++) e.E_kin += 0.5 * udot[i] * vi.M_u[i][j] * udot[j];
     }
     double grad[3];
-    e.P_gb = arm_effective_mass(p, p->L0 + u[0]) * bi.Ig;
+    e.P_gb = arm_effective_mass(p, p->L0 + u[0]) * vi.Ig;
     e.P_b = arm_bending_potential(p, u, grad);
     e.P_e = 0.0;
     for (int i = 0; i < 3; i++) e.P_e += arm_elastic_potential(p, q[i]);

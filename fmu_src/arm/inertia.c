@@ -46,7 +46,7 @@ void arm_inertia_clear(arm_inertia_integrals *acc)
 }
 
 void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj,
-                            double weight, int with_derivatives, arm_inertia_integrals *acc)
+                            double weight, arm_inertia_integrals *acc)
 {
     const double r2 = model->p.r * model->p.r;
     const double disc[6] = {1.0, 1.0, 1.0, 0.25 * r2, 0.25 * r2, 0.5 * r2};
@@ -62,7 +62,6 @@ void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj,
             }
         }
     }
-    if (!with_derivatives) return;
     for (int j = 0; j < 3; j++) {
         const double (*dJ)[3] = bj->dJ[j];
         for (int i = 0; i < 3; i++) {
