@@ -477,3 +477,19 @@ def test_overstep_never_passes_the_stop_time(arm):
     arm.fmu.doStep(t, 0.0005)
     fails(ERROR, arm.fmu.doStep, t + 0.0005, 1e-3)
     assert "passes the stop time" in arm.log.text()
+
+
+def test_paper_limit_law_chatters_into_a_discard_not_a_crash():
+    """limit_law 1 (eq. 12-13 read literally): the force jumps from 31 N to 44 kN at l_max,
+    so a 45 N push makes l[1] chatter at the limit; CVODE runs out of steps and the FMU
+    reports fmi2Discard with a finite state instead of hanging or crashing."""
+    a = Arm().init(limit_law=1)
+    a.set(tau_e_1=45.0)
+    with pytest.raises(FMICallException) as e:
+        for _ in range(300):
+            a.step(1e-3)
+    assert e.value.status == DISCARD
+    assert "mxstep" in a.log.text()
+    assert all(math.isfinite(x) for x in a.reals(STATE))
+    assert a.get("l[1]") == pytest.approx(0.044, abs=1e-4)
+    a.free()
