@@ -41,12 +41,13 @@ PY
 if externally_managed; then
     # a system Python that pip may not touch: use a venv in build/venv
     if [[ ! -x "$ROOT/build/venv/bin/python" ]]; then
-        if ! "$PYTHON" -m venv --help >/dev/null 2>&1 || ! "$PYTHON" -c "import ensurepip" 2>/dev/null; then
+        log "creating the venv build/venv"
+        if ! "$PYTHON" -m venv "$ROOT/build/venv" >/dev/null 2>&1; then
+            rm -rf "$ROOT/build/venv"
             log "apt-get install python3-venv"
             apt-get update -qq && apt-get install -y -qq --no-install-recommends python3-venv >&2
+            "$PYTHON" -m venv "$ROOT/build/venv"
         fi
-        log "creating the venv build/venv"
-        "$PYTHON" -m venv "$ROOT/build/venv"
     fi
     PYTHON="$ROOT/build/venv/bin/python"
     export PYTHON
