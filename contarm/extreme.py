@@ -50,7 +50,7 @@ class Case:
     conservative: bool = False
     expect: str = ""               # "phi0", "phi_gt_pi", "drift<1e-8", "error_ok"
     fast: bool = False
-    timeout: float = 120.0
+    timeout: float = 60.0
     seeds: int = 0                 # > 0: random piecewise-constant inputs, this many seeds
 
     def bounds(self) -> tuple[float, float]:
@@ -74,16 +74,19 @@ def cases() -> list[Case]:
     c: list[Case] = []
     add = c.append
     add(Case("paper_law_50N", "paper elastic law (limit_law=1), 50 N step into l_max, water",
-             {**WATER, "limit_law": 1}, **_step_at(0.2, (50, 0, 0)), fast=True))
+             {**WATER, "limit_law": 1}, **_step_at(0.2, (50, 0, 0)), fast=True, timeout=20.0))
     add(Case("paper_law_500N", "paper elastic law, 500 N step into l_max, water",
              {**WATER, "limit_law": 1}, **_step_at(0.2, (500, 0, 0))))
     add(Case("paper_law_50N_noevents", "paper law, 50 N, limit_events off, water",
              {**WATER, "limit_law": 1, "limit_events": False}, **_step_at(0.2, (50, 0, 0))))
     add(Case("k2_1e8", "continuous law with k2 = 1e8 N/m, 50 N step into l_max, water",
              {**WATER, "k2": 1e8}, **_step_at(0.2, (50, 0, 0)), fast=True))
-    add(Case("k2_1e8_rk4", "k2 = 1e8 with fixed-step RK4 (10 substeps of 0.1 ms): unstable",
+    add(Case("k2_1e8_rk4", "k2 = 1e8 with fixed-step RK4, 10 substeps of 0.1 ms, 50 N on l1",
              {**WATER, "k2": 1e8, "solver": 2, "rk4_substeps": 10},
              **_step_at(0.2, (50, 0, 0)), fast=True))
+    add(Case("k2_1e8_rk4_unstable", "k2 = 1e8, RK4 with 2 substeps of 0.5 ms, (50, 50, 50) N: "
+             "beyond RK4's stability limit", {**WATER, "k2": 1e8, "solver": 2,
+             "rk4_substeps": 2}, **_step_at(0.2, (50, 50, 50)), fast=True))
     add(Case("lmin_negative", "l_min = -0.02 m (contracting actuators), -30 N pulls l1 "
              "into it, water", {**WATER, "l_min": -0.02}, **_step_at(0.2, (-30, 0, 0)),
              fast=True))
@@ -193,10 +196,11 @@ def _judge_run(case: Case, params: dict[str, Any], sw: Sequence[float],
     if not finite:
         ok = False
         why.append("non-finite output with fmi2OK")
-    elif Y.size and run.status <= 1:
-        if out["l_min"] < lo or out["l_max"] > hi:
-            ok = False
-            why.append(f"l outside [{lo:.4g}, {hi:.4g}] m")
+    elif Y.size and (out["l_min"] < lo or out["l_max"] > hi):
+        # every recorded row was returned with fmi2OK (a failed step is not recorded)
+        ok = False
+        why.append(f"l outside [{lo:.4g}, {hi:.4g}] m with fmi2OK"
+                   + (" before the failure" if run.status > 1 else ""))
     if case.conservative and finite and Y.size:
         tau = np.array(taus[0])
         H = Y[:, 7] + Y[:, 8] - Y[:, 0:3] @ tau

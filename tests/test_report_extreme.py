@@ -1,0 +1,63 @@
+"""The fast subset of the stiff and extreme suite (issue 5, item 4); each case runs in its own
+process through the ContinuumArm FMU. The full suite: `python -m contarm.extreme`."""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from contarm import extreme
+from contarm.fmudrive import ARM_FMU
+
+pytestmark = pytest.mark.skipif(not ARM_FMU.exists(), reason="arm FMU not built")
+
+FAST = [c for c in extreme.cases() if c.fast]
+# Known failure, reported to the FMU owner: with the paper's discontinuous elastic law and
+# limit_events on, fmi2DoStep does not return once l1 reaches l_max (events chatter without
+# a bound), so the case hits its timeout instead of giving fmi2Discard.
+KNOWN = {"paper_law_50N": "FMU hangs at l_max with limit_law=1 and limit_events (reported)"}
+
+
+def test_fast_subset_is_fast_and_covers_the_issue_list():
+    names = {c.name for c in FAST}
+    for needed in ("k2_1e8", "lmin_negative", "no_damping_1s", "pure_elongation_lmax",
+                   "near_straight", "beyond_pi_5kN", "water_x10", "step_1e4N", "comm_step_1s",
+                   "comm_step_1e-7s_short", "random_5", "paper_law_50N"):
+        assert needed in names
+    assert sum(min(c.timeout, 20.0) for c in FAST) < 400
+
+
+@pytest.mark.parametrize("case", FAST, ids=[c.name for c in FAST])
+def test_case(case):
+    if case.name in KNOWN:
+        pytest.xfail(KNOWN[case.name])
+    r = extreme.run_in_subprocess(case)
+    assert r["ok"], r["why"]
+    assert r["status"] in (0, 1, 2, 3)
+    if r["status"] <= 1:
+        assert math.isfinite(r["l_max"]) and math.isfinite(r["l_min"])
+    if case.expect.startswith("drift<"):
+        assert r["drift_ok"], r["why"]
+
+
+def test_a_crash_is_a_fail(monkeypatch):
+    """The harness turns a dying child into FAIL (not an exception)."""
+    import subprocess
+    import sys
+
+    def fake_run(*a, **k):
+        return subprocess.CompletedProcess(a[0], -11, "", "Segmentation fault")
+    monkeypatch.setattr(subprocess, "run", fake_run)
+    r = extreme.run_in_subprocess(FAST[0])
+    assert not r["ok"] and "crash" in r["why"][0]
+    assert sys.executable
+
+
+def test_hang_is_a_fail(monkeypatch):
+    import subprocess
+
+    def fake_run(*a, **k):
+        raise subprocess.TimeoutExpired(a[0], k.get("timeout", 0))
+    monkeypatch.setattr(subprocess, "run", fake_run)
+    r = extreme.run_in_subprocess(FAST[0])
+    assert not r["ok"] and r["status"] == -1 and "hang" in r["why"][0]
