@@ -37,7 +37,10 @@ def fails(status: int, fn, *args):
 
 def _twin_water(t: np.ndarray) -> np.ndarray:
     """The numpy twin on the Fig. 5 water scene, scipy Radau at rtol 1e-10 (cached)."""
-    cache = ROOT / "build" / "test_cache" / "twin_water_radau_1e-10.npy"
+    import hashlib
+    key = hashlib.sha1(b"".join((ROOT / "contarm" / f).read_bytes()
+                                for f in ("twin.py", "params.py"))).hexdigest()[:12]
+    cache = ROOT / "build" / "test_cache" / f"twin_water_radau_1e-10_{key}.npy"
     if cache.exists():
         Y = np.load(cache)
         if Y.shape == (len(t), 6):
