@@ -156,6 +156,33 @@ def step_sweep(scene: Scene, steps: list[float], stop: float | None = None,
     return "\n".join(lines) + "\n"
 
 
+def ssp_check(scene: Scene, out: Path, quiet: bool = False) -> str:
+    """Writes the scene as out/<scene>/<scene>.ssp, runs it with fmpy's SSP simulator and
+    compares with the master under the same schedule (delayed Jacobi) and under its own."""
+    import dataclasses
+
+    import numpy as np
+
+    from .ssp import run_ssp, write_ssp
+
+    path = write_ssp(scene, out / scene.name / f"{scene.name}.ssp")
+    if not quiet:
+        print(f"  {path}: running with fmpy's SSP simulator ...", file=sys.stderr, flush=True)
+    ssp = run_ssp(scene, path)
+    same = run_scene(dataclasses.replace(scene, algorithm="delayed-jacobi", rollback=False,
+                                         record_every=1))
+    own = run_scene(dataclasses.replace(scene, record_every=1))
+    lines = [f"SSP `{path.name}` ({len(ssp['time'])} steps of {scene.step:g} s) against the "
+             "master:", "", "| variable | max diff, master delayed-jacobi | "
+             f"max diff, master {scene.algorithm} |", "|---|---|---|"]
+    for v in scene.record:
+        if v in ssp and v not in scene.inputs and v not in scene.connections:  # outputs only
+            a = ssp[v]
+            lines.append(f"| `{v}` | {np.abs(a - same.column(v)[1:]).max():.3g} | "
+                         f"{np.abs(a - own.column(v)[1:]).max():.3g} |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m contarm",
                                  description="Run the paper's scenes: FMUs coupled by an fmpy "
@@ -184,12 +211,25 @@ def main(argv: list[str] | None = None) -> int:
                     "every step must divide it")
     st.add_argument("--python-pid", action="store_true")
     st.add_argument("--out", type=Path, default=ROOT / "out")
+    sp = sub.add_parser("ssp", help="write a closed-loop scene as an SSP package, run it with "
+                        "fmpy's SSP simulator and compare with the master")
+    sp.add_argument("scene", type=Path)
+    sp.add_argument("--stop", type=float, default=None, help="stop time (default: the scene's)")
+    sp.add_argument("--out", type=Path, default=ROOT / "out")
     args = ap.parse_args(argv)
     try:
         if args.cmd == "run":
             run_one(args.scene, args.out, args.quiet, args.python_pid, parse_sets(args.set))
         elif args.cmd == "run-all":
             run_all(args.scenarios, args.out, args.quiet, args.python_pid)
+        elif args.cmd == "ssp":
+            import dataclasses
+            scene = load_scene(args.scene)
+            if args.stop is not None:
+                scene = dataclasses.replace(scene, stop_time=args.stop)
+            table = ssp_check(scene, args.out)
+            (args.out / scene.name / "ssp.md").write_text(table)
+            print(table)
         else:
             scene = load_scene(args.scene)
             if args.python_pid:

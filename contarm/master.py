@@ -14,6 +14,10 @@ The schedule, at each communication point t_k (step h, units in scene order):
    the other in scene order; before a unit steps, its inputs fed by *non-feedthrough* outputs of
    units that have already stepped are refreshed to their t_{k+1} values (a feedthrough output
    is not defined at t_{k+1} until its own inputs are, so it keeps its t_k value).
+   Delayed Jacobi (the schedule of fmpy's SSP simulator, for comparisons): every unit steps
+   with the inputs gathered after the previous step (the outputs at t_k, read after that step,
+   and the signals at t_{k-1}); all inputs are 0 in the first step; time advances by addition,
+   t_{k+1} = t_k + h, as there.
 5. If a unit returns fmi2Discard, every unit is restored to t_k and the step is done as two
    halves (recursively, at most ``MAX_HALVINGS`` times); the record grid is unchanged.
 
@@ -445,6 +449,7 @@ class _Runner:
         self.prev_h = 0.0
         self.halvings = 0
         self.steps = 0
+        self.delayed: list[list[float]] = [[0.0] * len(v) for v in plan.input_vrs]
 
     def _inputs_of(self, i: int, t: float) -> list[float]:
         p = self.p
@@ -459,6 +464,8 @@ class _Runner:
 
     def resolve(self, t: float) -> None:
         p = self.p
+        if self.scene.algorithm == "delayed-jacobi":
+            return
         for i in p.resolve_order:
             if p.input_vrs[i]:
                 vals = self._inputs_of(i, t)
@@ -490,7 +497,13 @@ class _Runner:
                 if u.can_get_set_state:
                     u.save_state()
         try:
-            if scene.algorithm == "jacobi":
+            if scene.algorithm == "delayed-jacobi":
+                for i, u in enumerate(p.units):
+                    if p.input_vrs[i]:
+                        u.set_real(p.input_vrs[i], self.delayed[i])
+                    u.do_step(t, h)
+                self.delayed = [self._inputs_of(i, t) for i in range(len(p.units))]
+            elif scene.algorithm == "jacobi":
                 for u in p.units:
                     u.do_step(t, h)
             else:
@@ -557,15 +570,19 @@ def run_scene(scene: Scene, progress: Callable[[float], None] | None = None,
         wall0 = _time.perf_counter()
         every = scene.record_every
         tick = max(1, n // 20)
+        t = scene.start_time
         for k in range(n):
-            t = scene.start_time + k * scene.step
+            # fmpy's SSP simulator advances time by addition; elsewhere t_k = t_0 + k*step
+            if scene.algorithm != "delayed-jacobi":
+                t = scene.start_time + k * scene.step
             runner.resolve(t)
             if k % every == 0:
                 record(t)
             runner.macro_step(t, scene.step)
             if progress is not None and (k + 1) % tick == 0:
                 progress((k + 1) / n)
-        t_end = scene.start_time + n * scene.step
+            t = t + scene.step
+        t_end = t if scene.algorithm == "delayed-jacobi" else scene.start_time + n * scene.step
         runner.resolve(t_end)
         record(t_end)
         values = np.array(rec_v, dtype=float)

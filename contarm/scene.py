@@ -8,7 +8,7 @@ recorded variables, the plots and the metrics. Layout (see ``scenarios/*.toml``)
     title = "..."
     stop_time = 1.0            # [s]
     step = 1e-5                # [s] communication step
-    algorithm = "gauss-seidel" # or "jacobi"
+    algorithm = "gauss-seidel" # or "jacobi", or "delayed-jacobi" (fmpy's SSP schedule)
     extrapolate_inputs = false # first-order input extrapolation where a slave can interpolate
     rollback = true            # on fmi2Discard: restore the states and halve the step
     record_every = 1           # record every n-th communication point
@@ -51,7 +51,7 @@ from typing import Any
 from . import signals as sig
 from .pid import PIDParams
 
-ALGORITHMS = ("gauss-seidel", "jacobi")
+ALGORITHMS = ("gauss-seidel", "jacobi", "delayed-jacobi")
 PYTHON_UNITS = ("JointPID",)
 METRIC_NAMES = ("overshoot", "rise_time", "settling_time", "final", "initial", "peak")
 

@@ -1,0 +1,64 @@
+"""The Fig. 7 closed loop as an SSP package: it runs with fmpy's SSP simulator and equals the
+master under the same (delayed Jacobi) schedule."""
+from __future__ import annotations
+
+import dataclasses
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from contarm.master import run_scene
+from contarm.scene import load_scene, with_step
+from contarm.ssp import run_ssp, write_ssp
+
+ROOT = Path(__file__).resolve().parents[1]
+HAVE = (ROOT / "build" / "ContinuumArm.fmu").is_file() and \
+    (ROOT / "build" / "JointPID.fmu").is_file()
+pytestmark = pytest.mark.skipif(not HAVE, reason="build the FMUs first: bash scripts/build.sh")
+
+SSD = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
+
+
+@pytest.fixture(scope="module")
+def scene_and_ssp(tmp_path_factory: pytest.TempPathFactory):
+    sc = load_scene(ROOT / "scenarios" / "fig7.toml")
+    sc = dataclasses.replace(with_step(sc, 2e-5, 2e-5), stop_time=0.24)
+    return sc, write_ssp(sc, tmp_path_factory.mktemp("ssp") / "fig7.ssp")
+
+
+def test_package_connects_every_input(scene_and_ssp) -> None:
+    sc, path = scene_and_ssp
+    with zipfile.ZipFile(path) as z:
+        names = set(z.namelist())
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    assert names == {"SystemStructure.ssd", "resources/ContinuumArm.fmu",
+                     "resources/JointPID.fmu"}
+    system = root.find(f"{SSD}System")
+    ends = {(c.get("endElement"), c.get("endConnector"))
+            for c in system.find(f"{SSD}Connections")}
+    inputs = {(comp.get("name"), c.get("name"))
+              for comp in system.find(f"{SSD}Elements")
+              for c in comp.find(f"{SSD}Connectors") if c.get("kind") == "input"}
+    assert inputs == {("pid", f"{v}[{i}]") for v in "ry" for i in (1, 2, 3)} | \
+        {("arm", f"tau_e[{i}]") for i in (1, 2, 3)}
+    assert inputs <= ends
+
+
+def test_fmpy_ssp_equals_the_master_under_its_schedule(scene_and_ssp) -> None:
+    sc, path = scene_and_ssp
+    ssp = run_ssp(sc, path)
+    assert len(ssp["time"]) == 12000
+    same = run_scene(dataclasses.replace(sc, algorithm="delayed-jacobi", rollback=False))
+    for v in ("arm.l[1]", "arm.l[2]", "arm.phi", "pid.u[1]"):
+        assert np.array_equal(ssp[v], same.column(v)[1:]), v
+    # the parameters reached the FMUs: in water, with the PID's clamp
+    assert ssp["pid.u[1]"].max() == 50.0
+    assert 0.025 < ssp["arm.l[1]"][-1] < 0.032
+    # fmpy's schedule reads the PID after its step (no derivative term, one step late):
+    # a different loop from the master's own schedule, by about a millimetre here
+    own = run_scene(sc)
+    d = np.abs(ssp["arm.l[1]"] - own.column("arm.l[1]")[1:]).max()
+    assert 1e-5 < d < 5e-3
