@@ -22,7 +22,8 @@ The schedule, at each communication point t_k (step h, units in scene order):
    halves (recursively, at most ``MAX_HALVINGS`` times); the record grid is unchanged.
 
 Recorded variables are read at the record points only; between them the master reads only the
-outputs that feed connections.
+outputs that feed connections. An input whose value has not changed since it was last set is
+not set again (a slave may restart its integrator on every fmi2SetReal of an input).
 """
 from __future__ import annotations
 
@@ -469,7 +470,8 @@ class _Runner:
         for i in p.resolve_order:
             if p.input_vrs[i]:
                 vals = self._inputs_of(i, t)
-                p.units[i].set_real(p.input_vrs[i], vals)
+                if vals != self.last_inputs[i]:      # an unchanged input is not set again
+                    p.units[i].set_real(p.input_vrs[i], vals)
                 self.last_inputs[i] = vals
 
     def extrapolate(self, t: float) -> None:
@@ -522,6 +524,7 @@ class _Runner:
                                   f"halvings={depth})") from None
             for u in p.units:
                 u.restore_state()
+            self.last_inputs = [None] * len(p.units)   # set every input again after a restore
             self.halvings += 1
             self.macro_step(t, h / 2, depth + 1)
             self.macro_step(t + h / 2, h / 2, depth + 1)

@@ -1,0 +1,42 @@
+"""The Fig. 5 water scene in a second, independent master (libcosim through libcosimpy)
+matches the fmpy master to 1e-9."""
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from contarm.master import MasterError, run_scene
+from contarm.scene import load_scene, with_parameters
+
+pytest.importorskip("libcosimpy", reason="pip install libcosimpy (see scripts/setup.sh)")
+from contarm.cosim import run_libcosim  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+pytestmark = pytest.mark.skipif(not (ROOT / "build" / "ContinuumArm.fmu").is_file(),
+                                reason="build the FMUs first: bash scripts/build.sh")
+
+
+def test_fig5_water_in_libcosim_matches_fmpy() -> None:
+    # tight tolerances so that the comparison measures the masters, not CVODE's step choice
+    # (both call the same FMU; at rtol 1e-6 the two step sequences differ by ~2e-8 m);
+    # rollback off: the fmpy master would otherwise call fmi2GetFMUstate before every step
+    sc = with_parameters(load_scene(ROOT / "scenarios" / "fig5_water.toml"),
+                         {"arm.rtol": 1e-12, "arm.atol": 1e-14})
+    cos = run_libcosim(sc)
+    ref = run_scene(dataclasses.replace(sc, rollback=False))
+    assert len(cos["time"]) == 1000
+    np.testing.assert_allclose(cos["time"], ref.time[1:], rtol=0, atol=1e-12)
+    for v in ("arm.l[1]", "arm.l[2]", "arm.l[3]"):
+        assert np.abs(cos[v] - ref.column(v)[1:]).max() <= 1e-9, v
+    assert np.abs(cos["arm.phi"] - ref.column("arm.phi")[1:]).max() <= 1e-9
+    # and the run is the real step response: l1 rises to about 0.03 m after 0.2 s
+    assert abs(cos["arm.l[1]"][198]) < 1e-4 and 0.028 < cos["arm.l[1]"][-1] < 0.033
+
+
+def test_libcosim_rejects_signals_it_cannot_apply() -> None:
+    sc = load_scene(ROOT / "scenarios" / "fig9.toml")      # a ramp reference
+    with pytest.raises(MasterError, match="only piecewise-constant signals"):
+        run_libcosim(sc)
