@@ -303,6 +303,9 @@ def test_debug_logging_categories(arm):
     arm.fmu.setDebugLogging(False, ["logCalls"])
     arm.step(1e-3)
     assert len(arm.log.records) == n
+    arm.fmu.setDebugLogging(True, ["logSolver"])
+    arm.fmu.terminate()
+    assert "statistics at t = 0.002: " in arm.log.text()
     fails(ERROR, arm.fmu.setDebugLogging, True, ["noSuchCategory"])
     assert "unknown log category 'noSuchCategory'" in arm.log.text()
 

@@ -193,6 +193,11 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
 
 fmi2Status fmi2Terminate(fmi2Component c) {
     FMU_BEGIN(c, "fmi2Terminate", FMU_MASK_TERMINATE);
+    arm_integ_stats st = arm_integ_get_stats(&((arm_instance *)c)->integ);
+    fmu_log(FMU_BASE, fmi2OK, FMU_LOG_SOLVER,
+            "statistics at t = %g: %ld steps, %ld RHS evaluations, %ld Jacobians, "
+            "%ld error-test failures, %ld restarts, %ld limit events", FMU_BASE->time,
+            st.steps, st.rhs_evals, st.jac_evals, st.err_test_fails, st.restarts, st.roots);
     FMU_BASE->state = FMU_ST_TERMINATED;
     FMU_END();
 }
