@@ -499,3 +499,21 @@ def test_paper_limit_law_chatters_into_a_discard_not_a_crash():
     assert all(math.isfinite(x) for x in a.reals(STATE))
     assert a.get("l[1]") == pytest.approx(0.044, abs=1e-4)
     a.free()
+
+
+def test_null_arrays_are_errors_not_crashes(arm):
+    arm.init()
+    with pytest.raises(FMICallException):
+        arm.fmu.fmi2GetReal(arm.fmu.component, None, 1, None)
+    assert "NULL vr with nvr = 1" in arm.log.text()
+
+
+def test_model_exchange_is_refused():
+    from ctypes import byref
+    from fmpy.fmi2 import fmi2ModelExchange
+    a = Arm("me")  # loads the library and keeps a logger alive
+    inst = a.fmu.fmi2Instantiate(b"me", fmi2ModelExchange, a.md.guid.encode(), b"",
+                                 byref(a._cb), 0, 0)
+    assert not inst
+    assert "only fmi2CoSimulation" in a.log.text()
+    a.free()
