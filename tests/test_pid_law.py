@@ -17,6 +17,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def build_pid_fmu() -> Path:
     """build/JointPID.fmu, or a private build of fmu_src/pid when it is missing."""
+    if os.environ.get("CONTARM_PID_FMU"):          # e.g. the sanitizer build
+        return Path(os.environ["CONTARM_PID_FMU"])
     fmu = ROOT / "build" / "JointPID.fmu"
     if fmu.is_file() and os.environ.get("CONTARM_REBUILD_PID") is None:
         return fmu
