@@ -7,6 +7,9 @@
 # cmake/fmu.cmake when the top level provides it.
 
 set(PID_COMMON_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+if(FMI_HEADERS_DIR)
+  set(FMI2_INCLUDE_DIR ${FMI_HEADERS_DIR})
+endif()
 if(NOT FMI2_INCLUDE_DIR)
   execute_process(
     COMMAND python3 -c "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))"
@@ -40,10 +43,12 @@ add_custom_command(OUTPUT ${PID_MD}
 add_custom_target(pid_model_description DEPENDS ${PID_MD})
 
 if(COMMAND add_fmu)
-  add_fmu(JointPID
-    SOURCES ${PID_SOURCES}
-    INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} ${PID_COMMON_DIR}
+  add_fmu(NAME JointPID
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/pid_law.c ${CMAKE_CURRENT_SOURCE_DIR}/pid_fmu.c
+    HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/pid_law.h ${CMAKE_CURRENT_SOURCE_DIR}/pid_variables.h
+    INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
     MODEL_DESCRIPTION ${PID_MD}
+    DOCUMENTATION ${CMAKE_CURRENT_SOURCE_DIR}/doc/index.html
     DEPENDS pid_model_description)
 else()
   # stand-alone packaging (used until cmake/fmu.cmake exists)
