@@ -27,7 +27,6 @@ not set again (a slave may restart its integrator on every fmi2SetReal of an inp
 """
 from __future__ import annotations
 
-import math
 import shutil
 import sys
 import time as _time
@@ -39,7 +38,7 @@ import numpy as np
 from fmpy.fmi1 import FMICallException
 
 from .pid import N_CHANNELS, JointPID, PIDParams
-from .scene import Scene, UnitSpec
+from .scene import Scene
 
 MAX_HALVINGS = 10
 

@@ -285,7 +285,6 @@ TOP_KEYS = ("name", "title", "stop_time", "step", "start_time", "algorithm",
 def load_scene(path: str | Path) -> Scene:
     """Read and validate a scene file."""
     path = Path(path)
-    ctx = _Ctx(path)
     try:
         with open(path, "rb") as f:
             doc = tomllib.load(f)
@@ -359,7 +358,7 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
         refs = ctx.strings(pd, "references", f"{key}.references", ())
         for v in vars_ + refs:
             if v not in record:
-                raise ctx.fail(f"{key}.variables", f"variables listed in record.variables", v)
+                raise ctx.fail(f"{key}.variables", "variables listed in record.variables", v)
         labels = ctx.strings(pd, "labels", f"{key}.labels", ())
         if labels and len(labels) != len(vars_):
             raise ctx.fail(f"{key}.labels", f"{len(vars_)} labels, one per variable", labels)
