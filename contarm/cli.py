@@ -14,7 +14,7 @@ from typing import Any
 
 from .master import MasterError, print_progress, run_scene
 from .metrics import energy_drift, scene_metrics, summary_markdown
-from .plots import plot_scene
+from .plots import plot_overlay, plot_scene
 from .scene import (Scene, SceneError, load_scene, with_parameters, with_python_pid,
                     with_step)
 
@@ -40,8 +40,10 @@ def parse_sets(items: list[str]) -> dict[str, float | int | bool]:
 
 
 def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool = False,
-            sets: dict[str, float | int | bool] | None = None) -> dict[str, Any]:
-    """Run a scene and write its CSV, PNG and metrics JSON; returns the metrics record."""
+            sets: dict[str, float | int | bool] | None = None,
+            keep: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Run a scene and write its CSV, PNG and metrics JSON; returns the metrics record
+    (and stores (scene, result) in ``keep`` under the scene's name when given)."""
     scene = load_scene(scene_path)
     if python_pid:
         scene = with_python_pid(scene)
@@ -51,6 +53,8 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
         print(f"[{scene.name}] {scene.title} (step {scene.step:g} s, stop {scene.stop_time:g} s, "
               f"{scene.algorithm})", file=sys.stderr)
     result = run_scene(scene, progress=None if quiet else print_progress(scene.name))
+    if keep is not None:
+        keep[scene.name] = (scene, result)
     d = out / scene.name
     result.write_csv(d / f"{scene.name}.csv")
     if scene.plots:
@@ -82,12 +86,19 @@ def run_all(scenarios: Path, out: Path, quiet: bool = False, python_pid: bool = 
     if not files:
         raise SceneError(f"{scenarios}: no scene files (*.toml)")
     results: dict[str, dict[str, Any]] = {}
+    kept: dict[str, Any] = {}
     for j, f in enumerate(files):
         if not quiet:
             print(f"== scene {j + 1}/{len(files)}: {f.name}", file=sys.stderr)
-        rec = run_one(f, out, quiet, python_pid)
+        rec = run_one(f, out, quiet, python_pid, keep=kept)
         results[rec["scene"]] = rec
     out.mkdir(parents=True, exist_ok=True)
+    if "fig5_air" in kept and "fig5_water" in kept:     # the paper's Fig. 5 overlays both
+        plot_overlay({"air": kept["fig5_air"], "water": kept["fig5_water"]},
+                     [["arm.l[1]", "arm.l[2]", "arm.l[3]"], ["arm.phi"]],
+                     ["length change [m]", "bending angle phi [rad]"],
+                     "Fig. 5: open-loop step, in air (solid) and in water (dashed)",
+                     out / "fig5.png")
     path = out / "summary.md"
     path.write_text(summary_markdown(results))
     if not quiet:

@@ -54,3 +54,30 @@ def plot_scene(scene: Scene, result: Result, path: Path) -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def plot_overlay(runs: dict[str, tuple[Scene, Result]], variables: list[list[str]],
+                 ylabels: list[str], title: str, path: Path) -> Path:
+    """Several scenes in one figure (e.g. Fig. 5: air solid, water dashed), one panel per
+    group of variables; the line style tells the scene, the colour the variable."""
+    styles = ["-", "--", ":", "-."]
+    fig, axes = plt.subplots(len(variables), 1, figsize=(6.4, 2.6 * len(variables) + 0.6),
+                             sharex=True, squeeze=False)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, group, ylabel in zip(axes[:, 0], variables, ylabels):
+        for k, (name, (_, res)) in enumerate(runs.items()):
+            for j, var in enumerate(group):
+                ax.plot(res.time, res.column(var), color=colors[j % len(colors)],
+                        ls=styles[k % len(styles)], lw=1.3, label=f"{_label(var)} ({name})")
+        ax.set_ylabel(ylabel)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="best", ncol=2)
+    axes[-1, 0].set_xlabel("time [s]")
+    first = next(iter(runs.values()))[1]
+    axes[-1, 0].set_xlim(first.time[0], first.time[-1])
+    fig.suptitle(title, fontsize=11)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

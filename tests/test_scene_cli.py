@@ -50,6 +50,7 @@ def test_run_and_run_all_write_their_files(tmp_path: Path) -> None:
     m = json.loads((d / "metrics.json").read_text())
     assert m["paper"]["arm.l[1]"]["overshoot"] == 6.9
     assert 0.0 < m["metrics"]["arm.l[1]"]["overshoot"] < 20.0
+    assert (out / "fig5.png").stat().st_size > 20000      # air and water overlaid
     summary = (out / "summary.md").read_text()
     assert "| fig5_air | `arm.l[1]` | overshoot |" in summary and "25.66 %" in summary
     assert "| fig5_water | `arm.phi` | overshoot |" in summary and "4.34 %" in summary
