@@ -23,7 +23,7 @@ The schedule, at each communication point t_k (step h, units in scene order):
 
 Recorded variables are read at the record points only; between them the master reads only the
 outputs that feed connections. An input whose value has not changed since it was last set is
-not set again (a slave may restart its integrator on every fmi2SetReal of an input).
+not set again (fewer calls; a slave may also treat every fmi2SetReal of an input as an event).
 """
 from __future__ import annotations
 
