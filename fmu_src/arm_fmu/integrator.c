@@ -174,6 +174,7 @@ int arm_integ_create(arm_integ *integ, double t0, const double y0[ARM_INTEG_NY])
         return -1;
     }
     integ->nv_y = nv;
+    N_VEnableFusedOps_Serial(nv, SUNTRUE); /* fewer vector calls per step */
     memcpy(N_VGetArrayPointer(nv), y0, sizeof integ->y);
     integ->cvode = CVodeCreate(integ->solver == ARM_SOLVER_ADAMS ? CV_ADAMS : CV_BDF, ctx);
     if (integ->cvode == NULL) {
