@@ -11,8 +11,9 @@ import pytest
 from contarm.master import MasterError, run_scene
 from contarm.scene import load_scene, with_parameters
 
-pytest.importorskip("libcosimpy", reason="pip install libcosimpy (see scripts/setup.sh)")
-from contarm.cosim import run_libcosim  # noqa: E402
+import libcosimpy  # noqa: F401  -- installed by scripts/setup.sh; a missing one fails here
+
+from contarm.cosim import run_libcosim
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.skipif(not (ROOT / "build" / "ContinuumArm.fmu").is_file(),
