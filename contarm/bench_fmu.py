@@ -12,7 +12,9 @@ rtol 1e-6. Prints
       rtol whose max error in l is no worse than the FMU's, both against a tight reference;
   (d) heap bytes held by one instance and per instance with 1000 live instances, and the
       number of malloc/calloc/realloc calls inside doStep after the first step (the C host
-      counts them by wrapping glibc's allocator).
+      counts them by wrapping glibc's allocator);
+  (e) a closed-loop-like load (input changed at every 10 us step): CVODE, which restarts
+      at every changed input, against RK4 with one sub-step.
 """
 from __future__ import annotations
 
@@ -251,6 +253,35 @@ def twin_matched(target_err: float, ref: np.ndarray, methods: tuple[str, ...] = 
     return out
 
 
+def changing_input(fmu: Path, solver: int, substeps: int, h: float = 1e-5, n: int = 20000
+                   ) -> tuple[float, float, float, float]:
+    """(e): a closed-loop-like load: the input changes at every 10 us step, so CVODE restarts
+    at every doStep. Returns (us per doStep from Python, internal steps and RHS evaluations
+    per doStep, l[1] at the end)."""
+    from fmpy.fmi2 import FMU2Slave
+    md, unzip_dir = _fmu_files(fmu)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    f = FMU2Slave(guid=md.guid, unzipDirectory=str(unzip_dir),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="e")
+    f.instantiate()
+    f.setupExperiment(tolerance=RTOL, startTime=0.0)
+    f.setBoolean([vr["in_water"]], [True])
+    f.setInteger([vr["solver"], vr["rk4_substeps"]], [solver, substeps])
+    f.enterInitializationMode()
+    f.exitInitializationMode()
+    total = 0.0
+    for k in range(n):
+        f.setReal([vr["tau_e[1]"]], [20.0 + 5.0 * (k % 7) / 7])
+        t0 = time.perf_counter()
+        f.doStep(k * h, h)
+        total += time.perf_counter() - t0
+    steps, rhs = f.getInteger([vr["n_steps"], vr["n_rhs_evals"]])
+    l1 = f.getReal([vr["l[1]"]])[0]
+    f.terminate()
+    f.freeInstance()
+    return total / n * 1e6, steps / n, rhs / n, l1
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
@@ -287,6 +318,13 @@ def main(argv: list[str] | None = None) -> int:
           f"{host['bytes_left_after_free_many']} B")
     print(f"    allocations inside doStep after the first step: "
           f"{host['allocs_after_first_step']}")
+    print("(e) input changed at every 10 us communication step (as in a closed loop):")
+    l_bdf = None
+    for solver, sub, name in ((0, 1, "CVODE BDF (restart per step)"), (2, 1, "RK4, 1 sub-step")):
+        us, st, rhs, l1 = changing_input(args.fmu, solver, sub)
+        l_bdf = l1 if l_bdf is None else l_bdf
+        print(f"    {name:29s} {us:6.1f} us per doStep (Python), {st:.2f} steps, "
+              f"{rhs:.2f} RHS evaluations per doStep, l[1](0.2 s) - BDF's = {l1 - l_bdf:.1e} m")
     if not args.no_twin:
         _, ref, _ = fmpy_in_process(args.fmu, 1, rtol=1e-12, atol=1e-14)
         err = float(np.abs(traj - ref).max())
