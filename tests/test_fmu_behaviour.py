@@ -517,3 +517,16 @@ def test_model_exchange_is_refused():
     assert not inst
     assert "only fmi2CoSimulation" in a.log.text()
     a.free()
+
+
+def test_rk4_unstable_step_is_a_discard():
+    """RK4 with one sub-step per 1 ms is beyond its stability limit (modes near 0.2 ms):
+    the state grows until it is not finite, and the FMU says so with fmi2Discard."""
+    a = Arm().init(in_water=True, solver=2, rk4_substeps=1)
+    with pytest.raises(FMICallException) as e:
+        water_scene(a, t_end=1.0)
+    assert e.value.status == DISCARD
+    assert "increase rk4_substeps" in a.log.text()
+    t_last = a.fmu.getRealStatus(fmi2LastSuccessfulTime)
+    assert 0.2 < t_last < 1.0
+    a.free()
