@@ -97,6 +97,14 @@ def cases() -> list[Case]:
              "rtol": 1e-10, "atol": 1e-14, "l_start[1]": 0.035, "l_start[2]": 0.025,
              "l_start[3]": 0.025}, (), ((20.0, 20.0, 20.0),), stop=100.0, step=1e-2,
              conservative=True, expect="drift<1e-8", timeout=600.0))
+    add(Case("no_damping_100s_adams", "the same with CVODE Adams", {"in_water": False,
+             "d": 0.0, "solver": 1, "rtol": 1e-10, "atol": 1e-14, "l_start[1]": 0.035,
+             "l_start[2]": 0.025, "l_start[3]": 0.025}, (), ((20.0, 20.0, 20.0),), stop=100.0,
+             step=1e-2, conservative=True, expect="drift<1e-8", timeout=600.0))
+    add(Case("no_damping_100s_rtol1e-12", "the same with BDF at rtol 1e-12", {"in_water": False,
+             "d": 0.0, "rtol": 1e-12, "atol": 1e-16, "l_start[1]": 0.035,
+             "l_start[2]": 0.025, "l_start[3]": 0.025}, (), ((20.0, 20.0, 20.0),), stop=100.0,
+             step=1e-2, conservative=True, expect="drift<1e-8", timeout=600.0))
     add(Case("no_damping_1s", "the same, 1 s", {"in_water": False, "d": 0.0, "rtol": 1e-10,
              "atol": 1e-14, "l_start[1]": 0.035, "l_start[2]": 0.025, "l_start[3]": 0.025},
              (), ((20.0, 20.0, 20.0),), stop=1.0, step=1e-2, conservative=True,
@@ -119,8 +127,9 @@ def cases() -> list[Case]:
              {**WATER, "rho_w": 1e4}, **_step_at(0.2, (25, 0, 0)), fast=True))
     add(Case("air", "air (in_water = false), 25 N step", {"in_water": False, "d": 15.0},
              **_step_at(0.2, (25, 0, 0))))
-    add(Case("air_no_damping", "air, d = 0 (Fig. 4a), 25 N step", {"in_water": False,
-             "d": 0.0}, **_step_at(0.2, (25, 0, 0))))
+    add(Case("air_no_damping", "air, d = 0 (Fig. 4a), 25 N step, rtol 1e-10",
+             {"in_water": False, "d": 0.0, "rtol": 1e-10, "atol": 1e-14},
+             **_step_at(0.2, (25, 0, 0)), conservative=True, expect="drift<1e-8"))
     add(Case("step_1e4N", "step of 1e4 N on l1, water", dict(WATER),
              **_step_at(0.2, (1e4, 0, 0)), fast=True))
     add(Case("step_1e4N_all", "step of 1e4 N on all three, water", dict(WATER),
@@ -201,43 +210,30 @@ def _judge_run(case: Case, params: dict[str, Any], sw: Sequence[float],
         ok = False
         why.append(f"l outside [{lo:.4g}, {hi:.4g}] m with fmi2OK"
                    + (" before the failure" if run.status > 1 else ""))
-    if case.conservative and finite and Y.size:
-        tau = np.array(taus[0])
-        H = Y[:, 7] + Y[:, 8] - Y[:, 0:3] @ tau
-        ek = float(np.max(Y[:, 7]))
-        out["drift_rel"] = float(np.max(np.abs(H - H[0])) / ek) if ek > 0 else math.nan
-        out["drift_abs_J"] = float(np.max(np.abs(H - H[0])))
+    if case.conservative and finite and Y.size and run.status <= 1:
+        # after the last input switch the input is constant: a potential force
+        t_sw = max(sw) if len(sw) else 0.0
+        sel = run.t >= t_sw - 1e-12
+        tau = np.array(taus[len(sw)])
+        H = Y[sel, 7] + Y[sel, 8] - Y[sel, 0:3] @ tau
+        ek = float(np.max(Y[sel, 7]))
+        dH = float(np.max(np.abs(H - H[0])))
+        out["drift_rel"] = dH / ek if ek > 0 else math.nan
+        out["drift_tot"] = dH / abs(Y[sel, 7][0] + Y[sel, 8][0])
+        out["drift_abs_J"] = dH
     return {"ok": ok, "why": why, **out}
 
 
+def run_seed(case: Case, seed: int) -> dict[str, Any]:
+    """One seed of a random case (the subprocess side)."""
+    params, sw, taus = random_case(seed)
+    sub = Case(case.name, case.what, params, tuple(sw), tuple(tuple(t) for t in taus),
+               timeout=case.timeout)  # type: ignore[arg-type]
+    return _judge_run(sub, params, sw, taus)
+
+
 def run_case(case: Case) -> dict[str, Any]:
-    """Run one case in this process (the subprocess side)."""
-    if case.seeds:
-        worst: dict[str, Any] = {}
-        oks, whys = [], []
-        t0 = time.perf_counter()
-        agg = {"steps": 0.0, "rhs": 0.0, "l_max": -math.inf, "l_min": math.inf,
-               "phi_max": -math.inf}
-        statuses = []
-        for seed in range(case.seeds):
-            params, sw, taus = random_case(seed)
-            sub = Case(case.name, case.what, params, tuple(sw),
-                       tuple(tuple(t) for t in taus), timeout=case.timeout)  # type: ignore
-            r = _judge_run(sub, params, sw, taus)
-            oks.append(r["ok"])
-            statuses.append(r["status"])
-            if not r["ok"]:
-                whys.append(f"seed {seed}: {'; '.join(r['why'])}")
-            for k in ("steps", "rhs"):
-                agg[k] += r.get(k, 0.0) or 0.0
-            for k, fn in (("l_max", max), ("l_min", min), ("phi_max", max)):
-                if k in r and math.isfinite(r[k]):
-                    agg[k] = fn(agg[k], r[k])
-        n_clean = sum(1 for s in statuses if s in (2, 3))
-        why = whys[:5] or [f"{case.seeds} seeds: {case.seeds - n_clean} finished, "
-                           f"{n_clean} clean fmi2Discard/fmi2Error"]
-        return {"ok": all(oks), "why": why, "status": max(statuses), **agg,
-                "wall": time.perf_counter() - t0, "t_end": case.stop, "message": ""}
+    """Run one (non-random) case in this process (the subprocess side)."""
     r = _judge_run(case, case.params, case.switch_times, case.taus)
     if r["ok"] and case.expect:
         if case.expect == "phi0" and r.get("phi_max", 0.0) > 1e-9:
@@ -246,22 +242,54 @@ def run_case(case: Case) -> dict[str, Any]:
         if case.expect == "phi_gt_pi" and r["status"] <= 1 and not r.get("phi_max", 0) > math.pi:
             r["ok"] = False
             r["why"].append(f"phi_max = {r.get('phi_max')} does not pass pi")
-        if case.expect.startswith("drift<"):
-            bound = float(case.expect[6:])
-            r["drift_ok"] = bool(r.get("drift_rel", math.inf) < bound)
-            r["why"].append(f"energy drift {r.get('drift_rel', math.nan):.2e} relative "
-                            f"({'below' if r['drift_ok'] else 'ABOVE'} {bound:g})")
+    if case.expect.startswith("drift<") and "drift_rel" in r:
+        bound = float(case.expect[6:])
+        r["drift_ok"] = bool(r["drift_rel"] < bound)
+        r["why"].append(f"energy drift {r['drift_rel']:.2e} of max E_kin "
+                        f"({'below' if r['drift_ok'] else 'ABOVE'} {bound:g}), "
+                        f"{r['drift_tot']:.2e} of |E_kin + E_pot| at t0")
     return r
 
 
-def run_in_subprocess(case: Case) -> dict[str, Any]:
+def _random_in_subprocesses(case: Case) -> dict[str, Any]:
+    """A random case: one subprocess per seed (a hang or crash is that seed's FAIL)."""
+    t0 = time.perf_counter()
+    agg: dict[str, Any] = {"steps": 0.0, "rhs": 0.0, "l_max": -math.inf, "l_min": math.inf,
+                           "phi_max": -math.inf}
+    statuses, whys, oks = [], [], []
+    for seed in range(case.seeds):
+        r = _child(case, ["--seed", str(seed)], per_seed_timeout(case))
+        oks.append(r["ok"])
+        statuses.append(r["status"])
+        if not r["ok"]:
+            whys.append(f"seed {seed} ({random_case(seed)[0]}): {'; '.join(r['why'])[:120]}")
+        for k in ("steps", "rhs"):
+            v = r.get(k)
+            agg[k] += v if isinstance(v, (int, float)) and math.isfinite(v) else 0.0
+        for k, fn in (("l_max", max), ("l_min", min), ("phi_max", max)):
+            v = r.get(k)
+            if isinstance(v, float) and math.isfinite(v):
+                agg[k] = fn(agg[k], v)
+    n_clean = sum(1 for s in statuses if s in (2, 3))
+    n_fail = sum(1 for o in oks if not o)
+    why = [f"{case.seeds} seeds: {case.seeds - n_clean - n_fail} finished, {n_clean} clean "
+           f"fmi2Discard/fmi2Error, {n_fail} FAIL"] + whys[:4]
+    return {"ok": all(oks), "why": why, "status": max(statuses), **agg,
+            "wall": time.perf_counter() - t0, "t_end": case.stop, "message": ""}
+
+
+def per_seed_timeout(case: Case) -> float:
+    return 30.0
+
+
+def _child(case: Case, extra: list[str], timeout: float) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
         cp = subprocess.run([sys.executable, "-m", "contarm.extreme", "--case", case.name,
-                             "--json"], capture_output=True, text=True, timeout=case.timeout,
-                            cwd=str(ROOT))
+                             *extra, "--json"], capture_output=True, text=True,
+                            timeout=timeout, cwd=str(ROOT))
     except subprocess.TimeoutExpired:
-        return {"ok": False, "why": [f"hang: no result within {case.timeout} s"],
+        return {"ok": False, "why": [f"hang: no result within {timeout} s"],
                 "status": -1, "wall": time.perf_counter() - t0}
     if cp.returncode != 0:
         return {"ok": False, "why": [f"crash: exit code {cp.returncode}; "
@@ -269,6 +297,13 @@ def run_in_subprocess(case: Case) -> dict[str, Any]:
                 "status": -2, "wall": time.perf_counter() - t0}
     line = [ln for ln in cp.stdout.splitlines() if ln.startswith("{")][-1]
     return json.loads(line)
+
+
+def run_in_subprocess(case: Case) -> dict[str, Any]:
+    """Run a case in child processes (one per seed for a random case)."""
+    if case.seeds:
+        return _random_in_subprocesses(case)
+    return _child(case, [], case.timeout)
 
 
 # ------------------------------------------------------------------------- table
@@ -325,6 +360,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--only", nargs="*", help="case names")
     ap.add_argument("--case", help=argparse.SUPPRESS)
     ap.add_argument("--json", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--seed", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--list", action="store_true", help="list the cases")
     a = ap.parse_args(argv)
     if a.list:
@@ -333,7 +369,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     if a.case:
         c = {c.name: c for c in cases()}[a.case]
-        print(json.dumps(run_case(c), default=float))
+        r = run_seed(c, a.seed) if a.seed is not None else run_case(c)
+        print(json.dumps(r, default=float))
         return 0
     if not ARM_FMU.exists():
         print(f"{ARM_FMU} missing: build it with `bash scripts/build.sh`", file=sys.stderr)
