@@ -323,7 +323,7 @@
     <!-- 56 -->
     <ScalarVariable name="atol" valueReference="55" description="absolute tolerance of every state (m and m/s)"
       causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-10"/>
+      <Real start="1e-08"/>
     </ScalarVariable>
     <!-- 57 -->
     <ScalarVariable name="h_max" valueReference="56" description="largest internal step (0: no limit)"

@@ -24,7 +24,7 @@
 
 /* Solver defaults (the physical defaults come from arm_params_default). */
 #define ARM_FMU_DEFAULT_RTOL 1e-6
-#define ARM_FMU_DEFAULT_ATOL 1e-10
+#define ARM_FMU_DEFAULT_ATOL 1e-8
 #define ARM_FMU_DEFAULT_RK4_SUBSTEPS 10
 
 #define ARM_FMU_VARIABLES(X)                                                                   \
