@@ -116,8 +116,8 @@ def cases() -> list[Case]:
              "(25, 25, 25) N, water", {**WATER, "l_start[1]": 1.35e-11},
              **_step_at(0.2, (25, 25, 25)), fast=True))
     add(Case("max_bending", "maximum bending: 50 N on l1 alone holds it at l_max "
-             "(phi about 3.26 rad), water", dict(WATER), **_step_at(0.2, (50, 0, 0)),
-             expect="phi_gt_pi"))
+             "(l2, l3 float up in water, so phi stays below 3.26 rad), water", dict(WATER),
+             **_step_at(0.2, (50, 0, 0))))
     add(Case("beyond_pi_5kN", "forced beyond: 5 kN on l1 (phi > pi), water",
              dict(WATER), **_step_at(0.2, (5000, 0, 0)), expect="phi_gt_pi", fast=True))
     add(Case("beyond_pi_msf8", "5 kN on l1 with msf kinematics of order 8, water",

@@ -211,7 +211,8 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.2))
+    by_step = all(p.scene == "fig7" for p in points)
+    fig, axes = plt.subplots(1, 3 if by_step else 2, figsize=(18 if by_step else 13, 5.2))
     series = list(dict.fromkeys(p.series for p in points if p.series != "msf kinematics"))
     markers = "osD^v<>ph*x"
     for ax, key, unit in ((axes[0], "err_l", "m"), (axes[1], "err_phi", "rad")):
@@ -223,7 +224,7 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
                               label=s, ls="-" if "extrap" not in s else "--")
             # label the ends of the sweep
             good = [(xx, yy, p) for xx, yy, p in zip(x, y, sp) if math.isfinite(yy) and math.isfinite(xx)]
-            if good:
+            if good and not by_step:
                 for xx, yy, p in (good[0], good[-1]):
                     ax.annotate(p.setting.replace(" substeps / 1 ms", " sub"), (xx, yy),
                                 fontsize=6, color=line.get_color(),
@@ -245,6 +246,17 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
         ax.set_ylabel(f"max error over the 1 ms grid [{unit}]")
         ax.set_title(("length l: max |l - l_ref|" if key == "err_l" else
                       "bending angle: max |phi - phi_ref|"), fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+    if by_step:
+        ax = axes[2]
+        for i, s in enumerate(series):
+            sp = [p for p in points if p.series == s]
+            ax.loglog([p.x for p in sp], [_finite(p.err_l) for p in sp],
+                      marker=markers[i % len(markers)], ms=4, lw=1, label=s,
+                      ls="-" if "extrap" not in s else "--")
+        ax.set_xlabel("communication step h [s]")
+        ax.set_ylabel("max error of l over the 1 ms grid [m]")
+        ax.set_title("length error against the communication step", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=7, loc="best")
     fig.suptitle(title, fontsize=11)
