@@ -212,7 +212,7 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
     import matplotlib.pyplot as plt
 
     by_step = all(p.scene == "fig7" for p in points)
-    fig, axes = plt.subplots(1, 3 if by_step else 2, figsize=(18 if by_step else 13, 5.2))
+    fig, axes = plt.subplots(1, 3, figsize=(18, 5.2))
     series = list(dict.fromkeys(p.series for p in points if p.series != "msf kinematics"))
     markers = "osD^v<>ph*x"
     for ax, key, unit in ((axes[0], "err_l", "m"), (axes[1], "err_phi", "rad")):
@@ -247,6 +247,19 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
         ax.set_title(("length l: max |l - l_ref|" if key == "err_l" else
                       "bending angle: max |phi - phi_ref|"), fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
+    if not by_step:
+        ax = axes[2]
+        for i, s in enumerate(series):
+            sp = [p for p in points if p.series == s]
+            ax.loglog([p.rhs for p in sp], [_finite(p.err_l) for p in sp],
+                      marker=markers[i % len(markers)], ms=4, lw=1, label=s)
+        for p in points:
+            if p.series == "msf kinematics" and math.isfinite(p.err_l):
+                ax.axhline(p.err_l, color="gray", ls=":", lw=1)
+        ax.set_xlabel("right-hand-side evaluations inside the FMU [-]")
+        ax.set_ylabel("max error of l over the 1 ms grid [m]")
+        ax.set_title("length error against the solver's work", fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
     if by_step:
         ax = axes[2]
         for i, s in enumerate(series):
@@ -258,7 +271,7 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
         ax.set_ylabel("max error of l over the 1 ms grid [m]")
         ax.set_title("length error against the communication step", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=7, loc="best")
+    axes[0 if by_step else 2].legend(fontsize=7, loc="lower left" if not by_step else "best")
     fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -269,10 +282,10 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
 
 def table(points: list[Point]) -> str:
     out = ["| scene | series | setting | max err l [m] | max err phi [rad] | wall median [s] | "
-           "steps | RHS evals | note |", "|---|---|---|---|---|---|---|---|---|"]
+           "wall min [s] | steps | RHS evals | note |", "|---|---|---|---|---|---|---|---|---|---|"]
     for p in points:
         out.append(f"| {p.scene} | {p.series} | {p.setting} | {p.err_l:.3e} | "
-                   f"{p.err_phi:.3e} | {p.wall:.4g} | "
+                   f"{p.err_phi:.3e} | {p.wall:.4g} | {min(p.walls):.4g} | "
                    f"{'' if not math.isfinite(p.steps) else f'{p.steps:.0f}'} | "
                    f"{'' if not math.isfinite(p.rhs) else f'{p.rhs:.0f}'} | {p.note} |")
     return "\n".join(out) + "\n"
