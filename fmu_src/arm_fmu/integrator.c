@@ -301,6 +301,7 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
         integ->need_restart = 0;
     }
     if (set_stop(integ, t_end) < 0) return ARM_INTEG_ERROR;
+    int events = 0;
     for (;;) {
         sunrealtype tret = integ->t;
         int flag = CVode(integ->cvode, t_end, nv, &tret, CV_NORMAL);
@@ -344,6 +345,14 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
                                              k / 2 + 1, roots[k] > 0 ? "rises through" : "falls through",
                                              k % 2 == 0 ? "l_max" : "l_min");
             if (integ->log) integ->log(integ->log_ctx, 0, buf);
+            if (++events > ARM_INTEG_MAX_EVENTS_PER_STEP) {
+                integ->need_restart = 1;
+                snprintf(integ->msg, sizeof integ->msg,
+                         "%d limit events within one communication step, the last at t = %.17g: "
+                         "the elastic law chatters at a limit (with limit_law = 1 its force jumps "
+                         "there); use limit_law = 0, or limit_events = 0", events, tret);
+                return ARM_INTEG_DISCARD;
+            }
             if (tret >= t_end) {
                 integ->need_restart = 1; /* the law switches here: restart next step */
                 break;

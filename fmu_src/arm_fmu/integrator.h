@@ -18,6 +18,12 @@
 
 enum { ARM_INTEG_NY = 2 * ARM_NQ, ARM_INTEG_NROOTS = 2 * ARM_NQ, ARM_INTEG_MSG = 512 };
 
+/* Limit events allowed in one communication step. A discontinuous law (the
+   paper's, limit_law = 1) pushed into a limit switches ever faster (a sliding
+   motion it cannot leave): past this count doStep returns fmi2Discard
+   instead of chasing the switches forever. */
+enum { ARM_INTEG_MAX_EVENTS_PER_STEP = 100 };
+
 typedef enum { ARM_SOLVER_BDF = 0, ARM_SOLVER_ADAMS = 1, ARM_SOLVER_RK4 = 2 } arm_solver_kind;
 
 typedef enum {
