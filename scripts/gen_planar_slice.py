@@ -114,7 +114,10 @@ def derive() -> tuple[list[sp.Symbol], dict[str, sp.Expr]]:
     for i in range(6):
         for k in range(3):
             outputs[f"J[{i}][{k}]"] = planar(J[i, k])
-    Jp = sp.Matrix(6, 3, lambda i, k: sp.Symbol(f"J{i}{k}", real=True))
+    # the entries of J that vanish in the plane are zeros, not symbols, so that
+    # the terms built from J below lose them too
+    Jp = sp.Matrix(6, 3, lambda i, k: 0 if outputs[f"J[{i}][{k}]"] == 0
+                   else sp.Symbol(f"J{i}{k}", real=True))
     Dp = sp.Matrix(6, 3, lambda i, k: planar(D[i, k]))
     Ap = [planar(A[i, 0]) for i in range(6)]
     V = [sum(Jp[r, k] * ud[k] for k in range(3)) for r in range(6)]
@@ -182,7 +185,8 @@ def kernel(name: str, exact: bool) -> str:
         if prefix == "t":
             for i in range(6):
                 for k in range(3):
-                    lines.append(f"        const double J{i}{k} = out->J[{i}][{k}][j];\n")
+                    if outputs[f"J[{i}][{k}]"] != 0:
+                        lines.append(f"        const double J{i}{k} = out->J[{i}][{k}][j];\n")
     lines.append("    }\n}\n")
     return "".join(lines)
 
