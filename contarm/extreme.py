@@ -343,6 +343,14 @@ def run_suite(fast: bool = False, names: Sequence[str] | None = None,
     if write:
         OUT.mkdir(parents=True, exist_ok=True)
         tag = "extreme_fast" if fast else "extreme"
+        old = OUT / f"{tag}.json"
+        if names and old.exists():
+            # --only: replace those rows in the existing table, keep the others
+            known = {c.name: c for c in cases()}
+            prev = {d["case"]["name"]: d["result"] for d in json.loads(old.read_text())}
+            new = {c.name: r for c, r in rows}
+            order = [n for n in known if n in prev or n in new]
+            rows = [(known[n], new.get(n, prev.get(n))) for n in order]
         (OUT / f"{tag}.md").write_text(
             f"# Stiff and extreme suite ({'fast subset' if fast else 'full'})\n\n"
             "ContinuumArm FMU, CVODE BDF unless the case says otherwise, rtol 1e-6 unless "

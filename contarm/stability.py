@@ -4,7 +4,11 @@
    whole, so that 1 s is a whole number of steps) with a divergence criterion on the nonlinear
    co-simulation: the loop *diverged* when the controller output u1 still swings by more than
    ``SWING`` = 5 N over t in [0.7, 1] s (the settled loop swings by about 0.1 N; a sampled PID
-   that has lost stability ends in a saturated 0 <-> 50 N limit cycle, since u is clipped).
+   that has lost stability ends in a saturated 0 <-> 50 N limit cycle, since u is clipped), or
+   when l1 is still more than ``OFF`` = 2 mm away from r1 there (the loop can also stick in
+   saturation). The search first scans 13 steps from 3e-5 to 1e-2 s (log-spaced), then
+   bisects between the largest stable step below the first diverged one and that one, so a
+   non-monotonic stability region is not jumped over.
 2. The linearised explanation: the spectral radius of the macro-step map z_{k+1} = Phi(h) z_k
    at the loop's final equilibrium. The arm's part comes from the ContinuumArm FMU itself, by
    central finite differences of its doStep map: columns for the state from instances started
@@ -38,7 +42,8 @@ from .fmudrive import ARM_FMU, FMU
 
 OUT = R.OUT
 SWING = 5.0          # [N]
-H_LO, H_HI = 1e-5, 1e-2
+OFF = 2e-3           # [m]
+SCAN = [float(x) for x in np.geomspace(3e-5, 1e-2, 13)]
 
 VARIANTS: dict[str, dict[str, Any]] = {
     "GS, PID FMU": {},
@@ -72,8 +77,10 @@ def probe(h: float, variant: dict[str, Any], pid: dict[str, Any] | None = None,
     t, u1 = res.time, res.column("pid.u[1]")
     late = t >= 0.7 - 1e-12
     swing = float(u1[late].max() - u1[late].min())
-    return {"h": h, "diverged": bool(swing > SWING or not np.all(np.isfinite(res.values))),
-            "swing": swing, "wall": res.wall_time, "t": t, "l": res.values[:, :3]}
+    off = float(np.max(np.abs(res.column("arm.l[1]")[late] - R.R_STEP[0])))
+    diverged = swing > SWING or off > OFF or not np.all(np.isfinite(res.values))
+    return {"h": h, "diverged": bool(diverged), "swing": swing, "off": off,
+            "wall": res.wall_time, "t": t, "l": res.values[:, :3]}
 
 
 def _h_of(n: int) -> float:
@@ -81,25 +88,33 @@ def _h_of(n: int) -> float:
 
 
 def largest_stable_step(variant: dict[str, Any], pid: dict[str, Any] | None = None,
-                        iters: int = 9, log: Any = None) -> dict[str, Any]:
-    """Bisection on log h between H_LO and H_HI (h = 1/N)."""
-    n_lo, n_hi = int(round(1 / H_HI)), int(round(1 / H_LO))   # few steps (large h), many
+                        iters: int = 7, log: Any = None) -> dict[str, Any]:
+    """Scan SCAN, then bisection on log h (h = 1/N) around the first diverged step."""
     probes = []
 
     def run(n: int) -> bool:
         p = probe(_h_of(n), variant, pid)
-        probes.append({k: p[k] for k in ("h", "diverged", "swing", "wall")})
+        probes.append({k: p.get(k, math.nan) for k in ("h", "diverged", "swing", "off", "wall")})
         if log:
             log(f"    h = {_h_of(n):.4g} s: {'diverged' if p['diverged'] else 'stable'} "
-                f"(swing {p['swing']:.3g} N)")
+                f"(swing {p['swing']:.3g} N, |l1 - r1| up to {p.get('off', math.nan):.2g} m)")
         return p["diverged"]
 
-    if not run(n_lo):
-        return {"h_stable": _h_of(n_lo), "h_unstable": math.nan, "probes": probes,
-                "note": f"stable up to the largest step tried ({H_HI:g} s)"}
-    if run(n_hi):
-        return {"h_stable": math.nan, "h_unstable": _h_of(n_hi), "probes": probes,
-                "note": f"unstable already at {H_LO:g} s"}
+    first_bad = None
+    last_good = None
+    for h in SCAN:
+        n = int(round(1 / h))
+        if run(n):
+            first_bad = n
+            break
+        last_good = n
+    if first_bad is None:
+        return {"h_stable": SCAN[-1], "h_unstable": math.nan, "probes": probes,
+                "note": f"stable at every step scanned up to {SCAN[-1]:g} s"}
+    if last_good is None:
+        return {"h_stable": math.nan, "h_unstable": _h_of(first_bad), "probes": probes,
+                "note": f"unstable already at {SCAN[0]:g} s"}
+    n_lo, n_hi = first_bad, last_good
     # invariant: n_lo diverges (large h), n_hi is stable (small h)
     for _ in range(iters):
         if n_hi - n_lo <= 1:
@@ -453,7 +468,8 @@ def run_all(log: Any = print, fast: bool = False) -> dict[str, Any]:
 
 def markdown(res: dict[str, Any]) -> str:
     L = ["# Stability of the coupled Fig. 7 loop", "",
-         f"Divergence criterion: u1 swings by more than {SWING:g} N over t in [0.7, 1] s. "
+         f"Divergence criterion: over t in [0.7, 1] s, u1 swings by more than {SWING:g} N or "
+         f"|l1 - r1| exceeds {OFF:g} m. Scan of 13 steps 3e-5 ... 1e-2 s, then bisection; "
          "h = 1/N s.", "", "![spectral radius](stability.png)", "",
          "| master variant | largest stable h [s] | smallest unstable h [s] | probes | note |",
          "|---|---|---|---|---|"]

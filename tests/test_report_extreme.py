@@ -12,10 +12,9 @@ from contarm.fmudrive import ARM_FMU
 pytestmark = pytest.mark.skipif(not ARM_FMU.exists(), reason="arm FMU not built")
 
 FAST = [c for c in extreme.cases() if c.fast]
-# Known failure, reported to the FMU owner: with the paper's discontinuous elastic law and
-# limit_events on, fmi2DoStep does not return once l1 reaches l_max (events chatter without
-# a bound), so the case hits its timeout instead of giving fmi2Discard.
-KNOWN = {"paper_law_50N": "FMU hangs at l_max with limit_law=1 and limit_events (reported)"}
+# Cases known to fail with the current FMU (name -> reason); empty since the FMU bounds the
+# limit events per communication step (the paper's law used to hang at l_max).
+KNOWN: dict[str, str] = {}
 
 
 def test_fast_subset_is_fast_and_covers_the_issue_list():
