@@ -49,18 +49,11 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2String fmuResourceLocation,
                               const fmi2CallbackFunctions *functions, fmi2Boolean visible,
                               fmi2Boolean loggingOn) {
-    arm_instance *inst;
+    arm_instance *inst = (arm_instance *)fmu_instance_new(
+        sizeof *inst, instanceName, fmuType, fmuGUID, ARM_FMU_GUID, functions, loggingOn);
     (void)fmuResourceLocation;
     (void)visible;
-    if (fmu_instantiate_check(instanceName, fmuType, fmuGUID, ARM_FMU_GUID, functions) != 0)
-        return NULL;
-    inst = (arm_instance *)fmu_alloc(functions, 1, sizeof *inst);
     if (inst == NULL) return NULL;
-    memset(inst, 0, sizeof *inst);
-    if (fmu_base_init(&inst->base, instanceName, functions, loggingOn) != 0) {
-        fmu_free(functions, inst);
-        return NULL;
-    }
     reset_values(inst);
     fmu_log(&inst->base, fmi2OK, FMU_LOG_EVENTS, "fmi2Instantiate: instance of %s created",
             ARM_FMU_MODEL_NAME);
@@ -69,15 +62,12 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
 
 void fmi2FreeInstance(fmi2Component c) {
     arm_instance *inst = (arm_instance *)c;
-    fmi2CallbackFunctions cb;
     if (inst == NULL) return;
     if (fmu_check_state(&inst->base, "fmi2FreeInstance", FMU_MASK_FREE_INSTANCE) != 0 &&
         inst->base.state != FMU_ST_FATAL)
         return;
-    cb = inst->base.cb;
     arm_integ_free(&inst->integ);
-    fmu_base_free(&inst->base);
-    fmu_free(&cb, inst);
+    fmu_instance_free(&inst->base);
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
@@ -96,12 +86,6 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
     inst->stop_time_defined = stopTimeDefined ? 1 : 0;
     inst->stop_time = stopTime;
     inst->base.time = startTime;
-    FMU_END();
-}
-
-fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-    FMU_BEGIN(c, "fmi2EnterInitializationMode", FMU_MASK_ENTER_INIT);
-    FMU_BASE->state = FMU_ST_INIT_MODE;
     FMU_END();
 }
 
@@ -427,9 +411,20 @@ typedef struct {
     unsigned char data[1]; /* size bytes: the serialised layout of state.c */
 } arm_snapshot;
 
-static arm_snapshot *snapshot_alloc(const arm_instance *inst, size_t size) {
-    arm_snapshot *s = (arm_snapshot *)fmu_alloc(&inst->base.cb, 1, sizeof(arm_snapshot) + size);
-    if (s != NULL) s->size = size;
+/* The snapshot to hold `size` bytes: `given` if it is not NULL (it must have
+   that size), else a new one. NULL (logged) on a wrong size or no memory. */
+static arm_snapshot *snapshot_slot(const arm_instance *inst, const char *fn,
+                                   fmi2FMUstate given, size_t size) {
+    arm_snapshot *s = (arm_snapshot *)given;
+    if (s != NULL && s->size != size) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "FMUstate of the wrong size");
+        return NULL;
+    }
+    if (s == NULL) {
+        s = (arm_snapshot *)fmu_alloc(&inst->base.cb, 1, sizeof(arm_snapshot) + size);
+        if (s == NULL) fmu_log_status(&inst->base, fmi2Error, fn, "out of memory");
+        else s->size = size;
+    }
     return s;
 }
 
@@ -439,10 +434,8 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     const size_t size = arm_fmu_state_size();
     arm_snapshot *s;
     if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
-    s = (arm_snapshot *)*FMUstate;
-    if (s != NULL && s->size != size) FMU_FAIL(fmi2Error, "FMUstate of the wrong size");
-    if (s == NULL) s = snapshot_alloc(inst, size);
-    if (s == NULL) FMU_FAIL(fmi2Error, "out of memory");
+    s = snapshot_slot(inst, FMU_FN, *FMUstate, size);
+    if (s == NULL) FMU_CHECK(fmi2Error);
     if (arm_fmu_state_write(inst, s->data, size) != 0) {
         if (*FMUstate == NULL) fmu_free(&inst->base.cb, s);
         FMU_FAIL(fmi2Error, "state layout overflow");
@@ -534,10 +527,8 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
                  (unsigned long)size, (unsigned long)arm_fmu_state_size());
     if (arm_fmu_state_check((const unsigned char *)serializedState, size, msg, sizeof msg))
         FMU_FAIL(fmi2Error, "%s", msg);
-    s = (arm_snapshot *)*FMUstate;
-    if (s != NULL && s->size != size) FMU_FAIL(fmi2Error, "FMUstate of the wrong size");
-    if (s == NULL) s = snapshot_alloc(inst, size);
-    if (s == NULL) FMU_FAIL(fmi2Error, "out of memory");
+    s = snapshot_slot(inst, FMU_FN, *FMUstate, size);
+    if (s == NULL) FMU_CHECK(fmi2Error);
     memcpy(s->data, serializedState, size);
     *FMUstate = s;
     FMU_END();

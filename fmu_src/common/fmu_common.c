@@ -69,8 +69,8 @@ static void log_raw(const fmi2CallbackFunctions *cb, const char *name, fmi2Statu
     va_end(ap);
 }
 
-int fmu_instantiate_check(fmi2String instance_name, fmi2Type fmu_type, fmi2String guid,
-                          const char *expected_guid, const fmi2CallbackFunctions *functions) {
+static int instantiate_check(fmi2String instance_name, fmi2Type fmu_type, fmi2String guid,
+                             const char *expected_guid, const fmi2CallbackFunctions *functions) {
     const char *cat = category_names[FMU_LOG_ERROR];
     if (functions == NULL || functions->logger == NULL) return -1;
     if (instance_name == NULL || instance_name[0] == '\0') {
@@ -91,8 +91,8 @@ int fmu_instantiate_check(fmi2String instance_name, fmi2Type fmu_type, fmi2Strin
     return 0;
 }
 
-int fmu_base_init(fmu_base *b, fmi2String instance_name,
-                  const fmi2CallbackFunctions *functions, fmi2Boolean logging_on) {
+static int base_init(fmu_base *b, fmi2String instance_name,
+                     const fmi2CallbackFunctions *functions, fmi2Boolean logging_on) {
     size_t n = strlen(instance_name) + 1;
     b->cb = *functions;
     b->instance_name = (char *)fmu_alloc(functions, n, 1);
@@ -105,9 +105,26 @@ int fmu_base_init(fmu_base *b, fmi2String instance_name,
     return 0;
 }
 
-void fmu_base_free(fmu_base *b) {
-    fmu_free(&b->cb, b->instance_name);
-    b->instance_name = NULL;
+void *fmu_instance_new(size_t size, fmi2String instance_name, fmi2Type fmu_type,
+                       fmi2String guid, const char *expected_guid,
+                       const fmi2CallbackFunctions *functions, fmi2Boolean logging_on) {
+    fmu_base *b;
+    if (instantiate_check(instance_name, fmu_type, guid, expected_guid, functions) != 0)
+        return NULL;
+    b = (fmu_base *)fmu_alloc(functions, 1, size);
+    if (b == NULL) return NULL;
+    memset(b, 0, size);
+    if (base_init(b, instance_name, functions, logging_on) != 0) {
+        fmu_free(functions, b);
+        return NULL;
+    }
+    return b;
+}
+
+void fmu_instance_free(fmu_base *b) {
+    const fmi2CallbackFunctions cb = b->cb; /* b itself is freed with it */
+    fmu_free(&cb, b->instance_name);
+    fmu_free(&cb, b);
 }
 
 int fmu_log_enabled(const fmu_base *b, fmu_log_category cat) {
@@ -158,6 +175,13 @@ int fmu_check_vr_range(const fmu_base *b, const char *fn, const char *type_name,
     fmu_log(b, fmi2Error, FMU_LOG_ERROR, "%s: unknown value reference %u of type %s", fn,
             (unsigned)vr, type_name);
     return -1;
+}
+
+fmi2Status fmu_no_variables(const fmu_base *b, const char *fn, const char *type_name,
+                            const fmi2ValueReference vr[], size_t nvr, const void *values) {
+    if (fmu_check_array_args(b, fn, vr, nvr, values) != 0) return fmi2Error;
+    if (nvr > 0 && fmu_check_vr_range(b, fn, type_name, vr[0], 0, 0) != 0) return fmi2Error;
+    return fmi2OK;
 }
 
 fmi2Status fmu_finish(fmu_base *b, const char *fn, fmi2Status status) {

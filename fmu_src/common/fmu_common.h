@@ -107,24 +107,25 @@ typedef struct {
     fmi2Boolean terminated;     /* the model asked to stop */
 } fmu_base;
 
-/*
- * Checks the arguments of fmi2Instantiate (logging through functions->logger
- * where possible). Returns 0 if an instance may be created.
- */
-int fmu_instantiate_check(fmi2String instance_name, fmi2Type fmu_type,
-                          fmi2String guid, const char *expected_guid,
-                          const fmi2CallbackFunctions *functions);
-
 /* Zeroed memory from the host's allocator (calloc semantics); NULL on failure. */
 void *fmu_alloc(const fmi2CallbackFunctions *cb, size_t n, size_t size);
 void fmu_free(const fmi2CallbackFunctions *cb, void *p);
 
-/* Fills the base of a freshly allocated (zeroed) instance. 0 on success. */
-int fmu_base_init(fmu_base *b, fmi2String instance_name,
-                  const fmi2CallbackFunctions *functions, fmi2Boolean logging_on);
+/*
+ * The shared part of fmi2Instantiate: checks the arguments (logging through
+ * functions->logger where possible: missing name, not fmi2CoSimulation,
+ * wrong GUID), allocates a zeroed instance of `size` bytes with the host's
+ * allocator and fills the fmu_base at its start (state instantiated, all log
+ * categories on if logging_on). NULL on any failure, nothing left allocated.
+ * The FMU then sets its own start values.
+ */
+void *fmu_instance_new(size_t size, fmi2String instance_name, fmi2Type fmu_type,
+                       fmi2String guid, const char *expected_guid,
+                       const fmi2CallbackFunctions *functions, fmi2Boolean logging_on);
 
-/* Frees what fmu_base_init allocated (not the instance itself). */
-void fmu_base_free(fmu_base *b);
+/* The last step of fmi2FreeInstance: frees the base's allocations and the
+   instance that starts with it (with the host's callbacks). */
+void fmu_instance_free(fmu_base *b);
 
 /* ---- logging ---- */
 #if defined(__GNUC__)
@@ -156,6 +157,11 @@ int fmu_check_array_args(const fmu_base *b, const char *fn,
 int fmu_check_vr_range(const fmu_base *b, const char *fn, const char *type_name,
                        fmi2ValueReference vr, fmi2ValueReference first,
                        fmi2ValueReference count);
+
+/* The getter or setter of a type the FMU has no variables of: fmi2OK for
+   nvr == 0, else fmi2Error ("unknown value reference <vr[0]> of type <type_name>"). */
+fmi2Status fmu_no_variables(const fmu_base *b, const char *fn, const char *type_name,
+                            const fmi2ValueReference vr[], size_t nvr, const void *values);
 
 /* Applies the state change of status (Error -> error state, Fatal -> fatal
    state), logs the call in category logCalls, returns status. */
@@ -212,6 +218,7 @@ void fmu_buf_get(fmu_buf *buf, void *dst, size_t n);
 /*
  * FMI functions defined once in fmu_common_fmi2.c for every FMU:
  *   fmi2GetTypesPlatform, fmi2GetVersion, fmi2SetDebugLogging,
+ *   fmi2EnterInitializationMode,
  *   fmi2GetString, fmi2SetString (no String variables: any vr is unknown),
  *   fmi2GetDirectionalDerivative (not provided: fmi2Error),
  *   fmi2CancelStep, fmi2GetStatus, fmi2GetRealStatus (fmi2LastSuccessfulTime),

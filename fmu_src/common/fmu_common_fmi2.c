@@ -38,21 +38,23 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
     FMU_END();
 }
 
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
+    FMU_BEGIN(c, "fmi2EnterInitializationMode", FMU_MASK_ENTER_INIT);
+    FMU_BASE->state = FMU_ST_INIT_MODE;
+    FMU_END();
+}
+
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          fmi2String value[]) {
     FMU_BEGIN(c, "fmi2GetString", FMU_MASK_GET);
-    if (fmu_check_array_args(FMU_BASE, FMU_FN, vr, nvr, value)) FMU_CHECK(fmi2Error);
-    if (nvr > 0) FMU_CHECK(fmu_check_vr_range(FMU_BASE, FMU_FN, "String", vr[0], 0, 0)
-                               ? fmi2Error : fmi2OK);
+    FMU_CHECK(fmu_no_variables(FMU_BASE, FMU_FN, "String", vr, nvr, value));
     FMU_END();
 }
 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          const fmi2String value[]) {
     FMU_BEGIN(c, "fmi2SetString", FMU_MASK_SET);
-    if (fmu_check_array_args(FMU_BASE, FMU_FN, vr, nvr, value)) FMU_CHECK(fmi2Error);
-    if (nvr > 0) FMU_CHECK(fmu_check_vr_range(FMU_BASE, FMU_FN, "String", vr[0], 0, 0)
-                               ? fmi2Error : fmi2OK);
+    FMU_CHECK(fmu_no_variables(FMU_BASE, FMU_FN, "String", vr, nvr, value));
     FMU_END();
 }
 

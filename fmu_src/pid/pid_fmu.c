@@ -38,28 +38,17 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2String fmuResourceLocation,
                               const fmi2CallbackFunctions *functions, fmi2Boolean visible,
                               fmi2Boolean loggingOn) {
-    pid_instance *inst;
+    pid_instance *inst = (pid_instance *)fmu_instance_new(
+        sizeof *inst, instanceName, fmuType, fmuGUID, PID_GUID, functions, loggingOn);
     (void)fmuResourceLocation;
     (void)visible;
-    if (fmu_instantiate_check(instanceName, fmuType, fmuGUID, PID_GUID, functions) != 0)
-        return NULL;
-    inst = (pid_instance *)fmu_alloc(functions, 1, sizeof *inst);
     if (inst == NULL) return NULL;
-    if (fmu_base_init(&inst->base, instanceName, functions, loggingOn) != 0) {
-        fmu_free(functions, inst);
-        return NULL;
-    }
     set_defaults(inst);
     return (fmi2Component)inst;
 }
 
 void fmi2FreeInstance(fmi2Component c) {
-    pid_instance *inst = (pid_instance *)c;
-    fmi2CallbackFunctions cb;
-    if (inst == NULL) return;
-    cb = inst->base.cb;
-    fmu_base_free(&inst->base);
-    fmu_free(&cb, inst);
+    if (c != NULL) fmu_instance_free((fmu_base *)c);
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
@@ -70,12 +59,6 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
     if (!isfinite(startTime)) FMU_FAIL(fmi2Error, "startTime = %g is not finite", startTime);
     ((pid_instance *)c)->v.time = startTime;
     FMU_BASE->time = startTime;
-    FMU_END();
-}
-
-fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-    FMU_BEGIN(c, "fmi2EnterInitializationMode", FMU_MASK_ENTER_INIT);
-    FMU_BASE->state = FMU_ST_INIT_MODE;
     FMU_END();
 }
 
@@ -178,16 +161,14 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           fmi2Integer value[]) {
     FMU_BEGIN(c, "fmi2GetInteger", FMU_MASK_GET);
-    if (fmu_check_array_args(FMU_BASE, FMU_FN, vr, nvr, value)) FMU_CHECK(fmi2Error);
-    if (nvr > 0) FMU_FAIL(fmi2Error, "unknown value reference %u of type Integer", (unsigned)vr[0]);
+    FMU_CHECK(fmu_no_variables(FMU_BASE, FMU_FN, "Integer", vr, nvr, value));
     FMU_END();
 }
 
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           const fmi2Integer value[]) {
     FMU_BEGIN(c, "fmi2SetInteger", FMU_MASK_SET);
-    if (fmu_check_array_args(FMU_BASE, FMU_FN, vr, nvr, value)) FMU_CHECK(fmi2Error);
-    if (nvr > 0) FMU_FAIL(fmi2Error, "unknown value reference %u of type Integer", (unsigned)vr[0]);
+    FMU_CHECK(fmu_no_variables(FMU_BASE, FMU_FN, "Integer", vr, nvr, value));
     FMU_END();
 }
 
@@ -275,17 +256,19 @@ static void snapshot_put(pid_instance *inst, const pid_snapshot *snap) {
     inst->base.time = snap->time;
 }
 
+/* *FMUstate, allocated first if it is NULL; NULL when out of memory. */
+static pid_snapshot *snapshot_slot(const fmu_base *b, fmi2FMUstate *FMUstate) {
+    if (*FMUstate == NULL) *FMUstate = fmu_alloc(&b->cb, 1, sizeof(pid_snapshot));
+    return (pid_snapshot *)*FMUstate;
+}
+
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     pid_instance *inst = (pid_instance *)c;
     pid_snapshot *snap;
     FMU_BEGIN(c, "fmi2GetFMUstate", FMU_MASK_GET_FMU_STATE);
     if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate pointer");
-    snap = (pid_snapshot *)*FMUstate;
-    if (snap == NULL) {
-        snap = (pid_snapshot *)fmu_alloc(&FMU_BASE->cb, 1, sizeof *snap);
-        if (snap == NULL) FMU_FAIL(fmi2Error, "out of memory");
-        *FMUstate = snap;
-    }
+    snap = snapshot_slot(FMU_BASE, FMUstate);
+    if (snap == NULL) FMU_FAIL(fmi2Error, "out of memory");
     snapshot_take(inst, snap);
     FMU_END();
 }
@@ -384,12 +367,8 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
     b.data = (unsigned char *)(uintptr_t)serializedState; b.size = size; b.pos = 0; b.ok = 1;
     serialize(&b, &tmp, 0);
     if (!b.ok) FMU_FAIL(fmi2Error, "not a JointPID state of version %u", PID_STATE_VERSION);
-    snap = (pid_snapshot *)*FMUstate;
-    if (snap == NULL) {
-        snap = (pid_snapshot *)fmu_alloc(&FMU_BASE->cb, 1, sizeof *snap);
-        if (snap == NULL) FMU_FAIL(fmi2Error, "out of memory");
-        *FMUstate = snap;
-    }
+    snap = snapshot_slot(FMU_BASE, FMUstate);
+    if (snap == NULL) FMU_FAIL(fmi2Error, "out of memory");
     *snap = tmp;
     FMU_END();
 }
