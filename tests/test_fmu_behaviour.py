@@ -488,8 +488,9 @@ def test_overstep_never_passes_the_stop_time(arm):
 def test_paper_limit_law_chatters_into_a_discard_not_a_crash():
     """limit_law 1 (eq. 12-13 read literally): the force jumps from 31 N to 44 kN at l_max,
     so a 45 N push makes l[1] chatter at the limit; CVODE runs out of steps and the FMU
-    reports fmi2Discard with a finite state instead of hanging or crashing."""
-    a = Arm().init(limit_law=1)
+    reports fmi2Discard with a finite state instead of hanging or crashing. With limit events
+    off (the bound on events per step is tests/test_fmu_chatter.py)."""
+    a = Arm().init(limit_law=1, limit_events=False)
     a.set(tau_e_1=45.0)
     with pytest.raises(FMICallException) as e:
         for _ in range(300):
