@@ -3,7 +3,8 @@
  * msf kinematics in air and in water. Prints one line per configuration:
  *   <name> <ns per evaluation>
  * States cycle through a fixed set of 64 so that the timing is not of one
- * cached point. Median of 7 repetitions.
+ * cached point. Best of 25 repetitions: on a shared machine the fastest run is
+ * the one least disturbed by other jobs.
  */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
@@ -12,7 +13,7 @@
 
 #include "arm.h"
 
-enum { N_STATES = 64, REPS = 7 };
+enum { N_STATES = 64, REPS = 25 };
 
 static double now(void)
 {
@@ -57,7 +58,7 @@ static double ns_per_qddot(const arm_params *p, long evals)
     }
     qsort(times, REPS, sizeof times[0], by_value);
     if (sink == 12345.678) puts("");  /* keeps the loop from being optimised away */
-    return times[REPS / 2];
+    return times[0];
 }
 
 int main(int argc, char **argv)

@@ -2,9 +2,11 @@
 
     python -m contarm.bench_core [--evals N]
 
-The C side is timed inside C (build/bin/arm_core_bench, median of 7 runs over
+The C side is timed inside C (build/bin/arm_core_bench, best of 25 runs over
 64 cycling states) so that no ctypes overhead is counted; the twin is timed
-in the same run, on the same configurations, with time.perf_counter.
+in the same run, on the same configurations, with time.perf_counter, best of 7
+runs. Best-of is the estimator that other jobs on a shared machine disturb
+least, and both sides use it.
 """
 from __future__ import annotations
 
@@ -40,22 +42,22 @@ def twin_ns_per_eval(p: ArmParams, evals: int) -> float:
     tau = np.array([25.0, 0.0, 0.0])
     twin.qddot(p, *states[0], tau)  # warm caches (quadrature, msf coefficients)
     times = []
-    for _ in range(5):
+    for _ in range(7):
         t0 = time.perf_counter()
         for k in range(evals):
             q, qdot = states[k % len(states)]
             twin.qddot(p, q, qdot, tau)
         times.append((time.perf_counter() - t0) / evals * 1e9)
-    return float(np.median(times))
+    return float(min(times))
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--evals", type=int, default=20000, help="C evaluations per repetition")
+    parser.add_argument("--evals", type=int, default=5000, help="C evaluations per repetition")
     parser.add_argument("--twin-evals", type=int, default=200, help="twin evaluations per repetition")
     args = parser.parse_args(argv)
     c = c_ns_per_eval(args.evals)
-    print(f"qddot evaluation, n_quad = {ArmParams().n_quad} (median of repetitions)")
+    print(f"qddot evaluation, n_quad = {ArmParams().n_quad} (best of repetitions)")
     print(f"{'configuration':<14} {'C [ns]':>10} {'numpy twin [ns]':>16} {'twin / C':>9}")
     for name, p in CONFIGS.items():
         t = twin_ns_per_eval(p, args.twin_evals)

@@ -82,8 +82,10 @@ static void polynomial_eval(const double *c, int n, double y, double out[3])
 static void exact_eval(const arm_model *model, double y, double f1[3], double f2[3])
 {
     if (y < Y_SWITCH) {
-        polynomial_eval(model->coef[ARM_SF_F1_ROT], SERIES_TERMS, y, f1);
-        polynomial_eval(model->coef[ARM_SF_F2_ROT], SERIES_TERMS, y, f2);
+        /* below y = 1/4 nine terms already leave < 1e-19, in f'' too */
+        const int terms = y < 0.25 ? 9 : SERIES_TERMS;
+        polynomial_eval(model->coef[ARM_SF_F1_ROT], terms, y, f1);
+        polynomial_eval(model->coef[ARM_SF_F2_ROT], terms, y, f2);
         return;
     }
     /* one division: every closed form divides by a power of x */
