@@ -62,8 +62,9 @@ def library_path() -> Path:
     return Path(__file__).resolve().parent.parent / "build" / "lib" / "libarm_core.so"
 
 
-def _load() -> ct.CDLL:
-    path = library_path()
+def _load(path: Path | None = None) -> ct.CDLL:
+    """The core library at path (default: library_path()), with its signatures declared."""
+    path = path or library_path()
     if not path.exists():
         raise FileNotFoundError(f"{path} not found: build it with `bash scripts/build.sh`")
     lib = ct.CDLL(str(path))

@@ -25,6 +25,15 @@ set_target_properties(arm_core_shared PROPERTIES C_STANDARD 99 C_STANDARD_REQUIR
 target_compile_options(arm_core_shared PRIVATE ${ARM_CORE_WARNINGS} ${ARM_CORE_OPT})
 target_link_libraries(arm_core_shared PUBLIC m)
 
+# The same without the AVX2 clones: a test checks both give bit-identical results.
+add_library(arm_core_baseline SHARED ${ARM_CORE_SOURCES})
+target_include_directories(arm_core_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(arm_core_baseline PRIVATE ARM_NO_CLONES)
+set_target_properties(arm_core_baseline PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/lib)
+target_compile_options(arm_core_baseline PRIVATE ${ARM_CORE_WARNINGS} ${ARM_CORE_OPT})
+target_link_libraries(arm_core_baseline PUBLIC m)
+
 # C-level test of the core under AddressSanitizer and UBSan.
 add_executable(arm_core_ctest ${CMAKE_SOURCE_DIR}/tests/c/test_arm_core.c ${ARM_CORE_SOURCES})
 target_include_directories(arm_core_ctest PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

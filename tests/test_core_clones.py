@@ -1,0 +1,36 @@
+"""The integrand loops are compiled twice (AVX2 and baseline x86-64, chosen at
+load time): both must give bit-identical accelerations, so results do not
+depend on the processor a host runs on."""
+from __future__ import annotations
+
+import ctypes as ct
+from pathlib import Path
+
+import numpy as np
+
+from contarm import core
+from contarm.params import KINEMATICS_MSF, ArmParams
+from conftest import random_states
+
+BASELINE = Path(__file__).resolve().parent.parent / "build" / "lib" / "libarm_core_baseline.so"
+
+
+def qddots(lib: ct.CDLL, p: ArmParams, states) -> np.ndarray:
+    model = core._Model()
+    assert lib.arm_model_init(ct.byref(model), ct.byref(core._to_c_params(p)), None, 0) == 0
+    out = []
+    for q, qdot in states:
+        a = core._D3()
+        lib.arm_qddot(ct.byref(model), core._D3(*q), core._D3(*qdot), core._D3(25.0, 0.0, 5.0), a)
+        out.append(a[:])
+    return np.array(out)
+
+
+def test_avx2_and_baseline_builds_agree_bit_for_bit():
+    assert BASELINE.exists(), f"{BASELINE} missing: run `bash scripts/build.sh`"
+    clones, baseline = core._load(), core._load(BASELINE)
+    for p in (ArmParams(in_water=True), ArmParams(in_water=True, kinematics=KINEMATICS_MSF)):
+        states = random_states(200, seed=21, p=p)
+        a, b = qddots(clones, p, states), qddots(baseline, p, states)
+        assert np.all(np.isfinite(a))
+        assert np.array_equal(a, b)
