@@ -31,6 +31,22 @@ static int index_of(const char *name) {
     return -1;
 }
 
+/* The <Unknown> of output u[k]: it depends on r[k] and y[k] (and, as an
+   initial unknown, on every parameter). */
+static void write_unknown(FILE *f, int k, int with_parameters) {
+    char u[64], r[64], y[64];
+    int i;
+    snprintf(u, sizeof u, "u[%d]", k);
+    snprintf(r, sizeof r, "r[%d]", k);
+    snprintf(y, sizeof y, "y[%d]", k);
+    fprintf(f, "      <Unknown index=\"%d\" dependencies=\"%d %d", index_of(u), index_of(r),
+            index_of(y));
+    if (with_parameters)
+        for (i = 0; i < N_ROWS; i++)
+            if (strcmp(rows[i].causality, "parameter") == 0) fprintf(f, " %d", i + 1);
+    fprintf(f, "\"/>\n");
+}
+
 int main(int argc, char **argv) {
     FILE *f;
     int i, k;
@@ -82,26 +98,9 @@ int main(int argc, char **argv) {
     }
     fprintf(f, "  </ModelVariables>\n");
     fprintf(f, "  <ModelStructure>\n    <Outputs>\n");
-    for (k = 1; k <= 3; k++) {
-        char u[64], r[64], y[64];
-        snprintf(u, sizeof u, "u[%d]", k);
-        snprintf(r, sizeof r, "r[%d]", k);
-        snprintf(y, sizeof y, "y[%d]", k);
-        fprintf(f, "      <Unknown index=\"%d\" dependencies=\"%d %d\"/>\n", index_of(u),
-                index_of(r), index_of(y));
-    }
+    for (k = 1; k <= 3; k++) write_unknown(f, k, 0);
     fprintf(f, "    </Outputs>\n    <InitialUnknowns>\n");
-    for (k = 1; k <= 3; k++) {
-        char u[64], r[64], y[64];
-        snprintf(u, sizeof u, "u[%d]", k);
-        snprintf(r, sizeof r, "r[%d]", k);
-        snprintf(y, sizeof y, "y[%d]", k);
-        fprintf(f, "      <Unknown index=\"%d\" dependencies=\"%d %d", index_of(u),
-                index_of(r), index_of(y));
-        for (i = 0; i < N_ROWS; i++)  /* and every parameter */
-            if (strcmp(rows[i].causality, "parameter") == 0) fprintf(f, " %d", i + 1);
-        fprintf(f, "\"/>\n");
-    }
+    for (k = 1; k <= 3; k++) write_unknown(f, k, 1);
     fprintf(f, "    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
     if (fclose(f) != 0) {
         perror(argv[1]);
