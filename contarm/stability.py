@@ -405,12 +405,18 @@ def plot(lin: dict[str, Any], bis: dict[str, Any], path: Path) -> Path:
                   label=f"pure elongation (3 channels active): {k}")
     ax.axhline(1.0, color="k", lw=1)
     ymin, ymax = ax.get_ylim()
-    for i, (k, b) in enumerate(bis.items()):
+    seen: dict[float, list[str]] = {}
+    for k, b in bis.items():
         hsb = b.get("h_stable")
         if hsb and math.isfinite(hsb):
-            ax.axvline(hsb, color=f"C{i % 10}", ls=":", lw=1)
-            ax.text(hsb, ymax * 0.8 ** (i + 1), f" {k}", fontsize=6, rotation=0,
-                    color=f"C{i % 10}")
+            seen.setdefault(round(hsb, 7), []).append(k)
+    for i, (hsb, names) in enumerate(sorted(seen.items())):
+        k = names[0]
+        col = ("C3" if "extrap" in k else "C2") if "arm first" in k else \
+            ("C1" if "extrap" in k else "C0")
+        ax.axvline(hsb, color=col, ls=":", lw=1.2)
+        ax.text(hsb, ymax * 0.75 ** (i + 1), " bisection: " + " = ".join(names), fontsize=6,
+                color=col)
     ax.set_xlabel("communication step h [s]")
     ax.set_ylabel("spectral radius of the macro-step map [-]")
     ax.set_title("Linearised coupled loop; dotted: largest stable step by bisection "
@@ -507,7 +513,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                                  description="Stability study of the coupled loop; writes "
                                              "out/report/stability.{md,json,png}.")
     ap.add_argument("--fast", action="store_true", help="one variant, coarse h grid")
+    ap.add_argument("--replot", action="store_true", help="only redraw from stability.json")
     a = ap.parse_args(argv)
+    if a.replot:
+        res = json.loads((OUT / "stability.json").read_text())
+        plot(res["linear"], res["bisection"], OUT / "stability.png")
+        (OUT / "stability.md").write_text(markdown(res))
+        return 0
     t0 = time.perf_counter()
     run_all(lambda s: print(s, file=sys.stderr, flush=True), fast=a.fast)
     print((OUT / "stability.md").read_text())
