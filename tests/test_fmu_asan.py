@@ -7,34 +7,20 @@
 """
 from __future__ import annotations
 
-import os
-import shutil
-import subprocess
-import sys
-import zipfile
 from pathlib import Path
 
 import pytest
 
-from test_fmu_helpers import ROOT
+from fmu_host import ROOT, run_asan_host, run_pytest_under_asan
 
 ASAN_FMU = ROOT / "build" / "asan" / "ContinuumArm.fmu"
 
-HOST_C = r"""
-#include <dlfcn.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include "fmi2Functions.h"
-
+HOST_MAIN = r"""
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
                    fmi2String category, fmi2String message, ...) {
     (void)env; (void)name; (void)category;
     if (status >= fmi2Error) fprintf(stderr, "log: %s\n", message);
 }
-
-#define LOAD(name) name##TYPE *name = (name##TYPE *)dlsym(lib, #name); \
-    if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
 
 int main(int argc, char **argv) {
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -94,38 +80,18 @@ int main(int argc, char **argv) {
 """
 
 
-def _libasan() -> str:
-    out = subprocess.run(["gcc", "-print-file-name=libasan.so"], capture_output=True,
-                         text=True, check=True).stdout.strip()
-    return os.path.realpath(out)
-
-
 @pytest.fixture(scope="module")
-def asan_fmu(tmp_path_factory) -> Path:
+def asan_fmu() -> Path:
     if not ASAN_FMU.exists():
         pytest.fail(f"{ASAN_FMU} is missing: run scripts/build.sh (FMU_ASAN_VARIANTS=ON)")
-    d = tmp_path_factory.mktemp("asan_fmu")
-    with zipfile.ZipFile(ASAN_FMU) as z:
-        z.extractall(d)
-    return d
+    return ASAN_FMU
 
 
 def test_1000_instantiate_free_cycles_under_asan(asan_fmu, tmp_path):
-    import fmpy
     from fmpy import read_model_description
-    md = read_model_description(str(ASAN_FMU))
+    md = read_model_description(str(asan_fmu))
     solver_vr = next(v.valueReference for v in md.modelVariables if v.name == "solver")
-    fmi = Path(fmpy.__file__).parent / "c-code"
-    src = tmp_path / "host.c"
-    src.write_text(HOST_C)
-    exe = tmp_path / "host"
-    subprocess.run(["gcc", "-std=c99", "-g", "-fsanitize=address", "-fno-omit-frame-pointer",
-                    f"-I{fmi}", str(src), "-o", str(exe), "-ldl"], check=True)
-    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:halt_on_error=1",
-               LSAN_OPTIONS="exitcode=23")
-    so = asan_fmu / "binaries" / "linux64" / "ContinuumArm.so"
-    r = subprocess.run([str(exe), str(so), md.guid, "1000", str(solver_vr)], env=env,
-                       capture_output=True, text=True, timeout=300)
+    r = run_asan_host(asan_fmu, HOST_MAIN, tmp_path, "1000", str(solver_vr))
     assert r.returncode == 0, r.stderr[-4000:]
     assert "cycles done" in r.stdout
     assert "AddressSanitizer" not in r.stderr and "LeakSanitizer" not in r.stderr
@@ -133,13 +99,8 @@ def test_1000_instantiate_free_cycles_under_asan(asan_fmu, tmp_path):
 
 @pytest.mark.slow
 def test_behaviour_tests_pass_against_the_asan_build():
-    env = dict(os.environ,
-               LD_PRELOAD=_libasan(),
-               ASAN_OPTIONS="detect_leaks=0:halt_on_error=1:verify_asan_link_order=0",
-               CONTARM_FMU=str(ASAN_FMU), CONTARM_ASAN="1")
-    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                        str(ROOT / "tests" / "test_fmu_behaviour.py")],
-                       cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    r = run_pytest_under_asan({"CONTARM_FMU": str(ASAN_FMU), "CONTARM_ASAN": "1"},
+                              str(ROOT / "tests" / "test_fmu_behaviour.py"))
     assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])
     assert "AddressSanitizer" not in r.stderr
     assert " passed" in r.stdout

@@ -3,34 +3,23 @@ initialise / step / state / free cycles from a C host with LeakSanitizer on, and
 files in a subprocess with libasan preloaded, against the sanitizer build."""
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-import zipfile
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from fmu_host import ROOT, run_asan_host, run_pytest_under_asan
+
 ASAN_FMU = ROOT / "build" / "asan" / "JointPID.fmu"
 pytestmark = pytest.mark.skipif(not ASAN_FMU.is_file(),
                                 reason="build the sanitizer FMUs first: bash scripts/build.sh")
 
-HOST_C = r"""
-#include <dlfcn.h>
-#include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include "fmi2Functions.h"
-
+HOST_MAIN = r"""
 static int errors = 0;
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
                    fmi2String category, fmi2String message, ...) {
     (void)env; (void)name; (void)category; (void)message;
     if (status >= fmi2Error) errors++;
 }
-#define LOAD(name) name##TYPE *name = (name##TYPE *)dlsym(lib, #name); \
-    if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
 
 int main(int argc, char **argv) {
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -90,42 +79,17 @@ int main(int argc, char **argv) {
 """
 
 
-def _libasan() -> str:
-    return subprocess.run(["gcc", "-print-file-name=libasan.so"], capture_output=True,
-                          text=True, check=True).stdout.strip()
-
-
 def test_thousand_cycles_without_errors_or_leaks(tmp_path: Path) -> None:
-    import fmpy
-    from fmpy import read_model_description
-
-    fmi = Path(fmpy.__file__).parent / "c-code"
-    md = read_model_description(str(ASAN_FMU))
-    with zipfile.ZipFile(ASAN_FMU) as z:
-        z.extract("binaries/linux64/JointPID.so", tmp_path)
-    src = tmp_path / "host.c"
-    src.write_text(HOST_C)
-    exe = tmp_path / "host"
-    subprocess.run(["gcc", "-std=c99", "-g", "-fsanitize=address", "-fno-omit-frame-pointer",
-                    f"-I{fmi}", str(src), "-o", str(exe), "-ldl"], check=True)
-    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:halt_on_error=1",
-               LSAN_OPTIONS="exitcode=23")
-    so = tmp_path / "binaries" / "linux64" / "JointPID.so"
-    r = subprocess.run([str(exe), str(so), md.guid, "1000"], env=env, capture_output=True,
-                       text=True, timeout=300)
+    r = run_asan_host(ASAN_FMU, HOST_MAIN, tmp_path, "1000")
     assert r.returncode == 0, r.stderr[-4000:]
     assert "cycles done" in r.stdout
     assert "AddressSanitizer" not in r.stderr and "LeakSanitizer" not in r.stderr
 
 
 def test_pid_tests_pass_against_the_asan_build() -> None:
-    env = dict(os.environ, LD_PRELOAD=_libasan(),
-               ASAN_OPTIONS="detect_leaks=0:halt_on_error=1:verify_asan_link_order=0",
-               CONTARM_PID_FMU=str(ASAN_FMU))
-    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                        "-k", "not exports", str(ROOT / "tests" / "test_pid_law.py"),
-                        str(ROOT / "tests" / "test_pid_fmu.py")],
-                       cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    r = run_pytest_under_asan({"CONTARM_PID_FMU": str(ASAN_FMU)}, "-k", "not exports",
+                              str(ROOT / "tests" / "test_pid_law.py"),
+                              str(ROOT / "tests" / "test_pid_fmu.py"))
     assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])
     assert "AddressSanitizer" not in r.stderr
     assert " passed" in r.stdout
