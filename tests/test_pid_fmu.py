@@ -7,6 +7,7 @@ import sys
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
+from typing import Callable
 
 import pytest
 from fmpy.fmi1 import FMICallException
@@ -106,38 +107,25 @@ def test_invalid_parameter_rejected_with_message(pid_fmu_path: Path, name: str, 
     f.fmu.freeInstance()
 
 
-def test_wrong_calls_are_errors(pid_fmu_path: Path) -> None:
+@pytest.mark.parametrize("calls", [
+    [(lambda f: f.fmu.getReal([99]), "unknown value reference 99 of type Real")],
+    [(lambda f: f.fmu.setReal([f.vr["Kp"]], [1.0]), "parameter Kp is fixed")],
+    [(lambda f: f.fmu.doStep(0.5, 1e-3),
+      "currentCommunicationPoint = 0.5, but the FMU is at t = 0")],
+    [(lambda f: f.fmu.doStep(0.0, -1e-3), "communicationStepSize = -0.001 must be positive"),
+     # the instance is now in the error state
+     (lambda f: f.fmu.doStep(0.0, 1e-3), "illegal call sequence")],
+], ids=["unknown-vr", "fixed-parameter", "wrong-time", "bad-step-then-error-state"])
+def test_wrong_calls_are_errors(pid_fmu_path: Path,
+                                calls: list[tuple[Callable[[PIDFMU], object], str]]) -> None:
     f = PIDFMU(pid_fmu_path)
     try:
-        with pytest.raises(FMICallException):
-            f.fmu.getReal([99])
-        assert "unknown value reference 99 of type Real" in _messages(f)
+        for call, text in calls:
+            with pytest.raises(FMICallException):
+                call(f)
+            assert text in _messages(f)
     finally:
         f.close()
-    f = PIDFMU(pid_fmu_path)
-    try:
-        with pytest.raises(FMICallException):
-            f.fmu.setReal([f.vr["Kp"]], [1.0])
-        assert "parameter Kp is fixed" in _messages(f)
-    finally:
-        f.close()
-    f = PIDFMU(pid_fmu_path)
-    try:
-        with pytest.raises(FMICallException):
-            f.fmu.doStep(0.5, 1e-3)
-        assert "currentCommunicationPoint = 0.5, but the FMU is at t = 0" in _messages(f)
-    finally:
-        f.close()
-    f = PIDFMU(pid_fmu_path)
-    try:
-        with pytest.raises(FMICallException):
-            f.fmu.doStep(0.0, -1e-3)
-        assert "communicationStepSize = -0.001 must be positive" in _messages(f)
-        with pytest.raises(FMICallException):   # the instance is now in the error state
-            f.fmu.doStep(0.0, 1e-3)
-        assert "illegal call sequence" in _messages(f)
-    finally:
-        f.fmu.freeInstance()
 
 
 def _run(f: PIDFMU, n: int, k0: int = 0) -> list[list[float]]:
