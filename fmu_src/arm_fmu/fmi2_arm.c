@@ -200,21 +200,26 @@ fmi2Status fmi2Reset(fmi2Component c) {
 
 static int is_output(arm_fmu_vr vr) { return arm_fmu_vars[vr].causality == ARM_FMU_OUT; }
 
+/* 0 if vr names a variable of the given type, else logs "unknown value reference", -1. */
+static int check_var(const arm_instance *inst, const char *fn, arm_fmu_type type,
+                     fmi2ValueReference vr) {
+    if (fmu_check_vr_range(&inst->base, fn, type_name(type), vr, 0, VR_COUNT) != 0) return -1;
+    if (arm_fmu_vars[vr].type != type) {
+        fmu_log_status(&inst->base, fmi2Error, fn,
+                       "unknown value reference %u of type %s (%s is %s)", (unsigned)vr,
+                       type_name(type), arm_fmu_vars[vr].name, type_name(arm_fmu_vars[vr].type));
+        return -1;
+    }
+    return 0;
+}
+
 static fmi2Status get_values(arm_instance *inst, const char *fn, arm_fmu_type type,
                              const fmi2ValueReference vr[], size_t nvr, void *value) {
     size_t i;
     int need_outputs = 0, groups = 0;
     if (fmu_check_array_args(&inst->base, fn, vr, nvr, value) != 0) return fmi2Error;
     for (i = 0; i < nvr; i++) {
-        if (fmu_check_vr_range(&inst->base, fn, type_name(type), vr[i], 0, VR_COUNT) != 0)
-            return fmi2Error;
-        if (arm_fmu_vars[vr[i]].type != type) {
-            fmu_log_status(&inst->base, fmi2Error, fn,
-                           "unknown value reference %u of type %s (%s is %s)", (unsigned)vr[i],
-                           type_name(type), arm_fmu_vars[vr[i]].name,
-                           type_name(arm_fmu_vars[vr[i]].type));
-            return fmi2Error;
-        }
+        if (check_var(inst, fn, type, vr[i]) != 0) return fmi2Error;
         if (is_output((arm_fmu_vr)vr[i])) need_outputs = 1;
         groups |= arm_fmu_outputs_needed((arm_fmu_vr)vr[i]);
     }
@@ -246,15 +251,8 @@ static fmi2Status set_values(arm_instance *inst, const char *fn, arm_fmu_type ty
     /* check everything first: a failed call changes nothing */
     for (i = 0; i < nvr; i++) {
         const arm_fmu_var_info *info;
-        if (fmu_check_vr_range(&inst->base, fn, type_name(type), vr[i], 0, VR_COUNT) != 0)
-            return fmi2Error;
+        if (check_var(inst, fn, type, vr[i]) != 0) return fmi2Error;
         info = &arm_fmu_vars[vr[i]];
-        if (info->type != type) {
-            fmu_log_status(&inst->base, fmi2Error, fn,
-                           "unknown value reference %u of type %s (%s is %s)", (unsigned)vr[i],
-                           type_name(type), info->name, type_name(info->type));
-            return fmi2Error;
-        }
         if (info->causality == ARM_FMU_OUT) {
             fmu_log_status(&inst->base, fmi2Error, fn, "%s is an output: it cannot be set",
                            info->name);
