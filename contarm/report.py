@@ -49,6 +49,8 @@ def assemble() -> str:
                         ("extreme.md", "4. Stiff and extreme suite"),
                         ("extreme_fast.md", "4. Stiff and extreme suite (fast subset)")):
         p = OUT / name
+        if name == "extreme_fast.md" and (OUT / "extreme.md").exists():
+            continue
         if p.exists():
             body = p.read_text().split("\n", 1)[1] if p.read_text().startswith("#") else \
                 p.read_text()
