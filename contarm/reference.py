@@ -283,8 +283,6 @@ def fig7_continuous(rtol: float = 1e-12, atol: float = 1e-14, pid: dict[str, Any
         last = i == len(edges) - 2
         pts = grid[(grid >= a - 1e-12) & ((grid < b - 1e-12) | last)]
         r = r_of(a)
-        if pid["T_f"] > 0 and not pid["derivative_on_measurement"] and i == 0:
-            pass
         sol = solve_ivp(closed_loop_rhs(qddot, r, pid), (a, b), y, method=method, rtol=rtol,
                         atol=atol, t_eval=np.unique(np.concatenate([[a], pts, [b]])))
         if sol.status != 0:
