@@ -81,6 +81,8 @@ def cases() -> list[Case]:
              {**WATER, "limit_law": 1, "limit_events": False}, **_step_at(0.2, (50, 0, 0))))
     add(Case("k2_1e8", "continuous law with k2 = 1e8 N/m, 50 N step into l_max, water",
              {**WATER, "k2": 1e8}, **_step_at(0.2, (50, 0, 0)), fast=True))
+    add(Case("k2_1e8_adams", "k2 = 1e8 with CVODE Adams, 50 N step into l_max, water",
+             {**WATER, "k2": 1e8, "solver": 1}, **_step_at(0.2, (50, 0, 0))))
     add(Case("k2_1e8_rk4", "k2 = 1e8 with fixed-step RK4, 10 substeps of 0.1 ms, 50 N on l1",
              {**WATER, "k2": 1e8, "solver": 2, "rk4_substeps": 10},
              **_step_at(0.2, (50, 0, 0)), fast=True))
