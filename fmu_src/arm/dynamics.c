@@ -132,6 +132,16 @@ void arm_eval_terms(const arm_model *model, const double q[ARM_NQ], const double
     }
 }
 
+/* The fast path's integrals at (q, qdot), with u and udot for the caller. */
+static void velocity_integrals_at(const arm_model *model, const double q[ARM_NQ],
+                                  const double qdot[ARM_NQ], double u[3], double udot[3],
+                                  arm_velocity_integrals *vi)
+{
+    arm_u_of_q(model, q, u);
+    arm_u_of_q(model, qdot, udot);
+    arm_velocity_integrals_eval(model, u, udot, vi);
+}
+
 /*
  * Solved in u: M_u uddot = B^T (joint-space forces) + (forces in u), then
  * qddot = B uddot. No transform of M is needed, and the exact symmetry of B
@@ -142,10 +152,8 @@ int arm_qddot(const arm_model *model, const double q[ARM_NQ], const double qdot[
 {
     const arm_params *p = &model->p;
     double u[3], udot[3];
-    arm_u_of_q(model, q, u);
-    arm_u_of_q(model, qdot, udot);
     arm_velocity_integrals vi;
-    arm_velocity_integrals_eval(model, u, udot, &vi);
+    velocity_integrals_at(model, q, qdot, u, udot, &vi);
     double G_u[3];
     potential_force_u(p, u, vi.Ig, vi.dIg, G_u);
 
@@ -167,10 +175,8 @@ arm_energy arm_energy_of(const arm_model *model, const double q[ARM_NQ], const d
 {
     const arm_params *p = &model->p;
     double u[3], udot[3];
-    arm_u_of_q(model, q, u);
-    arm_u_of_q(model, qdot, udot);
     arm_velocity_integrals vi;
-    arm_velocity_integrals_eval(model, u, udot, &vi);
+    velocity_integrals_at(model, q, qdot, u, udot, &vi);
 
     arm_energy e;
     e.E_kin = 0.0;  /* K = udot^T M_u udot / 2, the same in u as in q */
