@@ -241,7 +241,7 @@ def twin_matched(target_err: float, ref: np.ndarray, methods: tuple[str, ...] = 
         for rtol in [10.0 ** -k for k in range(3, 11)]:
             t0 = time.perf_counter()
             _, Y, info = twin.simulate_piecewise(p, t, np.zeros(6), [T_STEP],
-                                                 [[0, 0, 0], [FORCE, 0, 0]], method=method,
+                                                 np.array([[0.0, 0.0, 0.0], [FORCE, 0.0, 0.0]]), method=method,
                                                  rtol=rtol, atol=rtol * 1e-4)
             wall = time.perf_counter() - t0
             err = float(np.abs(Y[:, :3] - ref).max())

@@ -176,7 +176,7 @@ class Arm:
         dM = ((ct.c_double * 27)() if with_dM else None)
         lib().arm_eval_terms(ct.byref(self._model), _vec(q), _vec(qdot), ct.byref(t),
                              ct.cast(dM, ct.POINTER(ct.c_double)) if dM is not None else None)
-        out = {name: np.array(np.ctypeslib.as_array(getattr(t, name))) for name, _ in _Terms._fields_}
+        out = {name: np.array(np.ctypeslib.as_array(getattr(t, name))) for name, *_ in _Terms._fields_}
         if dM is not None:
             out["dM"] = np.array(dM[:]).reshape(3, 3, 3)
         return out
@@ -187,7 +187,7 @@ class Arm:
 
     def energy(self, q, qdot) -> dict[str, float]:
         e = lib().arm_energy_of(ct.byref(self._model), _vec(q), _vec(qdot))
-        return {name: getattr(e, name) for name, _ in _Energy._fields_}
+        return {name: getattr(e, name) for name, *_ in _Energy._fields_}
 
     def elastic_force(self, l: float) -> float:
         return lib().arm_elastic_force(ct.byref(self._model.p), l)

@@ -226,11 +226,16 @@ def _judge_run(case: Case, params: dict[str, Any], sw: Sequence[float],
     return {"ok": ok, "why": why, **out}
 
 
+def _status_label(labels: dict[int, str], status: Any) -> Any:
+    """The name of an FMI status code, or the value itself if it is none."""
+    return labels.get(status, status) if isinstance(status, int) else status
+
+
 def run_seed(case: Case, seed: int) -> dict[str, Any]:
     """One seed of a random case (the subprocess side)."""
     params, sw, taus = random_case(seed)
-    sub = Case(case.name, case.what, params, tuple(sw), tuple(tuple(t) for t in taus),
-               timeout=case.timeout)  # type: ignore[arg-type]
+    sub = Case(case.name, case.what, params, tuple(sw),
+               tuple((float(t[0]), float(t[1]), float(t[2])) for t in taus), timeout=case.timeout)
     return _judge_run(sub, params, sw, taus)
 
 
@@ -325,7 +330,7 @@ def table(rows: list[tuple[Case, dict[str, Any]]]) -> str:
     for c, r in rows:
         lines.append(
             f"| {c.name} | {c.what} | {'PASS' if r['ok'] else 'FAIL'} | "
-            f"{st.get(r.get('status'), r.get('status'))} | {_fmt(r.get('l_max'), '.5g')} | "
+            f"{_status_label(st, r.get('status'))} | {_fmt(r.get('l_max'), '.5g')} | "
             f"{_fmt(r.get('l_min'), '.4g')} | {_fmt(r.get('phi_max'), '.4g')} | "
             f"{_fmt(r.get('drift_rel'), '.2e')} | {_fmt(r.get('steps'), '.0f')} | "
             f"{_fmt(r.get('rhs'), '.0f')} | {_fmt(r.get('wall'), '.2f')} | "
@@ -352,7 +357,7 @@ def run_suite(fast: bool = False, names: Sequence[str] | None = None,
             prev = {d["case"]["name"]: d["result"] for d in json.loads(old.read_text())}
             new = {c.name: r for c, r in rows}
             order = [n for n in known if n in prev or n in new]
-            rows = [(known[n], new.get(n, prev.get(n))) for n in order]
+            rows = [(known[n], new[n] if n in new else prev[n]) for n in order]
         (OUT / f"{tag}.md").write_text(
             f"# Stiff and extreme suite ({'fast subset' if fast else 'full'})\n\n"
             "ContinuumArm FMU, CVODE BDF unless the case says otherwise, rtol 1e-6 unless "

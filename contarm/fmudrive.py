@@ -127,10 +127,10 @@ class FMU:
     def get_real(self, vrs: Sequence[int]) -> list[float]:
         return list(self.fmu.getReal(list(vrs)))
 
-    def set_real(self, vrs: Sequence[int], values: Sequence[float]) -> int:
+    def set_real(self, vrs: Sequence[int], values: Sequence[float] | np.ndarray) -> int:
         return self._call(self.fmu.setReal, list(vrs), [float(v) for v in values])
 
-    def set_input_derivatives(self, vrs: Sequence[int], values: Sequence[float]) -> int:
+    def set_input_derivatives(self, vrs: Sequence[int], values: Sequence[float] | np.ndarray) -> int:
         return self._call(self.fmu.setRealInputDerivatives, list(vrs), [1] * len(vrs),
                           [float(v) for v in values])
 

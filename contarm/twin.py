@@ -116,7 +116,10 @@ def shape_functions(y: ArrayLike) -> tuple[AnyArray, AnyArray, AnyArray, AnyArra
     k3 = (x - sx) / (x * ys)
     k1d = (x * cx - sx) / (2.0 * x * ys)
     k2d = (x * sx - 4.0 * sh * sh) / (2.0 * ys * ys)
-    pick = lambda ser, clo: np.where(small, ser, clo)  # noqa: E731
+
+    def pick(series: AnyArray, closed: AnyArray) -> AnyArray:
+        return np.where(small, series, closed)
+
     return pick(s1, k1), pick(s2, k2), pick(s3, k3), pick(s1d, k1d), pick(s2d, k2d)
 
 
@@ -218,7 +221,8 @@ def _basis(order: int) -> _Basis:
         for m2 in np.nonzero(deg <= order - deg[m1])[0]:
             i1.append(m1)
             i2.append(int(m2))
-            tgt.append(index[tuple(int(v) for v in e[m1] + e[m2])])
+            k1, k2, k3 = (int(v) for v in e[m1] + e[m2])
+            tgt.append(index[(k1, k2, k3)])
     n_pairs = len(i1)
     scatter = scipy.sparse.csr_matrix(
         (np.ones(n_pairs), (np.array(tgt), np.arange(n_pairs))), shape=(len(exps), n_pairs))
@@ -269,7 +273,8 @@ def _msf_coefficients(order: int, L0: float, xi: tuple[float, ...]) -> tuple[Flo
         ypow = mul(ypow, y)
     w = [-xs * b, xs * a, zero]
     W = [[zero, -w[2], w[1]], [w[2], zero, -w[0]], [-w[1], w[0], zero]]
-    W2 = [[sum(mul(W[i][k], W[k][j]) for k in range(3)) for j in range(3)] for i in range(3)]
+    W2 = [[mul(W[i][0], W[0][j]) + mul(W[i][1], W[1][j]) + mul(W[i][2], W[2][j]) for j in range(3)]
+          for i in range(3)]
     R = [[(const(1.0) if i == j else zero) + mul(f1, W[i][j]) + mul(f2, W2[i][j])
           for j in range(3)] for i in range(3)]
     s = const(L0) + sig
