@@ -24,6 +24,11 @@ from sympy.printing.c import C99CodePrinter
 
 OUT = Path(__file__).resolve().parent.parent / "fmu_src" / "arm" / "planar_slice.c"
 
+# Entries of the planar body Jacobian that vanish identically (in-plane motion of
+# sigma and a stays in x-z, b moves out of plane along y); arm_planar_out leaves
+# them unwritten, and fluid.c reads only the others.
+ZERO_J = [(0, 2), (1, 0), (1, 1), (2, 2), (3, 0), (3, 1), (4, 0), (4, 2), (5, 0), (5, 1)]
+
 # The six shape functions of y (arm_internal.h, ARM_SF_*), value and two derivatives.
 SF = ["f1_rot", "f2_rot", "f1_pos_l0", "f1_pos_ext", "f2_pos_l0", "f2_pos_ext"]
 
@@ -173,7 +178,12 @@ def kernel(name: str, exact: bool) -> str:
         for order in range(3):
             if f"{fname}_{order}" in used:
                 lines.append(f"        const double {fname}_{order} = in->f[{k}][{order}][j];\n")
-    j_names = [n for n in outputs if n.startswith("J[")]
+    # structural zeros are not stored: their readers know the pattern (ZERO_J)
+    zeros = {n for n, e in outputs.items() if n.startswith("J[") and e == 0}
+    if zeros != {f"J[{i}][{k}]" for i, k in ZERO_J}:
+        raise SystemExit(f"the planar Jacobian's zeros changed: {sorted(zeros)}; update ZERO_J "
+                         "and the C code that relies on it (fluid.c)")
+    j_names = [n for n in outputs if n.startswith("J[") and n not in zeros]
     rest_names = [n for n in outputs if not n.startswith("J[")]
     for names, prefix in ((j_names, "t"), (rest_names, "s")):
         exprs = [outputs[n] for n in names]
@@ -181,7 +191,8 @@ def kernel(name: str, exact: bool) -> str:
         for sym, expr in subs:
             lines.append(f"        const double {sym} = {ccode(expr)};\n")
         for out_name, expr in zip(names, reduced):
-            lines.append(f"        out->{out_name}[j] = {ccode(expr)};\n")
+            if expr != 0:  # structural zeros: see arm_planar_nonzero
+                lines.append(f"        out->{out_name}[j] = {ccode(expr)};\n")
         if prefix == "t":
             for i in range(6):
                 for k in range(3):
@@ -191,8 +202,44 @@ def kernel(name: str, exact: bool) -> str:
     return "".join(lines)
 
 
+def tip_kernel(name: str) -> str:
+    """The axial row of the body Jacobian at one slice (the top plate needs only
+    v_z), for all six shape functions (exact mode passes f1 and f2 thrice)."""
+    _, outputs = derive()
+    exprs = [outputs[f"J[2][{k}]"] for k in range(3)]
+    used = sorted({str(sym) for e in exprs for sym in e.free_symbols})
+    lines = [f"\nvoid {name}(const arm_planar_in *in, double xi, double f[ARM_SF_COUNT][3],\n"
+             f"{' ' * (len(name) + 6)}double J_axial[3])\n{{\n"]
+    for var in ("L0", "sigma", "a"):
+        if var in used:
+            lines.append(f"    const double {var} = in->{var};\n")
+    for k, fname in enumerate(SF):
+        for order in range(3):
+            if f"{fname}_{order}" in used:
+                lines.append(f"    const double {fname}_{order} = f[{k}][{order}];\n")
+    subs, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), optimizations="basic")
+    for sym, expr in subs:
+        lines.append(f"    const double {sym} = {ccode(expr)};\n")
+    for k, expr in enumerate(reduced):
+        lines.append(f"    J_axial[{k}] = {ccode(expr)};\n")
+    lines.append("}\n")
+    return "".join(lines)
+
+
+def nonzero_table() -> str:
+    """Which rows of arm_planar_out the kernels write: the others are zero in the plane."""
+    _, outputs = derive()
+    flags = {name: [] for name in ("M", "pos", "dpos")}
+    sizes = {"M": 6, "pos": 3, "dpos": 9}
+    for name, size in sizes.items():
+        flags[name] = [int(outputs[f"{name}[{i}]"] != 0) for i in range(size)]
+    body = ", ".join(f".{name} = {{{', '.join(map(str, f))}}}" for name, f in flags.items())
+    return f"\nconst arm_planar_rows arm_planar_nonzero = {{{body}}};\n"
+
+
 def generate() -> str:
-    return HEADER + kernel("arm_planar_slices_exact", True) + kernel("arm_planar_slices_msf", False)
+    return (HEADER + nonzero_table() + kernel("arm_planar_slices_exact", True)
+            + kernel("arm_planar_slices_msf", False) + tip_kernel("arm_planar_axial_jacobian"))
 
 
 def main() -> int:

@@ -48,17 +48,20 @@ ARM_VECTOR_CLONES
 void arm_fluid_planar_accumulate(const arm_params *p, double s, const arm_planar_out *out,
                                  int n, const double udot[3], const double w[], double tau_u[3])
 {
+    /* In the plane sigma and a move the slice in x-z, b along y: of J's linear
+       rows only J00, J01, J12, J20, J21 are nonzero (and the kernels write only
+       those; scripts/gen_planar_slice.py checks the pattern). */
     const double c = slice_force_coefficient(p, s);
+    const double (*J)[3][ARM_PLANAR_MAX] = out->J;
     double t[3][ARM_PLANAR_MAX];
     for (int j = 0; j < n; j++) {
-        double v[3], f[3];
-        for (int i = 0; i < 3; i++) {
-            v[i] = out->J[i][0][j] * udot[0] + out->J[i][1][j] * udot[1] + out->J[i][2][j] * udot[2];
-        }
+        const double v[3] = {J[0][0][j] * udot[0] + J[0][1][j] * udot[1], J[1][2][j] * udot[2],
+                             J[2][0][j] * udot[0] + J[2][1][j] * udot[1]};
+        double f[3];
         slice_force(p, w[j] * c, v, f);
-        for (int k = 0; k < 3; k++) {
-            t[k][j] = out->J[0][k][j] * f[0] + out->J[1][k][j] * f[1] + out->J[2][k][j] * f[2];
-        }
+        t[0][j] = J[0][0][j] * f[0] + J[2][0][j] * f[2];
+        t[1][j] = J[0][1][j] * f[0] + J[2][1][j] * f[2];
+        t[2][j] = J[1][2][j] * f[1];
     }
     for (int k = 0; k < 3; k++) {
         for (int j = 0; j < n; j++) tau_u[k] += t[k][j];

@@ -10,6 +10,8 @@
  */
 #include "arm_internal.h"
 
+const arm_planar_rows arm_planar_nonzero = {.M = {1, 1, 0, 1, 0, 1}, .pos = {1, 0, 1}, .dpos = {1, 0, 1, 1, 0, 1, 0, 1, 0}};
+
 ARM_VECTOR_CLONES
 void arm_planar_slices_exact(const arm_planar_in *restrict in, arm_planar_out *restrict out)
 {
@@ -50,21 +52,11 @@ void arm_planar_slices_exact(const arm_planar_in *restrict in, arm_planar_out *r
         const double t12 = f1_rot_0*xi;
         out->J[0][0][j] = -t4*t5;
         out->J[0][1][j] = -t1*t6*(f1_rot_0*t9 + t11*t3);
-        out->J[0][2][j] = 0;
-        out->J[1][0][j] = 0;
-        out->J[1][1][j] = 0;
         out->J[1][2][j] = t2*t6;
         out->J[2][0][j] = t12;
         out->J[2][1][j] = a*t6*xi*xi*xi*(f1_rot_0*t11 - t3*t7);
-        out->J[2][2][j] = 0;
-        out->J[3][0][j] = 0;
-        out->J[3][1][j] = 0;
         out->J[3][2][j] = -t12;
-        out->J[4][0][j] = 0;
         out->J[4][1][j] = xi*(2*f1_rot_0*t8*(f2_rot_0 + t10) - t3*(f1_rot_0 + t9));
-        out->J[4][2][j] = 0;
-        out->J[5][0][j] = 0;
-        out->J[5][1][j] = 0;
         out->J[5][2][j] = -1.0/2.0*t5*(f2_rot_0 + t4);
         const double J00 = out->J[0][0][j];
         const double J01 = out->J[0][1][j];
@@ -146,9 +138,7 @@ void arm_planar_slices_exact(const arm_planar_in *restrict in, arm_planar_out *r
         const double s69 = f1_rot_0*xi;
         out->M[0][j] = J00*J00*L0_ + J20*J20*L2_;
         out->M[1][j] = J00*J01*L0_ + J20*J21*L2_;
-        out->M[2][j] = 0;
         out->M[3][j] = J01*J01*L0_ + J21*J21*L2_ + L4_*s0;
-        out->M[4][j] = 0;
         out->M[5][j] = L1_*s1 + L3_*s2 + L5_*s3;
         out->Cu[0][j] = J00*s56 + J20*s53 + L2_*a*s14*s20*s8*ud1 - 1.0/2.0*dL0_*s7*s7 - dL1_*s1*s5 - 1.0/2.0*dL2_*s8*s8 - dL3_*s2*s5 - 1.0/2.0*dL4_*s0*s6 - dL5_*s3*s5 - s13*s4*(f1_rot_0*f1_rot_0 + s11*s9) - s22*s24*ud1;
         out->Cu[1][j] = J01*s56 - J12*L1_*a*s26*s57*(f2_rot_0*s35 + s58) + J21*s53 + J41*(J41*dL4_*ud0*ud1 - L4_*s59*(-f1_rot_0*(s15*s4 + s63) - f1_rot_0*(s16*s4 + s63) + 2*s44*(s41 + s6*(3*f1_rot_1 + s42)))) + L5_*s10*s4*s62 - s24*(s10*s30*s37 - s10*s55 + s19*s28 - s54) + s4*s60*s61 - s52*s8*(4*f1_rot_1*s11*s16*s25*ud1 - s19*s37 - s31 + s39);
@@ -156,15 +146,10 @@ void arm_planar_slices_exact(const arm_planar_in *restrict in, arm_planar_out *r
         out->pos[0][j] = s25*s67;
         out->dpos[0][j] = s67;
         out->dpos[3][j] = s27*s35;
-        out->dpos[6][j] = 0;
-        out->pos[1][j] = 0;
-        out->dpos[1][j] = 0;
-        out->dpos[4][j] = 0;
         out->dpos[7][j] = s25*s66;
         out->pos[2][j] = s25*s69;
         out->dpos[2][j] = s69;
         out->dpos[5][j] = s18*s25*s59;
-        out->dpos[8][j] = 0;
     }
 }
 
@@ -216,21 +201,11 @@ void arm_planar_slices_msf(const arm_planar_in *restrict in, arm_planar_out *res
         const double t8 = t6*(L0*f2_pos_l0_1 + f2_pos_ext_1*sigma) + t7;
         out->J[0][0][j] = -t3*(f1_pos_ext_0*f1_rot_0 + f2_pos_ext_0*t2);
         out->J[0][1][j] = -t0*(t2*t8 + t4*t5);
-        out->J[0][2][j] = 0;
-        out->J[1][0][j] = 0;
-        out->J[1][1][j] = 0;
         out->J[1][2][j] = t0*t7;
         out->J[2][0][j] = xi*(-f1_pos_ext_0*t2 + f2_pos_ext_0*t5);
         out->J[2][1][j] = a*xi*xi*xi*(f1_rot_0*t8 - t2*t4);
-        out->J[2][2][j] = 0;
-        out->J[3][0][j] = 0;
-        out->J[3][1][j] = 0;
         out->J[3][2][j] = -f1_rot_0*xi;
-        out->J[4][0][j] = 0;
         out->J[4][1][j] = xi*(f1_rot_0*t6*(f2_rot_0 + f2_rot_1*t1) - t2*(f1_rot_0 + f1_rot_1*t6));
-        out->J[4][2][j] = 0;
-        out->J[5][0][j] = 0;
-        out->J[5][1][j] = 0;
         out->J[5][2][j] = -1.0/2.0*t3*(f1_rot_0*f1_rot_0 + f2_rot_0*t2 + f2_rot_0);
         const double J00 = out->J[0][0][j];
         const double J01 = out->J[0][1][j];
@@ -310,9 +285,7 @@ void arm_planar_slices_msf(const arm_planar_in *restrict in, arm_planar_out *res
         const double s67 = f1_rot_0*s28 + f2_rot_0*s54;
         out->M[0][j] = J00*J00*L0_ + J20*J20*L2_;
         out->M[1][j] = J00*J01*L0_ + J20*J21*L2_;
-        out->M[2][j] = 0;
         out->M[3][j] = J01*J01*L0_ + J21*J21*L2_ + L4_*s0;
-        out->M[4][j] = 0;
         out->M[5][j] = L1_*s1 + L3_*s2 + L5_*s3;
         out->Cu[0][j] = J00*s56 + J20*s50 + L2_*a*s14*s8*ud1*(-f1_pos_ext_0*s17 + f2_pos_ext_0*s20) - 1.0/2.0*dL0_*s7*s7 - dL1_*s1*s5 - 1.0/2.0*dL2_*s8*s8 - dL3_*s2*s5 - 1.0/2.0*dL4_*s0*s6 - dL5_*s3*s5 - s13*s4*(f1_pos_ext_0*f1_rot_0 + f2_pos_ext_0*s11) - s22*ud1*(f1_pos_ext_0*s20 + f2_pos_ext_0*s10*s17);
         out->Cu[1][j] = J01*s56 - J12*L1_*a*s4*s62*(f1_rot_0*s25 + f2_rot_0*s35) + J21*s50 + J41*(J41*dL4_*s39 - L4_*s57*(-f1_rot_0*(s15*s4 + s63) - f1_rot_0*(s16*s4 + s63) + 2*s44*(f1_rot_1*s4 + s6*(3*f1_rot_1 + f1_rot_2*s34)))) - s22*(s17*s26*s36 + s20*s27 - s53 - s55) + s4*s58*s59 + s4*s60*s61 - s49*s8*(4*s10*s16*s24*ud1 - s20*s36 - s29 + s38);
@@ -320,14 +293,31 @@ void arm_planar_slices_msf(const arm_planar_in *restrict in, arm_planar_out *res
         out->pos[0][j] = s52;
         out->dpos[0][j] = f2_pos_ext_0*s26;
         out->dpos[3][j] = s35*s9;
-        out->dpos[6][j] = 0;
-        out->pos[1][j] = 0;
-        out->dpos[1][j] = 0;
-        out->dpos[4][j] = 0;
         out->dpos[7][j] = s51;
         out->pos[2][j] = xi*(L0*f1_pos_l0_0 + f1_pos_ext_0*sigma);
         out->dpos[2][j] = f1_pos_ext_0*xi;
         out->dpos[5][j] = s25*s57;
-        out->dpos[8][j] = 0;
     }
+}
+
+void arm_planar_axial_jacobian(const arm_planar_in *in, double xi, double f[ARM_SF_COUNT][3],
+                               double J_axial[3])
+{
+    const double L0 = in->L0;
+    const double sigma = in->sigma;
+    const double a = in->a;
+    const double f1_rot_0 = f[0][0];
+    const double f2_rot_0 = f[1][0];
+    const double f1_pos_l0_1 = f[2][1];
+    const double f1_pos_ext_0 = f[3][0];
+    const double f1_pos_ext_1 = f[3][1];
+    const double f2_pos_l0_0 = f[4][0];
+    const double f2_pos_l0_1 = f[4][1];
+    const double f2_pos_ext_0 = f[5][0];
+    const double f2_pos_ext_1 = f[5][1];
+    const double t0 = a*a*xi*xi;
+    const double t1 = f2_rot_0*t0 - 1;
+    J_axial[0] = xi*(-f1_pos_ext_0*t1 + f1_rot_0*f2_pos_ext_0*t0);
+    J_axial[1] = a*xi*xi*xi*(f1_rot_0*(L0*f2_pos_l0_0 + f2_pos_ext_0*sigma + 2*t0*(L0*f2_pos_l0_1 + f2_pos_ext_1*sigma)) - 2*t1*(L0*f1_pos_l0_1 + f1_pos_ext_1*sigma));
+    J_axial[2] = 0;
 }

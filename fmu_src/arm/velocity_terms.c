@@ -48,12 +48,12 @@ void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
 {
     const arm_params *p = &model->p;
     const double s = p->L0 + u[0];
-    const double phi = hypot(u[1], u[2]);
+    const double phi = sqrt(u[1] * u[1] + u[2] * u[2]);  /* a, b are O(1): no overflow */
     const double c = phi > 0.0 ? u[1] / phi : 1.0, sn = phi > 0.0 ? u[2] / phi : 0.0;
     const int nq = model->n_quad, fluid = p->in_water;
 
     arm_planar_in in;
-    in.n = nq + fluid;  /* with the tip last when the top plate needs it */
+    in.n = nq;
     in.L0 = p->L0;
     in.sigma = u[0];
     in.a = phi;
@@ -62,7 +62,7 @@ void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
     slice_inertia(p->r, arm_section_mass_ds(p), arm_added_mass_coefficient_ds(p), in.dL);
     const int n_functions = p->kinematics == ARM_KINEMATICS_EXACT ? 2 : ARM_SF_COUNT;
     for (int j = 0; j < in.n; j++) {
-        const double xi = j < nq ? model->xi[j] : 1.0;
+        const double xi = model->xi[j];
         double f[ARM_SF_COUNT][3];
         arm_shape_functions_eval(model, xi * xi * phi * phi, f);
         in.xi[j] = xi;
@@ -78,21 +78,33 @@ void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
     const double g[3] = {c * p->g_vec[0] + sn * p->g_vec[1], -sn * p->g_vec[0] + c * p->g_vec[1],
                          p->g_vec[2]};
     double M[6] = {0}, Cu[3] = {0}, dIg[3] = {0}, tau[3] = {0}, Ig = 0.0;
+    const arm_planar_rows *nz = &arm_planar_nonzero;
     for (int j = 0; j < nq; j++) {
         const double w = model->w[j];
-        for (int e = 0; e < 6; e++) M[e] += w * out.M[e][j];
+        for (int e = 0; e < 6; e++) {
+            if (nz->M[e]) M[e] += w * out.M[e][j];
+        }
         for (int i = 0; i < 3; i++) Cu[i] += w * out.Cu[i][j];
         for (int e = 0; e < 3; e++) {
-            Ig -= w * g[e] * out.pos[e][j];
-            for (int k = 0; k < 3; k++) dIg[k] -= w * g[e] * out.dpos[3 * k + e][j];
+            if (g[e] == 0.0) continue;  /* usually only g_z: skip the zeros */
+            if (nz->pos[e]) Ig -= w * g[e] * out.pos[e][j];
+            for (int k = 0; k < 3; k++) {
+                if (nz->dpos[3 * k + e]) dIg[k] -= w * g[e] * out.dpos[3 * k + e][j];
+            }
         }
     }
     if (fluid) {
         arm_fluid_planar_accumulate(p, s, &out, nq, in.udot, model->w, tau);
-        double J_tip[6][3];  /* the top plate, at the extra node nq = the tip */
-        for (int r = 0; r < 6; r++) {
-            for (int k = 0; k < 3; k++) J_tip[r][k] = out.J[r][k][nq];
+        /* the top plate at the tip: only v_z matters */
+        double f[ARM_SF_COUNT][3], J_tip[6][3] = {{0}};
+        arm_shape_functions_eval(model, phi * phi, f);
+        if (p->kinematics == ARM_KINEMATICS_EXACT) {
+            for (int o = 0; o < 3; o++) {
+                f[ARM_SF_F1_POS_L0][o] = f[ARM_SF_F1_POS_EXT][o] = f[ARM_SF_F1_ROT][o];
+                f[ARM_SF_F2_POS_L0][o] = f[ARM_SF_F2_POS_EXT][o] = f[ARM_SF_F2_ROT][o];
+            }
         }
+        arm_planar_axial_jacobian(&in, 1.0, f, J_tip[2]);
         arm_fluid_top_accumulate(p, &J_tip[0][0], in.udot, tau);
     }
 
