@@ -9,6 +9,19 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Link-time optimisation: the core's small files (one job each) inline into one
+# another in the right-hand side, 8 % faster (bench/bench_core.c); -DCONTARM_LTO=OFF to skip.
+option(CONTARM_LTO "link-time optimisation" ON)
+if(CONTARM_LTO)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT _ipo_ok OUTPUT _ipo_msg LANGUAGES C)
+  if(_ipo_ok)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  else()
+    message(STATUS "no link-time optimisation: ${_ipo_msg}")
+  endif()
+endif()
+
 set(FMU_OUTPUT_DIR "${CMAKE_SOURCE_DIR}/build" CACHE PATH "where the .fmu files land")
 option(FMU_ASAN_VARIANTS "also build AddressSanitizer FMUs into build/asan/" ON)
 
