@@ -3,6 +3,7 @@ the shared x axis; reference signals dashed."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -12,6 +13,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 from .master import Result  # noqa: E402
 from .scene import Scene  # noqa: E402
 
+
+
+def save_figure(fig: Any, path: Path, dpi: int = 120) -> Path:
+    """Lay out, write (creating the folder) and close a figure: the end of every plot."""
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
 
 def _label(var: str) -> str:
     """'arm.l[1]' -> 'l1', 'arm.phi' -> 'phi', 'pid.r[1]' -> 'r1'."""
@@ -49,11 +59,7 @@ def plot_scene(scene: Scene, result: Result, path: Path) -> Path:
     axes[-1, 0].set_xlabel("time [s]")
     axes[-1, 0].set_xlim(result.time[0], result.time[-1])
     fig.suptitle(scene.title or scene.name, fontsize=11)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def plot_overlay(runs: dict[str, tuple[Scene, Result]], variables: list[list[str]],
@@ -76,8 +82,4 @@ def plot_overlay(runs: dict[str, tuple[Scene, Result]], variables: list[list[str
     first = next(iter(runs.values()))[1]
     axes[-1, 0].set_xlim(first.time[0], first.time[-1])
     fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

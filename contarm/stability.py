@@ -394,6 +394,8 @@ def plot(lin: dict[str, Any], bis: dict[str, Any], path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from .plots import save_figure
+
     fig, ax = plt.subplots(figsize=(8.5, 5))
     hs = lin["hs"]
     for k, rho in lin["fig7"].items():
@@ -423,10 +425,7 @@ def plot(lin: dict[str, Any], bis: dict[str, Any], path: Path) -> Path:
                  "(nonlinear)", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=110)
 
 
 def run_all(log: Any = print, fast: bool = False) -> dict[str, Any]:

@@ -211,6 +211,8 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from .plots import save_figure
+
     by_step = all(p.scene == "fig7" for p in points)
     fig, axes = plt.subplots(1, 3, figsize=(18, 5.2))
     series = list(dict.fromkeys(p.series for p in points if p.series != "msf kinematics"))
@@ -273,11 +275,7 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
         ax.grid(True, which="both", alpha=0.3)
     axes[0 if by_step else 2].legend(fontsize=7, loc="lower left" if not by_step else "best")
     fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=110)
 
 
 def table(points: list[Point]) -> str:

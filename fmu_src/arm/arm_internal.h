@@ -73,7 +73,6 @@ typedef struct {
     double dI_lateral[3][3][3];
 } arm_inertia_integrals;
 
-void arm_inertia_clear(arm_inertia_integrals *acc);
 void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj,
                             double weight, arm_inertia_integrals *acc);
 /* M_u and dM_u/du_j from the integrals and the q-dependent mass coefficients. */

@@ -8,7 +8,6 @@
  * the two integrals are accumulated separately and combined afterwards.
  */
 #include <math.h>
-#include <string.h>
 
 #include "arm_internal.h"
 
@@ -38,11 +37,6 @@ double arm_added_mass_coefficient(const arm_params *p, double s)
 double arm_added_mass_coefficient_ds(const arm_params *p)
 {
     return added_mass_active(p) ? p->rho_w * PI * p->r * p->r * p->C_a : 0.0;
-}
-
-void arm_inertia_clear(arm_inertia_integrals *acc)
-{
-    memset(acc, 0, sizeof *acc);
 }
 
 void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj,
