@@ -12,13 +12,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .master import MasterError, print_progress, run_scene
-from .metrics import energy_drift, scene_metrics, summary_markdown
-from .plots import plot_overlay, plot_scene
-from .scene import (Scene, SceneError, load_scene, with_parameters, with_python_pid,
+from . import paths
+from .cosim.master import MasterError, print_progress, run_scene
+from .analysis.metrics import energy_drift, scene_metrics, summary_markdown
+from .analysis.plots import plot_overlay, plot_scene
+from .cosim.scene import (Scene, SceneError, load_scene, with_parameters, with_python_pid,
                     with_step)
 
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def parse_sets(items: list[str]) -> dict[str, float | int | bool]:
@@ -117,7 +117,7 @@ def step_sweep(scene: Scene, steps: list[float], stop: float | None = None,
 
     import numpy as np
 
-    from .master import MasterError
+    from .cosim.master import MasterError
 
     steps = sorted(steps)
     stop = stop if stop is not None else scene.stop_time
@@ -174,7 +174,7 @@ def ssp_check(scene: Scene, out: Path, quiet: bool = False) -> str:
 
     import numpy as np
 
-    from .ssp import run_ssp, write_ssp
+    from .cosim.ssp import run_ssp, write_ssp
 
     path = write_ssp(scene, out / scene.name / f"{scene.name}.ssp")
     if not quiet:
@@ -201,12 +201,12 @@ def main(argv: list[str] | None = None) -> int:
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run one scene file")
     r.add_argument("scene", type=Path, help="a scene file, e.g. scenarios/fig7.toml")
-    r.add_argument("--out", type=Path, default=ROOT / "out", help="output directory (out/)")
+    r.add_argument("--out", type=Path, default=None, help="output directory (out/)")
     r.add_argument("--quiet", action="store_true", help="no progress output")
     a = sub.add_parser("run-all", help="run every scene of a directory and write summary.md")
-    a.add_argument("--scenarios", type=Path, default=ROOT / "scenarios",
+    a.add_argument("--scenarios", type=Path, default=None,
                    help="directory of scene files (scenarios/)")
-    a.add_argument("--out", type=Path, default=ROOT / "out", help="output directory (out/)")
+    a.add_argument("--out", type=Path, default=None, help="output directory (out/)")
     a.add_argument("--quiet", action="store_true", help="no progress output")
     for p in (r, a):
         p.add_argument("--python-pid", action="store_true",
@@ -221,18 +221,19 @@ def main(argv: list[str] | None = None) -> int:
     st.add_argument("--grid", type=float, default=1e-3, help="comparison grid [s] (1e-3); "
                     "every step must divide it")
     st.add_argument("--python-pid", action="store_true")
-    st.add_argument("--out", type=Path, default=ROOT / "out")
+    st.add_argument("--out", type=Path, default=None)
     sp = sub.add_parser("ssp", help="write a closed-loop scene as an SSP package, run it with "
                         "fmpy's SSP simulator and compare with the master")
     sp.add_argument("scene", type=Path)
     sp.add_argument("--stop", type=float, default=None, help="stop time (default: the scene's)")
-    sp.add_argument("--out", type=Path, default=ROOT / "out")
+    sp.add_argument("--out", type=Path, default=None)
     args = ap.parse_args(argv)
+    args.out = paths.out_dir(args.out)
     try:
         if args.cmd == "run":
             run_one(args.scene, args.out, args.quiet, args.python_pid, parse_sets(args.set))
         elif args.cmd == "run-all":
-            run_all(args.scenarios, args.out, args.quiet, args.python_pid)
+            run_all(paths.scenarios_dir(args.scenarios), args.out, args.quiet, args.python_pid)
         elif args.cmd == "ssp":
             import dataclasses
             scene = load_scene(args.scene)
@@ -250,7 +251,7 @@ def main(argv: list[str] | None = None) -> int:
             d.mkdir(parents=True, exist_ok=True)
             (d / "steps.md").write_text(table)
             print(table)
-    except (SceneError, MasterError) as exc:
+    except (SceneError, MasterError, paths.MissingFileError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0

@@ -4,12 +4,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from contarm.params import ArmParams
+from contarm.model.params import ArmParams
 
 
 @pytest.fixture(scope="session")
 def core():
-    from contarm import core as core_module
+    from contarm.model import core as core_module
     core_module.lib()  # fails clearly if the library has not been built
     return core_module
 

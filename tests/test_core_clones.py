@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from contarm import core
-from contarm.params import KINEMATICS_MSF, ArmParams
+from contarm.model import core
+from contarm.model.params import KINEMATICS_MSF, ArmParams
 from conftest import random_states
 
 BASELINE = Path(__file__).resolve().parent.parent / "build" / "lib" / "libarm_core_baseline.so"

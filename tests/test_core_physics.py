@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contarm.params import KINEMATICS_EXACT, KINEMATICS_MSF, ArmParams
+from contarm.model.params import KINEMATICS_EXACT, KINEMATICS_MSF, ArmParams
 from conftest import _bend, random_states
 
 WATER = ArmParams(in_water=True)

@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from contarm import twin
-from contarm.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams
+from contarm.model import twin
+from contarm.model.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams
 from conftest import random_states
 
 TOL = 1e-10

@@ -38,15 +38,15 @@ def fails(status: int, fn, *args):
 def _twin_water(t: np.ndarray) -> np.ndarray:
     """The numpy twin on the Fig. 5 water scene, scipy Radau at rtol 1e-10 (cached)."""
     import hashlib
-    key = hashlib.sha1(b"".join((ROOT / "contarm" / f).read_bytes()
+    key = hashlib.sha1(b"".join((ROOT / "contarm" / "model" / f).read_bytes()
                                 for f in ("twin.py", "params.py"))).hexdigest()[:12]
     cache = ROOT / "build" / "test_cache" / f"twin_water_radau_1e-10_{key}.npy"
     if cache.exists():
         Y = np.load(cache)
         if Y.shape == (len(t), 6):
             return Y
-    from contarm import twin
-    from contarm.params import ArmParams
+    from contarm.model import twin
+    from contarm.model.params import ArmParams
     _, Y, _ = twin.simulate_piecewise(ArmParams(in_water=True), t, np.zeros(6), [0.2],
                                       [[0, 0, 0], [25, 0, 0]], method="Radau", rtol=1e-10,
                                       atol=1e-12)
@@ -81,8 +81,8 @@ def test_outputs_follow_from_the_state(arm):
     assert out["phi"] == pytest.approx(math.hypot(a, b), rel=1e-12)
     assert out["theta"] == pytest.approx(math.atan2(b, a), rel=1e-12)
     assert out["E_kin"] > 0
-    from contarm import twin
-    from contarm.params import ArmParams
+    from contarm.model import twin
+    from contarm.model.params import ArmParams
     _, tip = twin.pose(ArmParams(), [l1, l2, l3], 1.0)
     assert np.allclose([out["p_tip[1]"], out["p_tip[2]"], out["p_tip[3]"]], tip,
                        rtol=0, atol=1e-12)

@@ -137,7 +137,7 @@ def test_interface_names_of_model_md_section_9():
 
 
 def test_start_values_are_the_parameter_record_defaults():
-    from contarm.params import ArmParams
+    from contarm.model.params import ArmParams
     v = _variables(CANONICAL)
     p = ArmParams()
     for name, value in vars(p).items():

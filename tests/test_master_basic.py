@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from contarm.master import (DiscardError, MasterError, PythonPIDUnit, VarInfo, check_scene,
+from contarm.cosim.master import (DiscardError, MasterError, PythonPIDUnit, VarInfo, check_scene,
                             run_scene)
-from contarm.pid import JointPID, PIDParams
-from contarm.scene import parse_scene
+from contarm.control.pid import JointPID, PIDParams
+from contarm.cosim.scene import parse_scene
 
 
 class Plant:

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from contarm.master import run_scene
-from contarm.scene import load_scene, with_python_pid, with_step
+from contarm.cosim.master import run_scene
+from contarm.cosim.scene import load_scene, with_python_pid, with_step
 
 ROOT = Path(__file__).resolve().parents[1]
 ARM = ROOT / "build" / "ContinuumArm.fmu"

@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from contarm.master import MasterError, run_scene
-from contarm.scene import load_scene, with_parameters
+from contarm.cosim.master import MasterError, run_scene
+from contarm.cosim.scene import load_scene, with_parameters
 
 import libcosimpy  # noqa: F401  -- installed by scripts/setup.sh; a missing one fails here
 
-from contarm.cosim import run_libcosim
+from contarm.cosim.libcosim import run_libcosim
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.skipif(not (ROOT / "build" / "ContinuumArm.fmu").is_file(),

@@ -10,9 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from contarm.master import run_scene
-from contarm.scene import load_scene, with_step
-from contarm.ssp import run_ssp, write_ssp
+from contarm.cosim.master import run_scene
+from contarm.cosim.scene import load_scene, with_step
+from contarm.cosim.ssp import run_ssp, write_ssp
 
 ROOT = Path(__file__).resolve().parents[1]
 HAVE = (ROOT / "build" / "ContinuumArm.fmu").is_file() and \

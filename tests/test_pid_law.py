@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from contarm.pid import JointPID, PIDParams
+from contarm.control.pid import JointPID, PIDParams
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -5,11 +5,11 @@ import json
 import subprocess
 import sys
 
-from contarm import report
+from contarm.studies import report
 
 
 def test_help():
-    cp = subprocess.run([sys.executable, "-m", "contarm.report", "--help"], capture_output=True,
+    cp = subprocess.run([sys.executable, "-m", "contarm.studies.report", "--help"], capture_output=True,
                         text=True, timeout=60)
     assert cp.returncode == 0 and "out/report" in cp.stdout
 

@@ -1,15 +1,15 @@
 """The fast subset of the stiff and extreme suite (issue 5, item 4); each case runs in its own
-process through the ContinuumArm FMU. The full suite: `python -m contarm.extreme`."""
+process through the ContinuumArm FMU. The full suite: `python -m contarm.studies.extreme`."""
 from __future__ import annotations
 
 import math
 
 import pytest
 
-from contarm import extreme
-from contarm.fmudrive import ARM_FMU
+from contarm.studies import extreme
+from contarm import paths
 
-pytestmark = pytest.mark.skipif(not ARM_FMU.exists(), reason="arm FMU not built")
+pytestmark = pytest.mark.skipif(not paths.arm_fmu(check=False).exists(), reason="arm FMU not built")
 
 FAST = [c for c in extreme.cases() if c.fast]
 # Cases known to fail with the current FMU (name -> reason); empty since the FMU bounds the

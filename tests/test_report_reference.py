@@ -1,21 +1,21 @@
 """Reference solutions (issue 5, item 1), on shortened horizons so that the test stays fast.
 
-The full references (1 s, rtol 1e-12) are `python -m contarm.reference`."""
+The full references (1 s, rtol 1e-12) are `python -m contarm.studies.reference`."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from contarm import reference as R
-from contarm.fmudrive import ARM_FMU, PID_FMU
+from contarm.studies import reference as R
+from contarm import paths
 
-pytestmark = pytest.mark.skipif(not (ARM_FMU.exists() and PID_FMU.exists()),
+pytestmark = pytest.mark.skipif(not paths.have_fmus(),
                                 reason="FMUs not built")
 
 
 def test_fig5_fmu_vs_twin_short():
     """FMU (CVODE) against the numpy twin (Radau) through the input jump, 0.26 s."""
-    from contarm import twin
+    from contarm.model import twin
 
     f = R.fig5_fmu(rtol=1e-10, atol=1e-14)
     grid = R.GRID[R.GRID <= 0.26 + 1e-12]
@@ -50,8 +50,8 @@ def test_continuous_limit_is_the_sampled_limit():
 
 
 def test_sampled_pid_matches_python_pid():
-    """The vectorised law here equals contarm.pid (the FMU's law) on a random sequence."""
-    from contarm.pid import JointPID, PIDParams
+    """The vectorised law here equals contarm.control.pid (the FMU's law) on a random sequence."""
+    from contarm.control.pid import JointPID, PIDParams
 
     rng = np.random.default_rng(3)
     for T_f, dom in ((0.0, False), (1e-3, True)):

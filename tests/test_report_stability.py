@@ -4,16 +4,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from contarm import reference as R
-from contarm import stability as S
-from contarm.fmudrive import ARM_FMU, PID_FMU
+from contarm.studies import reference as R
+from contarm.studies import stability as S
+from contarm import paths
 
-pytestmark = pytest.mark.skipif(not (ARM_FMU.exists() and PID_FMU.exists()),
+pytestmark = pytest.mark.skipif(not paths.have_fmus(),
                                 reason="FMUs not built")
 
 
 def test_equilibrium_is_static():
-    from contarm import core
+    from contarm.model import core
 
     q, u = S.equilibrium()
     assert q[0] == pytest.approx(0.031)
@@ -28,7 +28,7 @@ def test_macro_step_map_matches_the_cosimulation():
     A, B, B2 = S.arm_linearisation(q, u, h)
     # one arm step from the FMU linearisation against the C core integrated by scipy
     from scipy.integrate import solve_ivp
-    from contarm import core
+    from contarm.model import core
 
     arm = core.Arm(R.WATER)
     dx = np.array([1e-6, -2e-7, 3e-7, 1e-4, 0, -1e-4])

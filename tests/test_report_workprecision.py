@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from contarm import reference as R
-from contarm import workprecision as W
-from contarm.fmudrive import ARM_FMU
+from contarm.studies import reference as R
+from contarm.studies import workprecision as W
+from contarm import paths
 
-pytestmark = pytest.mark.skipif(not ARM_FMU.exists(), reason="arm FMU not built")
+pytestmark = pytest.mark.skipif(not paths.arm_fmu(check=False).exists(), reason="arm FMU not built")
 
 
 @pytest.fixture(scope="module")

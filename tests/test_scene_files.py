@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from contarm import signals as sig
-from contarm.metrics import step_metrics, summary_markdown
-from contarm.scene import SceneError, load_scene
+from contarm.cosim import signals as sig
+from contarm.analysis.metrics import step_metrics, summary_markdown
+from contarm.cosim.scene import SceneError, load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ["fig4a", "fig4b", "fig5_air", "fig5_water", "fig7", "fig8", "fig9"]

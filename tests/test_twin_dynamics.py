@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from contarm import twin
-from contarm.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams
+from contarm.model import twin
+from contarm.model.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams
 
 AIR = ArmParams()
 WATER = ArmParams(in_water=True)

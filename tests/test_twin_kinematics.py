@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from contarm import twin
-from contarm.params import KINEMATICS_MSF, ArmParams
+from contarm.model import twin
+from contarm.model.params import KINEMATICS_MSF, ArmParams
 
 P = ArmParams()
 RNG_STATES = np.random.default_rng(7).uniform(-0.01, 0.055, size=(6, 3))

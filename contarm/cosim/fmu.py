@@ -1,6 +1,6 @@
 """A small direct fmpy driver of the ContinuumArm FMU, for the accuracy and stability reports.
 
-The scene master (``contarm.master``) is the general tool; this driver exists so that the
+The scene master (``contarm.cosim.master``) is the general tool; this driver exists so that the
 reports can (a) time only the doStep loop, (b) see the raw fmi2Status of every call without an
 exception in the way, (c) read the FMU's log messages, and (d) get/set the FMU state for
 finite-difference linearisation, with the least Python overhead per step.
@@ -17,9 +17,8 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-ARM_FMU = ROOT / "build" / "ContinuumArm.fmu"
-PID_FMU = ROOT / "build" / "JointPID.fmu"
+from .. import paths
+
 
 STATUS_NAMES = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
 
@@ -48,13 +47,14 @@ def cleanup() -> None:
 class FMU:
     """One instance of a co-simulation FMU with raw status codes and captured log lines."""
 
-    def __init__(self, path: Path = ARM_FMU, name: str = "arm", logging: bool = False) -> None:
+    def __init__(self, path: Path | None = None, name: str = "arm", logging: bool = False
+                 ) -> None:
         from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE,
                                fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
                                fmi2CallbackLoggerTYPE)
         from fmpy import calloc, free  # type: ignore[attr-defined]
 
-        md, d = _extracted(path)
+        md, d = _extracted(path or paths.arm_fmu())
         self.md = md
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.types = {v.name: v.type for v in md.modelVariables}
@@ -206,7 +206,7 @@ class Run:
 
 def run_open_loop(params: dict[str, float | int | bool], switch_times: Sequence[float],
                   taus: Sequence[Sequence[float]], stop: float, step: float,
-                  out_every: int = 1, path: Path = ARM_FMU, logging: bool = False,
+                  out_every: int = 1, path: Path | None = None, logging: bool = False,
                   timeout: float | None = None) -> Run:
     """The arm FMU alone with a piecewise-constant input (taus[0] before switch_times[0], ...,
     right-continuous), fixed communication step ``step``, outputs every ``out_every`` steps.

@@ -1,6 +1,6 @@
 """Benchmark of the ContinuumArm FMU on the Fig. 5 water scene (issue 3, item 8).
 
-    python -m contarm.bench_fmu [--fmu build/ContinuumArm.fmu] [--repeat 5] [--no-twin]
+    python -m contarm.bench.fmu [--fmu build/ContinuumArm.fmu] [--repeat 5] [--no-twin]
 
 Scene: in water, tau_e = (25, 0, 0) N from t = 0.2 s, 1 s, communication step 1 ms,
 rtol 1e-6. Prints
@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_FMU = ROOT / "build" / "ContinuumArm.fmu"
+from .. import paths
+
 
 T_END, H, T_STEP, FORCE, RTOL = 1.0, 1e-3, 0.2, 25.0, 1e-6
 
@@ -158,7 +158,7 @@ def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False) -> dict[
     import fmpy
     md, unzip_dir = _fmu_files(fmu)
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    exe = ROOT / "build" / "bench" / "bench_fmu_host"
+    exe = paths.build_dir() / "bench" / "bench_fmu_host"
     exe.parent.mkdir(parents=True, exist_ok=True)
     src = exe.with_suffix(".c")
     if not exe.exists() or not src.exists() or src.read_text() != HOST_C:
@@ -232,8 +232,8 @@ def fmpy_end_to_end(fmu: Path, repeat: int) -> float:
 def twin_matched(target_err: float, ref: np.ndarray, methods: tuple[str, ...] = ("Radau", "LSODA")
                  ) -> dict[str, dict[str, float]]:
     """(c): for each method, the largest rtol in 1e-3..1e-10 whose error is <= target_err."""
-    from contarm import twin
-    from contarm.params import ArmParams
+    from ..model import twin
+    from ..model.params import ArmParams
     p = ArmParams(in_water=True)
     t = np.linspace(0.0, T_END, int(round(T_END / H)) + 1)
     out: dict[str, dict[str, float]] = {}
@@ -284,13 +284,15 @@ def changing_input(fmu: Path, solver: int, substeps: int, h: float = 1e-5, n: in
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
+    ap.add_argument("--fmu", type=Path, default=None, help="default: build/ContinuumArm.fmu")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--live", type=int, default=1000, help="instances for the memory figure")
     ap.add_argument("--no-twin", action="store_true", help="skip the scipy comparison")
     args = ap.parse_args(argv)
-    if not args.fmu.exists():
-        print(f"{args.fmu} is missing: run scripts/build.sh", file=sys.stderr)
+    try:
+        args.fmu = paths.require(args.fmu, "the FMU to benchmark") if args.fmu else paths.arm_fmu()
+    except paths.MissingFileError as exc:
+        print(f"error: {exc}", file=sys.stderr)
         return 1
     print(f"Fig. 5 water scene: {T_END:g} s, step of ({FORCE:g}, 0, 0) N at {T_STEP:g} s, "
           f"communication step {H * 1e3:g} ms, rtol {RTOL:g}; best of {args.repeat}")

@@ -49,7 +49,7 @@ from pathlib import Path
 from typing import Any
 
 from . import signals as sig
-from .pid import PIDParams
+from ..control.pid import PIDParams
 
 ALGORITHMS = ("gauss-seidel", "jacobi", "delayed-jacobi")
 PYTHON_UNITS = ("JointPID",)

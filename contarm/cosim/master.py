@@ -37,7 +37,7 @@ from typing import Any, Callable, Protocol, Sequence
 import numpy as np
 from fmpy.fmi1 import FMICallException
 
-from .pid import N_CHANNELS, JointPID, PIDParams
+from ..control.pid import N_CHANNELS, JointPID, PIDParams
 from .scene import Scene
 
 MAX_HALVINGS = 10
@@ -196,7 +196,7 @@ for _i in range(N_CHANNELS):
 
 
 class PythonPIDUnit:
-    """contarm.pid.JointPID behind the Unit interface (value references 1..9 as the FMU)."""
+    """contarm.control.pid.JointPID behind the Unit interface (value references 1..9 as the FMU)."""
 
     can_interpolate_inputs = False
     can_get_set_state = True

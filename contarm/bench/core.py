@@ -1,6 +1,6 @@
 """Benchmark of the dynamics core: ns per qddot evaluation, C against the numpy twin.
 
-    python -m contarm.bench_core [--evals N]
+    python -m contarm.bench.core [--evals N]
 
 The C side is timed inside C (build/bin/arm_core_bench, best of 25 runs over
 64 cycling states) so that no ctypes overhead is counted; the twin is timed
@@ -13,14 +13,13 @@ from __future__ import annotations
 import argparse
 import subprocess
 import time
-from pathlib import Path
 
 import numpy as np
 
-from . import twin
-from .params import KINEMATICS_EXACT, KINEMATICS_MSF, ArmParams
+from .. import paths
+from ..model import twin
+from ..model.params import KINEMATICS_EXACT, KINEMATICS_MSF, ArmParams
 
-BENCH = Path(__file__).resolve().parent.parent / "build" / "bin" / "arm_core_bench"
 CONFIGS = {
     "exact-air": ArmParams(kinematics=KINEMATICS_EXACT),
     "exact-water": ArmParams(kinematics=KINEMATICS_EXACT, in_water=True),
@@ -30,9 +29,8 @@ CONFIGS = {
 
 
 def c_ns_per_eval(evals: int) -> dict[str, float]:
-    if not BENCH.exists():
-        raise SystemExit(f"{BENCH} not found: run `bash scripts/build.sh` first")
-    out = subprocess.run([str(BENCH), str(evals)], check=True, capture_output=True, text=True).stdout
+    bench = paths.bench_binary("arm_core_bench")
+    out = subprocess.run([str(bench), str(evals)], check=True, capture_output=True, text=True).stdout
     return {name: float(ns) for name, ns in (line.split() for line in out.splitlines())}
 
 

@@ -6,14 +6,14 @@ Fig. 5 water (open loop, in water, d = 15 N s/m, tau_e = (25, 0, 0) N from t = 0
 
 - ``fmu``: the ContinuumArm FMU (CVODE BDF inside) at rtol 1e-12, atol 1e-14, communication
   step 1e-4 s;
-- ``twin``: the numpy twin (contarm/twin.py, an independent implementation of MODEL.md) with
+- ``twin``: the numpy twin (contarm/model/twin.py, an independent implementation of MODEL.md) with
   scipy's Radau at rtol 1e-12, atol 1e-14, restarted at the input jump (simulate_piecewise).
 
 Fig. 7 closed loop (PID Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50] N, r1 steps to 0.031 m at 0.2 s):
 
-- ``cosim``: arm FMU at rtol 1e-12 + JointPID FMU, coupled by contarm.master (Gauss-Seidel,
+- ``cosim``: arm FMU at rtol 1e-12 + JointPID FMU, coupled by contarm.cosim.master (Gauss-Seidel,
   controller first, as scenarios/fig7.toml), communication step h = 1e-5 s;
-- ``sampled``: one program, no FMI: the C core's right-hand side (contarm.core) integrated by
+- ``sampled``: one program, no FMI: the C core's right-hand side (contarm.model.core) integrated by
   scipy DOP853 (rtol 1e-12) over each sampling interval, with the sampled PID law of
   fmu_src/pid/pid_law.c re-implemented here (vectorised over the channels) and applied at
   every sample t_k = k h: u_k from r(t_k), l(t_k), held over [t_k, t_k + h). This is the
@@ -32,7 +32,7 @@ Fig. 7 closed loop (PID Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50] N, r1 steps to 0.03
   A second, independent way for it: the same ODE with the numpy twin's right-hand side
   (``continuous_twin``, slow: minutes).
 
-``python -m contarm.reference`` computes all of them into out/report/ref/ and prints the
+``python -m contarm.studies.reference`` computes all of them into out/report/ref/ and prints the
 agreement table (also written to out/report/ref/agreement.json).
 """
 from __future__ import annotations
@@ -49,10 +49,10 @@ from typing import Any, Callable, Sequence
 import numpy as np
 from scipy.integrate import DOP853, solve_ivp
 
-from .params import ArmParams
+from .. import paths
+from ..model.params import ArmParams
 
-ROOT = Path(__file__).resolve().parent.parent
-OUT = ROOT / "out" / "report"
+OUT = paths.report_dir()
 REF_DIR = OUT / "ref"
 
 T_STEP = 0.2            # [s] input / reference step time
@@ -86,7 +86,7 @@ def load(name: str) -> dict[str, Any]:
     """A stored reference: t (1 ms grid), l (n, 3) [m], phi (n,) [rad], meta (dict)."""
     path = REF_DIR / f"{name}.npz"
     if not path.exists():
-        raise FileNotFoundError(f"{path} missing: run `python -m contarm.reference` first")
+        raise FileNotFoundError(f"{path} missing: run `python -m contarm.studies.reference` first")
     z = np.load(path)
     return {"t": z["t"], "l": z["l"], "phi": z["phi"], "meta": json.loads(str(z["meta"]))}
 
@@ -110,7 +110,7 @@ def errors(t: np.ndarray, L: np.ndarray, phi: np.ndarray, ref: dict[str, Any]
 
 def fig5_fmu(rtol: float = 1e-12, atol: float = 1e-14, step: float = 1e-4,
              extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    from .fmudrive import run_open_loop
+    from ..cosim.fmu import run_open_loop
 
     params = {**FMU_WATER, "rtol": rtol, "atol": atol, **(extra or {})}
     every = int(round(1e-3 / step))
@@ -122,7 +122,7 @@ def fig5_fmu(rtol: float = 1e-12, atol: float = 1e-14, step: float = 1e-4,
 
 
 def fig5_twin(rtol: float = 1e-12, atol: float = 1e-14) -> dict[str, Any]:
-    from . import twin
+    from ..model import twin
 
     t, Y, info = twin.simulate_piecewise(WATER, GRID, np.zeros(6), [T_STEP],
                                          [[0.0, 0.0, 0.0], list(TAU_STEP)], method="Radau",
@@ -135,7 +135,7 @@ def fig5_twin(rtol: float = 1e-12, atol: float = 1e-14) -> dict[str, Any]:
 # ------------------------------------------------------------------------- Fig. 7 closed loop
 
 def r_of(t: float) -> np.ndarray:
-    """The reference of Fig. 7 (right-continuous step at 0.2 s, as contarm.signals.Step)."""
+    """The reference of Fig. 7 (right-continuous step at 0.2 s, as contarm.cosim.signals.Step)."""
     return np.array(R_STEP) if t >= T_STEP else np.zeros(3)
 
 
@@ -180,7 +180,7 @@ class SampledPID:
 
 
 def _core_arm(p: ArmParams) -> Any:
-    from . import core
+    from ..model import core
     return core.Arm(p)
 
 
@@ -264,7 +264,7 @@ def fig7_continuous(rtol: float = 1e-12, atol: float = 1e-14, pid: dict[str, Any
     """The continuous-time limit of the closed loop, one ODE (see the module docstring)."""
     pid = {**PID_DEFAULT, **(pid or {})}
     if use_twin:
-        from . import twin
+        from ..model import twin
 
         def qddot(q: np.ndarray, qd: np.ndarray, u: np.ndarray) -> np.ndarray:
             return twin.qddot(p, q, qd, u)
@@ -302,9 +302,9 @@ def fig7_scene(step: float = 1e-5, arm_params: dict[str, Any] | None = None,
                extrapolate: bool = False, python_pid: bool = False,
                stop: float | None = None) -> Any:
     """scenarios/fig7.toml with changes: step, parameters, master variant."""
-    from .scene import load_scene, with_python_pid, with_step
+    from ..cosim.scene import load_scene, with_python_pid, with_step
 
-    sc = load_scene(ROOT / "scenarios" / "fig7.toml")
+    sc = load_scene(paths.scene_file("fig7"))
     units = []
     for u in sc.units:
         extra = arm_params if u.name == "arm" else pid_params
@@ -322,7 +322,7 @@ def fig7_scene(step: float = 1e-5, arm_params: dict[str, Any] | None = None,
 
 def fig7_cosim(step: float = 1e-5, rtol: float = 1e-12, atol: float = 1e-14,
                **variant: Any) -> dict[str, Any]:
-    from .master import run_scene
+    from ..cosim.master import run_scene
 
     sc = fig7_scene(step, {"rtol": rtol, "atol": atol, **variant.pop("arm_params", {})},
                     **variant)
@@ -372,7 +372,7 @@ def compute_all(with_twin_continuous: bool = False) -> dict[str, Any]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m contarm.reference",
+    ap = argparse.ArgumentParser(prog="python -m contarm.studies.reference",
                                  description="Compute the reference solutions of Fig. 5 "
                                              "(water) and Fig. 7 into out/report/ref/.")
     ap.add_argument("--twin-continuous", action="store_true",

@@ -7,12 +7,12 @@ benchmarks exercise exactly the code inside the FMU. The library is built by
 from __future__ import annotations
 
 import ctypes as ct
-import os
 from dataclasses import fields
 from pathlib import Path
 
 import numpy as np
 
+from .. import paths
 from .params import ArmParams
 
 MAX_QUAD = 64
@@ -56,17 +56,13 @@ class _Energy(ct.Structure):
 
 
 def library_path() -> Path:
-    env = os.environ.get("CONTARM_CORE_LIB")
-    if env:
-        return Path(env)
-    return Path(__file__).resolve().parent.parent / "build" / "lib" / "libarm_core.so"
+    """The shared core library: $CONTARM_CORE_LIB, else build/lib/libarm_core.so."""
+    return paths.core_lib(check=False)
 
 
 def _load(path: Path | None = None) -> ct.CDLL:
     """The core library at path (default: library_path()), with its signatures declared."""
-    path = path or library_path()
-    if not path.exists():
-        raise FileNotFoundError(f"{path} not found: build it with `bash scripts/build.sh`")
+    path = paths.require(path or library_path(), "the C dynamics core library")
     lib = ct.CDLL(str(path))
     dp = ct.POINTER(ct.c_double)
     lib.arm_params_default.argtypes = [ct.POINTER(_Params)]

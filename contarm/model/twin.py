@@ -27,7 +27,7 @@ import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
-from contarm.params import KINEMATICS_EXACT, KINEMATICS_MSF, LIMIT_CONTINUOUS, LIMIT_PAPER, ArmParams
+from .params import KINEMATICS_EXACT, KINEMATICS_MSF, LIMIT_CONTINUOUS, LIMIT_PAPER, ArmParams
 
 FloatArray = NDArray[np.float64]
 AnyArray = NDArray[Any]  # real or complex (complex step)

@@ -1,6 +1,6 @@
 """The stiff and extreme suite (issue 5, item 4): every case through the ContinuumArm FMU.
 
-Each case runs in its own Python subprocess (``python -m contarm.extreme --case NAME``), so a
+Each case runs in its own Python subprocess (``python -m contarm.studies.extreme --case NAME``), so a
 crash of the FMU (a signal) is caught and reported as FAIL, and a hang is cut by a timeout.
 
 PASS means: the run finished with finite outputs inside the case's physical bounds on l, or it
@@ -12,7 +12,7 @@ The energy of the conservative case (no damping, in air, no fluid, a constant in
 ``H = E_kin + E_pot - tau . l`` (the constant input is a potential force); its drift is
 ``max |H(t) - H(0)|`` relative to ``max E_kin`` (the energy that is exchanged).
 
-``python -m contarm.extreme`` runs the full suite and writes out/report/extreme.md and
+``python -m contarm.studies.extreme`` runs the full suite and writes out/report/extreme.md and
 extreme.json; ``--fast`` runs the subset used by tests/test_report_extreme.py.
 """
 from __future__ import annotations
@@ -29,10 +29,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .fmudrive import ARM_FMU, run_open_loop
+from .. import paths
+from ..cosim.fmu import run_open_loop
 
-ROOT = Path(__file__).resolve().parent.parent
-OUT = ROOT / "out" / "report"
+OUT = paths.report_dir()
 
 L_MAX, L_MIN, K1, K2 = 0.044, 0.0, 700.0, 1e6
 WATER: dict[str, Any] = {"in_water": True, "d": 15.0}
@@ -292,9 +292,9 @@ def per_seed_timeout(case: Case) -> float:
 def _child(case: Case, extra: list[str], timeout: float) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
-        cp = subprocess.run([sys.executable, "-m", "contarm.extreme", "--case", case.name,
+        cp = subprocess.run([sys.executable, "-m", "contarm.studies.extreme", "--case", case.name,
                              *extra, "--json"], capture_output=True, text=True,
-                            timeout=timeout, cwd=str(ROOT))
+                            timeout=timeout, cwd=str(paths.PACKAGE_DIR.parent))
     except subprocess.TimeoutExpired:
         return {"ok": False, "why": [f"hang: no result within {timeout} s"],
                 "status": -1, "wall": time.perf_counter() - t0}
@@ -368,7 +368,7 @@ def run_suite(fast: bool = False, names: Sequence[str] | None = None,
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m contarm.extreme",
+    ap = argparse.ArgumentParser(prog="python -m contarm.studies.extreme",
                                  description="Stiff and extreme suite of the arm FMU; writes "
                                              "out/report/extreme.md (or extreme_fast.md).")
     ap.add_argument("--fast", action="store_true", help="only the fast subset (< 60 s)")
@@ -387,8 +387,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         r = run_seed(c, a.seed) if a.seed is not None else run_case(c)
         print(json.dumps(r, default=float))
         return 0
-    if not ARM_FMU.exists():
-        print(f"{ARM_FMU} missing: build it with `bash scripts/build.sh`", file=sys.stderr)
+    try:
+        paths.arm_fmu()
+    except paths.MissingFileError as exc:
+        print(f"error: {exc}", file=sys.stderr)
         return 2
     rows = run_suite(a.fast, a.only)
     print(table(rows))

@@ -21,7 +21,7 @@
    filter ``T_f``; its cost in accuracy is measured against the continuous-time loop of the
    paper's (unfiltered) law and against the continuous loop with the same filter.
 
-``python -m contarm.stability`` writes out/report/stability.md, stability.json and
+``python -m contarm.studies.stability`` writes out/report/stability.md, stability.json and
 stability.png.
 """
 from __future__ import annotations
@@ -38,7 +38,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import reference as R
-from .fmudrive import ARM_FMU, FMU
+from ..cosim.fmu import FMU
 
 OUT = R.OUT
 SWING = 5.0          # [N]
@@ -61,7 +61,7 @@ VARIANTS: dict[str, dict[str, Any]] = {
 def probe(h: float, variant: dict[str, Any], pid: dict[str, Any] | None = None,
           arm_rtol: float = 1e-8) -> dict[str, Any]:
     """One Fig. 7 co-simulation at step h; 'diverged' by the swing criterion."""
-    from .master import MasterError, run_scene
+    from ..cosim.master import MasterError, run_scene
 
     kw = dict(variant)
     arm_first = kw.pop("arm_first", False)
@@ -134,7 +134,7 @@ def equilibrium(l1: float = R.R_STEP[0], p: Any = R.WATER) -> tuple[np.ndarray, 
     """(q_eq, u_eq) of Fig. 7's final state: l1 = r1, u2 = u3 = 0, G(q) = u."""
     from scipy.optimize import fsolve
 
-    from . import core
+    from ..model import core
 
     arm = core.Arm(p)
 
@@ -148,7 +148,7 @@ def equilibrium(l1: float = R.R_STEP[0], p: Any = R.WATER) -> tuple[np.ndarray, 
 
 def equilibrium_elongation(l: float = 0.022, p: Any = R.WATER) -> tuple[np.ndarray, np.ndarray]:
     """A pure-elongation equilibrium (all three at l, Fig. 8-like): u = G(q)."""
-    from . import core
+    from ..model import core
 
     arm = core.Arm(p)
     q = np.full(3, l)
@@ -168,7 +168,7 @@ _OUTS = ["l[1]", "l[2]", "l[3]", "ldot[1]", "ldot[2]", "ldot[3]"]
 
 def _step_from(q: np.ndarray, qd: np.ndarray, u: np.ndarray, h: float, rtol: float
                ) -> np.ndarray:
-    f = FMU(ARM_FMU)
+    f = FMU()
     try:
         f.setup(_fmu_params(q, qd, rtol), 0.0, None)
         f.set_real(f.vrs(["tau_e[1]", "tau_e[2]", "tau_e[3]"]), u)
@@ -197,7 +197,7 @@ def arm_linearisation(q: np.ndarray, u: np.ndarray, h: float, rtol: float = 1e-1
         A[:, j] = (xp - xm) / (2 * e[j])
     B = np.zeros((6, 3))
     B2 = np.zeros((6, 3))
-    f = FMU(ARM_FMU)
+    f = FMU()
     try:
         f.setup(_fmu_params(q, qd0, rtol), 0.0, None)
         vin = f.vrs(["tau_e[1]", "tau_e[2]", "tau_e[3]"])
@@ -394,7 +394,7 @@ def plot(lin: dict[str, Any], bis: dict[str, Any], path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plots import save_figure
+    from ..analysis.plots import save_figure
 
     fig, ax = plt.subplots(figsize=(8.5, 5))
     hs = lin["hs"]
@@ -508,7 +508,7 @@ def markdown(res: dict[str, Any]) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m contarm.stability",
+    ap = argparse.ArgumentParser(prog="python -m contarm.studies.stability",
                                  description="Stability study of the coupled loop; writes "
                                              "out/report/stability.{md,json,png}.")
     ap.add_argument("--fast", action="store_true", help="one variant, coarse h grid")

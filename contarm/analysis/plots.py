@@ -10,8 +10,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .master import Result  # noqa: E402
-from .scene import Scene  # noqa: E402
+from ..cosim.master import Result  # noqa: E402
+from ..cosim.scene import Scene  # noqa: E402
 
 
 

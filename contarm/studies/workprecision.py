@@ -5,7 +5,7 @@ Error: the max over the 1 ms grid of |l - l_ref| (all three actuators) [m] and o
 has (its own communication points, all on the 1 ms grid). Wall time: the median of
 ``repeats`` runs (default 5), measured around the stepping loop only (instantiation excluded).
 
-References (contarm/reference.py, `python -m contarm.reference`):
+References (contarm/studies/reference.py, `python -m contarm.studies.reference`):
 
 - Fig. 5 water: the numpy twin with scipy Radau at rtol 1e-12 (``fig5_twin``).
 - Fig. 7: the continuous-time closed loop (``fig7_continuous``): the co-simulation error is
@@ -22,7 +22,7 @@ variants, each with and without first-order input extrapolation (the arm FMU int
 input; the PID FMU does not): Gauss-Seidel with the controller first (the scene's order), with
 the Python controller instead of the PID FMU, Jacobi, and Gauss-Seidel with the arm first.
 
-``python -m contarm.workprecision [--repeats 5] [--scene fig5|fig7]`` writes
+``python -m contarm.studies.workprecision [--repeats 5] [--scene fig5|fig7]`` writes
 out/report/wp_fig5_water.png, wp_fig7.png, workprecision.md and workprecision.json.
 """
 from __future__ import annotations
@@ -40,7 +40,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from . import reference as R
-from .fmudrive import run_open_loop
+from ..cosim.fmu import run_open_loop
 
 OUT = R.OUT
 
@@ -164,8 +164,8 @@ def fig7_point(label: str, kw: dict[str, Any], step: float, ref: dict[str, Any],
 def cosim(step: float, arm_rtol: float = 1e-8, arm_first: bool = False,
           pid_params: dict[str, Any] | None = None, stop: float | None = None,
           **kw: Any) -> dict[str, Any]:
-    """One Fig. 7 co-simulation through contarm.master; errors of the master become a note."""
-    from .master import MasterError, run_scene
+    """One Fig. 7 co-simulation through contarm.cosim.master; errors of the master become a note."""
+    from ..cosim.master import MasterError, run_scene
 
     sc = R.fig7_scene(step, {"rtol": arm_rtol, "atol": 1e-3 * arm_rtol}, pid_params,
                       stop=stop, **kw)
@@ -211,7 +211,7 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plots import save_figure
+    from ..analysis.plots import save_figure
 
     by_step = all(p.scene == "fig7" for p in points)
     fig, axes = plt.subplots(1, 3, figsize=(18, 5.2))
@@ -300,10 +300,10 @@ def load_points(name: str) -> list[Point]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m contarm.workprecision",
+    ap = argparse.ArgumentParser(prog="python -m contarm.studies.workprecision",
                                  description="Work-precision report: out/report/wp_*.png, "
                                              "workprecision.md (needs the references of "
-                                             "`python -m contarm.reference`).")
+                                             "`python -m contarm.studies.reference`).")
     ap.add_argument("--repeats", type=int, default=5, help="runs per point (median wall)")
     ap.add_argument("--scene", choices=["fig5", "fig7", "all"], default="all")
     ap.add_argument("--replot", action="store_true", help="only redraw from the JSON files")
