@@ -47,19 +47,3 @@ def test_continuous_limit_is_the_sampled_limit():
         e.append(np.abs(s["l"] - c["l"]).max())
     assert e[1] < e[0]
     assert 1.7 < e[0] / e[1] < 2.3
-
-
-def test_sampled_pid_matches_python_pid():
-    """The vectorised law here equals contarm.control.pid (the FMU's law) on a random sequence."""
-    from contarm.control.pid import JointPID, PIDParams
-
-    rng = np.random.default_rng(3)
-    for T_f, dom in ((0.0, False), (1e-3, True)):
-        a = R.SampledPID(**{**R.PID_DEFAULT, "T_f": T_f, "derivative_on_measurement": dom})
-        b = JointPID(PIDParams(T_f=T_f, derivative_on_measurement=dom))
-        for _ in range(50):
-            r, y, h = rng.normal(size=3) * 1e-3, rng.normal(size=3) * 1e-3, rng.uniform(1e-5, 1e-3)
-            b.set_inputs(list(r), list(y))
-            assert np.allclose(a.output(r, y), b.outputs(), rtol=0, atol=1e-12)
-            a.step(r, y, h)
-            b.do_step(h)

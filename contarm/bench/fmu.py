@@ -19,12 +19,9 @@ rtol 1e-6. Prints
 from __future__ import annotations
 
 import argparse
-import ctypes
 import json
-import os
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -32,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from .. import paths
+from ..cosim.fmu import FMU, extracted
 
 
 T_END, H, T_STEP, FORCE, RTOL = 1.0, 1e-3, 0.2, 25.0, 1e-6
@@ -147,16 +145,10 @@ int main(int argc, char **argv) {
 """
 
 
-def _fmu_files(fmu: Path) -> tuple[Any, Path]:
-    from fmpy import extract, read_model_description
-    md = read_model_description(str(fmu))
-    return md, Path(extract(str(fmu), tempfile.mkdtemp(prefix="bench_fmu_")))
-
-
 def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False) -> dict[str, Any]:
     """(a) and (d): the C host, compiled on first use into build/bench/."""
     import fmpy
-    md, unzip_dir = _fmu_files(fmu)
+    md, unzip_dir = extracted(fmu)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     exe = paths.build_dir() / "bench" / "bench_fmu_host"
     exe.parent.mkdir(parents=True, exist_ok=True)
@@ -165,7 +157,7 @@ def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False) -> dict[
         src.write_text(HOST_C)
         subprocess.run(["gcc", "-std=c99", "-O2", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
                         str(src), "-o", str(exe), "-ldl"], check=True)
-    so = unzip_dir / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
+    so = Path(unzip_dir) / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
     out = subprocess.run([str(exe), str(so), md.guid, str(vr["tau_e[1]"]), str(vr["l[1]"]),
                           str(vr["in_water"]), str(repeat), str(n_live), str(RTOL), str(T_END),
                           str(H), str(T_STEP), str(FORCE), str(vr["overstep"]),
@@ -174,25 +166,26 @@ def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False) -> dict[
     return json.loads(out)
 
 
+def _started(fmu: Path, name: str, rtol: float, params: dict[str, Any]) -> FMU:
+    """An initialised instance (setupExperiment with rtol as the tolerance, params)."""
+    f = FMU(fmu, name)
+    st = f.setup(params, 0.0, None, tolerance=rtol)
+    if st.failed:
+        f.close()
+        raise RuntimeError(f"{fmu}: initialisation returned {st.fmi_name}: {f.log[-1:]}")
+    return f
+
+
 def fmpy_in_process(fmu: Path, repeat: int, rtol: float = RTOL, atol: float | None = None,
                     overstep: bool = False) -> tuple[float, np.ndarray, dict[str, int]]:
     """(a) from Python: perf_counter around each doStep through fmpy; also the l trajectory."""
-    from fmpy.fmi2 import FMU2Slave
-    md, unzip_dir = _fmu_files(fmu)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
     best, traj, stats = np.inf, np.empty(0), {}
-    l_vr = [vr["l[1]"], vr["l[2]"], vr["l[3]"]]
     stat_names = ["n_steps", "n_rhs_evals", "n_jac_evals", "n_err_test_fails", "n_restarts"]
     for _ in range(repeat):
-        f = FMU2Slave(guid=md.guid, unzipDirectory=str(unzip_dir),
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="b")
-        f.instantiate()
-        f.setupExperiment(tolerance=rtol, startTime=0.0)
-        f.setBoolean([vr["in_water"], vr["overstep"]], [True, overstep])
-        if atol is not None:
-            f.setReal([vr["atol"]], [atol])
-        f.enterInitializationMode()
-        f.exitInitializationMode()
+        fmu_ = _started(fmu, "b", rtol, {"in_water": True, "overstep": overstep,
+                                         **({"atol": atol} if atol is not None else {})})
+        f, vr = fmu_.slave, fmu_.vr      # the raw FMU2Slave: time the ctypes call only
+        l_vr = [vr["l[1]"], vr["l[2]"], vr["l[3]"]]
         n = int(round(T_END / H))
         rows = [f.getReal(l_vr)]
         total = 0.0
@@ -205,8 +198,7 @@ def fmpy_in_process(fmu: Path, repeat: int, rtol: float = RTOL, atol: float | No
             total += time.perf_counter() - t0
             rows.append(f.getReal(l_vr))
         stats = dict(zip(stat_names, f.getInteger([vr[s] for s in stat_names])))
-        f.terminate()
-        f.freeInstance()
+        fmu_.close()
         best = min(best, total)
         traj = np.array(rows)
     return best, traj, stats
@@ -258,17 +250,9 @@ def changing_input(fmu: Path, solver: int, substeps: int, h: float = 1e-5, n: in
     """(e): a closed-loop-like load: the input changes at every 10 us step, so CVODE restarts
     at every doStep. Returns (us per doStep from Python, internal steps and RHS evaluations
     per doStep, l[1] at the end)."""
-    from fmpy.fmi2 import FMU2Slave
-    md, unzip_dir = _fmu_files(fmu)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    f = FMU2Slave(guid=md.guid, unzipDirectory=str(unzip_dir),
-                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="e")
-    f.instantiate()
-    f.setupExperiment(tolerance=RTOL, startTime=0.0)
-    f.setBoolean([vr["in_water"]], [True])
-    f.setInteger([vr["solver"], vr["rk4_substeps"]], [solver, substeps])
-    f.enterInitializationMode()
-    f.exitInitializationMode()
+    fmu_ = _started(fmu, "e", RTOL, {"in_water": True, "solver": solver,
+                                     "rk4_substeps": substeps})
+    f, vr = fmu_.slave, fmu_.vr
     total = 0.0
     for k in range(n):
         f.setReal([vr["tau_e[1]"]], [20.0 + 5.0 * (k % 7) / 7])
@@ -277,8 +261,7 @@ def changing_input(fmu: Path, solver: int, substeps: int, h: float = 1e-5, n: in
         total += time.perf_counter() - t0
     steps, rhs = f.getInteger([vr["n_steps"], vr["n_rhs_evals"]])
     l1 = f.getReal([vr["l[1]"]])[0]
-    f.terminate()
-    f.freeInstance()
+    fmu_.close()
     return total / n * 1e6, steps / n, rhs / n, l1
 
 

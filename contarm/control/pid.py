@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+from typing import Collection
 
 N_CHANNELS = 3
 
@@ -42,6 +43,10 @@ class PIDParams:
     u_max: float = 50.0              # [N]
     T_f: float = 0.0                 # [s] derivative filter time constant, 0 = none
     derivative_on_measurement: bool = False
+
+    def as_dict(self) -> dict[str, float | bool]:
+        """{name: value} of every parameter (the FMU's parameter names)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
 
     def validate(self) -> list[str]:
         """Messages naming each invalid value (empty when valid); same rules as the FMU."""
@@ -79,8 +84,7 @@ class JointPID:
         if msgs:
             raise ValueError("JointPID: " + "; ".join(msgs))
 
-    def set_inputs(self, r: list[float] | tuple[float, ...],
-                   y: list[float] | tuple[float, ...]) -> None:
+    def set_inputs(self, r: Collection[float], y: Collection[float]) -> None:
         if len(r) != N_CHANNELS or len(y) != N_CHANNELS:
             raise ValueError("JointPID: r and y need 3 values each")
         for v in (*r, *y):

@@ -1,42 +1,82 @@
-"""A small direct fmpy driver of the ContinuumArm FMU, for the accuracy and stability reports.
+"""The one wrapper of an FMI 2.0 co-simulation FMU in the package, on fmpy's FMU2Slave.
 
-The scene master (``contarm.cosim.master``) is the general tool; this driver exists so that the
-reports can (a) time only the doStep loop, (b) see the raw fmi2Status of every call without an
-exception in the way, (c) read the FMU's log messages, and (d) get/set the FMU state for
-finite-difference linearisation, with the least Python overhead per step.
+Every FMU instance of the package (the master's units, the open-loop driver of the studies,
+the stability linearisation, the benchmarks) is an ``FMU``. It
+
+- returns the fmi2Status of each call as a ``Status`` (fmpy raises an exception from
+  fmi2Discard on; the wrapper turns it back into the status, so callers that must see the
+  raw status, the reports, see it, and the master raises its own errors on it);
+- captures the FMU's log messages in ``log`` (and, with ``echo``, prints them as fmpy's
+  default logger does);
+- saves and restores the FMU state (fmi2GetFMUstate / fmi2SetFMUstate) for rollback and for
+  finite-difference linearisation.
+
+An FMU file is extracted once per process (``extracted``); the directories are removed at
+exit.
 """
 from __future__ import annotations
 
+import atexit
 import ctypes
 import shutil
 import tempfile
-import time
-from dataclasses import dataclass, field
+from enum import IntEnum
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-import numpy as np
+from fmpy.fmi1 import FMICallException
 
 from .. import paths
 
 
-STATUS_NAMES = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
+class Status(IntEnum):
+    """fmi2Status (FMI 2.0, section 2.1.3), by name."""
+
+    OK = 0
+    WARNING = 1
+    DISCARD = 2
+    ERROR = 3
+    FATAL = 4
+    PENDING = 5
+
+    @property
+    def label(self) -> str:
+        """'OK', 'Warning', 'Discard', ...: the name without the fmi2 prefix."""
+        return self.name.capitalize() if self is not Status.OK else "OK"
+
+    @property
+    def fmi_name(self) -> str:
+        """'fmi2OK', 'fmi2Discard', ...: the name in the standard."""
+        return f"fmi2{self.label}"
+
+    @property
+    def failed(self) -> bool:
+        """fmi2Discard or worse: the call did not do its job."""
+        return self >= Status.DISCARD
+
+
+def status_label(status: int) -> str:
+    """The label of an fmi2Status value, or the number itself when it is none."""
+    return Status(status).label if 0 <= status <= Status.PENDING else str(status)
+
 
 _EXTRACTED: dict[str, tuple[Any, str]] = {}
 
 
-def _extracted(path: Path) -> tuple[Any, str]:
-    """(model description, unzip dir) of an FMU, extracted once per process."""
+def extracted(path: Path) -> tuple[Any, str]:
+    """(fmpy model description, unzip directory) of an FMU file, extracted once per process."""
     from fmpy import extract, read_model_description
 
     key = str(Path(path).resolve())
     if key not in _EXTRACTED:
+        paths.require(Path(key), "an FMU")
         md = read_model_description(key)
-        d = extract(key, unzipdir=tempfile.mkdtemp(prefix="contarm_report_"))
+        d = extract(key, unzipdir=tempfile.mkdtemp(prefix="contarm_fmu_"))
         _EXTRACTED[key] = (md, d)
     return _EXTRACTED[key]
 
 
+@atexit.register
 def cleanup() -> None:
     """Remove the extracted FMU directories of this process."""
     for _, d in _EXTRACTED.values():
@@ -45,24 +85,31 @@ def cleanup() -> None:
 
 
 class FMU:
-    """One instance of a co-simulation FMU with raw status codes and captured log lines."""
+    """One instance of a co-simulation FMU: raw status codes and captured log lines.
 
-    def __init__(self, path: Path | None = None, name: str = "arm", logging: bool = False
-                 ) -> None:
+    ``path`` defaults to the built ContinuumArm FMU (``paths.arm_fmu()``).
+    """
+
+    def __init__(self, path: Path | None = None, name: str = "arm", logging: bool = False,
+                 echo: bool = False) -> None:
+        from fmpy import calloc, free  # type: ignore[attr-defined]
         from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE,
                                fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
                                fmi2CallbackLoggerTYPE)
-        from fmpy import calloc, free  # type: ignore[attr-defined]
 
-        md, d = _extracted(path or paths.arm_fmu())
+        self.path = path if path is not None else paths.arm_fmu()
+        md, d = extracted(self.path)
         self.md = md
+        self.name = name
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.types = {v.name: v.type for v in md.modelVariables}
         self.log: list[str] = []
 
         def logger(env: Any, inst: bytes, status: int, cat: bytes, msg: bytes) -> None:
-            self.log.append(f"[{STATUS_NAMES[status] if 0 <= status < 6 else status}] "
-                            f"{msg.decode('utf-8', 'replace')}")
+            text = msg.decode("utf-8", "replace")
+            self.log.append(f"[{status_label(status)}] {text}")
+            if echo:       # the format of fmpy's default logger
+                print(f"[{status_label(status).upper()}] {text}")
 
         cb = fmi2CallbackFunctions()
         cb.logger = fmi2CallbackLoggerTYPE(logger)
@@ -70,196 +117,141 @@ class FMU:
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         try:
             from fmpy.logging import addLoggerProxy
-            addLoggerProxy(ctypes.byref(cb))
+            addLoggerProxy(ctypes.byref(cb))   # formats the variadic message in C
         except Exception:  # pragma: no cover - fmpy without the proxy: raw messages
             pass
-        self._cb = cb
+        self._cb = cb              # the FMU keeps pointers to these: keep them alive
         self._logger = logger
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=d,
-                             modelIdentifier=md.coSimulation.modelIdentifier,
-                             instanceName=name)
-        self.fmu.instantiate(callbacks=cb, loggingOn=logging)
+        cs = md.coSimulation
+        self.can_interpolate_inputs = bool(cs.canInterpolateInputs)
+        self.can_get_set_state = bool(cs.canGetAndSetFMUstate)
+        self.slave = FMU2Slave(guid=md.guid, unzipDirectory=d,
+                               modelIdentifier=cs.modelIdentifier, instanceName=name)
+        self.slave.instantiate(callbacks=cb, loggingOn=logging)
         self.t = 0.0
         self._state: Any = None
+        self._saved_t = 0.0
 
     # ------------------------------------------------------------------ raw calls
-    def _call(self, fn: Callable[..., Any], *args: Any) -> int:
-        from fmpy.fmi1 import FMICallException
-
+    @staticmethod
+    def call(fn: Callable[..., Any], *args: Any) -> Status:
+        """fn(*args) (an FMU2Slave method) -> its status (fmpy raises from Discard on, so a
+        Warning reads as OK)."""
         try:
             fn(*args)
-            return 0
         except FMICallException as exc:
-            return int(exc.status)
+            return Status(exc.status)
+        return Status.OK
 
-    def set(self, values: dict[str, float | int | bool]) -> int:
-        worst = 0
+    def set(self, values: dict[str, float | int | bool]) -> Status:
+        """Set variables by name, each by its type; the worst status."""
+        worst = Status.OK
         for k, v in values.items():
             ty = self.types[k]
             if ty == "Real":
-                st = self._call(self.fmu.setReal, [self.vr[k]], [float(v)])
+                st = self.call(self.slave.setReal, [self.vr[k]], [float(v)])
             elif ty == "Integer":
-                st = self._call(self.fmu.setInteger, [self.vr[k]], [int(v)])
+                st = self.call(self.slave.setInteger, [self.vr[k]], [int(v)])
             else:
-                st = self._call(self.fmu.setBoolean, [self.vr[k]], [bool(v)])
+                st = self.call(self.slave.setBoolean, [self.vr[k]], [bool(v)])
             worst = max(worst, st)
         return worst
 
-    def setup(self, params: dict[str, float | int | bool], start: float = 0.0,
-              stop: float | None = None) -> int:
-        """setupExperiment, parameters, initialisation; the worst status of those calls."""
-        st = self._call(self.fmu.setupExperiment, None, start, stop)
-        if st > 1:
-            return st
-        st = max(st, self.set(params))
-        if st > 1:
-            return st
-        st = max(st, self._call(self.fmu.enterInitializationMode))
-        if st > 1:
-            return st
-        st = max(st, self._call(self.fmu.exitInitializationMode))
+    def setup_experiment(self, start: float = 0.0, stop: float | None = None,
+                         tolerance: float | None = None) -> Status:
         self.t = start
-        return st
+        return self.call(self.slave.setupExperiment, tolerance, start, stop)
+
+    def enter_initialization(self) -> Status:
+        return self.call(self.slave.enterInitializationMode)
+
+    def exit_initialization(self) -> Status:
+        return self.call(self.slave.exitInitializationMode)
+
+    def setup(self, params: dict[str, float | int | bool], start: float = 0.0,
+              stop: float | None = None, tolerance: float | None = None) -> Status:
+        """setupExperiment, parameters, initialisation; the worst status of those calls
+        (stops at the first that fails)."""
+        worst = Status.OK
+        for step in (lambda: self.setup_experiment(start, stop, tolerance),
+                     lambda: self.set(params),
+                     self.enter_initialization, self.exit_initialization):
+            worst = max(worst, step())
+            if worst.failed:
+                break
+        self.t = start
+        return worst
 
     def vrs(self, names: Sequence[str]) -> list[int]:
         return [self.vr[n] for n in names]
 
+    # get_real, set_real and do_step are the master's inner loop: no extra call layer
     def get_real(self, vrs: Sequence[int]) -> list[float]:
-        return list(self.fmu.getReal(list(vrs)))
+        return self.slave.getReal(vrs)  # type: ignore[no-any-return]
 
-    def set_real(self, vrs: Sequence[int], values: Sequence[float] | np.ndarray) -> int:
-        return self._call(self.fmu.setReal, list(vrs), [float(v) for v in values])
+    def get_integer(self, vrs: Sequence[int]) -> list[int]:
+        return self.slave.getInteger(vrs)  # type: ignore[no-any-return]
 
-    def set_input_derivatives(self, vrs: Sequence[int], values: Sequence[float] | np.ndarray) -> int:
-        return self._call(self.fmu.setRealInputDerivatives, list(vrs), [1] * len(vrs),
-                          [float(v) for v in values])
+    def set_real(self, vrs: Sequence[int], values: Sequence[float] | Any) -> Status:
+        try:
+            self.slave.setReal(vrs, values)
+        except FMICallException as exc:
+            return Status(exc.status)
+        return Status.OK
 
-    def do_step(self, h: float) -> int:
-        st = self._call(self.fmu.doStep, self.t, h)
-        if st <= 1:
-            self.t += h
-        return st
+    def set_input_derivatives(self, vrs: Sequence[int], values: Sequence[float] | Any
+                              ) -> Status:
+        """First derivatives of Real inputs (fmi2SetRealInputDerivatives, order 1)."""
+        return self.call(self.slave.setRealInputDerivatives, vrs, [1] * len(vrs), values)
+
+    def do_step(self, h: float, t: float | None = None) -> Status:
+        """fmi2DoStep from t (default: the instance's time, advanced by h on success)."""
+        t0 = self.t if t is None else t
+        try:
+            self.slave.doStep(t0, h)
+        except FMICallException as exc:
+            return Status(exc.status)
+        self.t = t0 + h
+        return Status.OK
 
     def last_successful_time(self) -> float:
+        """fmi2LastSuccessfulTime after a failed step (nan when the FMU cannot tell)."""
         from fmpy.fmi2 import fmi2LastSuccessfulTime, fmi2Real
 
         v = fmi2Real()
         try:
-            self.fmu.fmi2GetRealStatus(self.fmu.component, fmi2LastSuccessfulTime,
-                                       ctypes.byref(v))
+            self.slave.fmi2GetRealStatus(self.slave.component, fmi2LastSuccessfulTime,
+                                         ctypes.byref(v))
         except Exception:
             return float("nan")
         return float(v.value)
 
     # ------------------------------------------------------------------ state
-    def save(self) -> None:
+    def save(self) -> Status:
+        """fmi2GetFMUstate into this instance's one saved state."""
         from fmpy.fmi2 import fmi2FMUstate
 
         if self._state is None:
             self._state = fmi2FMUstate()
-        self.fmu.fmi2GetFMUstate(self.fmu.component, ctypes.byref(self._state))
+        # with a non-NULL state the FMU overwrites it in place (FMI 2.0, 2.1.8)
+        st = self.call(self.slave.fmi2GetFMUstate, self.slave.component,
+                       ctypes.byref(self._state))
         self._saved_t = self.t
+        return st
 
-    def restore(self) -> None:
-        self.fmu.setFMUstate(self._state)
+    def restore(self) -> Status:
+        """fmi2SetFMUstate from the saved state (and the time it was saved at)."""
+        st = self.call(self.slave.setFMUstate, self._state)
         self.t = self._saved_t
+        return st
 
     def close(self) -> None:
+        """Free the state, terminate, free the instance. fmpy's freeInstance also unloads the
+        library (one dlclose per load: instances of one extracted FMU share the library)."""
         try:
             if self._state is not None:
-                self.fmu.freeFMUstate(self._state)
+                self.call(self.slave.freeFMUstate, self._state)
                 self._state = None
-            self._call(self.fmu.terminate)
+            self.call(self.slave.terminate)
         finally:
-            self.fmu.freeInstance()
-            self.fmu.freeLibrary()
-
-
-# ---------------------------------------------------------------------- open-loop runs
-
-OUT_NAMES = ["l[1]", "l[2]", "l[3]", "ldot[1]", "ldot[2]", "ldot[3]", "phi", "E_kin", "E_pot"]
-STAT_NAMES = ["n_steps", "n_rhs_evals", "n_jac_evals", "n_err_test_fails", "n_restarts",
-              "n_limit_events"]
-
-
-@dataclass
-class Run:
-    """An open-loop FMU run on a grid: Y columns are OUT_NAMES."""
-
-    t: np.ndarray
-    Y: np.ndarray
-    status: int = 0                       # worst fmi2Status seen
-    t_end: float = 0.0                    # time reached
-    wall: float = 0.0                     # [s] inside the doStep loop (incl. getReal on grid)
-    stats: dict[str, float] = field(default_factory=dict)
-    log: list[str] = field(default_factory=list)
-    message: str = ""
-
-    @property
-    def l(self) -> np.ndarray:
-        return self.Y[:, 0:3]
-
-    @property
-    def phi(self) -> np.ndarray:
-        return self.Y[:, 6]
-
-
-def run_open_loop(params: dict[str, float | int | bool], switch_times: Sequence[float],
-                  taus: Sequence[Sequence[float]], stop: float, step: float,
-                  out_every: int = 1, path: Path | None = None, logging: bool = False,
-                  timeout: float | None = None) -> Run:
-    """The arm FMU alone with a piecewise-constant input (taus[0] before switch_times[0], ...,
-    right-continuous), fixed communication step ``step``, outputs every ``out_every`` steps.
-
-    Stops at the first status >= fmi2Discard (recorded in ``status``/``message``).
-    ``timeout`` [s of wall time] stops the run as a failure (status -1).
-    """
-    fmu = FMU(path, logging=logging)
-    try:
-        st = fmu.setup(params, 0.0, stop)
-        n = int(round(stop / step))
-        vin = fmu.vrs(["tau_e[1]", "tau_e[2]", "tau_e[3]"])
-        vout = fmu.vrs(OUT_NAMES)
-        vstat = fmu.vrs(STAT_NAMES)
-        sw = list(switch_times)
-        ts: list[float] = []
-        ys: list[list[float]] = []
-        if st > 1:
-            return Run(np.zeros(0), np.zeros((0, len(OUT_NAMES))), st, 0.0, 0.0, {}, fmu.log,
-                       "initialisation failed")
-        worst = st
-        cur: list[float] | None = None
-        msg = ""
-        t0 = time.perf_counter()
-        k = 0
-        for k in range(n + 1):
-            t = k * step
-            j = sum(1 for s in sw if s <= t + 1e-12 * max(1.0, t))
-            tau = list(taus[j])
-            if tau != cur:
-                worst = max(worst, fmu.set_real(vin, tau))
-                cur = tau
-            if k % out_every == 0 or k == n:
-                ts.append(t)
-                ys.append(fmu.get_real(vout))
-            if k == n:
-                break
-            s = fmu.do_step(step)
-            worst = max(worst, s)
-            if s > 1:
-                msg = f"fmi2{STATUS_NAMES[s]} at t = {t:.9g}"
-                break
-            if timeout is not None and time.perf_counter() - t0 > timeout:
-                worst = -1
-                msg = f"timeout after {timeout} s at t = {t:.9g}"
-                break
-        wall = time.perf_counter() - t0
-        stats: dict[str, float] = {}
-        try:
-            stats = dict(zip(STAT_NAMES, (float(x) for x in fmu.fmu.getInteger(vstat))))
-        except Exception:
-            pass
-        return Run(np.array(ts), np.array(ys, dtype=float).reshape(-1, len(OUT_NAMES)), worst,
-                   fmu.t, wall, stats, list(fmu.log), msg)
-    finally:
-        fmu.close()
+            self.slave.freeInstance()

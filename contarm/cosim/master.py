@@ -27,7 +27,6 @@ not set again (fewer calls; a slave may also treat every fmi2SetReal of an input
 """
 from __future__ import annotations
 
-import shutil
 import sys
 import time as _time
 from dataclasses import dataclass, field
@@ -35,9 +34,9 @@ from pathlib import Path
 from typing import Any, Callable, Protocol, Sequence
 
 import numpy as np
-from fmpy.fmi1 import FMICallException
 
 from ..control.pid import N_CHANNELS, JointPID, PIDParams
+from .fmu import FMU, Status
 from .scene import Scene
 
 MAX_HALVINGS = 10
@@ -108,81 +107,59 @@ def describe_fmu(path: Path) -> tuple[Any, dict[str, VarInfo]]:
 
 
 class FMUUnit:
-    """An FMU co-simulation slave through fmpy's FMU2Slave."""
+    """An FMU co-simulation slave (contarm.cosim.fmu.FMU) behind the Unit interface: a
+    failing call raises MasterError, an fmi2Discard of doStep raises DiscardError."""
 
     def __init__(self, name: str, path: Path, md: Any, variables: dict[str, VarInfo]) -> None:
-        from fmpy import extract
-        from fmpy.fmi2 import FMU2Slave
-
         self.name = name
         self.path = path
         self.md = md
         self.variables = variables
-        cs = md.coSimulation
-        self.can_interpolate_inputs = bool(cs.canInterpolateInputs)
-        self.can_get_set_state = bool(cs.canGetAndSetFMUstate)
-        self._dir = extract(str(path))
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=self._dir,
-                             modelIdentifier=cs.modelIdentifier, instanceName=name)
-        self.fmu.instantiate()
-        self._state: Any = None
+        # echo: the FMU's messages go to stdout as with fmpy's default logger
+        self.fmu = FMU(path, name, echo=True)
+        self.can_interpolate_inputs = self.fmu.can_interpolate_inputs
+        self.can_get_set_state = self.fmu.can_get_set_state
+
+    def _check(self, status: Status, what: str) -> None:
+        if status and status.failed:          # Status.OK is 0: one test on the hot path
+            last = f": {self.fmu.log[-1]}" if self.fmu.log else ""
+            raise MasterError(f"{self.name}: {what} returned {status.fmi_name}{last}")
 
     def setup(self, start: float, stop: float, parameters: dict[str, float | int | bool]
               ) -> None:
-        self.fmu.setupExperiment(startTime=start, stopTime=stop)
-        for k, v in parameters.items():
-            info = self.variables[k]
-            if info.type == "Real":
-                self.fmu.setReal([info.vr], [float(v)])
-            elif info.type == "Integer":
-                self.fmu.setInteger([info.vr], [int(v)])
-            else:
-                self.fmu.setBoolean([info.vr], [bool(v)])
-        self.fmu.enterInitializationMode()
+        self._check(self.fmu.setup_experiment(start, stop), "fmi2SetupExperiment")
+        self._check(self.fmu.set(parameters), "setting the parameters")
+        self._check(self.fmu.enter_initialization(), "fmi2EnterInitializationMode")
 
     def exit_init(self) -> None:
-        self.fmu.exitInitializationMode()
+        self._check(self.fmu.exit_initialization(), "fmi2ExitInitializationMode")
 
     def set_real(self, vrs: Sequence[int], values: Sequence[float]) -> None:
-        self.fmu.setReal(vrs, values)
+        self._check(self.fmu.set_real(vrs, values), "fmi2SetReal")
 
     def get_real(self, vrs: Sequence[int]) -> list[float]:
-        return self.fmu.getReal(vrs)
+        return self.fmu.get_real(vrs)
 
     def set_input_derivatives(self, vrs: Sequence[int], values: Sequence[float]) -> None:
-        self.fmu.setRealInputDerivatives(vrs, [1] * len(vrs), values)
+        self._check(self.fmu.set_input_derivatives(vrs, values),
+                    "fmi2SetRealInputDerivatives")
 
     def do_step(self, t: float, h: float) -> None:
-        try:
-            self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-        except FMICallException as exc:
-            if exc.status == 2:
+        st = self.fmu.do_step(h, t)
+        if st:
+            if st == Status.DISCARD:
                 raise DiscardError(f"{self.name}: fmi2DoStep(t={t}, h={h}) returned "
-                                   "fmi2Discard") from None
-            raise MasterError(f"{self.name}: fmi2DoStep(t={t}, h={h}) failed: {exc}") from None
+                                   "fmi2Discard")
+            self._check(st, f"fmi2DoStep(t={t}, h={h})")
 
     def save_state(self) -> None:
-        from ctypes import byref
-        from fmpy.fmi2 import fmi2FMUstate
-
-        if self._state is None:
-            self._state = fmi2FMUstate()
-        # with a non-NULL state the FMU overwrites it in place (FMI 2.0, 2.1.8)
-        self.fmu.fmi2GetFMUstate(self.fmu.component, byref(self._state))
+        self._check(self.fmu.save(), "fmi2GetFMUstate")
 
     def restore_state(self) -> None:
-        self.fmu.setFMUstate(self._state)
+        self._check(self.fmu.restore(), "fmi2SetFMUstate")
 
     def close(self) -> None:
-        try:
-            if self._state is not None:
-                self.fmu.freeFMUstate(self._state)
-                self._state = None
-            self.fmu.terminate()
-        finally:
-            self.fmu.freeInstance()
-            self.fmu.freeLibrary()
-            shutil.rmtree(self._dir, ignore_errors=True)
+        self.fmu.close()
 
 
 # --------------------------------------------------------------------------------------------

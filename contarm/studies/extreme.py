@@ -23,18 +23,20 @@ import math
 import subprocess
 import sys
 import time
-from dataclasses import asdict, dataclass, field
-from pathlib import Path
+from dataclasses import asdict, dataclass
 from typing import Any, Sequence
 
 import numpy as np
 
 from .. import paths
-from ..cosim.fmu import run_open_loop
+from ..cosim.fmu import Status
+from ..cosim.openloop import TIMEOUT, run_open_loop
 
 OUT = paths.report_dir()
 
 L_MAX, L_MIN, K1, K2 = 0.044, 0.0, 700.0, 1e6
+CRASH = -2            # status of a case whose process died (TIMEOUT: it hung)
+STATUS_LABELS = {TIMEOUT: "hang", CRASH: "crash"}
 WATER: dict[str, Any] = {"in_water": True, "d": 15.0}
 
 
@@ -190,20 +192,18 @@ def _judge_run(case: Case, params: dict[str, Any], sw: Sequence[float],
         out["phi_max"] = float(np.nanmax(Y[:, 6])) if finite else math.nan
     ok = True
     why = []
-    if run.status == -1:
+    if run.status == TIMEOUT:
         ok = False
         why.append("hang (timeout)")
-    elif run.status in (2, 3):
+    elif run.status in (Status.DISCARD, Status.ERROR):
         if not run.log:
             ok = False
-            why.append(f"fmi2{['OK','Warning','Discard','Error'][run.status]} without a "
-                       "log message")
+            why.append(f"{Status(run.status).fmi_name} without a log message")
         else:
-            why.append(f"clean fmi2{['OK','Warning','Discard','Error'][run.status]}: "
-                       f"{run.log[-1][:160]}")
-    elif run.status > 3:
+            why.append(f"clean {Status(run.status).fmi_name}: {run.log[-1][:160]}")
+    elif run.status > Status.ERROR:
         ok = False
-        why.append(f"status {run.status}")
+        why.append(f"status {Status(run.status).fmi_name}")
     if not finite:
         ok = False
         why.append("non-finite output with fmi2OK")
@@ -211,8 +211,8 @@ def _judge_run(case: Case, params: dict[str, Any], sw: Sequence[float],
         # every recorded row was returned with fmi2OK (a failed step is not recorded)
         ok = False
         why.append(f"l outside [{lo:.4g}, {hi:.4g}] m with fmi2OK"
-                   + (" before the failure" if run.status > 1 else ""))
-    if case.conservative and finite and Y.size and run.status <= 1:
+                   + (" before the failure" if run.failed else ""))
+    if case.conservative and finite and Y.size and not run.failed:
         # after the last input switch the input is constant: a potential force
         t_sw = max(sw) if len(sw) else 0.0
         sel = run.t >= t_sw - 1e-12
@@ -226,9 +226,13 @@ def _judge_run(case: Case, params: dict[str, Any], sw: Sequence[float],
     return {"ok": ok, "why": why, **out}
 
 
-def _status_label(labels: dict[int, str], status: Any) -> Any:
-    """The name of an FMI status code, or the value itself if it is none."""
-    return labels.get(status, status) if isinstance(status, int) else status
+def _status_label(status: Any) -> Any:
+    """The label of a case's status (an fmi2Status, or hang / crash), or the value itself."""
+    if not isinstance(status, int):
+        return status
+    if status in STATUS_LABELS:
+        return STATUS_LABELS[status]
+    return Status(status).label if Status.OK <= status <= Status.ERROR else status
 
 
 def run_seed(case: Case, seed: int) -> dict[str, Any]:
@@ -246,7 +250,8 @@ def run_case(case: Case) -> dict[str, Any]:
         if case.expect == "phi0" and r.get("phi_max", 0.0) > 1e-9:
             r["ok"] = False
             r["why"].append(f"phi reached {r['phi_max']:.3g} rad in pure elongation")
-        if case.expect == "phi_gt_pi" and r["status"] <= 1 and not r.get("phi_max", 0) > math.pi:
+        if case.expect == "phi_gt_pi" and r["status"] <= Status.WARNING \
+                and not r.get("phi_max", 0) > math.pi:
             r["ok"] = False
             r["why"].append(f"phi_max = {r.get('phi_max')} does not pass pi")
     if case.expect.startswith("drift<") and "drift_rel" in r:
@@ -277,7 +282,7 @@ def _random_in_subprocesses(case: Case) -> dict[str, Any]:
             v = r.get(k)
             if isinstance(v, float) and math.isfinite(v):
                 agg[k] = fn(agg[k], v)
-    n_clean = sum(1 for s in statuses if s in (2, 3))
+    n_clean = sum(1 for s in statuses if s in (Status.DISCARD, Status.ERROR))
     n_fail = sum(1 for o in oks if not o)
     why = [f"{case.seeds} seeds: {case.seeds - n_clean - n_fail} finished, {n_clean} clean "
            f"fmi2Discard/fmi2Error, {n_fail} FAIL"] + whys[:4]
@@ -297,11 +302,11 @@ def _child(case: Case, extra: list[str], timeout: float) -> dict[str, Any]:
                             timeout=timeout, cwd=str(paths.PACKAGE_DIR.parent))
     except subprocess.TimeoutExpired:
         return {"ok": False, "why": [f"hang: no result within {timeout} s"],
-                "status": -1, "wall": time.perf_counter() - t0}
+                "status": TIMEOUT, "wall": time.perf_counter() - t0}
     if cp.returncode != 0:
         return {"ok": False, "why": [f"crash: exit code {cp.returncode}; "
                                      f"{cp.stderr.strip()[-300:]}"],
-                "status": -2, "wall": time.perf_counter() - t0}
+                "status": CRASH, "wall": time.perf_counter() - t0}
     line = [ln for ln in cp.stdout.splitlines() if ln.startswith("{")][-1]
     return json.loads(line)
 
@@ -325,12 +330,11 @@ def table(rows: list[tuple[Case, dict[str, Any]]]) -> str:
     head = ("| case | what | result | status | max l [m] | min l [m] | max phi [rad] | "
             "energy drift (rel.) | steps | RHS evals | wall [s] | note |\n"
             "|---|---|---|---|---|---|---|---|---|---|---|---|\n")
-    st = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", -1: "hang", -2: "crash"}
     lines = []
     for c, r in rows:
         lines.append(
             f"| {c.name} | {c.what} | {'PASS' if r['ok'] else 'FAIL'} | "
-            f"{_status_label(st, r.get('status'))} | {_fmt(r.get('l_max'), '.5g')} | "
+            f"{_status_label(r.get('status'))} | {_fmt(r.get('l_max'), '.5g')} | "
             f"{_fmt(r.get('l_min'), '.4g')} | {_fmt(r.get('phi_max'), '.4g')} | "
             f"{_fmt(r.get('drift_rel'), '.2e')} | {_fmt(r.get('steps'), '.0f')} | "
             f"{_fmt(r.get('rhs'), '.0f')} | {_fmt(r.get('wall'), '.2f')} | "

@@ -11,11 +11,11 @@ Fig. 5 water (open loop, in water, d = 15 N s/m, tau_e = (25, 0, 0) N from t = 0
 
 Fig. 7 closed loop (PID Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50] N, r1 steps to 0.031 m at 0.2 s):
 
-- ``cosim``: arm FMU at rtol 1e-12 + JointPID FMU, coupled by contarm.cosim.master (Gauss-Seidel,
-  controller first, as scenarios/fig7.toml), communication step h = 1e-5 s;
-- ``sampled``: one program, no FMI: the C core's right-hand side (contarm.model.core) integrated by
-  scipy DOP853 (rtol 1e-12) over each sampling interval, with the sampled PID law of
-  fmu_src/pid/pid_law.c re-implemented here (vectorised over the channels) and applied at
+- ``cosim``: arm FMU at rtol 1e-12 + JointPID FMU, coupled by contarm.cosim.master
+  (Gauss-Seidel, controller first, as scenarios/fig7.toml), communication step h = 1e-5 s;
+- ``sampled``: one program, no FMI: the C core's right-hand side (contarm.model.core)
+  integrated by scipy DOP853 (rtol 1e-12) over each sampling interval, with the sampled PID
+  law of fmu_src/pid/pid_law.c (its Python form, contarm.control.pid.JointPID) applied at
   every sample t_k = k h: u_k from r(t_k), l(t_k), held over [t_k, t_k + h). This is the
   *same discrete system* as the co-simulation, so the two must agree to round-off times the
   integrators' tolerance; it is the reference for the co-simulation's own integration error.
@@ -50,6 +50,7 @@ import numpy as np
 from scipy.integrate import DOP853, solve_ivp
 
 from .. import paths
+from ..control.pid import JointPID, PIDParams
 from ..model.params import ArmParams
 
 OUT = paths.report_dir()
@@ -60,8 +61,6 @@ STOP = 1.0              # [s]
 GRID = np.round(np.linspace(0.0, STOP, 1001), 12)   # the 1 ms grid of the error measures
 TAU_STEP = (25.0, 0.0, 0.0)    # [N] Fig. 5
 R_STEP = (0.031, 0.0, 0.0)     # [m] Fig. 7 reference after the step
-PID_DEFAULT = dict(Kp=2e4, Ki=4e4, Kd=1e2, u_min=0.0, u_max=50.0, T_f=0.0,
-                   derivative_on_measurement=False)
 WATER = ArmParams(in_water=True, d=15.0)
 FMU_WATER: dict[str, Any] = {"in_water": True, "d": 15.0}
 
@@ -110,13 +109,13 @@ def errors(t: np.ndarray, L: np.ndarray, phi: np.ndarray, ref: dict[str, Any]
 
 def fig5_fmu(rtol: float = 1e-12, atol: float = 1e-14, step: float = 1e-4,
              extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    from ..cosim.fmu import run_open_loop
+    from ..cosim.openloop import run_open_loop
 
     params = {**FMU_WATER, "rtol": rtol, "atol": atol, **(extra or {})}
     every = int(round(1e-3 / step))
     run = run_open_loop(params, [T_STEP], [[0.0, 0.0, 0.0], list(TAU_STEP)], STOP, step,
                         out_every=every)
-    if run.status > 1:
+    if run.failed:
         raise RuntimeError(f"FMU run failed: {run.message}; {run.log[-3:]}")
     return {"t": run.t, "l": run.l, "phi": run.phi, "wall": run.wall, "stats": run.stats}
 
@@ -139,46 +138,6 @@ def r_of(t: float) -> np.ndarray:
     return np.array(R_STEP) if t >= T_STEP else np.zeros(3)
 
 
-class SampledPID:
-    """The law of fmu_src/pid/pid_law.c, vectorised over the three channels."""
-
-    def __init__(self, Kp: float, Ki: float, Kd: float, u_min: float, u_max: float,
-                 T_f: float = 0.0, derivative_on_measurement: bool = False) -> None:
-        self.Kp, self.Ki, self.Kd = Kp, Ki, Kd
-        self.u_min, self.u_max, self.T_f = u_min, u_max, T_f
-        self.dom = derivative_on_measurement
-        self.I = np.zeros(3)
-        self.v_prev = np.zeros(3)
-        self.x = np.zeros(3)
-        self.h_prev = 0.0
-        self.started = False
-
-    def _raw(self, r: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        e = r - y
-        v = -y if self.dom else e
-        if not self.started:
-            d = np.zeros(3)
-        elif self.T_f > 0.0:
-            d = self.Kd / self.T_f * (v - self.x)
-        else:
-            d = self.Kd * (v - self.v_prev) / self.h_prev
-        return e, v, self.Kp * e + self.Ki * self.I + d
-
-    def output(self, r: np.ndarray, y: np.ndarray) -> np.ndarray:
-        return np.clip(self._raw(r, y)[2], self.u_min, self.u_max)
-
-    def step(self, r: np.ndarray, y: np.ndarray, h: float) -> None:
-        e, v, raw = self._raw(r, y)
-        windup = ((raw > self.u_max) & (self.Ki * e > 0)) | ((raw < self.u_min) & (self.Ki * e < 0))
-        self.I = np.where(windup, self.I, self.I + h * e)
-        if self.T_f > 0.0:
-            x0 = self.x if self.started else v
-            self.x = v + (x0 - v) * math.exp(-h / self.T_f)
-        self.v_prev = v
-        self.h_prev = h
-        self.started = True
-
-
 def _core_arm(p: ArmParams) -> Any:
     from ..model import core
     return core.Arm(p)
@@ -189,7 +148,7 @@ def fig7_sampled(h: float = 1e-5, rtol: float = 1e-12, atol: float = 1e-15,
                  stop: float = STOP, progress: bool = False) -> dict[str, Any]:
     """The sampled closed loop as one program (see the module docstring)."""
     arm = _core_arm(p)
-    law = SampledPID(**{**PID_DEFAULT, **(pid or {})})
+    law = JointPID(PIDParams(**(pid or {})))
     n = int(round(stop / h))
     every = max(1, int(round(1e-3 / h)))
     y = np.zeros(6)
@@ -209,8 +168,9 @@ def fig7_sampled(h: float = 1e-5, rtol: float = 1e-12, atol: float = 1e-15,
             ls.append(y[:3].copy())
         if k == n:
             break
-        tau = law.output(r, y[:3])
-        law.step(r, y[:3], h)
+        law.set_inputs(r, y[:3])
+        tau = np.array(law.outputs())
+        law.do_step(h)
         t1 = 0.0 + (k + 1) * h
         sol = DOP853(f, t, y, t1, rtol=rtol, atol=atol, first_step=t1 - t)
         while sol.status == "running":
@@ -262,7 +222,7 @@ def fig7_continuous(rtol: float = 1e-12, atol: float = 1e-14, pid: dict[str, Any
                     p: ArmParams = WATER, use_twin: bool = False, method: str = "Radau",
                     stop: float = STOP) -> dict[str, Any]:
     """The continuous-time limit of the closed loop, one ODE (see the module docstring)."""
-    pid = {**PID_DEFAULT, **(pid or {})}
+    pid = PIDParams(**(pid or {})).as_dict()
     if use_twin:
         from ..model import twin
 

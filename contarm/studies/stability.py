@@ -38,7 +38,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import reference as R
-from ..cosim.fmu import FMU
+from ..control.pid import PIDParams
+from ..cosim.fmu import FMU, Status
 
 OUT = R.OUT
 SWING = 5.0          # [N]
@@ -166,14 +167,19 @@ def _fmu_params(q: np.ndarray, qd: np.ndarray, rtol: float) -> dict[str, Any]:
 _OUTS = ["l[1]", "l[2]", "l[3]", "ldot[1]", "ldot[2]", "ldot[3]"]
 
 
+def _ok(status: Status, f: FMU) -> None:
+    """A failing FMU call in the linearisation stops it (its result would be garbage)."""
+    if status.failed:
+        raise RuntimeError(f"{status.fmi_name} in the linearisation: {f.log[-1:]}")
+
+
 def _step_from(q: np.ndarray, qd: np.ndarray, u: np.ndarray, h: float, rtol: float
                ) -> np.ndarray:
     f = FMU()
     try:
-        f.setup(_fmu_params(q, qd, rtol), 0.0, None)
-        f.set_real(f.vrs(["tau_e[1]", "tau_e[2]", "tau_e[3]"]), u)
-        if f.do_step(h) > 1:
-            raise RuntimeError("doStep failed in the linearisation")
+        _ok(f.setup(_fmu_params(q, qd, rtol), 0.0, None), f)
+        _ok(f.set_real(f.vrs(["tau_e[1]", "tau_e[2]", "tau_e[3]"]), u), f)
+        _ok(f.do_step(h), f)
         return np.array(f.get_real(f.vrs(_OUTS)))
     finally:
         f.close()
@@ -199,32 +205,32 @@ def arm_linearisation(q: np.ndarray, u: np.ndarray, h: float, rtol: float = 1e-1
     B2 = np.zeros((6, 3))
     f = FMU()
     try:
-        f.setup(_fmu_params(q, qd0, rtol), 0.0, None)
+        _ok(f.setup(_fmu_params(q, qd0, rtol), 0.0, None), f)
         vin = f.vrs(["tau_e[1]", "tau_e[2]", "tau_e[3]"])
         vout = f.vrs(_OUTS)
-        f.set_real(vin, u)
-        f.save()
+        _ok(f.set_real(vin, u), f)
+        _ok(f.save(), f)
         for j in range(3):
             cols = []
             for sgn in (1, -1):
                 uu = u.copy()
                 uu[j] += sgn * du
-                f.restore()
-                f.set_real(vin, uu)
-                f.do_step(h)
+                _ok(f.restore(), f)
+                _ok(f.set_real(vin, uu), f)
+                _ok(f.do_step(h), f)
                 cols.append(np.array(f.get_real(vout)))
             B[:, j] = (cols[0] - cols[1]) / (2 * du)
             cols = []
             for sgn in (1, -1):
-                f.restore()
-                f.set_real(vin, u)
+                _ok(f.restore(), f)
+                _ok(f.set_real(vin, u), f)
                 dd = np.zeros(3)
                 dd[j] = sgn * du / h
-                f.set_input_derivatives(vin, dd)
-                f.do_step(h)
+                _ok(f.set_input_derivatives(vin, dd), f)
+                _ok(f.do_step(h), f)
                 cols.append(np.array(f.get_real(vout)))
             B2[:, j] = (cols[0] - cols[1]) / (2 * du / h)
-        f.restore()
+        _ok(f.restore(), f)
     finally:
         f.close()
     return A, B, B2
@@ -298,7 +304,7 @@ LIN_VARIANTS = {
 def spectral_radius_curve(hs: Sequence[float], q: np.ndarray, u: np.ndarray,
                           active: Sequence[int], pid: dict[str, Any] | None = None,
                           log: Any = None) -> dict[str, list[float]]:
-    pid = {**R.PID_DEFAULT, **(pid or {})}
+    pid = PIDParams(**(pid or {})).as_dict()
     out: dict[str, list[float]] = {k: [] for k in LIN_VARIANTS}
     for h in hs:
         A, B, B2 = arm_linearisation(q, u, h)
@@ -315,7 +321,7 @@ def linear_boundary(q: np.ndarray, u: np.ndarray, active: Sequence[int], variant
                     iters: int = 30) -> float:
     """The smallest h at which the spectral radius reaches 1, by bisection on log h
     (assumes rho < 1 at ``lo``; nan when rho < 1 also at ``hi``)."""
-    pid = {**R.PID_DEFAULT, **(pid or {})}
+    pid = PIDParams(**(pid or {})).as_dict()
 
     def rho(h: float) -> float:
         A, B, B2 = arm_linearisation(q, u, h)

@@ -40,7 +40,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from . import reference as R
-from ..cosim.fmu import run_open_loop
+from ..cosim.openloop import run_open_loop
 
 OUT = R.OUT
 
@@ -99,9 +99,9 @@ def _fig5_point(series: str, setting: str, x: float, params: dict[str, Any], ste
     first, walls = _median_runs(go, repeats)
     run = first["run"]
     note = ""
-    if run.status > 1:
+    if run.failed:
         el = ep = math.inf
-        note = f"fmi2 status {run.status} at t = {run.t_end:.4g} s (unstable)"
+        note = f"{run.message.split(' at ')[0]} at t = {run.t_end:.4g} s (unstable)"
     else:
         el, ep = R.errors(run.t, run.l, run.phi, _subgrid(ref, run.t))
     return Point("fig5_water", series, setting, x, el, ep, statistics.median(walls), walls,
