@@ -121,15 +121,17 @@ def scene_file(name: str) -> Path:
     return scenarios_dir() / f"{name}.toml"
 
 
-def out_dir(explicit: str | Path | None = None) -> Path:
-    """Where runs write their CSV, PNG and JSON files: out/ (./out outside a checkout)."""
+def _writable(explicit: str | Path | None, env: str, relative: str) -> Path:
+    """explicit, else $env, else <checkout>/relative (outside a checkout: ./relative)."""
     if explicit is not None:
         return Path(explicit)
-    env = _env_path("CONTARM_OUT_DIR")
-    if env is not None:
-        return env
     root = checkout_root()
-    return (root if root is not None else Path.cwd()) / "out"
+    return _env_path(env) or (root if root is not None else Path.cwd()) / relative
+
+
+def out_dir(explicit: str | Path | None = None) -> Path:
+    """Where runs write their CSV, PNG and JSON files: out/ (./out outside a checkout)."""
+    return _writable(explicit, "CONTARM_OUT_DIR", "out")
 
 
 def report_dir(explicit: str | Path | None = None) -> Path:
@@ -139,10 +141,4 @@ def report_dir(explicit: str | Path | None = None) -> Path:
 
 def results_dir(explicit: str | Path | None = None) -> Path:
     """docs/results/: the measured tables that the documentation shows."""
-    if explicit is not None:
-        return Path(explicit)
-    env = _env_path("CONTARM_RESULTS_DIR")
-    if env is not None:
-        return env
-    root = checkout_root()
-    return (root if root is not None else Path.cwd()) / "docs" / "results"
+    return _writable(explicit, "CONTARM_RESULTS_DIR", "docs/results")

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Copies the figures that README.md shows from out/ (where `python -m contarm run-all` and
-# `python -m contarm.studies.report` write them) into docs/figures/, which is committed.
+# `python -m contarm report` write them) into docs/figures/, which is committed.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 mkdir -p docs/figures
 for f in out/fig5.png out/fig7/fig7.png out/fig8/fig8.png out/fig9/fig9.png \
          out/report/wp_fig5_water.png out/report/wp_fig7.png out/report/stability.png; do
-    [[ -f "$f" ]] || { echo "missing $f: run python -m contarm run-all and python -m contarm.studies.report" >&2; exit 1; }
+    [[ -f "$f" ]] || { echo "missing $f: run python -m contarm run-all and python -m contarm report" >&2; exit 1; }
     cp "$f" docs/figures/
 done
 echo "docs/figures updated"

@@ -1,10 +1,24 @@
 """Shared fixtures: the C core's binding, and random states of the arm."""
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
+
 import numpy as np
 import pytest
 
 from contarm.model.params import ArmParams
+from contarm.model.twin import bend_offsets as _bend
+
+# the measured tables that commands write go to a scratch directory, never docs/results/
+# (the environment reaches the subprocesses of the command-line tests too)
+RESULTS_SCRATCH = tempfile.mkdtemp(prefix="contarm_results_")
+os.environ["CONTARM_RESULTS_DIR"] = RESULTS_SCRATCH
+
+
+def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    shutil.rmtree(RESULTS_SCRATCH, ignore_errors=True)
 
 
 @pytest.fixture(scope="session")
@@ -40,13 +54,3 @@ def random_states(n: int, seed: int = 1, p: ArmParams = ArmParams()) -> list[tup
             q = np.full(3, 0.015) + _bend(p, rng.uniform(3.2, 3.5), rng.uniform(-np.pi, np.pi))
         states.append((q, qdot))
     return states
-
-
-def _bend(p: ArmParams, phi: float, theta: float) -> np.ndarray:
-    """Joint offsets with zero mean that give bending angle phi in plane theta."""
-    a, b = phi * np.cos(theta), phi * np.sin(theta)
-    # invert a = (l2 + l3 - 2 l1)/(3r), b = (l3 - l2)/(sqrt(3) r) with l1 + l2 + l3 = 0
-    l1 = -a * p.r
-    l2 = p.r * (a / 2 - np.sqrt(3) * b / 2)
-    l3 = p.r * (a / 2 + np.sqrt(3) * b / 2)
-    return np.array([l1, l2, l3])

@@ -288,25 +288,16 @@ def test_straight_and_near_straight_are_regular(core):
             assert np.abs(t[key] - t0[key]).max() <= 1e2 * phi * np.abs(t0[key]).max() + 1e-13
 
 
-def test_msf_converges_to_exact(core, capsys):
-    """Tip-position error of the order-N modal form against exact kinematics."""
-    exact = core.Arm(ArmParams())
-    phis = (0.5, 1.0, 2.0, 3.26)
-    orders = list(range(2, 17, 2))
-    table = {}
-    for phi in phis:
-        q = _bend(ArmParams(), phi, 0.7) + 0.02
-        _, p_ref = exact.pose(q, 1.0)
-        errs = []
-        for n in orders:
-            _, p = core.Arm(ArmParams(kinematics=KINEMATICS_MSF, msf_order=n)).pose(q, 1.0)
-            errs.append(float(np.linalg.norm(p - p_ref)))
-        table[phi] = errs
+def test_msf_converges_to_exact(core):
+    """Tip-position error of the order-N modal form against exact kinematics (the table of
+    `python -m contarm msf`)."""
+    from contarm.studies import msf
+
+    table = msf.tip_errors()
+    assert list(table) == [0.5, 1.0, 2.0, 3.26] and msf.ORDERS == tuple(range(2, 17, 2))
+    for phi, errs in table.items():
         # converges: monotone past the first terms, down to the round-off floor
-        assert all(b < a for a, b in zip(errs[2:], errs[3:]) if a > 1e-14), errs
+        assert all(b < a for a, b in zip(errs[2:], errs[3:]) if a > 1e-14), (phi, errs)
     assert table[0.5][-1] < 1e-15 and table[1.0][-1] < 1e-13 and table[3.26][-1] < 1e-5
-    with capsys.disabled():
-        print("\n  msf tip-position error [m] against exact kinematics")
-        print("  order " + " ".join(f"phi={phi:<8}" for phi in phis))
-        for i, n in enumerate(orders):
-            print(f"  {n:5d} " + " ".join(f"{table[phi][i]:<12.3e}" for phi in phis))
+    rows = [ln for ln in msf.markdown(table).splitlines() if ln.startswith("| ")]
+    assert len(rows) == 1 + len(msf.ORDERS) and rows[-1].startswith("| 16 | ")

@@ -3,24 +3,21 @@ Python controller to round-off; an open-loop scene instantiates only the arm; Ja
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from contarm import paths
 from contarm.cosim.master import run_scene
 from contarm.cosim.scene import load_scene, with_python_pid, with_step
 
-ROOT = Path(__file__).resolve().parents[1]
-ARM = ROOT / "build" / "ContinuumArm.fmu"
-PID = ROOT / "build" / "JointPID.fmu"
 
-pytestmark = pytest.mark.skipif(not (ARM.is_file() and PID.is_file()),
+pytestmark = pytest.mark.skipif(not paths.have_fmus(),
                                 reason="build the FMUs first: bash scripts/build.sh")
 
 
 def short_fig7(stop: float = 0.26, step: float = 2e-5):
-    sc = load_scene(ROOT / "scenarios" / "fig7.toml")
+    sc = load_scene(paths.scene_file("fig7"))
     return dataclasses.replace(with_step(sc, step, 1e-3), stop_time=stop)
 
 
@@ -44,7 +41,7 @@ def test_jacobi_equals_gauss_seidel_with_the_controller_first() -> None:
 
 
 def test_open_loop_scene_runs_the_arm_alone() -> None:
-    sc = load_scene(ROOT / "scenarios" / "fig5_water.toml")
+    sc = load_scene(paths.scene_file("fig5_water"))
     assert [u.name for u in sc.units] == ["arm"]
     sc = dataclasses.replace(sc, stop_time=0.3)
     res = run_scene(sc)

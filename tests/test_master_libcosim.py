@@ -3,11 +3,11 @@ matches the fmpy master to 1e-9."""
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from contarm import paths
 from contarm.cosim.master import MasterError, run_scene
 from contarm.cosim.scene import load_scene, with_parameters
 
@@ -15,8 +15,7 @@ import libcosimpy  # noqa: F401  -- installed by scripts/setup.sh; a missing one
 
 from contarm.cosim.libcosim import run_libcosim
 
-ROOT = Path(__file__).resolve().parents[1]
-pytestmark = pytest.mark.skipif(not (ROOT / "build" / "ContinuumArm.fmu").is_file(),
+pytestmark = pytest.mark.skipif(not paths.arm_fmu(check=False).is_file(),
                                 reason="build the FMUs first: bash scripts/build.sh")
 
 
@@ -24,7 +23,7 @@ def test_fig5_water_in_libcosim_matches_fmpy() -> None:
     # tight tolerances so that the comparison measures the masters, not CVODE's step choice
     # (both call the same FMU; at rtol 1e-6 the two step sequences differ by ~2e-8 m);
     # rollback off: the fmpy master would otherwise call fmi2GetFMUstate before every step
-    sc = with_parameters(load_scene(ROOT / "scenarios" / "fig5_water.toml"),
+    sc = with_parameters(load_scene(paths.scene_file("fig5_water")),
                          {"arm.rtol": 1e-12, "arm.atol": 1e-14})
     cos = run_libcosim(sc)
     ref = run_scene(dataclasses.replace(sc, rollback=False))
@@ -38,6 +37,6 @@ def test_fig5_water_in_libcosim_matches_fmpy() -> None:
 
 
 def test_libcosim_rejects_signals_it_cannot_apply() -> None:
-    sc = load_scene(ROOT / "scenarios" / "fig9.toml")      # a ramp reference
+    sc = load_scene(paths.scene_file("fig9"))      # a ramp reference
     with pytest.raises(MasterError, match="only piecewise-constant signals"):
         run_libcosim(sc)

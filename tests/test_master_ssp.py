@@ -5,26 +5,23 @@ from __future__ import annotations
 import dataclasses
 import xml.etree.ElementTree as ET
 import zipfile
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from contarm import paths
 from contarm.cosim.master import run_scene
 from contarm.cosim.scene import load_scene, with_step
 from contarm.cosim.ssp import run_ssp, write_ssp
 
-ROOT = Path(__file__).resolve().parents[1]
-HAVE = (ROOT / "build" / "ContinuumArm.fmu").is_file() and \
-    (ROOT / "build" / "JointPID.fmu").is_file()
-pytestmark = pytest.mark.skipif(not HAVE, reason="build the FMUs first: bash scripts/build.sh")
+pytestmark = pytest.mark.skipif(not paths.have_fmus(), reason="build the FMUs first: bash scripts/build.sh")
 
 SSD = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
 
 
 @pytest.fixture(scope="module")
 def scene_and_ssp(tmp_path_factory: pytest.TempPathFactory):
-    sc = load_scene(ROOT / "scenarios" / "fig7.toml")
+    sc = load_scene(paths.scene_file("fig7"))
     sc = dataclasses.replace(with_step(sc, 2e-5, 2e-5), stop_time=0.24)
     return sc, write_ssp(sc, tmp_path_factory.mktemp("ssp") / "fig7.ssp")
 

@@ -1,11 +1,12 @@
 """The fast subset of the stiff and extreme suite (issue 5, item 4); each case runs in its own
-process through the ContinuumArm FMU. The full suite: `python -m contarm.studies.extreme`."""
+process through the ContinuumArm FMU. The full suite: `python -m contarm extreme`."""
 from __future__ import annotations
 
 import math
 
 import pytest
 
+from contarm.cosim.openloop import TIMEOUT
 from contarm.studies import extreme
 from contarm import paths
 
@@ -59,4 +60,4 @@ def test_hang_is_a_fail(monkeypatch):
         raise subprocess.TimeoutExpired(a[0], k.get("timeout", 0))
     monkeypatch.setattr(subprocess, "run", fake_run)
     r = extreme.run_in_subprocess(FAST[0])
-    assert not r["ok"] and r["status"] == -1 and "hang" in r["why"][0]
+    assert not r["ok"] and r["status"] == TIMEOUT and "hang" in r["why"][0]

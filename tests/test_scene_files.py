@@ -8,14 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from contarm import paths
 from contarm.cosim import signals as sig
 from contarm.analysis.metrics import step_metrics, summary_markdown
 from contarm.cosim.scene import SceneError, load_scene
 
-ROOT = Path(__file__).resolve().parents[1]
 SCENES = ["fig4a", "fig4b", "fig5_air", "fig5_water", "fig7", "fig8", "fig9"]
-HAVE_FMUS = (ROOT / "build" / "ContinuumArm.fmu").is_file() and \
-    (ROOT / "build" / "JointPID.fmu").is_file()
+HAVE_FMUS = paths.have_fmus()
 
 GOOD = '''
 stop_time = 1.0
@@ -42,7 +41,7 @@ def write(tmp_path: Path, text: str, fmu: bool = True) -> Path:
 @pytest.mark.skipif(not HAVE_FMUS, reason="build the FMUs first: bash scripts/build.sh")
 @pytest.mark.parametrize("name", SCENES)
 def test_the_paper_scenes_load(name: str) -> None:
-    sc = load_scene(ROOT / "scenarios" / f"{name}.toml")
+    sc = load_scene(paths.scene_file(name))
     assert sc.name == name
     arm = sc.unit("arm")
     assert arm.parameters["in_water"] is (name not in ("fig4a", "fig4b", "fig5_air"))

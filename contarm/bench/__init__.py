@@ -1,0 +1,2 @@
+"""Benchmarks: ``core`` (ns per qddot evaluation) and ``fmu`` (real-time factor, memory).
+"""

@@ -1,6 +1,6 @@
 """Benchmark of the ContinuumArm FMU on the Fig. 5 water scene (issue 3, item 8).
 
-    python -m contarm.bench.fmu [--fmu build/ContinuumArm.fmu] [--repeat 5] [--no-twin]
+    python -m contarm bench fmu [--fmu build/ContinuumArm.fmu] [--repeat 5] [--no-twin]
 
 Scene: in water, tau_e = (25, 0, 0) N from t = 0.2 s, 1 s, communication step 1 ms,
 rtol 1e-6. Prints
@@ -18,7 +18,6 @@ rtol 1e-6. Prints
 """
 from __future__ import annotations
 
-import argparse
 import json
 import subprocess
 import sys
@@ -28,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis.results import command_line, command_parser, write_results
 from .. import paths
 from ..cosim.fmu import FMU, extracted
 
@@ -266,7 +266,7 @@ def changing_input(fmu: Path, solver: int, substeps: int, h: float = 1e-5, n: in
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = command_parser("bench fmu", __doc__.splitlines()[0], measures=True)
     ap.add_argument("--fmu", type=Path, default=None, help="default: build/ContinuumArm.fmu")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--live", type=int, default=1000, help="instances for the memory figure")
@@ -277,8 +277,11 @@ def main(argv: list[str] | None = None) -> int:
     except paths.MissingFileError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
-    print(f"Fig. 5 water scene: {T_END:g} s, step of ({FORCE:g}, 0, 0) N at {T_STEP:g} s, "
-          f"communication step {H * 1e3:g} ms, rtol {RTOL:g}; best of {args.repeat}")
+    scene = (f"Fig. 5 water scene: {T_END:g} s, step of ({FORCE:g}, 0, 0) N at {T_STEP:g} s, "
+             f"communication step {H * 1e3:g} ms, rtol {RTOL:g}; best of {args.repeat}")
+    print(scene)
+    md = [scene + ".", "", "| (a), (b) real-time factor | overstep | wall [ms] | real-time "
+          "factor | per doStep [us] |", "|---|---|---|---|---|"]
     host = c_host(args.fmu, args.repeat, args.live)
     trajs = {}
     for over in (False, True):
@@ -288,40 +291,64 @@ def main(argv: list[str] | None = None) -> int:
         print(f"(a) doStep timed in a C host:      {h['doStep_seconds'] * 1e3:8.2f} ms  "
               f"real-time factor {T_END / h['doStep_seconds']:7.0f}x  "
               f"({h['doStep_seconds'] / h['steps'] * 1e6:.2f} us per doStep)")
+        md.append(f"| doStep timed in a C host | {int(over)} | {h['doStep_seconds'] * 1e3:.2f} "
+                  f"| {T_END / h['doStep_seconds']:.0f}x | "
+                  f"{h['doStep_seconds'] / h['steps'] * 1e6:.2f} |")
         py, traj, stats = fmpy_in_process(args.fmu, args.repeat, overstep=over)
         trajs[over] = traj
         print(f"(a) doStep timed in Python (fmpy):  {py * 1e3:8.2f} ms  "
               f"real-time factor {T_END / py:7.0f}x  (ctypes call included)")
         print(f"    solver statistics: {stats}")
+        md.append(f"| doStep timed in Python (fmpy, ctypes call included) | {int(over)} | "
+                  f"{py * 1e3:.2f} | {T_END / py:.0f}x | {py / (T_END / H) * 1e6:.2f} |")
     traj = trajs[False]
     e2e = fmpy_end_to_end(args.fmu, args.repeat)
     print(f"(b) fmpy.simulate_fmu end to end (overstep=0):   {e2e * 1e3:8.2f} ms  "
           f"real-time factor {T_END / e2e:7.0f}x")
+    md.append(f"| fmpy.simulate_fmu end to end | 0 | {e2e * 1e3:.2f} | {T_END / e2e:.0f}x | "
+              f"{e2e / (T_END / H) * 1e6:.2f} |")
     print(f"(d) heap per instance: one {host['bytes_one_instance'] / 1024:.1f} kB, "
           f"{host['n_live']} live {host['bytes_per_instance_of_many'] / 1024:.1f} kB each; "
           f"left after free: {host['bytes_left_after_free_one']} B / "
           f"{host['bytes_left_after_free_many']} B")
     print(f"    allocations inside doStep after the first step: "
           f"{host['allocs_after_first_step']}")
+    md += ["", "| (d) memory | value |", "|---|---|",
+           f"| heap of one instance | {host['bytes_one_instance'] / 1024:.1f} kB |",
+           f"| heap per instance, {host['n_live']} live | "
+           f"{host['bytes_per_instance_of_many'] / 1024:.1f} kB |",
+           f"| left after freeing one / all | {host['bytes_left_after_free_one']} B / "
+           f"{host['bytes_left_after_free_many']} B |",
+           f"| allocations inside doStep after the first step | "
+           f"{host['allocs_after_first_step']} |"]
     print("(e) input changed at every 10 us communication step (as in a closed loop):")
+    md += ["", "| (e) input changed at every 10 us step | per doStep [us] (Python) | "
+           "solver steps per doStep | RHS evaluations per doStep | l[1](0.2 s) - BDF's [m] |",
+           "|---|---|---|---|---|"]
     l_bdf = None
     for solver, sub, name in ((0, 1, "CVODE BDF (restart per step)"), (2, 1, "RK4, 1 sub-step")):
         us, st, rhs, l1 = changing_input(args.fmu, solver, sub)
         l_bdf = l1 if l_bdf is None else l_bdf
         print(f"    {name:29s} {us:6.1f} us per doStep (Python), {st:.2f} steps, "
               f"{rhs:.2f} RHS evaluations per doStep, l[1](0.2 s) - BDF's = {l1 - l_bdf:.1e} m")
+        md.append(f"| {name} | {us:.1f} | {st:.2f} | {rhs:.2f} | {l1 - l_bdf:.1e} |")
     if not args.no_twin:
         _, ref, _ = fmpy_in_process(args.fmu, 1, rtol=1e-12, atol=1e-14)
         err = float(np.abs(traj - ref).max())
         err_over = float(np.abs(trajs[True] - ref).max())
-        print(f"(c) accuracy of the FMU at rtol {RTOL:g}: max |l - l_ref| = {err:.2e} m "
-              f"(overstep=1: {err_over:.2e} m; reference: the FMU at rtol 1e-12)")
+        acc = (f"(c) accuracy of the FMU at rtol {RTOL:g}: max |l - l_ref| = {err:.2e} m "
+               f"(overstep=1: {err_over:.2e} m; reference: the FMU at rtol 1e-12)")
+        print(acc)
+        md += ["", acc[4:] + "; the numpy twin at the largest rtol that is as accurate:", "",
+               "| (c) numpy twin, solve_ivp | rtol | wall [ms] | real-time factor | error [m] "
+               "| RHS evaluations |", "|---|---|---|---|---|---|"]
         for method, r in twin_matched(err, ref).items():
             print(f"    numpy twin, solve_ivp {method:5s} rtol {r['rtol']:.0e}: "
                   f"{r['wall'] * 1e3:8.1f} ms  real-time factor {T_END / r['wall']:6.1f}x  "
                   f"(error {r['err']:.2e} m, {r['nfev']} RHS evaluations)")
+            md.append(f"| {method} | {r['rtol']:.0e} | {r['wall'] * 1e3:.1f} | "
+                      f"{T_END / r['wall']:.1f}x | {r['err']:.2e} | {r['nfev']} |")
+    path = write_results("bench_fmu", "Speed and memory of the ContinuumArm FMU", "\n".join(md),
+                         command_line("bench fmu", argv), args.results)
+    print(f"written: {path}")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,0 +1,2 @@
+"""The controller: ``pid``, the sampled joint-space PID law of the JointPID FMU, in Python.
+"""

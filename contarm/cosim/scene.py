@@ -46,7 +46,7 @@ import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from . import signals as sig
 from ..control.pid import PIDParams
@@ -167,27 +167,26 @@ class _Ctx:
             raise self.fail(path, "a string", v)
         return v
 
-    def strings(self, d: dict[str, Any], key: str, path: str,
-                default: tuple[str, ...] | None = None) -> tuple[str, ...]:
+    def _list(self, d: dict[str, Any], key: str, path: str, default: tuple[Any, ...] | None,
+              what: str, ok: Callable[[Any], bool]) -> tuple[Any, ...]:
+        """d[key] as a tuple when it is a list whose items all pass ``ok``."""
         if key not in d:
             if default is None:
-                raise self.fail(path, "a list of strings (missing)")
+                raise self.fail(path, f"a list of {what} (missing)")
             return default
         v = d[key]
-        if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
-            raise self.fail(path, "a list of strings", v)
+        if not isinstance(v, list) or not all(ok(x) for x in v):
+            raise self.fail(path, f"a list of {what}", v)
         return tuple(v)
+
+    def strings(self, d: dict[str, Any], key: str, path: str,
+                default: tuple[str, ...] | None = None) -> tuple[str, ...]:
+        return self._list(d, key, path, default, "strings", lambda x: isinstance(x, str))
 
     def numbers(self, d: dict[str, Any], key: str, path: str,
                 default: tuple[float, ...] | None = None) -> tuple[float, ...]:
-        if key not in d:
-            if default is None:
-                raise self.fail(path, "a list of numbers (missing)")
-            return default
-        v = d[key]
-        if not isinstance(v, list) or not all(
-                isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
-            raise self.fail(path, "a list of numbers", v)
+        v = self._list(d, key, path, default, "numbers",
+                       lambda x: isinstance(x, (int, float)) and not isinstance(x, bool))
         return tuple(float(x) for x in v)
 
     def varname(self, s: Any, path: str) -> str:
@@ -295,6 +294,19 @@ def load_scene(path: str | Path) -> Scene:
     return parse_scene(doc, path)
 
 
+def _per_metric(ctx: _Ctx, md: dict[str, Any], key: str,
+                read: Callable[[dict[str, Any], str, str], Any]) -> dict[str, dict[str, Any]]:
+    """metrics.<key>."<variable>".<metric> = value (paper numbers, notes), each value read by
+    ``read(table, metric, path)``."""
+    out: dict[str, dict[str, Any]] = {}
+    for v, t in ctx.table(md.get(key, {}), f"metrics.{key}").items():
+        where = f'metrics.{key}."{v}"'
+        t = ctx.table(t, where)
+        ctx.keys(t, where, METRIC_NAMES)
+        out[v] = {k: read(t, k, f"{where}.{k}") for k in t}
+    return out
+
+
 def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
     ctx = _Ctx(path)
     ctx.keys(doc, "", TOP_KEYS, ("stop_time", "step", "units"))
@@ -375,18 +387,8 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
         for v in mvars:
             if v not in record:
                 raise ctx.fail("metrics.variables", "variables listed in record.variables", v)
-        paper_raw = ctx.table(md.get("paper", {}), "metrics.paper")
-        paper: dict[str, dict[str, float]] = {}
-        for v, t in paper_raw.items():
-            t = ctx.table(t, f'metrics.paper."{v}"')
-            ctx.keys(t, f'metrics.paper."{v}"', METRIC_NAMES)
-            paper[v] = {k: ctx.number(t, k, f'metrics.paper."{v}".{k}') for k in t}
-        notes_raw = ctx.table(md.get("notes", {}), "metrics.notes")
-        notes: dict[str, dict[str, str]] = {}
-        for v, t in notes_raw.items():
-            t = ctx.table(t, f'metrics.notes."{v}"')
-            ctx.keys(t, f'metrics.notes."{v}"', METRIC_NAMES)
-            notes[v] = {k: ctx.string(t, k, f'metrics.notes."{v}".{k}') for k in t}
+        paper: dict[str, dict[str, float]] = _per_metric(ctx, md, "paper", ctx.number)
+        notes: dict[str, dict[str, str]] = _per_metric(ctx, md, "notes", ctx.string)
         metrics = MetricsSpec(step_time=ctx.number(md, "step_time", "metrics.step_time"),
                               variables=mvars, paper=paper, notes=notes)
 

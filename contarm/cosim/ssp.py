@@ -9,12 +9,12 @@ parameter set of the system ("unit.parameter" names).
 fmpy's ``simulate_ssp`` steps every component with the values its input connectors got after
 the previous step (outputs read after each doStep, then copied along the connections): the
 master's ``delayed-jacobi`` schedule. Its result rows are taken after the step, so row k holds
-the values at t_{k+1}.
+the values at t_{k+1}. ``compare_with_master`` (``python -m contarm ssp SCENE``) runs both.
 """
 from __future__ import annotations
 
-import shutil
-import tempfile
+import dataclasses
+import sys
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -22,7 +22,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from .master import MasterError, describe_fmu
+from .master import MasterError, describe_fmu, run_scene
 from .scene import Scene
 
 NS = ('xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
@@ -126,9 +126,23 @@ def run_ssp(scene: Scene, ssp: Path) -> dict[str, np.ndarray]:
     return {name: np.asarray(res[name]) for name in res.dtype.names}
 
 
-def ssp_dir() -> Path:
-    return Path(tempfile.mkdtemp(prefix="contarm_ssp_"))
-
-
-def cleanup(path: Path) -> None:
-    shutil.rmtree(path, ignore_errors=True)
+def compare_with_master(scene: Scene, out: Path, quiet: bool = False) -> str:
+    """Writes the scene as out/<scene>/<scene>.ssp, runs it with fmpy's SSP simulator and
+    compares with the master under the same schedule (delayed Jacobi) and under its own;
+    returns the Markdown table of the largest differences."""
+    path = write_ssp(scene, out / scene.name / f"{scene.name}.ssp")
+    if not quiet:
+        print(f"  {path}: running with fmpy's SSP simulator ...", file=sys.stderr, flush=True)
+    ssp = run_ssp(scene, path)
+    same = run_scene(dataclasses.replace(scene, algorithm="delayed-jacobi", rollback=False,
+                                         record_every=1))
+    own = run_scene(dataclasses.replace(scene, record_every=1))
+    lines = [f"SSP `{path.name}` ({len(ssp['time'])} steps of {scene.step:g} s) against the "
+             "master:", "", "| variable | max diff, master delayed-jacobi | "
+             f"max diff, master {scene.algorithm} |", "|---|---|---|"]
+    for v in scene.record:
+        if v in ssp and v not in scene.inputs and v not in scene.connections:  # outputs only
+            a = ssp[v]
+            lines.append(f"| `{v}` | {np.abs(a - same.column(v)[1:]).max():.3g} | "
+                         f"{np.abs(a - own.column(v)[1:]).max():.3g} |")
+    return "\n".join(lines) + "\n"

@@ -38,8 +38,8 @@ _N_SERIES = 18        # series terms (truncation below 1e-40 at x^2 = 1)
 _H_CS = 1e-30         # complex-step size
 
 __all__ = [
-    "SERIES_Y", "curve_matrix", "shape", "shape_functions", "pose", "body_jacobian",
-    "mass_matrix", "mass_matrix_derivative", "coriolis_matrix", "coriolis",
+    "SERIES_Y", "curve_matrix", "shape", "bend_offsets", "shape_functions", "pose",
+    "body_jacobian", "mass_matrix", "mass_matrix_derivative", "coriolis_matrix", "coriolis",
     "gravity_potential_force", "bending_force", "elastic_force", "elastic_energy", "G",
     "fluid_force", "qddot", "energy", "rhs", "simulate", "simulate_piecewise", "constant_input",
     "PiecewiseSolution",
@@ -67,6 +67,16 @@ def shape(p: ArmParams, q: ArrayLike) -> tuple[float, float, float]:
     phi = math.hypot(a, b)
     theta = math.atan2(b, a) if phi != 0.0 else 0.0
     return s, phi, theta
+
+
+def bend_offsets(p: ArmParams, phi: float, theta: float) -> FloatArray:
+    """Joint offsets q with zero mean that give bending angle phi in plane theta: the
+    inverse of ``shape`` (a = phi cos theta, b = phi sin theta, l1 + l2 + l3 = 0)."""
+    a, b = phi * np.cos(theta), phi * np.sin(theta)
+    l1 = -a * p.r
+    l2 = p.r * (a / 2 - np.sqrt(3) * b / 2)
+    l3 = p.r * (a / 2 + np.sqrt(3) * b / 2)
+    return np.array([l1, l2, l3])
 
 
 # ---------------------------------------------------------------- section 2: shape functions

@@ -1,7 +1,8 @@
 """The stiff and extreme suite (issue 5, item 4): every case through the ContinuumArm FMU.
 
-Each case runs in its own Python subprocess (``python -m contarm.studies.extreme --case NAME``), so a
-crash of the FMU (a signal) is caught and reported as FAIL, and a hang is cut by a timeout.
+Each case runs in its own Python subprocess (``python -m contarm.studies.extreme --case
+NAME``), so a crash of the FMU (a signal) is caught and reported as FAIL, and a hang is cut by
+a timeout.
 
 PASS means: the run finished with finite outputs inside the case's physical bounds on l, or it
 stopped with a clean fmi2Discard / fmi2Error that the FMU documented in its log (a message);
@@ -12,7 +13,7 @@ The energy of the conservative case (no damping, in air, no fluid, a constant in
 ``H = E_kin + E_pot - tau . l`` (the constant input is a potential force); its drift is
 ``max |H(t) - H(0)|`` relative to ``max E_kin`` (the energy that is exchanged).
 
-``python -m contarm.studies.extreme`` runs the full suite and writes out/report/extreme.md and
+``python -m contarm extreme`` runs the full suite and writes out/report/extreme.md and
 extreme.json; ``--fast`` runs the subset used by tests/test_report_extreme.py.
 """
 from __future__ import annotations
@@ -29,6 +30,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from .. import paths
+from ..analysis.results import command_parser
 from ..cosim.fmu import Status
 from ..cosim.openloop import TIMEOUT, run_open_loop
 
@@ -372,9 +374,8 @@ def run_suite(fast: bool = False, names: Sequence[str] | None = None,
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m contarm.studies.extreme",
-                                 description="Stiff and extreme suite of the arm FMU; writes "
-                                             "out/report/extreme.md (or extreme_fast.md).")
+    ap = command_parser("extreme", "Stiff and extreme suite of the arm FMU; writes "
+                        "out/report/extreme.md (or extreme_fast.md).")
     ap.add_argument("--fast", action="store_true", help="only the fast subset (< 60 s)")
     ap.add_argument("--only", nargs="*", help="case names")
     ap.add_argument("--case", help=argparse.SUPPRESS)
@@ -401,5 +402,5 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0 if all(r["ok"] for _, r in rows) else 1
 
 
-if __name__ == "__main__":
+if __name__ == "__main__":      # the child process of run_in_subprocess
     raise SystemExit(main())

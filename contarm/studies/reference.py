@@ -32,12 +32,11 @@ Fig. 7 closed loop (PID Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50] N, r1 steps to 0.03
   A second, independent way for it: the same ODE with the numpy twin's right-hand side
   (``continuous_twin``, slow: minutes).
 
-``python -m contarm.studies.reference`` computes all of them into out/report/ref/ and prints the
+``python -m contarm reference`` computes all of them into out/report/ref/ and prints the
 agreement table (also written to out/report/ref/agreement.json).
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 import math
@@ -50,6 +49,7 @@ import numpy as np
 from scipy.integrate import DOP853, solve_ivp
 
 from .. import paths
+from ..analysis.results import command_parser
 from ..control.pid import JointPID, PIDParams
 from ..model.params import ArmParams
 
@@ -85,7 +85,7 @@ def load(name: str) -> dict[str, Any]:
     """A stored reference: t (1 ms grid), l (n, 3) [m], phi (n,) [rad], meta (dict)."""
     path = REF_DIR / f"{name}.npz"
     if not path.exists():
-        raise FileNotFoundError(f"{path} missing: run `python -m contarm.studies.reference` first")
+        raise FileNotFoundError(f"{path} missing: run `python -m contarm reference` first")
     z = np.load(path)
     return {"t": z["t"], "l": z["l"], "phi": z["phi"], "meta": json.loads(str(z["meta"]))}
 
@@ -332,9 +332,8 @@ def compute_all(with_twin_continuous: bool = False) -> dict[str, Any]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m contarm.studies.reference",
-                                 description="Compute the reference solutions of Fig. 5 "
-                                             "(water) and Fig. 7 into out/report/ref/.")
+    ap = command_parser("reference", "Compute the reference solutions of Fig. 5 (water) and "
+                        "Fig. 7 into out/report/ref/.")
     ap.add_argument("--twin-continuous", action="store_true",
                     help="also the continuous closed loop with the numpy twin (minutes)")
     a = ap.parse_args(argv)
@@ -345,6 +344,3 @@ def main(argv: Sequence[str] | None = None) -> int:
                   f"{v['max_dphi_rad']:.3e} rad")
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

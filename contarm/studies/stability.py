@@ -21,12 +21,11 @@
    filter ``T_f``; its cost in accuracy is measured against the continuous-time loop of the
    paper's (unfiltered) law and against the continuous loop with the same filter.
 
-``python -m contarm.studies.stability`` writes out/report/stability.md, stability.json and
+``python -m contarm stability`` writes out/report/stability.md, stability.json and
 stability.png.
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 import math
@@ -38,6 +37,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import reference as R
+from ..analysis.results import command_parser
 from ..control.pid import PIDParams
 from ..cosim.fmu import FMU, Status
 
@@ -514,9 +514,8 @@ def markdown(res: dict[str, Any]) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m contarm.studies.stability",
-                                 description="Stability study of the coupled loop; writes "
-                                             "out/report/stability.{md,json,png}.")
+    ap = command_parser("stability", "Stability study of the coupled loop; writes "
+                        "out/report/stability.{md,json,png}.")
     ap.add_argument("--fast", action="store_true", help="one variant, coarse h grid")
     ap.add_argument("--replot", action="store_true", help="only redraw from stability.json")
     a = ap.parse_args(argv)
@@ -531,6 +530,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"stability study in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

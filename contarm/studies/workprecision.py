@@ -5,7 +5,7 @@ Error: the max over the 1 ms grid of |l - l_ref| (all three actuators) [m] and o
 has (its own communication points, all on the 1 ms grid). Wall time: the median of
 ``repeats`` runs (default 5), measured around the stepping loop only (instantiation excluded).
 
-References (contarm/studies/reference.py, `python -m contarm.studies.reference`):
+References (contarm/studies/reference.py, `python -m contarm reference`):
 
 - Fig. 5 water: the numpy twin with scipy Radau at rtol 1e-12 (``fig5_twin``).
 - Fig. 7: the continuous-time closed loop (``fig7_continuous``): the co-simulation error is
@@ -22,12 +22,11 @@ variants, each with and without first-order input extrapolation (the arm FMU int
 input; the PID FMU does not): Gauss-Seidel with the controller first (the scene's order), with
 the Python controller instead of the PID FMU, Jacobi, and Gauss-Seidel with the arm first.
 
-``python -m contarm.studies.workprecision [--repeats 5] [--scene fig5|fig7]`` writes
+``python -m contarm workprecision [--repeats 5] [--scene fig5|fig7]`` writes
 out/report/wp_fig5_water.png, wp_fig7.png, workprecision.md and workprecision.json.
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 import math
@@ -40,6 +39,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from . import reference as R
+from ..analysis.results import command_parser
 from ..cosim.openloop import run_open_loop
 
 OUT = R.OUT
@@ -300,30 +300,29 @@ def load_points(name: str) -> list[Point]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m contarm.studies.workprecision",
-                                 description="Work-precision report: out/report/wp_*.png, "
-                                             "workprecision.md (needs the references of "
-                                             "`python -m contarm.studies.reference`).")
+    ap = command_parser("workprecision", "Work-precision report: out/report/wp_*.png, "
+                        "workprecision.md (needs the references of `python -m contarm "
+                        "reference`).")
     ap.add_argument("--repeats", type=int, default=5, help="runs per point (median wall)")
     ap.add_argument("--scene", choices=["fig5", "fig7", "all"], default="all")
     ap.add_argument("--replot", action="store_true", help="only redraw from the JSON files")
     a = ap.parse_args(argv)
     t0 = time.perf_counter()
-    if a.scene in ("fig5", "all"):
-        pts5 = load_points("wp_fig5_water") if a.replot else fig5_points(a.repeats)
-        write(pts5, "wp_fig5_water")
-        plot(pts5, OUT / "wp_fig5_water.png",
-             "Fig. 5 water (open loop, 25 N at 0.2 s, 1 s): arm FMU, error against the "
-             "twin/Radau rtol 1e-12 reference")
-    if a.scene in ("fig7", "all"):
-        pts7 = load_points("wp_fig7") if a.replot else fig7_points(a.repeats)
-        write(pts7, "wp_fig7")
-        plot(pts7, OUT / "wp_fig7.png",
-             "Fig. 7 closed loop (co-simulation, arm BDF rtol 1e-8; points: communication "
-             "steps 1e-5 ... 1e-2 s), error against the continuous-time loop")
+    sweeps: list[tuple[str, str, Callable[[int], list[Point]], str]] = [
+        ("fig5", "wp_fig5_water", fig5_points,
+         "Fig. 5 water (open loop, 25 N at 0.2 s, 1 s): arm FMU, error against the "
+         "twin/Radau rtol 1e-12 reference"),
+        ("fig7", "wp_fig7", fig7_points,
+         "Fig. 7 closed loop (co-simulation, arm BDF rtol 1e-8; points: communication "
+         "steps 1e-5 ... 1e-2 s), error against the continuous-time loop")]
+    for scene, name, sweep, title in sweeps:
+        if a.scene in (scene, "all"):
+            pts = load_points(name) if a.replot else sweep(a.repeats)
+            write(pts, name)
+            plot(pts, OUT / f"{name}.png", title)
     md = ["# Work-precision report", "",
-          f"Median of {a.repeats} runs per point; see contarm/workprecision.py for the "
-          "definitions.", ""]
+          f"Median of {a.repeats} runs per point; see contarm/studies/workprecision.py for "
+          "the definitions.", ""]
     for name, title in (("wp_fig5_water", "Fig. 5 water"), ("wp_fig7", "Fig. 7")):
         if (OUT / f"{name}.json").exists():
             md += [f"## {title}", "", f"![{title}]({name}.png)", "",
@@ -333,6 +332,3 @@ def main(argv: Sequence[str] | None = None) -> int:
           file=sys.stderr)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())
