@@ -12,6 +12,8 @@ from typing import Callable
 import pytest
 from fmpy.fmi1 import FMICallException
 
+from contarm.cosim.fmu import Status
+
 from test_pid_law import PIDFMU, ROOT, build_pid_fmu
 
 
@@ -84,7 +86,7 @@ def test_nan_input_is_an_error_naming_it(pid_fmu_path: Path) -> None:
     try:
         with pytest.raises(FMICallException) as exc:
             f.fmu.setReal([f.vr["y[2]"]], [float("nan")])
-        assert exc.value.status == 3
+        assert exc.value.status == Status.ERROR
         assert "y[2] = nan is not finite" in _messages(f)
     finally:
         f.close()
@@ -101,7 +103,7 @@ def test_invalid_parameter_rejected_with_message(pid_fmu_path: Path, name: str, 
     f = PIDFMU.__new__(PIDFMU)
     with pytest.raises(FMICallException) as exc:
         PIDFMU.__init__(f, pid_fmu_path, {name: value})
-    assert exc.value.status == 3
+    assert exc.value.status == Status.ERROR
     assert exc.value.function == function
     assert text in _messages(f)
     f.fmu.freeInstance()

@@ -6,6 +6,7 @@ import math
 
 import pytest
 
+from contarm.cosim.fmu import Status
 from contarm.cosim.openloop import TIMEOUT
 from contarm.studies import extreme
 from contarm import paths
@@ -33,8 +34,8 @@ def test_case(case):
         pytest.xfail(KNOWN[case.name])
     r = extreme.run_in_subprocess(case)
     assert r["ok"], r["why"]
-    assert r["status"] in (0, 1, 2, 3)
-    if r["status"] <= 1:
+    assert r["status"] in (Status.OK, Status.WARNING, Status.DISCARD, Status.ERROR)
+    if r["status"] <= Status.WARNING:
         assert math.isfinite(r["l_max"]) and math.isfinite(r["l_min"])
     if case.expect.startswith("drift<"):
         assert r["drift_ok"], r["why"]
