@@ -6,7 +6,7 @@ Why: the model is symmetric about the base z axis, so any configuration is
 the planar one (a = phi, b = 0) rotated by theta (velocity_terms.c rotates in
 and out). In the plane most entries of R, p and their derivatives vanish;
 sympy finds which and writes the remaining arithmetic with common
-subexpressions shared. The derivation is MODEL.md sections 2, 3 and 6 done
+subexpressions shared. The derivation is docs/model.md sections 2, 3 and 6 done
 symbolically; tests check this file is what the script generates
 (tests/test_core_generated.py) and that its results equal the core's other,
 jet-based evaluation (arm_eval_terms) and the numpy twin.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Copies the figures that README.md shows from out/ (where `python -m contarm run-all` and
+# Copies the figures that README.md and docs/ show from out/ (where `python -m contarm run-all` and
 # `python -m contarm report` write them) into docs/figures/, which is committed.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

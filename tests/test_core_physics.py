@@ -1,4 +1,4 @@
-"""Physics of the C core on its own: MODEL.md section 6's properties, exact
+"""Physics of the C core on its own: docs/model.md section 6's properties, exact
 derivatives against finite differences, limits of the parameter space."""
 from __future__ import annotations
 
@@ -122,8 +122,8 @@ def test_mass_matrix_spd_and_Mdot_minus_2C_skew(core, p):
 
 def test_mass_eigenvalues_of_the_straight_arm(core):
     """Straight arm: the elongation mode (1,1,1)/sqrt(3) has v_z = xi sdot, so its
-    eigenvalue is m/9 exactly (6.5e-3 kg; MODEL.md section 7 says "about 3e-3",
-    half of it -- see the README); the two bending modes are equal, about 0.55 kg."""
+    eigenvalue is m/9 exactly (6.5e-3 kg; docs/model.md section 7 says "about 3e-3",
+    half of it -- see docs/choices.md, B1); the two bending modes are equal, about 0.55 kg."""
     p = ArmParams()
     M = core.Arm(p).terms(np.zeros(3), np.zeros(3))["M"]
     ev, vec = np.linalg.eigh(M)
@@ -239,7 +239,7 @@ def test_relabelling_actuators_rotates_theta(core, p):
 
 
 def test_bending_direction_convention(core):
-    """MODEL.md section 1: extending actuator 1 alone bends the arm away from it."""
+    """docs/model.md section 1: extending actuator 1 alone bends the arm away from it."""
     arm = core.Arm(ArmParams())
     _, phi, theta = arm.shape([0.02, 0, 0])
     assert theta == pytest.approx(np.pi) and phi > 0

@@ -1,4 +1,4 @@
-"""The C core against the independent numpy twin of MODEL.md (contarm.twin):
+"""The C core against the independent numpy twin of docs/model.md (contarm.twin):
 M, C qdot, G, tau_D, qddot and the energies agree to 1e-10 relative at 1000
 states inside and beyond the limits, straight, near-straight and at maximum
 bending, in both kinematics modes."""

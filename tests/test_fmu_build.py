@@ -1,6 +1,6 @@
 """The ContinuumArm FMU as an artefact (issue 3, items 1-3): validation, exported
 symbols, linked libraries, modelDescription.xml against the C variable table and
-MODEL.md, documentation, licences, and a rebuild from sources/ alone."""
+docs/model.md, documentation, licences, and a rebuild from sources/ alone."""
 from __future__ import annotations
 
 import re
@@ -21,7 +21,7 @@ GENERATED = ROOT / "build" / "cmake" / "generated" / "ContinuumArm" / "modelDesc
 GENERATOR = ROOT / "build" / "cmake" / "bin" / "gen_model_description"
 SO = ROOT / "build" / "cmake" / "fmu_bin" / "ContinuumArm" / "ContinuumArm.so"
 
-# MODEL.md section 9, ContinuumArm: name -> (causality, type, unit)
+# docs/model.md section 9, ContinuumArm: name -> (causality, type, unit)
 MODEL_MD_SECTION_9: dict[str, tuple[str, str, str | None]] = {}
 for i in (1, 2, 3):
     MODEL_MD_SECTION_9[f"tau_e[{i}]"] = ("input", "Real", "N")

@@ -53,7 +53,7 @@ def test_model_description_agrees_with_c_table(pid_fmu_path: Path) -> None:
     outs = root.find("ModelStructure").find("Outputs").findall("Unknown")
     assert [(u.get("index"), u.get("dependencies")) for u in outs] == [
         (index[f"u[{i}]"], f"{index[f'r[{i}]']} {index[f'y[{i}]']}") for i in (1, 2, 3)]
-    # the defaults of the table are those of MODEL.md section 7
+    # the defaults of the table are those of docs/model.md section 7
     start = {r["name"]: r["start"] for r in table}
     assert (start["Kp"], start["Ki"], start["Kd"], start["u_min"], start["u_max"]) == \
         ("20000", "40000", "100", "0", "50")

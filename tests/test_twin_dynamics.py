@@ -1,4 +1,4 @@
-"""Dynamics of the numpy twin (MODEL.md sections 3-6) and its scipy simulation helpers."""
+"""Dynamics of the numpy twin (docs/model.md sections 3-6) and its scipy simulation helpers."""
 from __future__ import annotations
 
 import math

@@ -1,4 +1,4 @@
-"""Kinematics of the numpy twin (MODEL.md sections 1-3)."""
+"""Kinematics of the numpy twin (docs/model.md sections 1-3)."""
 from __future__ import annotations
 
 import math
@@ -160,7 +160,7 @@ def test_msf_is_taylor_polynomial() -> None:
 
 
 def test_model_md_claim_at_lmax() -> None:
-    """MODEL.md section 2: order 8 at l1 = l_max alone (reported, loosely checked)."""
+    """docs/model.md section 2: order 8 at l1 = l_max alone (reported, loosely checked)."""
     q = np.array([P.l_max, 0.0, 0.0])
     Re, pe = twin.pose(P, q, 1.0)
     Rm, pm = twin.pose(P.with_(kinematics=KINEMATICS_MSF, msf_order=8), q, 1.0)

@@ -1,4 +1,4 @@
-"""The sampled joint-space PID law of MODEL.md sections 7 and 9, in Python.
+"""The sampled joint-space PID law of docs/model.md sections 7 and 9, in Python.
 
 This is the same law, operation for operation, as the JointPID FMU (``fmu_src/pid/pid_law.c``),
 so that a scene can swap the FMU for this class and get the same trajectory to round-off.
@@ -34,7 +34,7 @@ N_CHANNELS = 3
 
 @dataclass(frozen=True)
 class PIDParams:
-    """Parameters of the JointPID FMU (names of MODEL.md section 9)."""
+    """Parameters of the JointPID FMU (names of docs/model.md section 9)."""
 
     Kp: float = 2e4                  # [N/m]
     Ki: float = 4e4                  # [N/(m s)]

@@ -1,4 +1,4 @@
-"""Numpy twin of the continuum-arm model: an independent implementation of MODEL.md.
+"""Numpy twin of the continuum-arm model: an independent implementation of docs/model.md.
 
 It serves two purposes: the test oracle for the C core (fmu_src/arm), and the baseline that a
 researcher would write (numpy + scipy ``solve_ivp``). Its derivatives are obtained differently
@@ -49,7 +49,7 @@ __all__ = [
 # ---------------------------------------------------------------- section 1: curve parameters
 
 def curve_matrix(p: ArmParams) -> FloatArray:
-    """The linear map u = (s - L0, a, b) = A q of MODEL.md section 1."""
+    """The linear map u = (s - L0, a, b) = A q of docs/model.md section 1."""
     r = p.r
     return np.array([
         [1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0],
@@ -59,7 +59,7 @@ def curve_matrix(p: ArmParams) -> FloatArray:
 
 
 def shape(p: ArmParams, q: ArrayLike) -> tuple[float, float, float]:
-    """(s, phi, theta) of MODEL.md section 1; theta = 0 when phi == 0."""
+    """(s, phi, theta) of docs/model.md section 1; theta = 0 when phi == 0."""
     l1, l2, l3 = (float(v) for v in np.asarray(q, dtype=float))
     s = p.L0 + (l1 + l2 + l3) / 3.0
     a = (l2 + l3 - 2.0 * l1) / (3.0 * p.r)
@@ -107,7 +107,7 @@ def _powers(y: AnyArray) -> AnyArray:
 
 
 def shape_functions(y: ArrayLike) -> tuple[AnyArray, AnyArray, AnyArray, AnyArray, AnyArray]:
-    """f1, f2, f3 and df1/dy, df2/dy as functions of y = x^2 (MODEL.md section 2).
+    """f1, f2, f3 and df1/dy, df2/dy as functions of y = x^2 (docs/model.md section 2).
 
     f1 = sin(x)/x, f2 = (1 - cos x)/x^2, f3 = (1 - f1)/x^2 = (x - sin x)/x^3. Series for
     Re(y) < SERIES_Y, closed form above; holomorphic in y (complex input allowed).
@@ -146,7 +146,7 @@ def _hat(w: AnyArray) -> AnyArray:
 
 
 def _vee_skew(a: AnyArray) -> AnyArray:
-    """vee of the skew part of a (..., 3, 3) matrix (MODEL.md section 3)."""
+    """vee of the skew part of a (..., 3, 3) matrix (docs/model.md section 3)."""
     return 0.5 * np.stack([
         a[..., 2, 1] - a[..., 1, 2],
         a[..., 0, 2] - a[..., 2, 0],
@@ -250,7 +250,7 @@ def _pmul(B: _Basis, x: FloatArray, y: FloatArray) -> FloatArray:
 def _msf_coefficients(order: int, L0: float, xi: tuple[float, ...]) -> tuple[FloatArray, FloatArray]:
     """Coefficients of T_Phi in u = (s - L0, a, b): R as (nmon, n*9), p as (nmon, n*3).
 
-    T_Phi is the Taylor polynomial of T(xi, q) of total degree <= order (MODEL.md section 2),
+    T_Phi is the Taylor polynomial of T(xi, q) of total degree <= order (docs/model.md section 2),
     composed by truncated polynomial arithmetic from the series of f1, f2.
     """
     B = _basis(order)
@@ -346,13 +346,13 @@ def _kin(p: ArmParams, q: AnyArray, xi: FloatArray) -> _Kin:
 
 
 def pose(p: ArmParams, q: ArrayLike, xi: float) -> tuple[FloatArray, FloatArray]:
-    """(R 3x3, p 3) of the slice at xi (MODEL.md section 2, in the chosen kinematics mode)."""
+    """(R 3x3, p 3) of the slice at xi (docs/model.md section 2, in the chosen kinematics mode)."""
     k = _kin(p, np.asarray(q, dtype=float), np.array([float(xi)]))
     return k.R[0], k.pos[0]
 
 
 def body_jacobian(p: ArmParams, q: ArrayLike, xi: float) -> FloatArray:
-    """J (6x3), column k = (R^T dp/dq_k, vee(R^T dR/dq_k)) (MODEL.md section 3)."""
+    """J (6x3), column k = (R^T dp/dq_k, vee(R^T dR/dq_k)) (docs/model.md section 3)."""
     return _kin(p, np.asarray(q, dtype=float), np.array([float(xi)])).J[0]
 
 

@@ -6,7 +6,7 @@ Fig. 5 water (open loop, in water, d = 15 N s/m, tau_e = (25, 0, 0) N from t = 0
 
 - ``fmu``: the ContinuumArm FMU (CVODE BDF inside) at rtol 1e-12, atol 1e-14, communication
   step 1e-4 s;
-- ``twin``: the numpy twin (contarm/model/twin.py, an independent implementation of MODEL.md) with
+- ``twin``: the numpy twin (contarm/model/twin.py, an independent implementation of docs/model.md) with
   scipy's Radau at rtol 1e-12, atol 1e-14, restarted at the input jump (simulate_piecewise).
 
 Fig. 7 closed loop (PID Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50] N, r1 steps to 0.031 m at 0.2 s):
@@ -66,7 +66,7 @@ FMU_WATER: dict[str, Any] = {"in_water": True, "d": 15.0}
 
 
 def phi_of(p: ArmParams, L: np.ndarray) -> np.ndarray:
-    """Bending angle of MODEL.md section 1 for rows of l (n, 3)."""
+    """Bending angle of docs/model.md section 1 for rows of l (n, 3)."""
     L = np.atleast_2d(L)
     l1, l2, l3 = L[:, 0], L[:, 1], L[:, 2]
     a = (l2 + l3 - 2 * l1) / (3 * p.r)
