@@ -6,9 +6,15 @@ Verbs:
 - ``run-all``: every scene of scenarios/, plus out/summary.md and docs/results/summary.md;
 - ``steps SCENE --steps ...``: a scene at several communication steps (stability, accuracy);
 - ``ssp SCENE``: the scene as an SSP package, run by fmpy's SSP simulator, against the master;
+- ``sweep SCENE --out RESULTS.parquet``: many runs with varied parameters (a grid, samples or
+  CSV rows) on a Dask cluster, one Parquet row each, plus summary plots;
+- ``fit SCENE --out DIR``: least-squares calibration of parameters to target metrics or a
+  measured series, the Jacobian's columns run in parallel;
+- ``calibration``: the fit of the fluid coefficients to the paper's Fig. 5 water numbers
+  (docs/results/calibration.md);
 - ``report``: the accuracy and stability report (all stages, or ``--only ...``);
 - ``reference``, ``extreme``, ``workprecision``, ``stability``, ``msf``: one stage of it;
-- ``bench core``, ``bench fmu``: the benchmarks (docs/results/bench_*.md).
+- ``bench core``, ``bench fmu``, ``bench sweep``: the benchmarks (docs/results/bench_*.md).
 
 Every verb has ``--help``. The built FMUs and programs are found through contarm.paths
 (``CONTARM_BUILD_DIR``); a missing one is a one-line error naming it and how to build it.
@@ -20,11 +26,11 @@ import dataclasses
 import importlib
 import sys
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 from . import paths
 from .cosim.master import MasterError
-from .cosim.scene import SceneError, load_scene, with_python_pid
+from .cosim.scene import SceneError, load_scene, with_parameters, with_python_pid
 
 # verbs whose options belong to a module's own main(argv): verb -> (module, help)
 DELEGATED: dict[str, tuple[str, str]] = {
@@ -36,28 +42,30 @@ DELEGATED: dict[str, tuple[str, str]] = {
     "stability": ("contarm.studies.stability", "report stage: stability of the coupled loop"),
     "msf": ("contarm.studies.msf", "convergence of the msf kinematics "
             "(docs/results/msf_convergence.md)"),
+    "calibration": ("contarm.studies.calibration", "the fluid coefficients fitted to the "
+                    "paper's Fig. 5 water numbers (docs/results/calibration.md)"),
 }
 BENCHES: dict[str, tuple[str, str]] = {
     "core": ("contarm.bench.core", "ns per qddot evaluation, C core against the numpy twin"),
     "fmu": ("contarm.bench.fmu", "real-time factor, memory and solver work of the arm FMU"),
+    "sweep": ("contarm.bench.sweep", "throughput of a Fig. 5 water sweep on 1, 2 and all "
+              "workers, overhead per run"),
 }
 
 
 def parse_sets(items: list[str]) -> dict[str, float | int | bool]:
     """["arm.C_n=0.6", "arm.in_water=false"] -> {"arm.C_n": 0.6, "arm.in_water": False}."""
+    from .distributed.design import DesignError, parse_value
+
     out: dict[str, float | int | bool] = {}
     for item in items:
         key, sep, val = item.partition("=")
         if not sep or "." not in key:
             raise SceneError(f"--set {item!r}: expected unit.parameter=value")
-        low = val.strip().lower()
-        if low in ("true", "false"):
-            out[key] = low == "true"
-        else:
-            try:
-                out[key] = int(val) if val.strip().lstrip("-").isdigit() else float(val)
-            except ValueError:
-                raise SceneError(f"--set {item!r}: value is not a number or a boolean") from None
+        try:
+            out[key] = parse_value(val, f"--set {item!r}")
+        except DesignError:
+            raise SceneError(f"--set {item!r}: value is not a number or a boolean") from None
     return out
 
 
@@ -102,6 +110,162 @@ def _ssp(args: argparse.Namespace) -> int:
     (out / scene.name / "ssp.md").write_text(table)
     print(table)
     return 0
+
+
+def _scene_for_many(args: argparse.Namespace) -> tuple[Any, dict[str, float | int | bool]]:
+    """The scene of ``sweep`` and ``fit``, with --set and --stop applied."""
+    scene = load_scene(args.scene)
+    sets = parse_sets(args.set)
+    if sets:
+        scene = with_parameters(scene, sets)
+    if args.stop is not None:
+        scene = dataclasses.replace(scene, stop_time=args.stop)
+    return scene, sets
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from .distributed import design as dz
+    from .distributed.cluster import open_executor
+    from .distributed.sweep import SweepError, sweep
+
+    try:
+        chosen = [bool(args.grid), args.samples is not None, args.csv is not None]
+        if sum(chosen) != 1:
+            raise dz.DesignError("give exactly one of --grid, --samples (with --dist) or --csv")
+        if args.grid:
+            design = dz.grid(args.grid)
+        elif args.samples is not None:
+            design = dz.samples(args.samples, args.dist, args.method, args.seed)
+        else:
+            design = dz.from_csv(args.csv)
+        scene, sets = _scene_for_many(args)
+        if not args.quiet:
+            print(f"[{scene.name}] {design.describe()}", file=sys.stderr)
+        with open_executor(args.workers, args.scheduler, args.threads, args.reuse) as ex:
+            if not args.quiet:
+                print(f"[{scene.name}] on {ex.description}", file=sys.stderr)
+            res = sweep(scene, design, args.out, ex, series=args.series, batch=args.batch,
+                        sets=sets, progress=not args.quiet, plots=not args.no_plots)
+    except (dz.DesignError, SweepError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    counts = ", ".join(f"{n} {s}" for s, n in res.counts.items())
+    print(f"{res.path}: {res.runs} runs ({counts}); {res.runs - res.skipped} run now in "
+          f"{res.wall_time:.1f} s, {res.skipped} were done before")
+    for p in res.plots:
+        print(f"plot: {p}")
+    return 0
+
+
+def _fit(args: argparse.Namespace) -> int:
+    from .distributed import fit as fz
+    from .distributed.cluster import open_executor
+    from .distributed.fit_report import fit_markdown, write_fit
+
+    try:
+        scene, sets = _scene_for_many(args)
+        scenes = {scene.name: scene}
+        for extra in args.with_scene:
+            other = load_scene(extra)
+            if sets:
+                other = with_parameters(other, sets)
+            scenes[other.name] = other
+        targets = [fz.parse_target(t, scene.name) for t in args.target]
+        for t in targets:          # a target may name a scene of scenarios/ by its name
+            if t.scene not in scenes:
+                other = load_scene(paths.scene_file(t.scene))
+                scenes[t.scene] = with_parameters(other, sets) if sets else other
+        sigma = {fz.column_name(k): fz.number(v, f"--sigma {k}={v}") for k, _, v in
+                 (s.partition("=") for s in args.sigma)}
+        measured = [fz.read_measured(args.data, scene.name, sigma)] if args.data else []
+        names, start = [], {}
+        for item in (p for group in args.param for p in group.split(",") if p):
+            name, eq, value = item.partition("=")
+            names.append(name.strip())
+            if eq:
+                start[name.strip()] = fz.number(value, f"--param {item}")
+        problem = fz.Problem.build(names, scenes, targets, measured, start)
+        log = None if args.quiet else (lambda m: print(m, file=sys.stderr))
+        with open_executor(args.workers, args.scheduler, reuse=args.reuse) as ex:
+            res = fz.fit(problem, ex, args.diff_step, args.tol, args.max_evals, log)
+            files = write_fit(res, problem, ex, args.out, f"Fit of {', '.join(names)} "
+                              f"({scene.name})")
+    except fz.FitError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(fit_markdown(res, problem))
+    for f in files:
+        print(f"written: {f}")
+    return 0
+
+
+def _cluster_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--workers", type=int, default=None, help="worker processes of a local "
+                   "cluster (default: one per core; 0: no cluster, run in this process)")
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help="use the Dask cluster of this scheduler instead of a local one")
+    p.add_argument("--reuse", choices=("reset", "state", "fresh"), default="reset",
+                   help="how a worker's FMU instance is taken back between runs: fmi2Reset "
+                   "(default), fmi2SetFMUstate to a state saved after instantiation, or a "
+                   "new instance per run")
+    p.add_argument("--set", action="append", default=[], metavar="UNIT.PARAM=VALUE",
+                   help="a fixed parameter of every run (repeatable)")
+    p.add_argument("--stop", type=float, default=None, help="stop time (default: the scene's)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+
+
+def _many_parsers(sub: Any) -> None:
+    """The parsers of ``sweep`` and ``fit``."""
+    w = sub.add_parser("sweep", help="many runs of a scene with varied parameters on a Dask "
+                       "cluster: one Parquet row per run, summary plots")
+    w.add_argument("scene", type=Path)
+    w.add_argument("--out", type=Path, required=True, metavar="RESULTS.parquet",
+                   help="the results; a sweep started again with the same file runs only "
+                   "the rows it lacks")
+    w.add_argument("--grid", nargs="+", default=[], metavar="UNIT.PARAM=LO:HI:N|V1,V2,...",
+                   help="every combination of these axes")
+    w.add_argument("--samples", type=int, default=None, metavar="N",
+                   help="N samples of the --dist distributions")
+    w.add_argument("--dist", action="append", default=[], metavar="UNIT.PARAM=KIND(A,B)",
+                   help="normal(mean,sd), uniform(lo,hi), lognormal(mu,sigma) or "
+                   "triangular(lo,mode,hi) (repeatable)")
+    w.add_argument("--method", choices=("lhs", "random"), default="lhs",
+                   help="Latin-hypercube (default) or plain random sampling")
+    w.add_argument("--seed", type=int, default=0, help="of the sampling (0)")
+    w.add_argument("--csv", type=Path, default=None, help="a CSV file: a header of parameter "
+                   "names, one row per run")
+    w.add_argument("--series", action="store_true", help="also store the recorded series")
+    w.add_argument("--batch", type=int, default=None, help="runs per task (default: about "
+                   "eight tasks per worker, at most 50 runs each)")
+    w.add_argument("--threads", action="store_true", help="a local cluster of one process "
+                   "with --workers threads (for comparison; processes scale, threads do not)")
+    w.add_argument("--no-plots", action="store_true", help="no summary plots")
+    _cluster_options(w)
+    w.set_defaults(func=_sweep)
+    f = sub.add_parser("fit", help="least-squares calibration of parameters to target "
+                       "metrics or a measured series")
+    f.add_argument("scene", type=Path)
+    f.add_argument("--out", type=Path, required=True, metavar="DIR",
+                   help="fit.json, fit.md and fit.png go here")
+    f.add_argument("--param", action="append", default=[], required=True,
+                   metavar="UNIT.PARAM[=START]", help="a parameter to fit (repeatable, or "
+                   "comma-separated); bounds from the FMU's variable table")
+    f.add_argument("--target", action="append", default=[],
+                   metavar="[SCENE:]VAR.METRIC=VALUE[±SIGMA]",
+                   help="e.g. fig5_water:arm.l[1].overshoot=6.9%% (repeatable)")
+    f.add_argument("--data", type=Path, default=None, help="a measured series: CSV of time, "
+                   "l[1..3] and optionally phi")
+    f.add_argument("--sigma", action="append", default=[], metavar="COLUMN=SIGMA",
+                   help="the uncertainty of a --data column (default: its range)")
+    f.add_argument("--with-scene", action="append", default=[], type=Path, metavar="SCENE",
+                   help="another scene file that targets may name")
+    f.add_argument("--diff-step", type=float, default=1e-2,
+                   help="finite-difference step, relative to the parameter (1e-2)")
+    f.add_argument("--tol", type=float, default=1e-6, help="ftol, xtol and gtol (1e-6)")
+    f.add_argument("--max-evals", type=int, default=60,
+                   help="at most this many residual evaluations (60)")
+    _cluster_options(f)
+    f.set_defaults(func=_fit)
 
 
 def _delegate(module: str) -> Callable[[argparse.Namespace], int]:
@@ -151,10 +315,11 @@ def parser() -> argparse.ArgumentParser:
     sp.add_argument("--stop", type=float, default=None, help="stop time (default: the scene's)")
     sp.add_argument("--out", type=Path, default=None, help="output directory (out/)")
     sp.set_defaults(func=_ssp)
+    _many_parsers(sub)
     for verb, (module, text) in DELEGATED.items():
         d = sub.add_parser(verb, help=text, add_help=False)
         d.set_defaults(func=_delegate(module), delegated=True)
-    b = sub.add_parser("bench", help="benchmarks: bench core, bench fmu")
+    b = sub.add_parser("bench", help="benchmarks: bench core, bench fmu, bench sweep")
     bsub = b.add_subparsers(dest="bench", required=True, metavar="BENCH")
     for name, (module, text) in BENCHES.items():
         d = bsub.add_parser(name, help=text, add_help=False)

@@ -13,6 +13,7 @@ core library        ``CONTARM_CORE_LIB``    ``<build>/lib/libarm_core.so``
 scene files         ``CONTARM_SCENARIOS``   ``scenarios/``
 output directory    ``CONTARM_OUT_DIR``     ``out/`` (outside a checkout: ``./out``)
 measured tables     ``CONTARM_RESULTS_DIR`` ``docs/results/``
+their figures       ``CONTARM_FIGURES_DIR`` ``docs/figures/``
 ==================  ======================  ==========================================
 
 The FMUs (``ContinuumArm.fmu``, ``JointPID.fmu``) and the benchmark programs live in the
@@ -142,3 +143,8 @@ def report_dir(explicit: str | Path | None = None) -> Path:
 def results_dir(explicit: str | Path | None = None) -> Path:
     """docs/results/: the measured tables that the documentation shows."""
     return _writable(explicit, "CONTARM_RESULTS_DIR", "docs/results")
+
+
+def figures_dir(explicit: str | Path | None = None) -> Path:
+    """docs/figures/: the figures that the documentation shows."""
+    return _writable(explicit, "CONTARM_FIGURES_DIR", "docs/figures")

@@ -10,8 +10,9 @@ relative, is read with ``ast`` and mapped to the layer it lands in. From the bot
 - ``cosim`` (FMU wrapper, scenes, master, SSP, libcosim) adds ``control`` (the Python PID
   unit); it does not know the model's Python side;
 - ``analysis`` (metrics, plots, measured tables) adds ``model`` and ``cosim``;
-- ``studies`` and ``bench`` use the library, never each other; ``cli``, ``__main__`` and
-  ``__init__`` sit on top.
+- ``distributed`` (sweeps and fits on Dask) uses the library;
+- ``studies`` and ``bench`` use the library and ``distributed``, never each other; ``cli``,
+  ``__main__`` and ``__init__`` sit on top (``__init__`` re-exports the library only).
 """
 from __future__ import annotations
 
@@ -28,9 +29,11 @@ ALLOWED: dict[str, set[str]] = {
     "control": {"paths"},
     "cosim": {"paths", "control"},
     "analysis": {"paths", "model", "control", "cosim"},
-    "studies": {"paths", "model", "control", "cosim", "analysis"},
-    "bench": {"paths", "model", "control", "cosim", "analysis"},
-    "cli": {"paths", "model", "control", "cosim", "analysis", "studies", "bench"},
+    "distributed": {"paths", "model", "control", "cosim", "analysis"},
+    "studies": {"paths", "model", "control", "cosim", "analysis", "distributed"},
+    "bench": {"paths", "model", "control", "cosim", "analysis", "distributed"},
+    "cli": {"paths", "model", "control", "cosim", "analysis", "distributed", "studies",
+            "bench"},
     "__main__": {"cli"},
     "__init__": {"paths", "model", "control", "cosim", "analysis"},
 }
@@ -104,8 +107,8 @@ def test_library_never_imports_studies_or_bench() -> None:
     """The rule of the issue, over the whole library at once."""
     for f in FILES:
         if layer_of(f) in LIBRARY:
-            assert not {t for t, _ in imported_layers(f.read_text(), f)} & {"studies", "bench",
-                                                                            "cli"}, f
+            assert not {t for t, _ in imported_layers(f.read_text(), f)} & {
+                "distributed", "studies", "bench", "cli"}, f
 
 
 def test_the_checker_catches_each_kind_of_import() -> None:

@@ -182,6 +182,13 @@ class FMU:
         self.t = start
         return worst
 
+    def reset(self) -> Status:
+        """fmi2Reset: back to the instantiated state with the start values, as if new (the
+        sweeps reuse one instance for many runs this way); the saved state is kept."""
+        self.t = 0.0
+        self.log.clear()
+        return self.call(self.slave.reset)
+
     def vrs(self, names: Sequence[str]) -> list[int]:
         return [self.vr[n] for n in names]
 

@@ -110,13 +110,15 @@ class FMUUnit:
     """An FMU co-simulation slave (contarm.cosim.fmu.FMU) behind the Unit interface: a
     failing call raises MasterError, an fmi2Discard of doStep raises DiscardError."""
 
-    def __init__(self, name: str, path: Path, md: Any, variables: dict[str, VarInfo]) -> None:
+    def __init__(self, name: str, path: Path, md: Any, variables: dict[str, VarInfo],
+                 echo: bool = True) -> None:
         self.name = name
         self.path = path
         self.md = md
         self.variables = variables
-        # echo: the FMU's messages go to stdout as with fmpy's default logger
-        self.fmu = FMU(path, name, echo=True)
+        # echo: the FMU's messages go to stdout as with fmpy's default logger (a sweep keeps
+        # them in fmu.log only, and reports the last one of a failed run)
+        self.fmu = FMU(path, name, echo=echo)
         self.can_interpolate_inputs = self.fmu.can_interpolate_inputs
         self.can_get_set_state = self.fmu.can_get_set_state
 
@@ -157,6 +159,10 @@ class FMUUnit:
 
     def restore_state(self) -> None:
         self._check(self.fmu.restore(), "fmi2SetFMUstate")
+
+    def reset(self) -> None:
+        """fmi2Reset, so that the instance can run the next scene (its log cleared)."""
+        self._check(self.fmu.reset(), "fmi2Reset")
 
     def close(self) -> None:
         self.fmu.close()
@@ -388,19 +394,28 @@ class Result:
         return path
 
 
-def make_units(scene: Scene) -> list[Any]:
-    """Read the units' descriptions, check the scene against them, then instantiate."""
+def unit_tables(scene: Scene, describe: Callable[[Path], tuple[Any, dict[str, VarInfo]]]
+                = describe_fmu) -> tuple[dict[str, tuple[Any, dict[str, VarInfo]]],
+                                         dict[str, dict[str, VarInfo]]]:
+    """(FMU unit -> (model description, variable table), every unit -> its variable table)
+    of a scene; ``describe`` reads an FMU file (a sweep passes one that caches)."""
     descs: dict[str, tuple[Any, dict[str, VarInfo]]] = {}
     tables: dict[str, dict[str, VarInfo]] = {}
     for spec in scene.units:
         if spec.fmu is not None:
-            descs[spec.name] = describe_fmu(spec.fmu)
+            descs[spec.name] = describe(spec.fmu)
             tables[spec.name] = descs[spec.name][1]
         else:
             tables[spec.name] = dict(PID_VARIABLES)
             for k, default in PIDParams().__dict__.items():
                 tables[spec.name][k] = VarInfo(k, -1, "Boolean" if isinstance(default, bool)
                                                else "Real", "parameter", "")
+    return descs, tables
+
+
+def make_units(scene: Scene) -> list[Any]:
+    """Read the units' descriptions, check the scene against them, then instantiate."""
+    descs, tables = unit_tables(scene)
     check_scene(scene, tables)
     units: list[Any] = []
     try:
