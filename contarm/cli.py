@@ -125,7 +125,7 @@ def _scene_for_many(args: argparse.Namespace) -> tuple[Any, dict[str, float | in
 
 def _sweep(args: argparse.Namespace) -> int:
     from .distributed import design as dz
-    from .distributed.cluster import open_executor
+    from .distributed.cluster import ClusterError, open_executor
     from .distributed.sweep import SweepError, sweep
 
     try:
@@ -146,7 +146,7 @@ def _sweep(args: argparse.Namespace) -> int:
                 print(f"[{scene.name}] on {ex.description}", file=sys.stderr)
             res = sweep(scene, design, args.out, ex, series=args.series, batch=args.batch,
                         sets=sets, progress=not args.quiet, plots=not args.no_plots)
-    except (dz.DesignError, SweepError) as exc:
+    except (dz.DesignError, SweepError, ClusterError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     counts = ", ".join(f"{n} {s}" for s, n in res.counts.items())
@@ -159,7 +159,7 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def _fit(args: argparse.Namespace) -> int:
     from .distributed import fit as fz
-    from .distributed.cluster import open_executor
+    from .distributed.cluster import ClusterError, open_executor
     from .distributed.fit_report import fit_markdown, write_fit
 
     try:
@@ -190,7 +190,7 @@ def _fit(args: argparse.Namespace) -> int:
             res = fz.fit(problem, ex, args.diff_step, args.tol, args.max_evals, log)
             files = write_fit(res, problem, ex, args.out, f"Fit of {', '.join(names)} "
                               f"({scene.name})")
-    except fz.FitError as exc:
+    except (fz.FitError, ClusterError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     print(fit_markdown(res, problem))

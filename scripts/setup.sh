@@ -57,9 +57,9 @@ if ! "$PYTHON" -m pip --version >/dev/null 2>&1; then
     "$PYTHON" -m ensurepip --upgrade >/dev/null 2>&1 || {
         apt-get update -qq && apt-get install -y -qq --no-install-recommends python3-pip >&2; }
 fi
-if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy, wheel" 2>/dev/null; then
-    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy wheel"
-    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy wheel >&2
+if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy, wheel, dask.distributed, pyarrow, tqdm" 2>/dev/null; then
+    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy wheel dask[distributed] pyarrow tqdm"
+    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy wheel "dask[distributed]" pyarrow tqdm >&2
 fi
 here_pkg=$(cd / && "$PYTHON" -c "import contarm, os; print(os.path.dirname(os.path.dirname(os.path.abspath(contarm.__file__))))" 2>/dev/null || true)
 if [[ "$here_pkg" != "$ROOT" ]] || ! "$PYTHON" -m pip show contarm >/dev/null 2>&1; then

@@ -54,3 +54,15 @@ def random_states(n: int, seed: int = 1, p: ArmParams = ArmParams()) -> list[tup
             q = np.full(3, 0.015) + _bend(p, rng.uniform(3.2, 3.5), rng.uniform(-np.pi, np.pi))
         states.append((q, qdot))
     return states
+
+
+@pytest.fixture(scope="session")
+def dask_executor():
+    """A real LocalCluster of 2 single-threaded worker processes, shared by
+    tests/test_sweep.py and tests/test_fit.py (started once: about 3 s)."""
+    from contarm import paths
+    if not paths.have_fmus():
+        pytest.skip("build the FMUs first: bash scripts/build.sh")
+    from contarm.distributed.cluster import open_executor
+    with open_executor(workers=2) as ex:
+        yield ex

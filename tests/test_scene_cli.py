@@ -14,7 +14,7 @@ from contarm.cli import BENCHES, DELEGATED, main
 
 ROOT = paths.checkout_root()
 HAVE = paths.have_fmus()
-VERBS = ["run", "run-all", "steps", "ssp", *DELEGATED, "bench"]
+VERBS = ["run", "run-all", "steps", "ssp", "sweep", "fit", *DELEGATED, "bench"]
 
 
 def test_help() -> None:
@@ -25,7 +25,7 @@ def test_help() -> None:
               if ln.startswith("    ") and ln[4] != " "]
     assert listed == VERBS
     assert set(DELEGATED) >= {"report", "reference", "extreme", "workprecision", "stability",
-                              "msf"} and set(BENCHES) == {"core", "fmu"}
+                              "msf", "calibration"} and set(BENCHES) == {"core", "fmu", "sweep"}
 
 
 @pytest.mark.parametrize("verb", VERBS[:-1] + [f"bench {b}" for b in BENCHES])

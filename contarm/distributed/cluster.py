@@ -44,6 +44,10 @@ from ..cosim.scene import Scene
 from .runner import CRASHED, Pool, Value, run_row
 
 Batch = list[tuple[int, dict[str, Value]]]     # (run id, overrides)
+
+
+class ClusterError(RuntimeError):
+    """The cluster's workers cannot run our tasks (contarm missing there, say)."""
 POOLS = "contarm-pools"
 
 
@@ -155,15 +159,27 @@ class Executor:
         (once per file and executor)."""
         if self.client is None:
             return RunSpec(scene, series, self.reuse)
+        try:
+            return self._ship(scene, series)
+        except Exception as exc:
+            if "No module named 'contarm" not in str(exc):
+                raise
+            raise ClusterError(f"the workers of {self.description} cannot import contarm "
+                               f"({exc}): install this version of contarm on them (pip "
+                               "install <checkout>); the FMUs are shipped, the package is "
+                               "not") from None
+
+    def _ship(self, scene: Scene, series: bool) -> RunSpec:
+        assert self.client is not None
+        if not self._pools:
+            self.client.register_plugin(Pools())
+            self._pools = True
         fmus: dict[Path, str] = {}
         for u in scene.units:
             if u.fmu is None:
                 continue
             data = u.fmu.read_bytes()
             digest = _digest(data)
-            if not self._pools:
-                self.client.register_plugin(Pools())
-                self._pools = True
             if digest not in self._shipped:
                 self.client.register_plugin(FMUFile(u.fmu.name, data))
                 self._shipped.add(digest)
@@ -183,26 +199,30 @@ class Executor:
 
         def submit(spec: RunSpec, batch: Batch) -> Any:
             fut = client.submit(run_batch, spec, batch, pure=False,
-                                     key=f"contarm-runs-{batch[0][0]}-{uuid.uuid4().hex[:8]}")
-            todo[fut.key] = (spec, batch)
+                                key=f"contarm-runs-{batch[0][0]}-{uuid.uuid4().hex[:8]}")
+            todo[fut.key] = (spec, batch, fut)
             return fut
 
-        todo: dict[str, tuple[RunSpec, Batch]] = {}
+        todo: dict[str, tuple[RunSpec, Batch, Any]] = {}     # key -> what it runs, future
         pending = as_completed([submit(s, b) for s, b in jobs])
-        for fut in pending:
-            spec, batch = todo.pop(fut.key)
-            if fut.status == "finished":
-                yield fut.result()
-                continue
-            try:
-                exc = fut.exception()
-            except Exception as e:          # cancelled: there is no exception to fetch
-                exc = e
-            if len(batch) > 1:       # find the run that kills its worker: one per task
-                for item in batch:
-                    pending.add(submit(spec, [item]))
-            else:
-                yield [crashed_row(batch[0][0], batch[0][1], exc)]
+        try:
+            for fut in pending:
+                spec, batch, _ = todo.pop(fut.key)
+                if fut.status == "finished":
+                    yield fut.result()
+                    continue
+                try:
+                    exc = fut.exception()
+                except Exception as e:          # cancelled: there is no exception to fetch
+                    exc = e
+                if len(batch) > 1:       # find the run that kills its worker: one per task
+                    for item in batch:
+                        pending.add(submit(spec, [item]))
+                else:
+                    yield [crashed_row(batch[0][0], batch[0][1], exc)]
+        finally:                         # interrupted (Ctrl-C, an error): stop the rest
+            if todo:
+                client.cancel([f for _, _, f in todo.values()])
 
     def run(self, jobs: Sequence[tuple[RunSpec, dict[str, Value]]]) -> list[dict[str, Any]]:
         """One run per (spec, overrides), each its own task; the rows in the order given."""

@@ -94,7 +94,8 @@ def grid_axis(spec: str) -> tuple[str, tuple[Value, ...]]:
             raise DesignError(f"{where}: n = {parts[2]!r} must be an integer >= 1")
         if n == 1 and lo != hi:
             raise DesignError(f"{where}: one point cannot span {lo:g}..{hi:g}")
-        return name, tuple(float(x) for x in np.linspace(lo, hi, n))
+        # 12 significant digits: 0.4:1.6:4 gives 1.2, not linspace's 1.2000000000000002
+        return name, tuple(float(f"{x:.12g}") for x in np.linspace(lo, hi, n))
     items = [v for v in values.split(",") if v.strip()]
     if not items:
         raise DesignError(f"{where}: no values")

@@ -28,7 +28,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -42,10 +42,6 @@ REUSE = ("reset", "state", "fresh")
 OK, DISCARD, ERROR, INVALID, CRASHED = "ok", "discard", "error", "invalid", "crashed"
 STATUSES = (OK, DISCARD, ERROR, INVALID, CRASHED)
 METRIC_FIELDS = tuple(f.name for f in dataclasses.fields(StepMetrics))
-# the master's words for the calls before the first step: a failure there is the FMU
-# rejecting the parameters
-_SETUP_CALLS = ("fmi2SetupExperiment", "setting the parameters", "fmi2EnterInitializationMode",
-                "fmi2ExitInitializationMode")
 
 
 def metric_columns(scene: Scene) -> list[str]:
@@ -59,19 +55,28 @@ def series_columns(scene: Scene) -> list[str]:
     return ["series.time"] + [f"series.{v}" for v in scene.record]
 
 
-def classify(exc: BaseException) -> tuple[str, str]:
-    """(status, message) of a run that raised ``exc``."""
-    text = str(exc)
-    if isinstance(exc, SceneError):
-        return INVALID, text
-    if isinstance(exc, MasterError):
-        if "fmi2Discard" in text:
-            return DISCARD, text
-        if any(c in text for c in _SETUP_CALLS) or "has no variable" in text \
-                or "causality" in text:
-            return INVALID, text
-        return ERROR, text
-    return ERROR, f"{type(exc).__name__}: {text}"
+class RunError(Exception):
+    """A run failed: its status (``DISCARD``, ``ERROR``, ``INVALID``) and message."""
+
+    def __init__(self, status: str, message: str) -> None:
+        super().__init__(message)
+        self.status = status
+        self.message = message
+
+
+def classify(exc: BaseException, started: bool, said: Sequence[str] = ()) -> RunError:
+    """The RunError of a run that raised ``exc``: a discard is a discard; anything else
+    before the first communication step had been completed (bad names, values the FMU
+    rejected at its set-up) is ``invalid``, afterwards ``error``. ``said``: the FMUs' last
+    log lines, added to the message."""
+    text = str(exc) if isinstance(exc, (SceneError, MasterError)) else \
+        f"{type(exc).__name__}: {exc}"
+    extra = [s for s in said if s not in text]
+    if extra:
+        text += f" ({'; '.join(extra)})"
+    if isinstance(exc, SceneError) or (not started and "fmi2Discard" not in text):
+        return RunError(INVALID, text)
+    return RunError(DISCARD if "fmi2Discard" in text else ERROR, text)
 
 
 @dataclass
@@ -132,17 +137,17 @@ class Pool:
     def run(self, scene: Scene, local: dict[Path, Path] | None = None) -> tuple[Result, int]:
         """Run a scene on the kept instances; ``local`` maps the scene's FMU files to copies
         on this machine. Returns the result and how many runs the busiest instance has
-        done (1: new). Raises what ``run_scene`` raises."""
+        done (1: new); raises RunError."""
         if local:
             scene = dataclasses.replace(scene, units=tuple(
                 dataclasses.replace(u, fmu=local.get(u.fmu, u.fmu)) if u.fmu else u
                 for u in scene.units))
-        descs, tables = unit_tables(scene, self.describe)
-        check_scene(scene, tables)
         units: list[Any] = []
         keys = [(u.name, u.fmu) for u in scene.units if u.fmu is not None]
         runs = 0
         try:
+            descs, tables = unit_tables(scene, self.describe)
+            check_scene(scene, tables)
             for spec in scene.units:
                 if spec.fmu is None:
                     units.append(PythonPIDUnit(spec.name))
@@ -151,14 +156,13 @@ class Pool:
                     units.append(slot.unit)
                     runs = max(runs, slot.runs)
             return run_scene(scene, units=units), runs
-        except BaseException as exc:
-            said = [f"{u.name}: {u.fmu.log[-1]}" for u in units
-                    if isinstance(u, FMUUnit) and u.fmu.log and u.fmu.log[-1] not in str(exc)]
+        except Exception as exc:
+            fmus = [u for u in units if isinstance(u, FMUUnit)]
+            said = [f"{u.name}: {u.fmu.log[-1]}" for u in fmus if u.fmu.log]
+            started = any(u.fmu.t > scene.start_time for u in fmus)
             for key in keys:
                 self._drop(key)
-            if isinstance(exc, MasterError) and said:   # the FMU's own words for a Discard
-                raise MasterError(f"{exc} ({'; '.join(said)})") from exc
-            raise
+            raise classify(exc, started, said) from exc
 
     def close(self) -> None:
         for key in list(self._slots):
@@ -183,8 +187,9 @@ def run_row(pool: Pool, scene: Scene, run: int, overrides: dict[str, Value],
     t0 = time.perf_counter()
     try:
         result, row["instance_run"] = pool.run(with_parameters(scene, overrides), local)
-    except Exception as exc:
-        row["status"], row["message"] = classify(exc)
+    except (RunError, SceneError) as exc:
+        err = exc if isinstance(exc, RunError) else classify(exc, False)
+        row["status"], row["message"] = err.status, err.message
         row["wall_time"] = time.perf_counter() - t0
         return row
     row["steps"], row["halvings"] = result.steps, result.halvings
