@@ -260,11 +260,11 @@ def open_executor(workers: int | None = None, scheduler: str | None = None,
         n = workers or os.cpu_count() or 1
         if threads:
             cluster = LocalCluster(n_workers=1, threads_per_worker=n, processes=False,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
+                                   dashboard_address=":0", silence_logs=logging.ERROR)
             where = f"a local cluster of 1 process with {n} threads"
         else:
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
+                                   dashboard_address=":0", silence_logs=logging.ERROR)
             where = f"a local cluster of {n} single-threaded worker processes"
         client = Client(cluster)
     try:
