@@ -127,6 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rewinds", type=int, default=300, help="repetitions of (a) (300)")
     args = ap.parse_args(argv)
     t_start = time.perf_counter()
+    load0 = os.getloadavg()[0]
     scene = load_scene(paths.scene_file("fig5_water"))
     design = samples(args.runs, DISTS, "lhs", seed=1)
     cores = os.cpu_count() or 1
@@ -172,7 +173,10 @@ def main(argv: list[str] | None = None) -> int:
     body = [f"Fig. 5 water scene (1 s, communication step 1 ms, rtol 1e-6), {args.runs} runs: "
             f"Latin-hypercube samples of {', '.join(d.split('=')[0] for d in DISTS)}. "
             f"{cores} cores on this machine, so 'all workers' is {cores}. The whole "
-            f"benchmark took {total / 60:.1f} min.", "",
+            f"benchmark took {total / 60:.1f} min; the load average (other jobs included) "
+            f"was {load0:.1f} at its start and {os.getloadavg()[0]:.1f} at its end: with "
+            f"more runnable processes than cores, workers wait for a core, and the "
+            f"speed-ups and overheads below are worse than on an idle machine.", "",
             "(a) Taking one instance back for the next run, then setting the run up "
             f"(setupExperiment, parameters, initialisation); median of {args.rewinds}:", "",
             "| reuse | rewind + set-up [us] | whole run in this process [ms] |",

@@ -203,12 +203,12 @@ def report(fits: dict[str, tuple[FitResult, Problem]], sets: dict[str, dict[str,
     lo, hi, air_ratio = ratios
     a_res = fits["A"][0]
     both = all(abs(r) <= 2.0 for r in a_res.residuals)
+    source = ", ".join(sorted(set(fits["B"][0].bound_source)))
     lines = ["The paper does not list its fluid coefficients; docs/model.md fixes C_n = 1.2, "
              "C_f = 0.02, C_top = 1.17. The fits below (`contarm.distributed.fit`, "
              "scipy's least_squares, finite-difference Jacobian columns run in parallel; "
-             "bounds: C >= 0 and d >= 0, the FMU's validation rule, since the "
-             "modelDescription gives no min/max) move them to the paper's Fig. 5 water "
-             "numbers, each target with an uncertainty of 0.1 %-points.", "",
+             f"bounds of C_n, C_f, C_top and d from {source}) move them to the paper's "
+             "Fig. 5 water numbers, each target with an uncertainty of 0.1 %-points.", "",
              "## Fits to Fig. 5 in water", "",
              "| fit | what | result |", "|---|---|---|"]
     for key, what, _, _ in FITS:
@@ -222,6 +222,10 @@ def report(fits: dict[str, tuple[FitResult, Problem]], sets: dict[str, dict[str,
     lines += _metric_table(fig5, sets, PAPER_FIG5, ["arm.l[1].final", "arm.phi.final"])
     lines += ["", "Fit A in detail:", "", fit_markdown(*fits["A"]), ""]
     sv = a_res.singular_values
+    same_finals = all(len({f"{row[k]:.4g}" for row in fig5.values()}) == 1
+                      for k in ("arm.l[1].final", "arm.phi.final"))
+    further = all(abs(fig5["C"][k] - p) > abs(fig5["default"][k] - p)
+                  for k, p in (("arm.l[1].rise_time", 0.12), ("arm.l[1].settling_time", 0.4)))
     lines += ["## Whether both overshoots can be met", "",
               f"Over a grid of C_n (0 to 2), C_top (0, 1.17) and d (5, 15 N s/m) in water, "
               f"phi overshoots {lo:.2f} to {hi:.2f} times as much as l1; in air (no fluid) "
@@ -234,11 +238,13 @@ def report(fits: dict[str, tuple[FitResult, Problem]], sets: dict[str, dict[str,
                  "singular values are " + ", ".join(f"{v:.3g}" for v in sv) + ": the "
                  "coefficients act as about one 'amount of drag', and C_n, C_f and C_top "
                  "are not identified separately by two overshoots."), "",
-              "What does fit: C_n alone meets either overshoot (fits C and D), but not both; "
-              "the steady states do not depend on drag or damping once the arm has settled "
-              "(they differ from air by the buoyancy only). The paper's open-loop rise "
-              "(0.12 s) and settling (0.4 s) are further off with less drag: less drag "
-              "means a faster rise.", "",
+              "What does fit: C_n alone meets either overshoot (fits C and D), but not both. "
+              + ("The steady states (l[1].final, phi.final) are the same in every row to "
+                 "four digits: once the arm has settled, drag and damping do not act (in "
+                 "air they differ, by the buoyancy). " if same_finals else "")
+              + ("The paper's open-loop rise (0.12 s) and settling (0.4 s) move further "
+                 "off as the drag is lowered to raise l1's overshoot (fit C): less drag, "
+                 "faster rise and earlier settling." if further else ""), "",
               "## The same coefficients in Fig. 7", ""]
     lines += _metric_table(fig7, sets, PAPER_FIG7, ["arm.phi.overshoot"])
     c, dflt = fig7["C"], fig7["default"]
