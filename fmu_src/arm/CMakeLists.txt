@@ -1,8 +1,12 @@
-# The dynamics core: plain C99, no FMI, no SUNDIALS.
+# The dynamics core: plain C99, no FMI, no SUNDIALS. Its parameter table uses
+# the FMI-free row helpers of fmu_src/common/param_rows.[ch].
 set(ARM_CORE_SOURCES
     params.c quadrature.c shape_functions.c kinematics.c
     inertia.c velocity_terms.c planar_slice.c potential.c fluid.c linalg.c dynamics.c)
 list(TRANSFORM ARM_CORE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+set(ARM_ROWS_DIR ${CMAKE_SOURCE_DIR}/fmu_src/common)
+list(APPEND ARM_CORE_SOURCES ${ARM_ROWS_DIR}/param_rows.c)
+set(ARM_CORE_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${ARM_ROWS_DIR})
 
 set(ARM_CORE_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes)
 # -O3 whatever the build type: the integrand loops gain ~30 % fewer instructions
@@ -11,7 +15,7 @@ set(ARM_CORE_OPT -O3)
 
 # Linked into the FMU: static, position independent, hidden.
 add_library(arm_core STATIC ${ARM_CORE_SOURCES})
-target_include_directories(arm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(arm_core PUBLIC ${ARM_CORE_INCLUDES})
 set_target_properties(arm_core PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
     POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
 target_compile_options(arm_core PRIVATE ${ARM_CORE_WARNINGS} ${ARM_CORE_OPT})
@@ -19,7 +23,7 @@ target_link_libraries(arm_core PUBLIC m)
 
 # For the Python tests (ctypes) and the core benchmark.
 add_library(arm_core_shared SHARED ${ARM_CORE_SOURCES})
-target_include_directories(arm_core_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(arm_core_shared PUBLIC ${ARM_CORE_INCLUDES})
 set_target_properties(arm_core_shared PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
     OUTPUT_NAME arm_core LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/lib)
 target_compile_options(arm_core_shared PRIVATE ${ARM_CORE_WARNINGS} ${ARM_CORE_OPT})
@@ -27,7 +31,7 @@ target_link_libraries(arm_core_shared PUBLIC m)
 
 # The same without the AVX2 clones: a test checks both give bit-identical results.
 add_library(arm_core_baseline SHARED ${ARM_CORE_SOURCES})
-target_include_directories(arm_core_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(arm_core_baseline PUBLIC ${ARM_CORE_INCLUDES})
 target_compile_definitions(arm_core_baseline PRIVATE ARM_NO_CLONES)
 set_target_properties(arm_core_baseline PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/lib)
@@ -36,7 +40,7 @@ target_link_libraries(arm_core_baseline PUBLIC m)
 
 # C-level test of the core under AddressSanitizer and UBSan.
 add_executable(arm_core_ctest ${CMAKE_SOURCE_DIR}/tests/c/test_arm_core.c ${ARM_CORE_SOURCES})
-target_include_directories(arm_core_ctest PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(arm_core_ctest PRIVATE ${ARM_CORE_INCLUDES})
 set_target_properties(arm_core_ctest PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/bin)
 target_compile_options(arm_core_ctest PRIVATE ${ARM_CORE_WARNINGS}

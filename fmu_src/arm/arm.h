@@ -30,6 +30,8 @@
 
 #include <stddef.h>
 
+#include "param_rows.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -43,39 +45,43 @@ enum {
 typedef enum { ARM_KINEMATICS_EXACT = 0, ARM_KINEMATICS_MSF = 1 } arm_kinematics;
 typedef enum { ARM_LIMIT_CONTINUOUS = 0, ARM_LIMIT_PAPER = 1 } arm_limit_law;
 
-/* Physical and numerical parameters; names and units as in MODEL.md. */
+#include "arm_params_table.h"
+
+/* Physical and numerical parameters: one field per row of ARM_PARAMS_TABLE
+   (arm_params_table.h, which gives each its unit, default and range). */
 typedef struct {
-    double L0;        /* [m] actuator length at q = 0 */
-    double r;         /* [m] actuator pitch radius (and slice radius) */
-    double l_min;     /* [m] lower mechanical limit of each l_i */
-    double l_max;     /* [m] upper mechanical limit of each l_i */
-    double m0;        /* [kg] construction mass */
-    double r_h;       /* [m] actuator bore radius (water inside the actuators) */
-    double k1;        /* [N/m] actuator stiffness inside the limits */
-    double k2;        /* [N/m] stiffness beyond the limits */
-    double K_b;       /* [N m/rad] bending stiffness */
-    double d;         /* [N s/m] inherent joint-space damping */
-    double rho_w;     /* [kg/m^3] density of water */
-    double g_vec[3];  /* [m/s^2] gravity in the base frame */
-    int in_water;     /* buoyancy, drag and lift on/off */
-    double C_n;       /* [1] normal (cross-flow) drag coefficient */
-    double C_f;       /* [1] skin-friction coefficient */
-    double C_top;     /* [1] drag coefficient of the top plate */
-    int added_mass;   /* entrained water added to the kinetic energy (water only) */
-    double C_a;       /* [1] added-mass coefficient */
-    int kinematics;   /* arm_kinematics */
-    int msf_order;    /* total Taylor degree of the modal form, 1..16 */
-    int limit_law;    /* arm_limit_law */
-    int n_quad;       /* Gauss-Legendre nodes along the backbone, 4..64 */
+#define ARM_PARAMS_FIELD_(ctx, field, dims, type, ...) PROW_CTYPE_##type field dims;
+    ARM_PARAMS_TABLE(ARM_PARAMS_FIELD_, ~)
+#undef ARM_PARAMS_FIELD_
 } arm_params;
 
-/* Table I defaults, in air, exact kinematics, continuous limit law. */
+/* The rows of the table in order: ARM_PARAM_<field> is the index of field. */
+enum {
+#define ARM_PARAMS_INDEX_(ctx, field, ...) ARM_PARAM_##field,
+    ARM_PARAMS_TABLE(ARM_PARAMS_INDEX_, ~)
+#undef ARM_PARAMS_INDEX_
+    ARM_PARAMS_NROWS
+};
+
+/* Name, offset, elements, type, bounds, unit, quantity and description of
+   each field of arm_params, in table order. */
+extern const prow arm_params_rows[ARM_PARAMS_NROWS];
+
+/*
+ * For bindings that mirror arm_params (a test compares the ctypes struct
+ * with it): the name and byte offset of row k, or NULL past the last row;
+ * *size is sizeof(arm_params).
+ */
+const char *arm_params_layout(int k, size_t *offset, size_t *size);
+
+/* The table's defaults: Table I, in air, exact kinematics, continuous limit law. */
 void arm_params_default(arm_params *p);
 
 /*
- * Checks every field. Returns the number of invalid fields (0: valid) and
- * writes into msg one "name = value: reason" line per invalid field
- * (truncated to msg_size; msg may be NULL).
+ * Checks every field: the table's ranges, then the checks between fields.
+ * Returns the number of problems (0: valid) and writes into msg one
+ * "name = value: reason" line per problem (truncated to msg_size; msg may be
+ * NULL).
  */
 int arm_params_validate(const arm_params *p, char *msg, size_t msg_size);
 
