@@ -46,47 +46,47 @@
   <DefaultExperiment startTime="0" stopTime="1" tolerance="1e-06" stepSize="0.001"/>
   <ModelVariables>
     <!-- 1 -->
-    <ScalarVariable name="tau_e[1]" valueReference="0" description="force of actuator 1 (pressure force)"
+    <ScalarVariable name="tau_e[1]" valueReference="0" description="force of each actuator (pressure force)"
       causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 2 -->
-    <ScalarVariable name="tau_e[2]" valueReference="1" description="force of actuator 2 (pressure force)"
+    <ScalarVariable name="tau_e[2]" valueReference="1" description="force of each actuator (pressure force)"
       causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 3 -->
-    <ScalarVariable name="tau_e[3]" valueReference="2" description="force of actuator 3 (pressure force)"
+    <ScalarVariable name="tau_e[3]" valueReference="2" description="force of each actuator (pressure force)"
       causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 4 -->
-    <ScalarVariable name="l[1]" valueReference="3" description="extension of actuator 1"
+    <ScalarVariable name="l[1]" valueReference="3" description="extension of each actuator"
       causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 5 -->
-    <ScalarVariable name="l[2]" valueReference="4" description="extension of actuator 2"
+    <ScalarVariable name="l[2]" valueReference="4" description="extension of each actuator"
       causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 6 -->
-    <ScalarVariable name="l[3]" valueReference="5" description="extension of actuator 3"
+    <ScalarVariable name="l[3]" valueReference="5" description="extension of each actuator"
       causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 7 -->
-    <ScalarVariable name="ldot[1]" valueReference="6" description="extension rate of actuator 1"
+    <ScalarVariable name="ldot[1]" valueReference="6" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 8 -->
-    <ScalarVariable name="ldot[2]" valueReference="7" description="extension rate of actuator 2"
+    <ScalarVariable name="ldot[2]" valueReference="7" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 9 -->
-    <ScalarVariable name="ldot[3]" valueReference="8" description="extension rate of actuator 3"
+    <ScalarVariable name="ldot[3]" valueReference="8" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
@@ -106,17 +106,17 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 13 -->
-    <ScalarVariable name="p_tip[1]" valueReference="12" description="tip position x (base frame)"
+    <ScalarVariable name="p_tip[1]" valueReference="12" description="tip position (base frame: x, y, z)"
       causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 14 -->
-    <ScalarVariable name="p_tip[2]" valueReference="13" description="tip position y (base frame)"
+    <ScalarVariable name="p_tip[2]" valueReference="13" description="tip position (base frame: x, y, z)"
       causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 15 -->
-    <ScalarVariable name="p_tip[3]" valueReference="14" description="tip position z (base frame)"
+    <ScalarVariable name="p_tip[3]" valueReference="14" description="tip position (base frame: x, y, z)"
       causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
@@ -166,17 +166,17 @@
       <Real unit="m" start="0.15"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="r" valueReference="24" description="actuator pitch radius"
+    <ScalarVariable name="r" valueReference="24" description="actuator pitch radius (and slice radius)"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.009"/>
     </ScalarVariable>
     <!-- 26 -->
-    <ScalarVariable name="l_min" valueReference="25" description="lower mechanical limit of l[i]"
+    <ScalarVariable name="l_min" valueReference="25" description="lower mechanical limit of each l[i]"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 27 -->
-    <ScalarVariable name="l_max" valueReference="26" description="upper mechanical limit of l[i]"
+    <ScalarVariable name="l_max" valueReference="26" description="upper mechanical limit of each l[i]"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.044"/>
     </ScalarVariable>
@@ -186,7 +186,7 @@
       <Real unit="kg" start="0.05"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="r_h" valueReference="28" description="actuator bore radius"
+    <ScalarVariable name="r_h" valueReference="28" description="actuator bore radius (water inside the actuators)"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.0025"/>
     </ScalarVariable>
@@ -206,7 +206,7 @@
       <Real unit="N.m/rad" start="0.1"/>
     </ScalarVariable>
     <!-- 33 -->
-    <ScalarVariable name="d" valueReference="32" description="joint-space damping"
+    <ScalarVariable name="d" valueReference="32" description="inherent joint-space damping"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="15"/>
     </ScalarVariable>
@@ -216,17 +216,17 @@
       <Real unit="kg/m3" start="1e+03"/>
     </ScalarVariable>
     <!-- 35 -->
-    <ScalarVariable name="g_vec[1]" valueReference="34" description="gravity x"
+    <ScalarVariable name="g_vec[1]" valueReference="34" description="gravity in the base frame (x, y, z)"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
     <!-- 36 -->
-    <ScalarVariable name="g_vec[2]" valueReference="35" description="gravity y"
+    <ScalarVariable name="g_vec[2]" valueReference="35" description="gravity in the base frame (x, y, z)"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
     <!-- 37 -->
-    <ScalarVariable name="g_vec[3]" valueReference="36" description="gravity z"
+    <ScalarVariable name="g_vec[3]" valueReference="36" description="gravity in the base frame (x, y, z)"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" start="-9.81"/>
     </ScalarVariable>
@@ -281,32 +281,32 @@
       <Integer start="12"/>
     </ScalarVariable>
     <!-- 48 -->
-    <ScalarVariable name="l_start[1]" valueReference="47" description="initial l[1]"
+    <ScalarVariable name="l_start[1]" valueReference="47" description="initial l"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 49 -->
-    <ScalarVariable name="l_start[2]" valueReference="48" description="initial l[2]"
+    <ScalarVariable name="l_start[2]" valueReference="48" description="initial l"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 50 -->
-    <ScalarVariable name="l_start[3]" valueReference="49" description="initial l[3]"
+    <ScalarVariable name="l_start[3]" valueReference="49" description="initial l"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 51 -->
-    <ScalarVariable name="ldot_start[1]" valueReference="50" description="initial ldot[1]"
+    <ScalarVariable name="ldot_start[1]" valueReference="50" description="initial ldot"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 52 -->
-    <ScalarVariable name="ldot_start[2]" valueReference="51" description="initial ldot[2]"
+    <ScalarVariable name="ldot_start[2]" valueReference="51" description="initial ldot"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 53 -->
-    <ScalarVariable name="ldot_start[3]" valueReference="52" description="initial ldot[3]"
+    <ScalarVariable name="ldot_start[3]" valueReference="52" description="initial ldot"
       causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>

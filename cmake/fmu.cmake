@@ -25,8 +25,16 @@
 # libasan).
 
 set(FMU_COMMON_DIR "${CMAKE_SOURCE_DIR}/fmu_src/common")
-set(FMU_COMMON_SOURCES "${FMU_COMMON_DIR}/fmu_common.c" "${FMU_COMMON_DIR}/fmu_common_fmi2.c")
-set(FMU_COMMON_HEADERS "${FMU_COMMON_DIR}/fmu_common.h")
+set(FMU_COMMON_SOURCES "${FMU_COMMON_DIR}/fmu_common.c" "${FMU_COMMON_DIR}/fmu_common_fmi2.c"
+    "${FMU_COMMON_DIR}/fmu_vars.c" "${FMU_COMMON_DIR}/fmu_state.c"
+    "${FMU_COMMON_DIR}/param_rows.c")
+set(FMU_COMMON_HEADERS "${FMU_COMMON_DIR}/fmu_common.h" "${FMU_COMMON_DIR}/fmu_vars.h"
+    "${FMU_COMMON_DIR}/fmu_state.h" "${FMU_COMMON_DIR}/param_rows.h")
+# Build-time writers of modelDescription.xml, documentation and Python mirrors
+# from the variable tables (not part of any FMU).
+set(FMU_WRITER_SOURCES "${FMU_COMMON_DIR}/md_writer.c" "${FMU_COMMON_DIR}/py_writer.c"
+    "${FMU_COMMON_DIR}/fmu_common.c" "${FMU_COMMON_DIR}/fmu_vars.c"
+    "${FMU_COMMON_DIR}/param_rows.c")
 set(FMU_WARNINGS -Wall -Wextra -Wpedantic -Werror)
 set(FMU_CMAKE_DIR "${CMAKE_CURRENT_LIST_DIR}")
 
@@ -89,6 +97,8 @@ function(add_fmu)
     endif()
   endforeach()
   list(REMOVE_DUPLICATES _tree_incs)
+  # a source both of an in-tree library and of the FMU (param_rows.c of the core) once
+  list(REMOVE_ITEM _tree_sources ${_all_sources})
   foreach(_d IN LISTS _tree_incs)
     file(GLOB _h "${_d}/*.h")
     list(APPEND _all_headers ${_h})

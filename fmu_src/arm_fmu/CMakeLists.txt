@@ -1,28 +1,39 @@
 # The ContinuumArm FMU: build/ContinuumArm.fmu (and build/asan/ContinuumArm.fmu).
-set(ARM_FMU_SOURCES vars.c integrator.c state.c fmi2_arm.c)
+set(ARM_FMU_SOURCES vars.c outputs.c integrator.c state.c fmi2_arm.c)
 set(ARM_FMU_HEADERS arm_fmu.h integrator.h variables.h)
 
-# modelDescription.xml and documentation/index.html from the variable table
-add_executable(gen_model_description gen_model_description.c ${ARM_FMU_SOURCES}
-               ${FMU_COMMON_SOURCES})
+# modelDescription.xml, documentation/index.html and the Python mirror of the
+# core's parameter table, from the tables (vars.c holds the rows)
+add_executable(gen_model_description gen_model_description.c vars.c ${FMU_WRITER_SOURCES})
 target_include_directories(gen_model_description PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                            ${FMU_COMMON_DIR} ${FMI_HEADERS_DIR})
 target_compile_options(gen_model_description PRIVATE ${FMU_WARNINGS})
-target_link_libraries(gen_model_description PRIVATE arm_core ${SUNDIALS_CVODE_LIBS} m)
+target_link_libraries(gen_model_description PRIVATE arm_core m)
 set_target_properties(gen_model_description PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 set(_gen "${CMAKE_BINARY_DIR}/generated/ContinuumArm")
 add_custom_command(
-  OUTPUT "${_gen}/modelDescription.xml" "${_gen}/index.html"
+  OUTPUT "${_gen}/modelDescription.xml" "${_gen}/index.html" "${_gen}/arm_params_table.py"
   COMMAND "${CMAKE_COMMAND}" -E make_directory "${_gen}"
   COMMAND gen_model_description xml "${_gen}/modelDescription.xml"
   COMMAND gen_model_description html "${CMAKE_CURRENT_SOURCE_DIR}/doc/index.html.in"
           "${_gen}/index.html"
+  COMMAND gen_model_description python "${_gen}/arm_params_table.py"
   DEPENDS gen_model_description "${CMAKE_CURRENT_SOURCE_DIR}/doc/index.html.in"
-  COMMENT "Generating ContinuumArm modelDescription.xml and index.html" VERBATIM)
-add_custom_target(ContinuumArm_generated DEPENDS "${_gen}/modelDescription.xml"
-                  "${_gen}/index.html")
+  COMMENT "Generating ContinuumArm modelDescription.xml, index.html, arm_params_table.py"
+  VERBATIM)
+add_custom_target(ContinuumArm_generated ALL DEPENDS "${_gen}/modelDescription.xml"
+                  "${_gen}/index.html" "${_gen}/arm_params_table.py")
+
+# cmake --build build/cmake --target update_generated: copies the generated
+# files that are committed over their copies in the source tree.
+add_custom_target(update_generated
+  COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/modelDescription.xml"
+          "${CMAKE_SOURCE_DIR}/modelDescription.xml"
+  COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/arm_params_table.py"
+          "${CMAKE_SOURCE_DIR}/contarm/model/arm_params_table.py"
+  DEPENDS ContinuumArm_generated VERBATIM)
 
 add_fmu(NAME ContinuumArm
         SOURCES ${ARM_FMU_SOURCES}

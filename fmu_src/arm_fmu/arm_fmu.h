@@ -1,8 +1,10 @@
 /*
  * arm_fmu.h -- the ContinuumArm FMU's instance and its internal functions.
  *
- *   variables.h   the variable table (one source of truth)
- *   vars.c        start values, parameters -> arm_params, outputs from the core
+ *   variables.h   the variable table (one source of truth, with the core's
+ *                 parameter table inside)
+ *   vars.c        rows, start values, parameters -> arm_params, own checks
+ *   outputs.c     outputs from the integrator state and the core
  *   integrator.c  CVODE BDF / Adams and RK4
  *   state.c       FMU states: get, set, serialise (versioned byte layout)
  *   fmi2_arm.c    the FMI 2.0 functions
@@ -12,6 +14,7 @@
 
 #include "arm.h"
 #include "fmu_common.h"
+#include "fmu_vars.h"
 #include "integrator.h"
 #include "variables.h"
 
@@ -35,7 +38,8 @@ enum { ARM_FMU_STALE_SHAPE = 1, ARM_FMU_STALE_ENERGY = 2 };
 /* Parameters from the variable values. */
 void arm_fmu_params(const arm_instance *inst, arm_params *p);
 
-/* Validates the solver parameters; returns the number of problems, writes
+/* Validates the FMU's own parameters (ARM_FMU_SETTINGS: start state and
+   solver) by their rows; returns the number of problems, writes
    "name = value: reason" lines into msg. */
 int arm_fmu_check_solver(const arm_instance *inst, char *msg, size_t size);
 

@@ -5,32 +5,14 @@
 #include <string.h>
 
 #include "arm_fmu.h"
+#include "fmu_state.h"
 
 enum { MSG_SIZE = 2048 };
-
-static const char *type_name(arm_fmu_type t) {
-    return t == ARM_FMU_R ? "Real" : t == ARM_FMU_I ? "Integer" : "Boolean";
-}
 
 static void integ_log(void *ctx, int level, const char *msg) {
     const arm_instance *inst = (const arm_instance *)ctx;
     if (level == 0) fmu_log(&inst->base, fmi2OK, FMU_LOG_EVENTS, "%s", msg);
     else fmu_log(&inst->base, fmi2Warning, FMU_LOG_SOLVER, "%s", msg);
-}
-
-/* Logs each "name = value: reason" line of msg. */
-static void log_lines(const arm_instance *inst, const char *fn, const char *msg) {
-    char line[512];
-    const char *p = msg;
-    while (*p != '\0') {
-        size_t n = strcspn(p, "\n");
-        size_t k = n < sizeof line - 1 ? n : sizeof line - 1;
-        memcpy(line, p, k);
-        line[k] = '\0';
-        if (k > 0) fmu_log_status(&inst->base, fmi2Error, fn, "invalid parameter: %s", line);
-        p += n;
-        if (*p == '\n') p++;
-    }
 }
 
 static void reset_values(arm_instance *inst) {
@@ -42,7 +24,6 @@ static void reset_values(arm_instance *inst) {
     inst->stop_time_defined = 0;
     inst->stop_time = 0.0;
     inst->base.time = 0.0;
-    inst->base.terminated = fmi2False;
 }
 
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
@@ -96,9 +77,9 @@ static fmi2Status check_params(arm_instance *inst, const char *fn) {
     int bad;
     arm_fmu_params(inst, &p);
     bad = arm_model_init(&inst->model, &p, msg, sizeof msg);
-    if (bad != 0) log_lines(inst, fn, msg);
+    if (bad != 0) fmu_log_lines(&inst->base, fn, "invalid parameter: ", msg);
     if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, msg);
+        fmu_log_lines(&inst->base, fn, "invalid parameter: ", msg);
         bad = 1;
     }
     return bad ? fmi2Error : fmi2OK;
@@ -107,8 +88,8 @@ static fmi2Status check_params(arm_instance *inst, const char *fn) {
 static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]) {
     int i;
     for (i = 0; i < ARM_NQ; i++) {
-        y[i] = inst->v[VR_L_START_1 + i];
-        y[ARM_NQ + i] = inst->v[VR_LDOT_START_1 + i];
+        y[i] = inst->v[VR_L_START + i];
+        y[ARM_NQ + i] = inst->v[VR_LDOT_START + i];
     }
 }
 
@@ -145,7 +126,7 @@ static fmi2Status create_integrator(arm_instance *inst, const char *fn, double t
     g->log = integ_log;
     g->log_ctx = inst;
     for (i = 0; i < ARM_NQ; i++) {
-        g->tau[i] = inst->v[VR_TAU_E_1 + i];
+        g->tau[i] = inst->v[VR_TAU_E + i];
         g->dtau[i] = 0.0;
     }
     g->t_tau = t0;
@@ -196,34 +177,16 @@ fmi2Status fmi2Reset(fmi2Component c) {
     FMU_END();
 }
 
-/* ---- getters and setters ---- */
+/* ---- getters and setters (rows of variables.h, through fmu_vars.c) ---- */
 
-static int is_output(arm_fmu_vr vr) { return arm_fmu_vars[vr].causality == ARM_FMU_OUT; }
-
-/* 0 if vr names a variable of the given type, else logs "unknown value reference", -1. */
-static int check_var(const arm_instance *inst, const char *fn, arm_fmu_type type,
-                     fmi2ValueReference vr) {
-    if (fmu_check_vr_range(&inst->base, fn, type_name(type), vr, 0, VR_COUNT) != 0) return -1;
-    if (arm_fmu_vars[vr].type != type) {
-        fmu_log_status(&inst->base, fmi2Error, fn,
-                       "unknown value reference %u of type %s (%s is %s)", (unsigned)vr,
-                       type_name(type), arm_fmu_vars[vr].name, type_name(arm_fmu_vars[vr].type));
-        return -1;
-    }
-    return 0;
-}
-
-static fmi2Status get_values(arm_instance *inst, const char *fn, arm_fmu_type type,
+static fmi2Status get_values(arm_instance *inst, const char *fn, fmu_type type,
                              const fmi2ValueReference vr[], size_t nvr, void *value) {
     size_t i;
-    int need_outputs = 0, groups = 0;
-    if (fmu_check_array_args(&inst->base, fn, vr, nvr, value) != 0) return fmi2Error;
-    for (i = 0; i < nvr; i++) {
-        if (check_var(inst, fn, type, vr[i]) != 0) return fmi2Error;
-        if (is_output((arm_fmu_vr)vr[i])) need_outputs = 1;
-        groups |= arm_fmu_outputs_needed((arm_fmu_vr)vr[i]);
-    }
-    if (need_outputs && inst->base.state == FMU_ST_INIT_MODE) {
+    int groups = 0;
+    if (fmu_vars_check(&inst->base, &arm_fmu_table, fn, type, vr, nvr, value) != 0)
+        return fmi2Error;
+    for (i = 0; i < nvr; i++) groups |= arm_fmu_outputs_needed((arm_fmu_vr)vr[i]);
+    if (inst->base.state == FMU_ST_INIT_MODE && fmu_vars_any_output(&arm_fmu_table, vr, nvr)) {
         fmi2Status st = init_mode_outputs(inst, fn);
         if (st != fmi2OK) return st;
     } else if ((groups & inst->stale) != 0 && arm_fmu_refresh_outputs(inst, groups) != 0) {
@@ -231,95 +194,54 @@ static fmi2Status get_values(arm_instance *inst, const char *fn, arm_fmu_type ty
                        inst->base.time);
         return fmi2Error;
     }
-    for (i = 0; i < nvr; i++) {
-        double x = inst->v[vr[i]];
-        switch (type) {
-        case ARM_FMU_R: ((fmi2Real *)value)[i] = x; break;
-        case ARM_FMU_I:
-            ((fmi2Integer *)value)[i] = x > 2147483647.0 ? 2147483647 : (fmi2Integer)x;
-            break;
-        case ARM_FMU_B: ((fmi2Boolean *)value)[i] = x != 0 ? fmi2True : fmi2False; break;
-        }
-    }
+    fmu_vars_copy_out(inst->v, type, vr, nvr, value);
     return fmi2OK;
 }
 
-static fmi2Status set_values(arm_instance *inst, const char *fn, arm_fmu_type type,
+static fmi2Status set_values(arm_instance *inst, const char *fn, fmu_type type,
                              const fmi2ValueReference vr[], size_t nvr, const void *value) {
-    size_t i;
-    if (fmu_check_array_args(&inst->base, fn, vr, nvr, value) != 0) return fmi2Error;
-    /* check everything first: a failed call changes nothing */
-    for (i = 0; i < nvr; i++) {
-        const arm_fmu_var_info *info;
-        if (check_var(inst, fn, type, vr[i]) != 0) return fmi2Error;
-        info = &arm_fmu_vars[vr[i]];
-        if (info->causality == ARM_FMU_OUT) {
-            fmu_log_status(&inst->base, fmi2Error, fn, "%s is an output: it cannot be set",
-                           info->name);
-            return fmi2Error;
-        }
-        if (info->causality == ARM_FMU_PAR && inst->base.state != FMU_ST_INSTANTIATED &&
-            inst->base.state != FMU_ST_INIT_MODE) {
-            fmu_log_status(&inst->base, fmi2Error, fn,
-                           "%s is a fixed parameter: set it before fmi2ExitInitializationMode",
-                           info->name);
-            return fmi2Error;
-        }
-        if (type == ARM_FMU_R && !isfinite(((const fmi2Real *)value)[i])) {
-            fmu_log_status(&inst->base, fmi2Error, fn, "%s = %g: not a finite number",
-                           info->name, ((const fmi2Real *)value)[i]);
-            return fmi2Error;
-        }
-    }
-    for (i = 0; i < nvr; i++) {
-        switch (type) {
-        case ARM_FMU_R: inst->v[vr[i]] = ((const fmi2Real *)value)[i]; break;
-        case ARM_FMU_I: inst->v[vr[i]] = (double)((const fmi2Integer *)value)[i]; break;
-        case ARM_FMU_B: inst->v[vr[i]] = ((const fmi2Boolean *)value)[i] ? 1.0 : 0.0; break;
-        }
-    }
-    return fmi2OK;
+    return fmu_vars_set(&inst->base, &arm_fmu_table, inst->v, fn, type, vr, nvr, value);
 }
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                        fmi2Real value[]) {
     FMU_BEGIN(c, "fmi2GetReal", FMU_MASK_GET);
-    FMU_CHECK(get_values((arm_instance *)c, FMU_FN, ARM_FMU_R, vr, nvr, value));
+    FMU_CHECK(get_values((arm_instance *)c, FMU_FN, FMU_REAL, vr, nvr, value));
     FMU_END();
 }
 
 fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           fmi2Integer value[]) {
     FMU_BEGIN(c, "fmi2GetInteger", FMU_MASK_GET);
-    FMU_CHECK(get_values((arm_instance *)c, FMU_FN, ARM_FMU_I, vr, nvr, value));
+    FMU_CHECK(get_values((arm_instance *)c, FMU_FN, FMU_INTEGER, vr, nvr, value));
     FMU_END();
 }
 
 fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           fmi2Boolean value[]) {
     FMU_BEGIN(c, "fmi2GetBoolean", FMU_MASK_GET);
-    FMU_CHECK(get_values((arm_instance *)c, FMU_FN, ARM_FMU_B, vr, nvr, value));
+    FMU_CHECK(get_values((arm_instance *)c, FMU_FN, FMU_BOOLEAN, vr, nvr, value));
     FMU_END();
 }
 
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                        const fmi2Real value[]) {
     FMU_BEGIN(c, "fmi2SetReal", FMU_MASK_SET);
-    FMU_CHECK(set_values((arm_instance *)c, FMU_FN, ARM_FMU_R, vr, nvr, value));
+    FMU_CHECK(set_values((arm_instance *)c, FMU_FN, FMU_REAL, vr, nvr, value));
     FMU_END();
 }
 
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           const fmi2Integer value[]) {
     FMU_BEGIN(c, "fmi2SetInteger", FMU_MASK_SET);
-    FMU_CHECK(set_values((arm_instance *)c, FMU_FN, ARM_FMU_I, vr, nvr, value));
+    FMU_CHECK(set_values((arm_instance *)c, FMU_FN, FMU_INTEGER, vr, nvr, value));
     FMU_END();
 }
 
 fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                           const fmi2Boolean value[]) {
     FMU_BEGIN(c, "fmi2SetBoolean", FMU_MASK_SET);
-    FMU_CHECK(set_values((arm_instance *)c, FMU_FN, ARM_FMU_B, vr, nvr, value));
+    FMU_CHECK(set_values((arm_instance *)c, FMU_FN, FMU_BOOLEAN, vr, nvr, value));
     FMU_END();
 }
 
@@ -334,16 +256,18 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     if (fmu_check_array_args(FMU_BASE, FMU_FN, vr, nvr, value) != 0) FMU_CHECK(fmi2Error);
     if (nvr > 0 && order == NULL) FMU_FAIL(fmi2Error, "NULL order");
     for (i = 0; i < nvr; i++) {
-        if (vr[i] > VR_TAU_E_3) /* VR_TAU_E_1 is 0 */
+        char name[64];
+        if (vr[i] - (fmi2ValueReference)VR_TAU_E >= (fmi2ValueReference)ARM_NQ)
             FMU_FAIL(fmi2Error, "value reference %u is not a Real input", (unsigned)vr[i]);
+        fmu_var_name(&arm_fmu_vars[ARM_FMU_ROW_TAU_E], (int)(vr[i] - VR_TAU_E), name,
+                     sizeof name);
         if (order[i] != 1)
             FMU_FAIL(fmi2Error, "order %d of %s: only order 1 is supported", (int)order[i],
-                     arm_fmu_vars[vr[i]].name);
+                     name);
         if (!isfinite(value[i]))
-            FMU_FAIL(fmi2Error, "der(%s) = %g: not a finite number", arm_fmu_vars[vr[i]].name,
-                     value[i]);
+            FMU_FAIL(fmi2Error, "der(%s) = %g: not a finite number", name, value[i]);
     }
-    for (i = 0; i < nvr; i++) inst->dtau[vr[i] - VR_TAU_E_1] = value[i];
+    for (i = 0; i < nvr; i++) inst->dtau[vr[i] - VR_TAU_E] = value[i];
     FMU_END();
 }
 
@@ -380,7 +304,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                  inst->stop_time);
     /* the input over this step: tau_e(t') = tau_e + der(tau_e) (t' - t) */
     for (i = 0; i < ARM_NQ; i++) {
-        const double tau = inst->v[VR_TAU_E_1 + i], dtau = inst->dtau[i];
+        const double tau = inst->v[VR_TAU_E + i], dtau = inst->dtau[i];
         if (tau != g->tau[i] || dtau != g->dtau[i] || (dtau != 0 && t != g->t_tau)) changed = 1;
         g->tau[i] = tau;
         g->dtau[i] = dtau;
@@ -404,35 +328,13 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
 
 /* ---- FMU states ---- */
 
-typedef struct {
-    size_t size;
-    unsigned char data[1]; /* size bytes: the serialised layout of state.c */
-} arm_snapshot;
-
-/* The snapshot to hold `size` bytes: `given` if it is not NULL (it must have
-   that size), else a new one. NULL (logged) on a wrong size or no memory. */
-static arm_snapshot *snapshot_slot(const arm_instance *inst, const char *fn,
-                                   fmi2FMUstate given, size_t size) {
-    arm_snapshot *s = (arm_snapshot *)given;
-    if (s != NULL && s->size != size) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "FMUstate of the wrong size");
-        return NULL;
-    }
-    if (s == NULL) {
-        s = (arm_snapshot *)fmu_alloc(&inst->base.cb, 1, sizeof(arm_snapshot) + size);
-        if (s == NULL) fmu_log_status(&inst->base, fmi2Error, fn, "out of memory");
-        else s->size = size;
-    }
-    return s;
-}
-
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     FMU_BEGIN(c, "fmi2GetFMUstate", FMU_MASK_GET_FMU_STATE);
     arm_instance *inst = (arm_instance *)c;
     const size_t size = arm_fmu_state_size();
-    arm_snapshot *s;
+    fmu_snapshot *s;
     if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
-    s = snapshot_slot(inst, FMU_FN, *FMUstate, size);
+    s = fmu_snapshot_slot(&inst->base, FMU_FN, *FMUstate, size);
     if (s == NULL) FMU_CHECK(fmi2Error);
     if (arm_fmu_state_write(inst, s->data, size) != 0) {
         if (*FMUstate == NULL) fmu_free(&inst->base.cb, s);
@@ -479,37 +381,9 @@ static fmi2Status restore(arm_instance *inst, const char *fn, const unsigned cha
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     FMU_BEGIN(c, "fmi2SetFMUstate", FMU_MASK_SET_FMU_STATE);
-    const arm_snapshot *s = (const arm_snapshot *)FMUstate;
+    const fmu_snapshot *s = (const fmu_snapshot *)FMUstate;
     if (s == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
     FMU_CHECK(restore((arm_instance *)c, FMU_FN, s->data, s->size));
-    FMU_END();
-}
-
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
-    FMU_BEGIN(c, "fmi2FreeFMUstate", FMU_MASK_SERIALIZE);
-    if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
-    fmu_free(&FMU_BASE->cb, *FMUstate);
-    *FMUstate = NULL;
-    FMU_END();
-}
-
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
-    FMU_BEGIN(c, "fmi2SerializedFMUstateSize", FMU_MASK_SERIALIZE);
-    const arm_snapshot *s = (const arm_snapshot *)FMUstate;
-    if (s == NULL || size == NULL) FMU_FAIL(fmi2Error, "NULL argument");
-    *size = s->size;
-    FMU_END();
-}
-
-fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
-                                 fmi2Byte serializedState[], size_t size) {
-    FMU_BEGIN(c, "fmi2SerializeFMUstate", FMU_MASK_SERIALIZE);
-    const arm_snapshot *s = (const arm_snapshot *)FMUstate;
-    if (s == NULL || serializedState == NULL) FMU_FAIL(fmi2Error, "NULL argument");
-    if (size != s->size)
-        FMU_FAIL(fmi2Error, "size = %lu: the serialised state has %lu bytes",
-                 (unsigned long)size, (unsigned long)s->size);
-    memcpy(serializedState, s->data, s->size);
     FMU_END();
 }
 
@@ -517,7 +391,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
                                    size_t size, fmi2FMUstate *FMUstate) {
     FMU_BEGIN(c, "fmi2DeSerializeFMUstate", FMU_MASK_SERIALIZE);
     arm_instance *inst = (arm_instance *)c;
-    arm_snapshot *s;
+    fmu_snapshot *s;
     char msg[MSG_SIZE];
     if (serializedState == NULL || FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL argument");
     if (size != arm_fmu_state_size())
@@ -525,7 +399,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
                  (unsigned long)size, (unsigned long)arm_fmu_state_size());
     if (arm_fmu_state_check((const unsigned char *)serializedState, size, msg, sizeof msg))
         FMU_FAIL(fmi2Error, "%s", msg);
-    s = snapshot_slot(inst, FMU_FN, *FMUstate, size);
+    s = fmu_snapshot_slot(&inst->base, FMU_FN, *FMUstate, size);
     if (s == NULL) FMU_CHECK(fmi2Error);
     memcpy(s->data, serializedState, size);
     *FMUstate = s;

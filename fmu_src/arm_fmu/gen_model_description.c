@@ -1,32 +1,24 @@
 /*
- * gen_model_description.c -- writes ContinuumArm's modelDescription.xml, and
- * the variable table of documentation/index.html, from variables.h.
+ * gen_model_description.c -- writes ContinuumArm's modelDescription.xml, the
+ * variable table of documentation/index.html (both through the shared
+ * writer fmu_src/common/md_writer.c, from variables.h) and the Python mirror
+ * of the core's parameter table (fmu_src/common/py_writer.c).
  *
  *   gen_model_description xml  OUT.xml
  *   gen_model_description html TEMPLATE.html OUT.html   (replaces the line
  *                                                        "<!-- VARIABLES -->")
+ *   gen_model_description python OUT.py
  *
- * A test compares the xml output with the canonical copy at the top of the
- * repository, so the table, the C code and the XML cannot drift apart.
+ * Tests compare the xml and python outputs with the committed copies
+ * (modelDescription.xml at the top, contarm/model/arm_params_table.py), so
+ * the tables, the C code, the XML and the Python side cannot drift apart.
  */
-#include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "arm_fmu.h"
-
-typedef struct {
-    const char *name;
-    int kg, m, s, rad;
-} unit_def;
-
-static const unit_def units[] = {
-    {"m", 0, 1, 0, 0},      {"m/s", 0, 1, -1, 0},    {"m/s2", 0, 1, -2, 0},
-    {"s", 0, 0, 1, 0},      {"rad", 0, 0, 0, 1},     {"kg", 1, 0, 0, 0},
-    {"kg/m3", 1, -3, 0, 0}, {"N", 1, 1, -2, 0},      {"N/m", 1, 0, -2, 0},
-    {"N.s/m", 1, 0, -1, 0}, {"N.m/rad", 1, 2, -2, -1}, {"J", 1, 2, -2, 0},
-};
+#include "md_writer.h"
+#include "py_writer.h"
 
 static const char *const category_descriptions[FMU_LOG_N] = {
     "initialisation, limit events located by rootfinding",
@@ -38,214 +30,67 @@ static const char *const category_descriptions[FMU_LOG_N] = {
     "solver messages of CVODE",
 };
 
-static void xml_escaped(FILE *f, const char *s) {
-    for (; *s; s++) {
-        switch (*s) {
-        case '&': fputs("&amp;", f); break;
-        case '<': fputs("&lt;", f); break;
-        case '>': fputs("&gt;", f); break;
-        case '"': fputs("&quot;", f); break;
-        default: fputc(*s, f);
-        }
-    }
+/* No output depends directly on an input (all are functions of the state);
+   at initialisation l and ldot are the start values, the statistics 0, and
+   shape and energies functions of (nearly) every parameter. */
+static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initial, char *buf,
+                        size_t size) {
+    if (!initial) return 1;
+    if (x->vr == VR_L) fmu_md_add_dep(md, buf, size, VR_L_START + (fmi2ValueReference)elem);
+    else if (x->vr == VR_LDOT)
+        fmu_md_add_dep(md, buf, size, VR_LDOT_START + (fmi2ValueReference)elem);
+    else if (fmu_var_type(x) != FMU_INTEGER) return 0;
+    return 1;
 }
 
-/* Shortest decimal that reads back as x. */
-static void real_str(double x, char *buf, size_t size) {
-    int prec;
-    for (prec = 1; prec <= 17; prec++) {
-        snprintf(buf, size, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x) return;
+static int write_python(const char *path) {
+    arm_params dp;
+    FILE *f;
+    const fmu_py_module m = {
+        "The arm's parameter rows and record fields, from the C core's table.",
+        "fmu_src/arm_fmu/gen_model_description.c",
+        "fmu_src/arm/arm_params_table.h",
+        "from .param_rows import ParamRow",
+        "ARM_PARAM_ROWS",
+        "ArmParamsFields",
+        "The fields of arm_params with the C defaults (Table I), in table order.",
+        arm_params_rows,
+        ARM_PARAMS_NROWS,
+        &dp,
+    };
+    arm_params_default(&dp);
+    f = fopen(path, "w");
+    if (f == NULL) {
+        perror(path);
+        return 1;
     }
-}
-
-static const char *caus_name(arm_fmu_causality c) {
-    return c == ARM_FMU_IN ? "input" : c == ARM_FMU_OUT ? "output" : "parameter";
-}
-static const char *var_name(arm_fmu_variability v) {
-    return v == ARM_FMU_CONT ? "continuous" : v == ARM_FMU_DISC ? "discrete" : "fixed";
-}
-static const char *type_tag(arm_fmu_type t) {
-    return t == ARM_FMU_R ? "Real" : t == ARM_FMU_I ? "Integer" : "Boolean";
-}
-
-static void start_str(int vr, double x, char *buf, size_t size) {
-    switch (arm_fmu_vars[vr].type) {
-    case ARM_FMU_R: real_str(x, buf, size); break;
-    case ARM_FMU_I: snprintf(buf, size, "%d", (int)x); break;
-    case ARM_FMU_B: snprintf(buf, size, "%s", x != 0 ? "true" : "false"); break;
-    }
-}
-
-static int unit_used(const char *name) {
-    int vr;
-    for (vr = 0; vr < VR_COUNT; vr++)
-        if (strcmp(arm_fmu_vars[vr].unit, name) == 0) return 1;
-    return 0;
-}
-
-static int check_units(void) {
-    int vr;
-    size_t k;
-    for (vr = 0; vr < VR_COUNT; vr++) {
-        int found = arm_fmu_vars[vr].unit[0] == '\0';
-        for (k = 0; k < sizeof units / sizeof units[0]; k++)
-            if (strcmp(units[k].name, arm_fmu_vars[vr].unit) == 0) found = 1;
-        if (!found) {
-            fprintf(stderr, "unit '%s' of %s is not defined\n", arm_fmu_vars[vr].unit,
-                    arm_fmu_vars[vr].name);
-            return -1;
-        }
-    }
-    return 0;
-}
-
-static void write_xml(FILE *f) {
-    double v[VR_COUNT];
-    char buf[64];
-    size_t k;
-    int vr;
-    arm_fmu_start_values(v);
-    fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", f);
-    fputs("<!-- Generated by fmu_src/arm_fmu/gen_model_description.c from variables.h. -->\n", f);
-    fprintf(f,
-            "<fmiModelDescription\n"
-            "  fmiVersion=\"2.0\"\n"
-            "  modelName=\"%s\"\n"
-            "  guid=\"%s\"\n"
-            "  description=\"Variable-length continuum arm section (Godage et al., ROBIO 2011, "
-            "made exact in MODEL.md): actuator forces in, shape out; CVODE inside\"\n"
-            "  generationTool=\"contarm gen_model_description\"\n"
-            "  variableNamingConvention=\"structured\"\n"
-            "  numberOfEventIndicators=\"0\">\n",
-            ARM_FMU_MODEL_NAME, ARM_FMU_GUID);
-    fprintf(f,
-            "  <CoSimulation\n"
-            "    modelIdentifier=\"%s\"\n"
-            "    needsExecutionTool=\"false\"\n"
-            "    canHandleVariableCommunicationStepSize=\"true\"\n"
-            "    canInterpolateInputs=\"true\"\n"
-            "    maxOutputDerivativeOrder=\"0\"\n"
-            "    canRunAsynchronuously=\"false\"\n"
-            "    canBeInstantiatedOnlyOncePerProcess=\"false\"\n"
-            "    canNotUseMemoryManagementFunctions=\"false\"\n"
-            "    canGetAndSetFMUstate=\"true\"\n"
-            "    canSerializeFMUstate=\"true\"\n"
-            "    providesDirectionalDerivative=\"false\"/>\n",
-            ARM_FMU_MODEL_NAME);
-    fputs("  <UnitDefinitions>\n", f);
-    for (k = 0; k < sizeof units / sizeof units[0]; k++) {
-        if (!unit_used(units[k].name)) continue;
-        fprintf(f, "    <Unit name=\"%s\"><BaseUnit", units[k].name);
-        if (units[k].kg) fprintf(f, " kg=\"%d\"", units[k].kg);
-        if (units[k].m) fprintf(f, " m=\"%d\"", units[k].m);
-        if (units[k].s) fprintf(f, " s=\"%d\"", units[k].s);
-        if (units[k].rad) fprintf(f, " rad=\"%d\"", units[k].rad);
-        fputs("/></Unit>\n", f);
-    }
-    fputs("  </UnitDefinitions>\n", f);
-    fputs("  <LogCategories>\n", f);
-    for (k = 0; k < FMU_LOG_N; k++)
-        fprintf(f, "    <Category name=\"%s\" description=\"%s\"/>\n",
-                fmu_log_category_name((fmu_log_category)k), category_descriptions[k]);
-    fputs("  </LogCategories>\n", f);
-    fputs("  <DefaultExperiment startTime=\"0\" stopTime=\"1\" tolerance=\"1e-06\" "
-          "stepSize=\"0.001\"/>\n", f);
-    fputs("  <ModelVariables>\n", f);
-    for (vr = 0; vr < VR_COUNT; vr++) {
-        const arm_fmu_var_info *x = &arm_fmu_vars[vr];
-        fprintf(f, "    <!-- %d -->\n", vr + 1);
-        fprintf(f, "    <ScalarVariable name=\"%s\" valueReference=\"%d\" description=\"",
-                x->name, vr);
-        xml_escaped(f, x->description);
-        fprintf(f, "\"\n      causality=\"%s\" variability=\"%s\"", caus_name(x->causality),
-                var_name(x->variability));
-        if (x->initial == ARM_FMU_EXACT) fputs(" initial=\"exact\"", f);
-        if (x->initial == ARM_FMU_CALC) fputs(" initial=\"calculated\"", f);
-        fputs(">\n", f);
-        fprintf(f, "      <%s", type_tag(x->type));
-        if (x->unit[0] != '\0') fprintf(f, " unit=\"%s\"", x->unit);
-        if (x->initial != ARM_FMU_CALC) {
-            start_str(vr, v[vr], buf, sizeof buf);
-            fprintf(f, " start=\"%s\"", buf);
-        }
-        fputs("/>\n    </ScalarVariable>\n", f);
-    }
-    fputs("  </ModelVariables>\n", f);
-    fputs("  <ModelStructure>\n    <Outputs>\n", f);
-    for (vr = 0; vr < VR_COUNT; vr++)
-        if (arm_fmu_vars[vr].causality == ARM_FMU_OUT)
-            /* no direct feedthrough: every output is a function of the state */
-            fprintf(f, "      <Unknown index=\"%d\" dependencies=\"\"/>\n", vr + 1);
-    fputs("    </Outputs>\n    <InitialUnknowns>\n", f);
-    for (vr = 0; vr < VR_COUNT; vr++) {
-        const arm_fmu_var_info *x = &arm_fmu_vars[vr];
-        if (x->causality != ARM_FMU_OUT) continue;
-        if (vr >= VR_L_1 && vr <= VR_L_3)
-            fprintf(f, "      <Unknown index=\"%d\" dependencies=\"%d\"/>\n", vr + 1,
-                    VR_L_START_1 + (vr - VR_L_1) + 1);
-        else if (vr >= VR_LDOT_1 && vr <= VR_LDOT_3)
-            fprintf(f, "      <Unknown index=\"%d\" dependencies=\"%d\"/>\n", vr + 1,
-                    VR_LDOT_START_1 + (vr - VR_LDOT_1) + 1);
-        else if (x->type == ARM_FMU_I) /* statistics: 0 at initialisation */
-            fprintf(f, "      <Unknown index=\"%d\" dependencies=\"\"/>\n", vr + 1);
-        else /* shape and energies: functions of (nearly) every parameter */
-            fprintf(f, "      <Unknown index=\"%d\"/>\n", vr + 1);
-    }
-    fputs("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n", f);
-}
-
-static void write_html_table(FILE *f) {
-    double v[VR_COUNT];
-    char buf[64];
-    int vr;
-    arm_fmu_start_values(v);
-    fputs("<table>\n<tr><th>name</th><th>causality</th><th>type</th><th>unit</th>"
-          "<th>start</th><th>meaning</th></tr>\n", f);
-    for (vr = 0; vr < VR_COUNT; vr++) {
-        const arm_fmu_var_info *x = &arm_fmu_vars[vr];
-        if (x->initial == ARM_FMU_CALC) snprintf(buf, sizeof buf, "-");
-        else start_str(vr, v[vr], buf, sizeof buf);
-        fprintf(f, "<tr><td><code>%s</code></td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>",
-                x->name, caus_name(x->causality), type_tag(x->type),
-                x->unit[0] ? x->unit : "1", buf);
-        xml_escaped(f, x->description);
-        fputs("</td></tr>\n", f);
-    }
-    fputs("</table>\n", f);
-}
-
-static int write_html(const char *template_path, FILE *out) {
-    char line[4096];
-    FILE *in = fopen(template_path, "r");
-    if (in == NULL) {
-        perror(template_path);
-        return -1;
-    }
-    while (fgets(line, sizeof line, in) != NULL) {
-        if (strstr(line, "<!-- VARIABLES -->") != NULL) write_html_table(out);
-        else fputs(line, out);
-    }
-    fclose(in);
-    return 0;
+    fmu_py_write(f, &m);
+    return fclose(f) == 0 ? 0 : 1;
 }
 
 int main(int argc, char **argv) {
-    FILE *out;
-    int rc = 0;
-    if (check_units() != 0) return 1;
-    if (argc == 3 && strcmp(argv[1], "xml") == 0) {
-        out = fopen(argv[2], "w");
-        if (out == NULL) { perror(argv[2]); return 1; }
-        write_xml(out);
-    } else if (argc == 4 && strcmp(argv[1], "html") == 0) {
-        out = fopen(argv[3], "w");
-        if (out == NULL) { perror(argv[3]); return 1; }
-        rc = write_html(argv[2], out);
-    } else {
-        fprintf(stderr, "usage: %s xml OUT | html TEMPLATE OUT\n", argv[0]);
-        return 2;
-    }
-    if (fclose(out) != 0) rc = -1;
-    return rc == 0 ? 0 : 1;
+    double start[VR_COUNT];
+    fmu_md md;
+    int rc;
+    arm_fmu_start_values(start);
+    memset(&md, 0, sizeof md);
+    md.model_name = ARM_FMU_MODEL_NAME;
+    md.guid = ARM_FMU_GUID;
+    md.description = "Variable-length continuum arm section (Godage et al., ROBIO 2011, made "
+                     "exact in MODEL.md): actuator forces in, shape out; CVODE inside";
+    md.generated_by = "fmu_src/arm_fmu/gen_model_description.c from variables.h";
+    md.generation_tool = "contarm gen_model_description";
+    md.can_interpolate_inputs = 1;
+    md.stop_time = 1.0;
+    md.tolerance = 1e-6;
+    md.step_size = 1e-3;
+    md.category_descriptions = category_descriptions;
+    md.vars = &arm_fmu_table;
+    md.start = start;
+    md.deps = dependencies;
+    if (argc == 3 && strcmp(argv[1], "python") == 0) return write_python(argv[2]);
+    rc = fmu_md_main(&md, argc, argv);
+    if (rc == 2)
+        fprintf(stderr, "usage: %s xml OUT | html TEMPLATE OUT | python OUT\n", argv[0]);
+    return rc;
 }

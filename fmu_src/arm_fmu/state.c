@@ -2,8 +2,8 @@
  * state.c -- the serialised FMU state of ContinuumArm.
  *
  * Byte layout (native byte order, checked by a marker; no pointers):
- *   header   char magic[4] "CARM", uint32 version, uint32 byte-order marker
- *            0x01020304, uint32 total size, uint32 VR_COUNT
+ *   header   fmu_state.h's: magic "CARM", version, byte-order marker, total
+ *            size, VR_COUNT
  *   payload  uint32 FMI state bit, double time,
  *            double v[VR_COUNT] (every variable), double der(tau_e)[3],
  *            int32 tolerance_defined, double tolerance, double start_time,
@@ -20,10 +20,10 @@
 #include <string.h>
 
 #include "arm_fmu.h"
+#include "fmu_state.h"
 
 #define STATE_MAGIC "CARM"
 enum { STATE_VERSION = 1 };
-static const uint32_t BYTE_ORDER_MARK = 0x01020304u;
 
 typedef struct {
     uint32_t fmu_state;
@@ -40,12 +40,7 @@ typedef struct {
 
 /* Every field through one function, so that writing, reading and counting
    agree by construction. */
-static void io_field(fmu_buf *b, void *x, size_t n, int reading) {
-    if (reading) fmu_buf_get(b, x, n);
-    else fmu_buf_put(b, x, n);
-}
-
-#define io(b, x, n) io_field(b, x, n, reading)
+#define io(b, x, n) fmu_state_io(b, x, n, reading)
 
 static void transfer(fmu_buf *b, payload *p, int reading) {
     io(b, &p->fmu_state, sizeof p->fmu_state);
@@ -65,24 +60,14 @@ static void transfer(fmu_buf *b, payload *p, int reading) {
     io(b, p->stats, sizeof p->stats);
 }
 
-static void header(fmu_buf *b, uint32_t *version, uint32_t *bom, uint32_t *size,
-                   uint32_t *count, char magic[4], int reading) {
-    io(b, magic, 4);
-    io(b, version, sizeof *version);
-    io(b, bom, sizeof *bom);
-    io(b, size, sizeof *size);
-    io(b, count, sizeof *count);
-}
-
 #undef io
 
 size_t arm_fmu_state_size(void) {
     fmu_buf b = {NULL, 0, 0, 1};
     payload p;
-    uint32_t version = 0, bom = 0, size = 0, count = 0;
-    char magic[4] = {0, 0, 0, 0};
+    fmu_state_header h = fmu_state_header_make(STATE_MAGIC, STATE_VERSION, 0, VR_COUNT);
     memset(&p, 0, sizeof p);
-    header(&b, &version, &bom, &size, &count, magic, 0);
+    fmu_state_header_io(&b, &h, 0);
     transfer(&b, &p, 0);
     return b.pos;
 }
@@ -90,11 +75,8 @@ size_t arm_fmu_state_size(void) {
 int arm_fmu_state_write(const arm_instance *inst, unsigned char *buf, size_t size) {
     fmu_buf b;
     payload p;
-    uint32_t version = STATE_VERSION, bom = BYTE_ORDER_MARK, total = (uint32_t)size,
-             count = VR_COUNT;
-    char magic[4];
+    fmu_state_header h = fmu_state_header_make(STATE_MAGIC, STATE_VERSION, size, VR_COUNT);
     arm_integ_stats st = arm_integ_get_stats(&inst->integ);
-    memcpy(magic, STATE_MAGIC, 4);
     memset(&p, 0, sizeof p);
     p.fmu_state = inst->base.state;
     p.time = inst->base.time;
@@ -121,7 +103,7 @@ int arm_fmu_state_write(const arm_instance *inst, unsigned char *buf, size_t siz
     b.size = size;
     b.pos = 0;
     b.ok = 1;
-    header(&b, &version, &bom, &total, &count, magic, 0);
+    fmu_state_header_io(&b, &h, 0);
     transfer(&b, &p, 0);
     return b.ok && b.pos == size ? 0 : -1;
 }
@@ -129,8 +111,9 @@ int arm_fmu_state_write(const arm_instance *inst, unsigned char *buf, size_t siz
 static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg,
                     size_t msg_size) {
     fmu_buf b;
-    uint32_t version = 0, bom = 0, total = 0, count = 0;
-    char magic[4];
+    fmu_state_header h;
+    const fmu_state_header expected =
+        fmu_state_header_make(STATE_MAGIC, STATE_VERSION, size, VR_COUNT);
     const uint32_t valid_states = FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE |
                                   FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | FMU_ST_ERROR;
     int i;
@@ -143,22 +126,9 @@ static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg
     b.size = size;
     b.pos = 0;
     b.ok = 1;
-    header(&b, &version, &bom, &total, &count, magic, 1);
-    if (memcmp(magic, STATE_MAGIC, 4) != 0) {
-        snprintf(msg, msg_size, "not a ContinuumArm state (bad magic)");
+    fmu_state_header_io(&b, &h, 1);
+    if (fmu_state_header_check(&h, &expected, ARM_FMU_MODEL_NAME, msg, msg_size) != 0)
         return -1;
-    }
-    if (bom != BYTE_ORDER_MARK) {
-        snprintf(msg, msg_size, "state written with another byte order");
-        return -1;
-    }
-    if (version != STATE_VERSION || total != size || count != VR_COUNT) {
-        snprintf(msg, msg_size,
-                 "state layout version %u (size %u, %u variables) does not match version %d "
-                 "(size %lu, %d variables)", (unsigned)version, (unsigned)total,
-                 (unsigned)count, STATE_VERSION, (unsigned long)size, (int)VR_COUNT);
-        return -1;
-    }
     transfer(&b, p, 1);
     if (!b.ok || b.pos != size) {
         snprintf(msg, msg_size, "truncated state");

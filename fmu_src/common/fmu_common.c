@@ -101,7 +101,6 @@ static int base_init(fmu_base *b, fmi2String instance_name,
     b->state = FMU_ST_INSTANTIATED;
     b->log_mask = logging_on ? (1u << FMU_LOG_N) - 1u : 0u;
     b->time = 0.0;
-    b->terminated = fmi2False;
     return 0;
 }
 
@@ -148,6 +147,20 @@ void fmu_log_status(const fmu_base *b, fmi2Status status, const char *fn, const 
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
     fmu_log(b, status, cat, "%s: %s", fn, msg);
+}
+
+void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const char *msg) {
+    char line[512];
+    const char *p = msg;
+    while (*p != '\0') {
+        size_t n = strcspn(p, "\n");
+        size_t k = n < sizeof line - 1 ? n : sizeof line - 1;
+        memcpy(line, p, k);
+        line[k] = '\0';
+        if (k > 0) fmu_log_status(b, fmi2Error, fn, "%s%s", prefix, line);
+        p += n;
+        if (*p == '\n') p++;
+    }
 }
 
 int fmu_check_state(fmu_base *b, const char *fn, unsigned allowed) {

@@ -104,7 +104,6 @@ typedef struct {
     unsigned state;             /* one FMU_ST_* bit */
     unsigned log_mask;          /* bit k: category k enabled */
     fmi2Real time;              /* current (last successful) time */
-    fmi2Boolean terminated;     /* the model asked to stop */
 } fmu_base;
 
 /* Zeroed memory from the host's allocator (calloc semantics); NULL on failure. */
@@ -143,6 +142,10 @@ void fmu_log_status(const fmu_base *b, fmi2Status status, const char *fn,
                     const char *fmt, ...) FMU_PRINTF(4, 5);
 
 int fmu_log_enabled(const fmu_base *b, fmu_log_category cat);
+
+/* Logs each line of msg as "<fn>: <prefix><line>" with status fmi2Error
+   (for the "name = value: reason" lines of a parameter check). */
+void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const char *msg);
 
 /* ---- call checks ---- */
 
@@ -222,8 +225,11 @@ void fmu_buf_get(fmu_buf *buf, void *dst, size_t n);
  *   fmi2GetString, fmi2SetString (no String variables: any vr is unknown),
  *   fmi2GetDirectionalDerivative (not provided: fmi2Error),
  *   fmi2CancelStep, fmi2GetStatus, fmi2GetRealStatus (fmi2LastSuccessfulTime),
- *   fmi2GetIntegerStatus, fmi2GetBooleanStatus (fmi2Terminated),
- *   fmi2GetStringStatus.
+ *   fmi2GetIntegerStatus, fmi2GetBooleanStatus (fmi2Terminated: never, neither
+ *   model asks to stop),
+ *   fmi2GetStringStatus,
+ *   fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate (for
+ *   the snapshots of fmu_state.h).
  */
 
 #ifdef __cplusplus

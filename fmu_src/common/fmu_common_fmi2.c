@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "fmu_common.h"
+#include "fmu_state.h"
 
 const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
 
@@ -101,7 +102,10 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
     FMU_BEGIN(c, "fmi2GetBooleanStatus", FMU_MASK_GET_STATUS);
     if (value == NULL) FMU_FAIL(fmi2Error, "NULL value");
     if (s != fmi2Terminated) FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);
-    *value = FMU_BASE->terminated;
+    /* fmi2True would mean that the model wants the simulation to end; neither
+       FMU ever does (a discarded step is a solver failure, from which the
+       master may go on from a restored state with a smaller step). */
+    *value = fmi2False;
     FMU_END();
 }
 
@@ -109,5 +113,35 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
     FMU_BEGIN(c, "fmi2GetStringStatus", FMU_MASK_GET_STATUS);
     (void)value;
     FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);
+    FMU_END();
+}
+
+/* ---- FMU states: the snapshot container of fmu_state.h ---- */
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
+    FMU_BEGIN(c, "fmi2FreeFMUstate", FMU_MASK_SERIALIZE);
+    if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
+    fmu_free(&FMU_BASE->cb, *FMUstate);
+    *FMUstate = NULL;
+    FMU_END();
+}
+
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
+    FMU_BEGIN(c, "fmi2SerializedFMUstateSize", FMU_MASK_SERIALIZE);
+    const fmu_snapshot *s = (const fmu_snapshot *)FMUstate;
+    if (s == NULL || size == NULL) FMU_FAIL(fmi2Error, "NULL argument");
+    *size = s->size;
+    FMU_END();
+}
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
+                                 fmi2Byte serializedState[], size_t size) {
+    FMU_BEGIN(c, "fmi2SerializeFMUstate", FMU_MASK_SERIALIZE);
+    const fmu_snapshot *s = (const fmu_snapshot *)FMUstate;
+    if (s == NULL || serializedState == NULL) FMU_FAIL(fmi2Error, "NULL argument");
+    if (size != s->size)
+        FMU_FAIL(fmi2Error, "size = %lu: the serialised state has %lu bytes",
+                 (unsigned long)size, (unsigned long)s->size);
+    memcpy(serializedState, s->data, s->size);
     FMU_END();
 }

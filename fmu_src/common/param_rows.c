@@ -43,16 +43,16 @@ void prow_format_real(double x, char *buf, size_t size) {
 }
 
 /* "0 (exact), 1 (msf) or 2 (x)" from the labels of an enumeration row. */
-static void enum_reason(const prow *row, char *reason, size_t size) {
+static void enum_text(const prow *row, char *buf, size_t size) {
     const int n = prow_enum_count(row);
     const char *s = row->items;
-    size_t used;
+    size_t used = 0;
     int k;
-    used = (size_t)snprintf(reason, size, "must be");
+    if (size > 0) buf[0] = '\0';
     for (k = 0; k < n && used < size; k++) {
         const size_t len = strcspn(s, "|");
-        const char *sep = k == 0 ? " " : k == n - 1 ? " or " : ", ";
-        int w = snprintf(reason + used, size - used, "%s%.17g (%.*s)", sep, row->lo.value + k,
+        const char *sep = k == 0 ? "" : k == n - 1 ? " or " : ", ";
+        int w = snprintf(buf + used, size - used, "%s%.17g (%.*s)", sep, row->lo.value + k,
                          (int)len, s);
         if (w < 0) return;
         used += (size_t)w;
@@ -70,48 +70,56 @@ static int above(const prow_bound *hi, double v) {
            (hi->kind == PROW_EXCLUSIVE && !(v < hi->value));
 }
 
-static void bounds_reason(const prow *row, char *reason, size_t size) {
+/* "> 0", "in 1..16", "in (0, 1)"; "" if unbounded. */
+static void bounds_text(const prow *row, char *buf, size_t size) {
     char lo[32], hi[32];
     const prow_bound_kind lk = row->lo.kind, hk = row->hi.kind;
     prow_format_real(row->lo.value, lo, sizeof lo);
     prow_format_real(row->hi.value, hi, sizeof hi);
     if (lk != PROW_UNBOUNDED && hk != PROW_UNBOUNDED) {
         if (row->type != PROW_REAL && lk == PROW_INCLUSIVE && hk == PROW_INCLUSIVE)
-            snprintf(reason, size, "must be in %s..%s", lo, hi);
+            snprintf(buf, size, "in %s..%s", lo, hi);
         else
-            snprintf(reason, size, "must be in %c%s, %s%c", lk == PROW_INCLUSIVE ? '[' : '(', lo,
-                     hi, hk == PROW_INCLUSIVE ? ']' : ')');
+            snprintf(buf, size, "in %c%s, %s%c", lk == PROW_INCLUSIVE ? '[' : '(', lo, hi,
+                     hk == PROW_INCLUSIVE ? ']' : ')');
     } else if (lk != PROW_UNBOUNDED) {
-        snprintf(reason, size, "must be %s %s", lk == PROW_INCLUSIVE ? ">=" : ">", lo);
-    } else {
-        snprintf(reason, size, "must be %s %s", hk == PROW_INCLUSIVE ? "<=" : "<", hi);
+        snprintf(buf, size, "%s %s", lk == PROW_INCLUSIVE ? ">=" : ">", lo);
+    } else if (hk != PROW_UNBOUNDED) {
+        snprintf(buf, size, "%s %s", hk == PROW_INCLUSIVE ? "<=" : "<", hi);
+    } else if (size > 0) {
+        buf[0] = '\0';
     }
 }
 
+void prow_range_text(const prow *row, char *buf, size_t size) {
+    if (row->type == PROW_BOOL) snprintf(buf, size, "0 or 1");
+    else if (row->type == PROW_ENUM) enum_text(row, buf, size);
+    else bounds_text(row, buf, size);
+}
+
 int prow_check(const prow *row, double value, char *reason, size_t size) {
+    char range[192];
     if (row->type == PROW_REAL) {
         if (!isfinite(value)) {
             snprintf(reason, size, "must be a finite number");
             return -1;
         }
-    } else if (row->type == PROW_BOOL) {
-        if (value != 0 && value != 1) {
-            snprintf(reason, size, "must be 0 or 1");
-            return -1;
-        }
-        return 0;
-    } else if (row->type == PROW_ENUM) {
-        if (value != floor(value) || below(&row->lo, value) || above(&row->hi, value)) {
-            enum_reason(row, reason, size);
-            return -1;
-        }
-        return 0;
+    } else if (row->type == PROW_BOOL || row->type == PROW_ENUM) {
+        const int bad = row->type == PROW_BOOL
+                            ? value != 0 && value != 1
+                            : value != floor(value) || below(&row->lo, value) ||
+                                  above(&row->hi, value);
+        if (!bad) return 0;
+        prow_range_text(row, range, sizeof range);
+        snprintf(reason, size, "must be %s", range);
+        return -1;
     } else if (!isfinite(value) || value != floor(value)) {
         snprintf(reason, size, "must be an integer");
         return -1;
     }
     if (below(&row->lo, value) || above(&row->hi, value)) {
-        bounds_reason(row, reason, size);
+        bounds_text(row, range, sizeof range);
+        snprintf(reason, size, "must be %s", range);
         return -1;
     }
     return 0;

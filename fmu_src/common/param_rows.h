@@ -99,6 +99,10 @@ int prow_enum_count(const prow *row);
 /* Shortest decimal that reads back as x ("%.*g"). */
 void prow_format_real(double x, char *buf, size_t size);
 
+/* What the row allows, for documentation: "> 0", "in 1..16", "in (0, 1)",
+   "0 or 1", "0 (exact) or 1 (msf)"; "" if any (finite) value. */
+void prow_range_text(const prow *row, char *buf, size_t size);
+
 /* ---- checks ---- */
 
 /* 0 if value is allowed by the row's type and bounds; else -1 and the reason

@@ -1,0 +1,58 @@
+/* outputs.c -- the FMU's outputs from the integrator state and the core:
+   l and ldot after every step, the others on demand. */
+#include <math.h>
+
+#include "arm_fmu.h"
+
+void arm_fmu_update_state_outputs(arm_instance *inst) {
+    int i;
+    for (i = 0; i < ARM_NQ; i++) {
+        inst->v[VR_L + i] = inst->integ.y[i];
+        inst->v[VR_LDOT + i] = inst->integ.y[ARM_NQ + i];
+    }
+    inst->stale = ARM_FMU_STALE_SHAPE | ARM_FMU_STALE_ENERGY;
+}
+
+int arm_fmu_outputs_needed(arm_fmu_vr vr) {
+    if (vr >= VR_PHI && vr <= VR_P_TIP_LAST_) return ARM_FMU_STALE_SHAPE;
+    if (vr >= VR_N_STEPS && vr <= VR_N_ROOTS) return ARM_FMU_STALE_SHAPE;
+    if (vr == VR_E_KIN || vr == VR_E_POT) return ARM_FMU_STALE_ENERGY;
+    return 0;
+}
+
+int arm_fmu_refresh_outputs(arm_instance *inst, int groups) {
+    double *v = inst->v;
+    const double *q = inst->integ.y, *qdot = inst->integ.y + ARM_NQ;
+    int i;
+    groups &= inst->stale;
+    if (groups & ARM_FMU_STALE_SHAPE) {
+        double R[9], p[3];
+        arm_shape shape = arm_shape_of(&inst->model, q);
+        arm_integ_stats st = arm_integ_get_stats(&inst->integ);
+        arm_pose(&inst->model, q, 1.0, R, p);
+        for (i = 0; i < ARM_NQ; i++) v[VR_P_TIP + i] = p[i];
+        v[VR_PHI] = shape.phi;
+        v[VR_THETA] = shape.theta;
+        v[VR_S] = shape.s;
+        v[VR_N_STEPS] = (double)st.steps;
+        v[VR_N_RHS] = (double)st.rhs_evals;
+        v[VR_N_JAC] = (double)st.jac_evals;
+        v[VR_N_ERR_FAILS] = (double)st.err_test_fails;
+        v[VR_N_RESTARTS] = (double)st.restarts;
+        v[VR_N_ROOTS] = (double)st.roots;
+    }
+    if (groups & ARM_FMU_STALE_ENERGY) {
+        arm_energy e = arm_energy_of(&inst->model, q, qdot);
+        v[VR_E_KIN] = e.E_kin;
+        v[VR_E_POT] = e.E_pot;
+    }
+    inst->stale &= ~groups;
+    for (i = VR_L; i <= VR_E_POT; i++)
+        if (!isfinite(v[i])) return -1;
+    return 0;
+}
+
+int arm_fmu_update_outputs(arm_instance *inst) {
+    arm_fmu_update_state_outputs(inst);
+    return arm_fmu_refresh_outputs(inst, ARM_FMU_STALE_SHAPE | ARM_FMU_STALE_ENERGY);
+}

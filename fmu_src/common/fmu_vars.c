@@ -1,0 +1,122 @@
+/* fmu_vars.c -- lookups, getters and setters over an FMU's variable table
+   (fmu_vars.h). */
+#include "fmu_vars.h"
+
+#include <math.h>
+#include <stdio.h>
+
+fmu_type fmu_var_type(const fmu_var *x) {
+    switch (x->p.type) {
+    case PROW_REAL: return FMU_REAL;
+    case PROW_BOOL: return FMU_BOOLEAN;
+    default: return FMU_INTEGER;
+    }
+}
+
+const char *fmu_type_name(fmu_type type) {
+    return type == FMU_REAL ? "Real" : type == FMU_INTEGER ? "Integer" : "Boolean";
+}
+
+const fmu_var *fmu_var_find(const fmu_var_table *t, fmi2ValueReference vr, int *elem) {
+    int lo = 0, hi = t->n_vars - 1;
+    while (lo <= hi) { /* rows are in value-reference order */
+        const int mid = lo + (hi - lo) / 2;
+        const fmu_var *x = &t->vars[mid];
+        if (vr < x->vr) hi = mid - 1;
+        else if (vr >= x->vr + (fmi2ValueReference)x->p.count) lo = mid + 1;
+        else {
+            if (elem != NULL) *elem = (int)(vr - x->vr);
+            return x;
+        }
+    }
+    return NULL;
+}
+
+void fmu_var_name(const fmu_var *x, int elem, char *buf, size_t size) {
+    prow_elem_name(&x->p, elem, buf, size);
+}
+
+int fmu_vars_check(const fmu_base *b, const fmu_var_table *t, const char *fn, fmu_type type,
+                   const fmi2ValueReference vr[], size_t nvr, const void *value) {
+    size_t i;
+    if (fmu_check_array_args(b, fn, vr, nvr, value) != 0) return -1;
+    for (i = 0; i < nvr; i++) {
+        int elem;
+        const fmu_var *x = fmu_var_find(t, vr[i], &elem);
+        char name[64];
+        if (x == NULL) {
+            fmu_log_status(b, fmi2Error, fn, "unknown value reference %u of type %s",
+                           (unsigned)vr[i], fmu_type_name(type));
+            return -1;
+        }
+        if (fmu_var_type(x) != type) {
+            fmu_var_name(x, elem, name, sizeof name);
+            fmu_log_status(b, fmi2Error, fn, "unknown value reference %u of type %s (%s is %s)",
+                           (unsigned)vr[i], fmu_type_name(type), name,
+                           fmu_type_name(fmu_var_type(x)));
+            return -1;
+        }
+    }
+    return 0;
+}
+
+int fmu_vars_any_output(const fmu_var_table *t, const fmi2ValueReference vr[], size_t nvr) {
+    size_t i;
+    for (i = 0; i < nvr; i++) {
+        const fmu_var *x = fmu_var_find(t, vr[i], NULL);
+        if (x != NULL && x->causality == FMU_OUTPUT) return 1;
+    }
+    return 0;
+}
+
+void fmu_vars_copy_out(const double v[], fmu_type type, const fmi2ValueReference vr[],
+                       size_t nvr, void *value) {
+    size_t i;
+    for (i = 0; i < nvr; i++) {
+        const double x = v[vr[i]];
+        switch (type) {
+        case FMU_REAL: ((fmi2Real *)value)[i] = x; break;
+        case FMU_INTEGER:
+            ((fmi2Integer *)value)[i] = x > 2147483647.0 ? 2147483647 : (fmi2Integer)x;
+            break;
+        case FMU_BOOLEAN: ((fmi2Boolean *)value)[i] = x != 0 ? fmi2True : fmi2False; break;
+        }
+    }
+}
+
+fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], const char *fn,
+                        fmu_type type, const fmi2ValueReference vr[], size_t nvr,
+                        const void *value) {
+    size_t i;
+    if (fmu_vars_check(b, t, fn, type, vr, nvr, value) != 0) return fmi2Error;
+    for (i = 0; i < nvr; i++) {
+        int elem;
+        const fmu_var *x = fmu_var_find(t, vr[i], &elem);
+        char name[64];
+        fmu_var_name(x, elem, name, sizeof name);
+        if (x->causality == FMU_OUTPUT) {
+            fmu_log_status(b, fmi2Error, fn, "%s is an output: it cannot be set", name);
+            return fmi2Error;
+        }
+        if (x->causality == FMU_PARAMETER && b->state != FMU_ST_INSTANTIATED &&
+            b->state != FMU_ST_INIT_MODE) {
+            fmu_log_status(b, fmi2Error, fn,
+                           "%s is a fixed parameter: set it before fmi2ExitInitializationMode",
+                           name);
+            return fmi2Error;
+        }
+        if (type == FMU_REAL && !isfinite(((const fmi2Real *)value)[i])) {
+            fmu_log_status(b, fmi2Error, fn, "%s = %g: not a finite number", name,
+                           ((const fmi2Real *)value)[i]);
+            return fmi2Error;
+        }
+    }
+    for (i = 0; i < nvr; i++) {
+        switch (type) {
+        case FMU_REAL: v[vr[i]] = ((const fmi2Real *)value)[i]; break;
+        case FMU_INTEGER: v[vr[i]] = (double)((const fmi2Integer *)value)[i]; break;
+        case FMU_BOOLEAN: v[vr[i]] = ((const fmi2Boolean *)value)[i] ? 1.0 : 0.0; break;
+        }
+    }
+    return fmi2OK;
+}

@@ -1,0 +1,106 @@
+/*
+ * fmu_vars.h -- an FMU's variables as one table, and the getters and setters
+ * made from it.
+ *
+ * An FMU declares its variables in an X-macro (see arm_fmu/variables.h):
+ *
+ *   X(ID, name, count, type, role, start, lo, hi, unit, quantity, description)
+ *
+ *   ID      <FMU>_VR_<ID> (the arm: VR_<ID>) is the value reference of the
+ *           first element; element k (1-based, "name[k]" if count > 1) has
+ *           that + k - 1. Value references are consecutive in table order.
+ *   type    REAL, INT, BOOL, ENUM("...") as in param_rows.h (ENUM is an FMI
+ *           Integer)
+ *   role    INPUT, OUTPUT, OUTPUT_DISCRETE, PARAMETER (causality, variability
+ *           and initial, see FMU_ROLE_*)
+ *   start   an expression (i: the element index); ignored for outputs
+ *   lo, hi, unit, quantity, description  as in param_rows.h
+ *
+ * The FMU keeps every value as a double in an array indexed by value
+ * reference (Integer and Boolean values exactly), so that getting, setting,
+ * saving and restoring are the same code for every variable.
+ */
+#ifndef FMU_VARS_H
+#define FMU_VARS_H
+
+#include <stddef.h>
+
+#include "fmu_common.h"
+#include "param_rows.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(INPUT) || defined(OUTPUT) || defined(OUTPUT_DISCRETE) || defined(PARAMETER)
+#error "fmu_vars.h: a table role token is defined as a macro"
+#endif
+
+typedef enum { FMU_INPUT, FMU_OUTPUT, FMU_PARAMETER } fmu_causality;
+typedef enum { FMU_CONTINUOUS, FMU_DISCRETE, FMU_FIXED } fmu_variability;
+typedef enum { FMU_INITIAL_NONE, FMU_INITIAL_EXACT, FMU_INITIAL_CALCULATED } fmu_initial;
+typedef enum { FMU_REAL, FMU_INTEGER, FMU_BOOLEAN } fmu_type;
+
+#define FMU_ROLE_INPUT FMU_INPUT, FMU_CONTINUOUS, FMU_INITIAL_NONE
+#define FMU_ROLE_OUTPUT FMU_OUTPUT, FMU_CONTINUOUS, FMU_INITIAL_CALCULATED
+#define FMU_ROLE_OUTPUT_DISCRETE FMU_OUTPUT, FMU_DISCRETE, FMU_INITIAL_CALCULATED
+#define FMU_ROLE_PARAMETER FMU_PARAMETER, FMU_FIXED, FMU_INITIAL_EXACT
+
+/* One row: a variable of `count` elements. */
+typedef struct {
+    prow p;                  /* name, count, type, bounds, unit, ... (offset unused) */
+    fmi2ValueReference vr;   /* of the first element */
+    fmu_causality causality;
+    fmu_variability variability;
+    fmu_initial initial;
+} fmu_var;
+
+/* The initialiser of a row (the columns of the X-macro, vr first). */
+#define FMU_VAR(vr, name, count, type, role, lo, hi, unit, quantity, desc)                   \
+    {{name, 0, (count), PROW_TYPE_##type, PROW_LO_##lo, PROW_HI_##hi, PROW_ITEMS_##type, unit, \
+      quantity, desc},                                                                       \
+     (vr), FMU_ROLE_##role}
+
+/* Value-reference enumerators of a row: <prefix>ID, then a marker for its last element. */
+#define FMU_VR_ENUM(prefix, id, count) prefix##id, prefix##id##_LAST_ = prefix##id + (count) - 1,
+
+typedef struct {
+    const fmu_var *vars;          /* in value-reference order */
+    int n_vars;
+    fmi2ValueReference vr_end;    /* one past the last value reference */
+} fmu_var_table;
+
+/* The FMI type of a row: Real, Integer (INT and ENUM) or Boolean. */
+fmu_type fmu_var_type(const fmu_var *x);
+const char *fmu_type_name(fmu_type type);
+
+/* The row holding vr and the element index; NULL if there is none. */
+const fmu_var *fmu_var_find(const fmu_var_table *t, fmi2ValueReference vr, int *elem);
+
+/* "name" or "name[elem + 1]". */
+void fmu_var_name(const fmu_var *x, int elem, char *buf, size_t size);
+
+/* 0 if the arrays are given and every vr names a variable of the FMI type
+   `type`, else logs ("unknown value reference ...") and -1. */
+int fmu_vars_check(const fmu_base *b, const fmu_var_table *t, const char *fn, fmu_type type,
+                   const fmi2ValueReference vr[], size_t nvr, const void *value);
+
+/* 1 if one of vr[] is an output (vr[] checked by fmu_vars_check). */
+int fmu_vars_any_output(const fmu_var_table *t, const fmi2ValueReference vr[], size_t nvr);
+
+/* The values v[vr[i]] as fmi2Real, fmi2Integer or fmi2Boolean (after fmu_vars_check). */
+void fmu_vars_copy_out(const double v[], fmu_type type, const fmi2ValueReference vr[],
+                       size_t nvr, void *value);
+
+/* fmi2Set*: checks every value first (known, of the type, not an output, a
+   fixed parameter only before fmi2ExitInitializationMode, Real values
+   finite), so that a failed call changes nothing; then stores into v[]. */
+fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], const char *fn,
+                        fmu_type type, const fmi2ValueReference vr[], size_t nvr,
+                        const void *value);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FMU_VARS_H */

@@ -1,0 +1,64 @@
+/*
+ * md_writer.h -- modelDescription.xml and the documentation's variable table
+ * of an FMU, written from its variable table (fmu_vars.h). One writer for
+ * every FMU here, so that both are laid out and escaped the same way. Runs
+ * at build time in each FMU's generator program, never inside an FMU.
+ */
+#ifndef MD_WRITER_H
+#define MD_WRITER_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "fmu_vars.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct fmu_md fmu_md;
+
+/* The dependencies of output element (x, elem) in ModelStructure (initial:
+   0 in <Outputs>, 1 in <InitialUnknowns>): writes space-separated
+   ModelVariables indices into buf ("" for none) and returns 1, or returns 0
+   for no attribute (it may depend on everything). */
+typedef int (*fmu_md_deps_fn)(const fmu_md *md, const fmu_var *x, int elem, int initial,
+                              char *buf, size_t size);
+
+struct fmu_md {
+    const char *model_name, *guid;
+    const char *description;
+    const char *generated_by;      /* for the comment at the top */
+    const char *generation_tool;
+    int can_interpolate_inputs;
+    double stop_time, tolerance, step_size; /* DefaultExperiment; tolerance 0: none */
+    const char *const *category_descriptions; /* FMU_LOG_N of them, or NULL */
+    const fmu_var_table *vars;
+    const double *start;           /* start values, indexed by value reference */
+    fmu_md_deps_fn deps;
+};
+
+/* The ModelVariables index (1-based) of value reference vr. */
+int fmu_md_index(const fmu_md *md, fmi2ValueReference vr);
+
+/* Appends " <index of vr>" (no leading space at the start) to buf. */
+void fmu_md_add_dep(const fmu_md *md, char *buf, size_t size, fmi2ValueReference vr);
+
+/* 0 if every row is well-formed and every unit known, else -1 (on stderr). */
+int fmu_md_check(const fmu_md *md);
+
+void fmu_md_write_xml(FILE *f, const fmu_md *md);
+
+/* Copies template_path to out, replacing the line "<!-- VARIABLES -->" by
+   a table of every variable element. 0, or -1 if the template is unreadable. */
+int fmu_md_write_html(FILE *out, const char *template_path, const fmu_md *md);
+
+/* The usual main of a generator: "xml OUT" or "html TEMPLATE OUT"; other
+   modes return 2 so that a generator may add its own. 0 on success, 1 on failure. */
+int fmu_md_main(const fmu_md *md, int argc, char **argv);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MD_WRITER_H */
