@@ -54,3 +54,14 @@ endif()
 if(EXISTS "${CMAKE_SOURCE_DIR}/fmu_src/pid/CMakeLists.txt")
   add_subdirectory(fmu_src/pid)
 endif()
+
+# cmake --build build/cmake --target update_generated: copies the generated
+# files that are committed (tests compare them with fresh output) over their
+# copies in the source tree, after a table changed.
+set(_gen "${CMAKE_BINARY_DIR}/generated")
+add_custom_target(update_generated
+  COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/ContinuumArm/modelDescription.xml"
+          "${CMAKE_SOURCE_DIR}/modelDescription.xml"
+  COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/ContinuumArm/arm_params_table.py"
+          "${_gen}/JointPID/pid_params_table.py" "${CMAKE_SOURCE_DIR}/contarm/model/"
+  DEPENDS ContinuumArm_generated JointPID_generated VERBATIM)

@@ -50,18 +50,11 @@ typedef enum { ARM_LIMIT_CONTINUOUS = 0, ARM_LIMIT_PAPER = 1 } arm_limit_law;
 /* Physical and numerical parameters: one field per row of ARM_PARAMS_TABLE
    (arm_params_table.h, which gives each its unit, default and range). */
 typedef struct {
-#define ARM_PARAMS_FIELD_(ctx, field, dims, type, ...) PROW_CTYPE_##type field dims;
-    ARM_PARAMS_TABLE(ARM_PARAMS_FIELD_, ~)
-#undef ARM_PARAMS_FIELD_
+    ARM_PARAMS_TABLE(PROW_X_FIELD, ~)
 } arm_params;
 
 /* The rows of the table in order: ARM_PARAM_<field> is the index of field. */
-enum {
-#define ARM_PARAMS_INDEX_(ctx, field, ...) ARM_PARAM_##field,
-    ARM_PARAMS_TABLE(ARM_PARAMS_INDEX_, ~)
-#undef ARM_PARAMS_INDEX_
-    ARM_PARAMS_NROWS
-};
+enum { ARM_PARAMS_TABLE(PROW_X_INDEX, ARM_PARAM_) ARM_PARAMS_NROWS };
 
 /* Name, offset, elements, type, bounds, unit, quantity and description of
    each field of arm_params, in table order. */

@@ -6,22 +6,12 @@
 
 #include "arm.h"
 
-const prow arm_params_rows[ARM_PARAMS_NROWS] = {
-#define ROW(ctx, field, dims, type, def, lo, hi, unit, quantity, desc) \
-    PROW_ROW(arm_params, field, type, lo, hi, unit, quantity, desc),
-    ARM_PARAMS_TABLE(ROW, ~)
-#undef ROW
-};
+const prow arm_params_rows[ARM_PARAMS_NROWS] = {ARM_PARAMS_TABLE(PROW_X_ROW, arm_params)};
 
 void arm_params_default(arm_params *p)
 {
-    int i;
     memset(p, 0, sizeof *p);
-#define DEFAULT(ctx, field, dims, type, def, ...)                     \
-    for (i = 0; i < PROW_COUNT(arm_params, field, type); i++) \
-        PROW_ELEM(p, field, type, i) = (def);
-    ARM_PARAMS_TABLE(DEFAULT, ~)
-#undef DEFAULT
+    ARM_PARAMS_TABLE(PROW_X_DEFAULT, p)
 }
 
 const char *arm_params_layout(int k, size_t *offset, size_t *size)

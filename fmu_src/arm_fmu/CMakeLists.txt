@@ -26,15 +26,6 @@ add_custom_command(
 add_custom_target(ContinuumArm_generated ALL DEPENDS "${_gen}/modelDescription.xml"
                   "${_gen}/index.html" "${_gen}/arm_params_table.py")
 
-# cmake --build build/cmake --target update_generated: copies the generated
-# files that are committed over their copies in the source tree.
-add_custom_target(update_generated
-  COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/modelDescription.xml"
-          "${CMAKE_SOURCE_DIR}/modelDescription.xml"
-  COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/arm_params_table.py"
-          "${CMAKE_SOURCE_DIR}/contarm/model/arm_params_table.py"
-  DEPENDS ContinuumArm_generated VERBATIM)
-
 add_fmu(NAME ContinuumArm
         SOURCES ${ARM_FMU_SOURCES}
         HEADERS ${ARM_FMU_HEADERS}

@@ -390,18 +390,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[],
                                    size_t size, fmi2FMUstate *FMUstate) {
     FMU_BEGIN(c, "fmi2DeSerializeFMUstate", FMU_MASK_SERIALIZE);
-    arm_instance *inst = (arm_instance *)c;
-    fmu_snapshot *s;
-    char msg[MSG_SIZE];
-    if (serializedState == NULL || FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL argument");
-    if (size != arm_fmu_state_size())
-        FMU_FAIL(fmi2Error, "size = %lu: a ContinuumArm state has %lu bytes",
-                 (unsigned long)size, (unsigned long)arm_fmu_state_size());
-    if (arm_fmu_state_check((const unsigned char *)serializedState, size, msg, sizeof msg))
-        FMU_FAIL(fmi2Error, "%s", msg);
-    s = fmu_snapshot_slot(&inst->base, FMU_FN, *FMUstate, size);
-    if (s == NULL) FMU_CHECK(fmi2Error);
-    memcpy(s->data, serializedState, size);
-    *FMUstate = s;
+    FMU_CHECK(fmu_snapshot_from_bytes(FMU_BASE, FMU_FN, serializedState, size,
+                                      arm_fmu_state_check, FMUstate));
     FMU_END();
 }

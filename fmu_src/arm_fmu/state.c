@@ -22,8 +22,7 @@
 #include "arm_fmu.h"
 #include "fmu_state.h"
 
-#define STATE_MAGIC "CARM"
-enum { STATE_VERSION = 1 };
+static const fmu_state_layout layout = {ARM_FMU_MODEL_NAME, {'C', 'A', 'R', 'M'}, 1, VR_COUNT};
 
 typedef struct {
     uint32_t fmu_state;
@@ -63,11 +62,10 @@ static void transfer(fmu_buf *b, payload *p, int reading) {
 #undef io
 
 size_t arm_fmu_state_size(void) {
-    fmu_buf b = {NULL, 0, 0, 1};
+    fmu_buf b;
     payload p;
-    fmu_state_header h = fmu_state_header_make(STATE_MAGIC, STATE_VERSION, 0, VR_COUNT);
     memset(&p, 0, sizeof p);
-    fmu_state_header_io(&b, &h, 0);
+    fmu_state_open_count(&b, &layout);
     transfer(&b, &p, 0);
     return b.pos;
 }
@@ -75,7 +73,6 @@ size_t arm_fmu_state_size(void) {
 int arm_fmu_state_write(const arm_instance *inst, unsigned char *buf, size_t size) {
     fmu_buf b;
     payload p;
-    fmu_state_header h = fmu_state_header_make(STATE_MAGIC, STATE_VERSION, size, VR_COUNT);
     arm_integ_stats st = arm_integ_get_stats(&inst->integ);
     memset(&p, 0, sizeof p);
     p.fmu_state = inst->base.state;
@@ -99,11 +96,7 @@ int arm_fmu_state_write(const arm_instance *inst, unsigned char *buf, size_t siz
     p.stats[4] = st.restarts;
     p.stats[5] = st.roots;
     if (size != arm_fmu_state_size()) return -1;
-    b.data = buf;
-    b.size = size;
-    b.pos = 0;
-    b.ok = 1;
-    fmu_state_header_io(&b, &h, 0);
+    fmu_state_open_write(&b, &layout, buf, size);
     transfer(&b, &p, 0);
     return b.ok && b.pos == size ? 0 : -1;
 }
@@ -111,33 +104,12 @@ int arm_fmu_state_write(const arm_instance *inst, unsigned char *buf, size_t siz
 static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg,
                     size_t msg_size) {
     fmu_buf b;
-    fmu_state_header h;
-    const fmu_state_header expected =
-        fmu_state_header_make(STATE_MAGIC, STATE_VERSION, size, VR_COUNT);
-    const uint32_t valid_states = FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE |
-                                  FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | FMU_ST_ERROR;
     int i;
-    if (buf == NULL || size != arm_fmu_state_size()) {
-        snprintf(msg, msg_size, "serialised state of %lu bytes: expected %lu",
-                 (unsigned long)size, (unsigned long)arm_fmu_state_size());
-        return -1;
-    }
-    b.data = (unsigned char *)buf; /* only read */
-    b.size = size;
-    b.pos = 0;
-    b.ok = 1;
-    fmu_state_header_io(&b, &h, 1);
-    if (fmu_state_header_check(&h, &expected, ARM_FMU_MODEL_NAME, msg, msg_size) != 0)
+    if (fmu_state_open_read(&b, &layout, buf, size, arm_fmu_state_size(), msg, msg_size) != 0)
         return -1;
     transfer(&b, p, 1);
-    if (!b.ok || b.pos != size) {
-        snprintf(msg, msg_size, "truncated state");
-        return -1;
-    }
-    if ((p->fmu_state & valid_states) == 0 || (p->fmu_state & (p->fmu_state - 1)) != 0) {
-        snprintf(msg, msg_size, "invalid FMI state %u in the saved state", (unsigned)p->fmu_state);
-        return -1;
-    }
+    if (fmu_state_close_read(&b, msg, msg_size) != 0) return -1;
+    if (fmu_state_check_fmi_state(p->fmu_state, msg, msg_size) != 0) return -1;
     for (i = 0; i < 6; i++)
         if (p->stats[i] < 0) {
             snprintf(msg, msg_size, "negative solver statistics in the saved state");

@@ -6,6 +6,11 @@
 
 static const uint32_t BYTE_ORDER_MARK = 0x01020304u;
 
+typedef struct {
+    char magic[4];
+    uint32_t version, byte_order, size, count;
+} header;
+
 fmu_snapshot *fmu_snapshot_slot(const fmu_base *b, const char *fn, fmi2FMUstate given,
                                 size_t size) {
     fmu_snapshot *s = (fmu_snapshot *)given;
@@ -21,15 +26,24 @@ fmu_snapshot *fmu_snapshot_slot(const fmu_base *b, const char *fn, fmi2FMUstate 
     return s;
 }
 
-fmu_state_header fmu_state_header_make(const char magic[4], uint32_t version, size_t size,
-                                       uint32_t count) {
-    fmu_state_header h;
-    memcpy(h.magic, magic, 4);
-    h.version = version;
-    h.byte_order = BYTE_ORDER_MARK;
-    h.size = (uint32_t)size;
-    h.count = count;
-    return h;
+fmi2Status fmu_snapshot_from_bytes(const fmu_base *b, const char *fn, const fmi2Byte data[],
+                                   size_t size, fmu_state_check_fn check,
+                                   fmi2FMUstate *FMUstate) {
+    char msg[512];
+    fmu_snapshot *s;
+    if (data == NULL || FMUstate == NULL) {
+        fmu_log_status(b, fmi2Error, fn, "NULL argument");
+        return fmi2Error;
+    }
+    if (check((const unsigned char *)data, size, msg, sizeof msg) != 0) {
+        fmu_log_status(b, fmi2Error, fn, "%s", msg);
+        return fmi2Error;
+    }
+    s = fmu_snapshot_slot(b, fn, *FMUstate, size);
+    if (s == NULL) return fmi2Error;
+    memcpy(s->data, data, size);
+    *FMUstate = s;
+    return fmi2OK;
 }
 
 void fmu_state_io(fmu_buf *b, void *x, size_t n, int reading) {
@@ -37,7 +51,17 @@ void fmu_state_io(fmu_buf *b, void *x, size_t n, int reading) {
     else fmu_buf_put(b, x, n);
 }
 
-void fmu_state_header_io(fmu_buf *b, fmu_state_header *h, int reading) {
+static header expected_header(const fmu_state_layout *layout, size_t size) {
+    header h;
+    memcpy(h.magic, layout->magic, 4);
+    h.version = layout->version;
+    h.byte_order = BYTE_ORDER_MARK;
+    h.size = (uint32_t)size;
+    h.count = layout->count;
+    return h;
+}
+
+static void header_io(fmu_buf *b, header *h, int reading) {
     fmu_state_io(b, h->magic, 4, reading);
     fmu_state_io(b, &h->version, sizeof h->version, reading);
     fmu_state_io(b, &h->byte_order, sizeof h->byte_order, reading);
@@ -45,24 +69,66 @@ void fmu_state_header_io(fmu_buf *b, fmu_state_header *h, int reading) {
     fmu_state_io(b, &h->count, sizeof h->count, reading);
 }
 
-int fmu_state_header_check(const fmu_state_header *h, const fmu_state_header *expected,
-                           const char *model, char *msg, size_t msg_size) {
-    if (memcmp(h->magic, expected->magic, 4) != 0) {
-        snprintf(msg, msg_size, "not a %s state (bad magic)", model);
+void fmu_state_open_count(fmu_buf *b, const fmu_state_layout *layout) {
+    header h = expected_header(layout, 0);
+    b->data = NULL;
+    b->size = 0;
+    b->pos = 0;
+    b->ok = 1;
+    header_io(b, &h, 0);
+}
+
+void fmu_state_open_write(fmu_buf *b, const fmu_state_layout *layout, unsigned char *buf,
+                          size_t size) {
+    header h = expected_header(layout, size);
+    b->data = buf;
+    b->size = size;
+    b->pos = 0;
+    b->ok = 1;
+    header_io(b, &h, 0);
+}
+
+int fmu_state_open_read(fmu_buf *b, const fmu_state_layout *layout, const unsigned char *buf,
+                        size_t size, size_t expected, char *msg, size_t msg_size) {
+    const header want = expected_header(layout, size);
+    header h;
+    if (buf == NULL || size != expected) {
+        snprintf(msg, msg_size, "serialised state of %lu bytes: expected %lu",
+                 (unsigned long)size, (unsigned long)expected);
         return -1;
     }
-    if (h->byte_order != BYTE_ORDER_MARK) {
+    b->data = (unsigned char *)(uintptr_t)buf; /* only read */
+    b->size = size;
+    b->pos = 0;
+    b->ok = 1;
+    header_io(b, &h, 1);
+    if (memcmp(h.magic, want.magic, 4) != 0) {
+        snprintf(msg, msg_size, "not a %s state (bad magic)", layout->model);
+        return -1;
+    }
+    if (h.byte_order != BYTE_ORDER_MARK) {
         snprintf(msg, msg_size, "state written with another byte order");
         return -1;
     }
-    if (h->version != expected->version || h->size != expected->size ||
-        h->count != expected->count) {
+    if (h.version != want.version || h.size != want.size || h.count != want.count) {
         snprintf(msg, msg_size,
                  "state layout version %u (size %u, %u variables) does not match version %u "
-                 "(size %u, %u variables)", (unsigned)h->version, (unsigned)h->size,
-                 (unsigned)h->count, (unsigned)expected->version, (unsigned)expected->size,
-                 (unsigned)expected->count);
+                 "(size %u, %u variables)", (unsigned)h.version, (unsigned)h.size,
+                 (unsigned)h.count, (unsigned)want.version, (unsigned)want.size,
+                 (unsigned)want.count);
         return -1;
     }
     return 0;
+}
+
+int fmu_state_close_read(const fmu_buf *b, char *msg, size_t msg_size) {
+    if (b->ok && b->pos == b->size) return 0;
+    snprintf(msg, msg_size, "truncated state");
+    return -1;
+}
+
+int fmu_state_check_fmi_state(uint32_t s, char *msg, size_t msg_size) {
+    if ((s & FMU_ST_ANY_NONFATAL) != 0 && (s & (s - 1)) == 0) return 0;
+    snprintf(msg, msg_size, "invalid FMI state %u in the saved state", (unsigned)s);
+    return -1;
 }

@@ -4,8 +4,9 @@
  * An fmi2FMUstate is an fmu_snapshot: its size and the serialised layout
  * itself, so that fmi2SerializeFMUstate is a copy and a deserialised state
  * is checked once. Each FMU defines its layout (arm_fmu/state.c,
- * pid/pid_state.c): this header, then its payload, every field written and
- * read through one function so that writing, reading and counting agree:
+ * pid/pid_state.c): a header, then its payload, every field written and
+ * read through one function so that writing, reading and counting agree.
+ * The header:
  *
  *   char magic[4], uint32 version, uint32 byte-order marker 0x01020304,
  *   uint32 total size, uint32 number of variables
@@ -36,24 +37,44 @@ typedef struct {
 fmu_snapshot *fmu_snapshot_slot(const fmu_base *b, const char *fn, fmi2FMUstate given,
                                 size_t size);
 
-typedef struct {
-    char magic[4];
-    uint32_t version, byte_order, size, count;
-} fmu_state_header;
+/* Checks a serialised layout: 0, or -1 with a message. */
+typedef int (*fmu_state_check_fn)(const unsigned char *buf, size_t size, char *msg,
+                                  size_t msg_size);
 
-/* The header of a layout of `size` bytes with `count` variables. */
-fmu_state_header fmu_state_header_make(const char magic[4], uint32_t version, size_t size,
-                                       uint32_t count);
+/* The work of fmi2DeSerializeFMUstate: checks the bytes with `check`, then
+   copies them into *FMUstate (a new snapshot if NULL). Logs what fails. */
+fmi2Status fmu_snapshot_from_bytes(const fmu_base *b, const char *fn, const fmi2Byte data[],
+                                   size_t size, fmu_state_check_fn check,
+                                   fmi2FMUstate *FMUstate);
+
+/* The identity of a layout: what its header must say. */
+typedef struct {
+    const char *model;  /* for messages: "not a <model> state" */
+    char magic[4];
+    uint32_t version;
+    uint32_t count;     /* number of variables */
+} fmu_state_layout;
 
 /* Writes (reading = 0) or reads n bytes of x. */
 void fmu_state_io(fmu_buf *b, void *x, size_t n, int reading);
-void fmu_state_header_io(fmu_buf *b, fmu_state_header *h, int reading);
 
-/* 0 if a read header h is that of `expected`; else -1 and a message
-   ("not a <model> state (bad magic)", another byte order, another version,
-   size or variable count). */
-int fmu_state_header_check(const fmu_state_header *h, const fmu_state_header *expected,
-                           const char *model, char *msg, size_t msg_size);
+/* Starts counting the size of a layout (the header's bytes). */
+void fmu_state_open_count(fmu_buf *b, const fmu_state_layout *layout);
+
+/* Starts writing a layout of `size` bytes into buf (puts the header). */
+void fmu_state_open_write(fmu_buf *b, const fmu_state_layout *layout, unsigned char *buf,
+                          size_t size);
+
+/* Starts reading: size must be `expected`; reads and checks the header
+   (magic, byte order, version, size, variable count). 0, or -1 with msg. */
+int fmu_state_open_read(fmu_buf *b, const fmu_state_layout *layout, const unsigned char *buf,
+                        size_t size, size_t expected, char *msg, size_t msg_size);
+
+/* After the payload: 0 if it was read whole and filled the buffer exactly. */
+int fmu_state_close_read(const fmu_buf *b, char *msg, size_t msg_size);
+
+/* 0 if s is one FMU_ST_* bit other than fatal, else -1 with msg. */
+int fmu_state_check_fmi_state(uint32_t s, char *msg, size_t msg_size);
 
 #ifdef __cplusplus
 }

@@ -86,6 +86,22 @@ typedef struct {
     {#field, offsetof(rec_type, field), PROW_COUNT(rec_type, field, type), PROW_TYPE_##type, \
      PROW_LO_##lo, PROW_HI_##hi, PROW_ITEMS_##type, unit, quantity, desc}
 
+/* Expanders of a record's table TABLE(X, ctx), ctx as noted:
+     struct { TABLE(PROW_X_FIELD, ~) } rec_type;      the fields
+     enum { TABLE(PROW_X_INDEX, PREFIX_) N };         PREFIX_field: row index
+     const prow rows[] = { TABLE(PROW_X_ROW, rec_type) };
+     TABLE(PROW_X_DEFAULT, rec)                       *rec = the defaults */
+#define PROW_X_FIELD(ctx, field, dims, type, ...) PROW_CTYPE_##type field dims;
+#define PROW_X_INDEX(prefix, field, ...) prefix##field,
+#define PROW_X_ROW(rec_type, field, dims, type, def, lo, hi, unit, quantity, desc) \
+    PROW_ROW(rec_type, field, type, lo, hi, unit, quantity, desc),
+#define PROW_X_DEFAULT(rec, field, dims, type, def, ...)                                  \
+    {                                                                                     \
+        int i;                                                                            \
+        for (i = 0; i < (int)(sizeof((rec)->field) / sizeof(PROW_CTYPE_##type)); i++)   \
+            PROW_ELEM(rec, field, type, i) = (def);                                       \
+    }
+
 /* ---- reading and writing a record through its rows ---- */
 double prow_get(const void *rec, const prow *row, int elem);
 void prow_set(void *rec, const prow *row, int elem, double value);

@@ -2,59 +2,22 @@
 #include "pid_law.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <string.h>
 
-void pid_params_default(pid_params *p) {
-    p->Kp = 2e4;
-    p->Ki = 4e4;
-    p->Kd = 1e2;
-    p->u_min = 0.0;
-    p->u_max = 50.0;
-    p->T_f = 0.0;
-    p->derivative_on_measurement = 0;
-}
+const prow pid_params_rows[PID_PARAMS_NROWS] = {PID_PARAMS_TABLE(PROW_X_ROW, pid_params)};
 
-static void append(char *msg, size_t size, int *count, const char *text) {
-    size_t len;
-    if (msg == NULL || size == 0) {
-        (*count)++;
-        return;
-    }
-    len = strlen(msg);
-    if (*count > 0 && len + 2 < size) {
-        strcat(msg, "; ");
-        len += 2;
-    }
-    if (len < size) {
-        strncat(msg, text, size - len - 1);
-    }
-    (*count)++;
+void pid_params_default(pid_params *p) {
+    memset(p, 0, sizeof *p);
+    PID_PARAMS_TABLE(PROW_X_DEFAULT, p)
 }
 
 int pid_params_validate(const pid_params *p, char *msg, size_t size) {
-    const char *names[6] = {"Kp", "Ki", "Kd", "u_min", "u_max", "T_f"};
-    double vals[6];
-    char line[160];
-    int count = 0, i;
-    vals[0] = p->Kp; vals[1] = p->Ki; vals[2] = p->Kd;
-    vals[3] = p->u_min; vals[4] = p->u_max; vals[5] = p->T_f;
-    if (msg != NULL && size > 0) msg[0] = '\0';
-    for (i = 0; i < 6; i++) {
-        if (!isfinite(vals[i])) {
-            snprintf(line, sizeof line, "%s = %g is not finite", names[i], vals[i]);
-            append(msg, size, &count, line);
-        }
-    }
-    if (p->T_f < 0.0) {
-        snprintf(line, sizeof line, "T_f = %g must be >= 0", p->T_f);
-        append(msg, size, &count, line);
-    }
-    if (!(p->u_min <= p->u_max)) {
-        snprintf(line, sizeof line, "u_min = %g must be <= u_max = %g", p->u_min, p->u_max);
-        append(msg, size, &count, line);
-    }
-    return count;
+    prow_problems list;
+    prow_problems_init(&list, msg, size);
+    prow_check_record(&list, p, pid_params_rows, PID_PARAMS_NROWS);
+    if (isfinite(p->u_min) && isfinite(p->u_max) && !(p->u_min <= p->u_max))
+        prow_problem(&list, "u_min = %g: must be <= u_max = %g\n", p->u_min, p->u_max);
+    return prow_problems_finish(&list);
 }
 
 void pid_state_reset(pid_state *s) { memset(s, 0, sizeof *s); }

@@ -18,14 +18,20 @@
 
 #include <stddef.h>
 
+#include "param_rows.h"
+#include "pid_params_table.h"
+
 #define PID_N 3
 
+/* One field per row of PID_PARAMS_TABLE (pid_params_table.h). */
 typedef struct {
-    double Kp, Ki, Kd;              /* [N/m], [N/(m s)], [N s/m] */
-    double u_min, u_max;            /* [N] */
-    double T_f;                     /* [s], 0 = no derivative filter */
-    int derivative_on_measurement;  /* 0: D acts on e; 1: on -y */
+    PID_PARAMS_TABLE(PROW_X_FIELD, ~)
 } pid_params;
+
+enum { PID_PARAMS_TABLE(PROW_X_INDEX, PID_PARAM_) PID_PARAMS_NROWS };
+
+/* The rows of pid_params, in table order. */
+extern const prow pid_params_rows[PID_PARAMS_NROWS];
 
 typedef struct {
     double integral[PID_N];  /* integral of e [m s] */
@@ -35,11 +41,12 @@ typedef struct {
     int started;             /* 0 until the first step */
 } pid_state;
 
-/* Table defaults: Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50], T_f 0, D on the error. */
+/* The table's defaults: Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50], T_f 0, D on the error. */
 void pid_params_default(pid_params *p);
 
-/* Writes up to `size` bytes of "name = value is invalid because ..." messages,
-   separated by "; ", into msg. Returns the number of invalid values (0: valid). */
+/* Checks the table's ranges, then u_min <= u_max. Writes one
+   "name = value: reason" line per problem into msg (up to `size` bytes, msg
+   may be NULL); returns the number of problems (0: valid). */
 int pid_params_validate(const pid_params *p, char *msg, size_t size);
 
 /* Zero state (no step taken). */
