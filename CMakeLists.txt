@@ -63,5 +63,7 @@ add_custom_target(update_generated
   COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/ContinuumArm/modelDescription.xml"
           "${CMAKE_SOURCE_DIR}/modelDescription.xml"
   COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/ContinuumArm/arm_params_table.py"
-          "${_gen}/JointPID/pid_params_table.py" "${CMAKE_SOURCE_DIR}/contarm/model/"
+          "${CMAKE_SOURCE_DIR}/contarm/model/arm_params_table.py"
+  COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/JointPID/pid_params_table.py"
+          "${CMAKE_SOURCE_DIR}/contarm/control/pid_params_table.py"
   DEPENDS ContinuumArm_generated JointPID_generated VERBATIM)

@@ -1,7 +1,6 @@
 """JointPID FMU: modelDescription agrees with the C table, validation, bad input, FMU state."""
 from __future__ import annotations
 
-import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -12,7 +11,8 @@ from typing import Callable
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from test_pid_law import PIDFMU, ROOT, build_pid_fmu
+from contarm.control.pid import PID_PARAM_ROWS
+from test_pid_law import PIDFMU, build_pid_fmu
 
 
 @pytest.fixture(scope="module")
@@ -20,41 +20,30 @@ def pid_fmu_path() -> Path:
     return build_pid_fmu()
 
 
-def c_table() -> list[dict[str, str]]:
-    text = (ROOT / "fmu_src" / "pid" / "pid_variables.h").read_text()
-    rows = re.findall(r'PID_VAR\("([^"]+)",\s*(\d+),\s*(\w+),\s*(\w+),\s*(\w+),\s*"([^"]*)",'
-                      r'\s*"([^"]*)",\s*"([^"]*)",', text)
-    keys = ("name", "vr", "type", "causality", "variability", "initial", "start", "unit")
-    return [dict(zip(keys, r)) for r in rows]
-
-
-def test_model_description_agrees_with_c_table(pid_fmu_path: Path) -> None:
-    table = c_table()
-    assert [r["name"] for r in table] == ["r[1]", "r[2]", "r[3]", "y[1]", "y[2]", "y[3]",
-                                          "u[1]", "u[2]", "u[3]", "Kp", "Ki", "Kd", "u_min",
-                                          "u_max", "T_f", "derivative_on_measurement"]
+def test_model_description_agrees_with_the_table(pid_fmu_path: Path) -> None:
+    """Inputs r, y, output u, then the law's parameters in table order (value references
+    from 1, as the Python twin of the FMU has them); u feeds through from r and y."""
     with zipfile.ZipFile(pid_fmu_path) as z:
         root = ET.fromstring(z.read("modelDescription.xml"))
     svs = root.find("ModelVariables").findall("ScalarVariable")
-    assert len(svs) == len(table)
-    for sv, row in zip(svs, table):
-        typ = next(iter(sv))
-        assert sv.get("name") == row["name"]
-        assert sv.get("valueReference") == row["vr"]
-        assert typ.tag == row["type"]
-        assert sv.get("causality") == row["causality"]
-        assert sv.get("variability") == row["variability"]
-        assert (sv.get("initial") or "") == row["initial"]
-        assert (typ.get("start") or "") == row["start"]
-        assert (typ.get("unit") or "") == row["unit"]
-    index = {r["name"]: str(i + 1) for i, r in enumerate(table)}
+    io = [f"{n}[{i}]" for n in ("r", "y", "u") for i in (1, 2, 3)]
+    params = [name for row in PID_PARAM_ROWS for name in row.element_names()]
+    assert [sv.get("name") for sv in svs] == io + params
+    assert [int(sv.get("valueReference")) for sv in svs] == list(range(1, len(svs) + 1))
+    for sv in svs[:6]:
+        assert (sv.get("causality"), sv.get("variability"), sv[0].get("start")) == \
+            ("input", "continuous", "0")
+    for sv in svs[6:9]:
+        assert (sv.get("causality"), sv.get("initial"), sv[0].get("start")) == \
+            ("output", "calculated", None)
+    index = {sv.get("name"): str(i + 1) for i, sv in enumerate(svs)}
     outs = root.find("ModelStructure").find("Outputs").findall("Unknown")
     assert [(u.get("index"), u.get("dependencies")) for u in outs] == [
         (index[f"u[{i}]"], f"{index[f'r[{i}]']} {index[f'y[{i}]']}") for i in (1, 2, 3)]
     # the defaults of the table are those of MODEL.md section 7
-    start = {r["name"]: r["start"] for r in table}
-    assert (start["Kp"], start["Ki"], start["Kd"], start["u_min"], start["u_max"]) == \
-        ("20000", "40000", "100", "0", "50")
+    start = {sv.get("name"): sv[0].get("start") for sv in svs}
+    assert [float(start[n]) for n in ("Kp", "Ki", "Kd", "u_min", "u_max")] == \
+        [2e4, 4e4, 1e2, 0.0, 50.0]
 
 
 def test_fmpy_validate_is_clean(pid_fmu_path: Path) -> None:
@@ -85,16 +74,16 @@ def test_nan_input_is_an_error_naming_it(pid_fmu_path: Path) -> None:
         with pytest.raises(FMICallException) as exc:
             f.fmu.setReal([f.vr["y[2]"]], [float("nan")])
         assert exc.value.status == 3
-        assert "y[2] = nan is not finite" in _messages(f)
+        assert "y[2] = nan: not a finite number" in _messages(f)
     finally:
         f.close()
 
 
 @pytest.mark.parametrize("name,value,function,text", [
-    ("T_f", -1.0, "fmi2ExitInitializationMode", "invalid parameters: T_f = -1 must be >= 0"),
+    ("T_f", -1.0, "fmi2ExitInitializationMode", "invalid parameter: T_f = -1: must be >= 0"),
     ("u_min", 80.0, "fmi2ExitInitializationMode",
-     "invalid parameters: u_min = 80 must be <= u_max = 50"),
-    ("Kd", float("inf"), "fmi2SetReal", "Kd = inf is not finite"),
+     "invalid parameter: u_min = 80: must be <= u_max = 50"),
+    ("Kd", float("inf"), "fmi2SetReal", "Kd = inf: not a finite number"),
 ])
 def test_invalid_parameter_rejected_with_message(pid_fmu_path: Path, name: str, value: float,
                                                  function: str, text: str) -> None:
@@ -109,10 +98,10 @@ def test_invalid_parameter_rejected_with_message(pid_fmu_path: Path, name: str, 
 
 @pytest.mark.parametrize("calls", [
     [(lambda f: f.fmu.getReal([99]), "unknown value reference 99 of type Real")],
-    [(lambda f: f.fmu.setReal([f.vr["Kp"]], [1.0]), "parameter Kp is fixed")],
+    [(lambda f: f.fmu.setReal([f.vr["Kp"]], [1.0]), "Kp is a fixed parameter")],
     [(lambda f: f.fmu.doStep(0.5, 1e-3),
-      "currentCommunicationPoint = 0.5, but the FMU is at t = 0")],
-    [(lambda f: f.fmu.doStep(0.0, -1e-3), "communicationStepSize = -0.001 must be positive"),
+      "currentCommunicationPoint = 0.5 does not match the time 0")],
+    [(lambda f: f.fmu.doStep(0.0, -1e-3), "communicationStepSize = -0.001: must be > 0"),
      # the instance is now in the error state
      (lambda f: f.fmu.doStep(0.0, 1e-3), "illegal call sequence")],
 ], ids=["unknown-vr", "fixed-parameter", "wrong-time", "bad-step-then-error-state"])
@@ -148,7 +137,9 @@ def test_state_get_set_and_serialise(pid_fmu_path: Path) -> None:
         f.t = t0
         assert _run(f, 30, 20) == ref                      # bit-identical continuation
         blob = f.fmu.serializeFMUstate(state)
-        assert len(blob) == 4 * 3 + 8 * 8 + 8 * 15 + 4 * 4      # header, scalars, arrays
+        # header (magic and 4 uint32), FMI state, time, the 16 values (by value reference,
+        # from 1), integral, v_prev, x_filt, h_prev, started
+        assert len(blob) == 4 + 4 * 4 + 4 + 8 + 8 * 17 + 8 * 10 + 4
         state2 = f.fmu.deSerializeFMUstate(blob)
         f.fmu.setFMUstate(state2)
         f.t = t0
@@ -157,6 +148,14 @@ def test_state_get_set_and_serialise(pid_fmu_path: Path) -> None:
         bad[0] ^= 0xFF
         with pytest.raises(FMICallException):
             f.fmu.deSerializeFMUstate(bytes(bad))
-        assert "not a JointPID state of version 1" in _messages(f)
+        assert "not a JointPID state (bad magic)" in _messages(f)
+        bad = bytearray(blob)
+        bad[4] += 1                                             # another layout version
+        with pytest.raises(FMICallException):
+            f.fmu.deSerializeFMUstate(bytes(bad))
+        assert "state layout version 3" in _messages(f)
+        with pytest.raises(FMICallException):
+            f.fmu.deSerializeFMUstate(blob[:-1])
+        assert f"serialised state of {len(blob) - 1} bytes" in _messages(f)
     finally:
         f.fmu.freeInstance()

@@ -4,8 +4,6 @@ from __future__ import annotations
 import math
 import os
 import random
-import subprocess
-import tempfile
 from pathlib import Path
 
 import pytest
@@ -16,20 +14,13 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def build_pid_fmu() -> Path:
-    """build/JointPID.fmu, or a private build of fmu_src/pid when it is missing."""
-    if os.environ.get("CONTARM_PID_FMU"):          # e.g. the sanitizer build
+    """build/JointPID.fmu (built with the others by scripts/build.sh), or $CONTARM_PID_FMU
+    (e.g. the sanitizer build)."""
+    if os.environ.get("CONTARM_PID_FMU"):
         return Path(os.environ["CONTARM_PID_FMU"])
     fmu = ROOT / "build" / "JointPID.fmu"
-    if fmu.is_file() and os.environ.get("CONTARM_REBUILD_PID") is None:
-        return fmu
-    tmp = Path(tempfile.mkdtemp(prefix="jointpid_"))
-    (tmp / "CMakeLists.txt").write_text(
-        "cmake_minimum_required(VERSION 3.16)\nproject(pid_only C)\n"
-        f"add_subdirectory({ROOT / 'fmu_src' / 'pid'} pid)\n")
-    subprocess.run(["cmake", "-S", str(tmp), "-B", str(tmp / "b"), f"-DFMU_OUTPUT_DIR={tmp}",
-                    "-DCMAKE_BUILD_TYPE=Release"], check=True, capture_output=True)
-    subprocess.run(["cmake", "--build", str(tmp / "b"), "-j2"], check=True, capture_output=True)
-    return tmp / "JointPID.fmu"
+    assert fmu.is_file(), f"{fmu} is missing: run scripts/build.sh"
+    return fmu
 
 
 class PIDFMU:
@@ -221,9 +212,9 @@ def test_fmu_equals_python_step_by_step(opts: dict, pid_fmu_path: Path) -> None:
 
 
 def test_python_rejects_invalid_parameters() -> None:
-    with pytest.raises(ValueError, match="T_f = -1.0 must be >= 0"):
+    with pytest.raises(ValueError, match="T_f = -1.0: must be >= 0"):
         JointPID(PIDParams(T_f=-1.0))
-    with pytest.raises(ValueError, match="u_min = 60.0 must be <= u_max = 50.0"):
+    with pytest.raises(ValueError, match="u_min = 60.0: must be <= u_max = 50.0"):
         JointPID(PIDParams(u_min=60.0))
-    with pytest.raises(ValueError, match="Kp = nan is not finite"):
+    with pytest.raises(ValueError, match="Kp = nan: must be a finite number"):
         JointPID(PIDParams(Kp=float("nan")))

@@ -29,36 +29,33 @@ import math
 from dataclasses import dataclass, field, fields
 from typing import Collection
 
+from .pid_params_table import PID_PARAM_ROWS, PIDParamsFields
+
+__all__ = ["N_CHANNELS", "PID_PARAM_ROWS", "JointPID", "PIDParams"]
+
 N_CHANNELS = 3
 
 
-@dataclass(frozen=True)
-class PIDParams:
-    """Parameters of the JointPID FMU (names of MODEL.md section 9)."""
-
-    Kp: float = 2e4                  # [N/m]
-    Ki: float = 4e4                  # [N/(m s)]
-    Kd: float = 1e2                  # [N s/m]
-    u_min: float = 0.0               # [N]
-    u_max: float = 50.0              # [N]
-    T_f: float = 0.0                 # [s] derivative filter time constant, 0 = none
-    derivative_on_measurement: bool = False
+class PIDParams(PIDParamsFields):
+    """Parameters of the JointPID FMU (names of MODEL.md section 9): the fields, types and
+    defaults are the rows of the C law's table (fmu_src/pid/pid_params_table.h, through the
+    generated pid_params_table module)."""
 
     def as_dict(self) -> dict[str, float | bool]:
         """{name: value} of every parameter (the FMU's parameter names)."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
     def validate(self) -> list[str]:
-        """Messages naming each invalid value (empty when valid); same rules as the FMU."""
+        """Messages naming each invalid value (empty when valid); the FMU's rules: the
+        table's ranges, then u_min <= u_max."""
         msgs: list[str] = []
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if isinstance(v, float) and not math.isfinite(v):
-                msgs.append(f"{f.name} = {v} is not finite")
-        if self.T_f < 0.0:
-            msgs.append(f"T_f = {self.T_f} must be >= 0")
-        if not self.u_min <= self.u_max:
-            msgs.append(f"u_min = {self.u_min} must be <= u_max = {self.u_max}")
+        for row in PID_PARAM_ROWS:
+            v = getattr(self, row.name)
+            reason = row.problem(float(v))
+            if reason is not None:
+                msgs.append(f"{row.name} = {v}: {reason}")
+        if math.isfinite(self.u_min) and math.isfinite(self.u_max) and not self.u_min <= self.u_max:
+            msgs.append(f"u_min = {self.u_min}: must be <= u_max = {self.u_max}")
         return msgs
 
 

@@ -1,19 +1,21 @@
 """ctypes binding of the C dynamics core (fmu_src/arm/arm.h).
 
 Thin on purpose: it mirrors the header's structs and calls, so that tests and
-benchmarks exercise exactly the code inside the FMU. The library is built by
+benchmarks exercise exactly the code inside the FMU. The parameter struct is made
+from the rows of the core's table (ARM_PARAM_ROWS); ``layout_mismatches`` compares
+it with the layout the library reports. The library is built by
 ``scripts/build.sh`` (CMake target ``arm_core_shared``) into build/lib/.
 """
 from __future__ import annotations
 
 import ctypes as ct
-from dataclasses import fields
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from .. import paths
-from .params import ArmParams
+from .params import ARM_PARAM_ROWS, ArmParams, ParamRow
 
 MAX_QUAD = 64
 MAX_MSF_ORDER = 16
@@ -22,15 +24,18 @@ _D3 = ct.c_double * 3
 _D33 = (ct.c_double * 3) * 3
 
 
+_CTYPES = {"double": ct.c_double, "int": ct.c_int}
+
+
+def _ctype(row: ParamRow) -> Any:
+    """The ctypes type of a row's field: its C element type, an array if count > 1."""
+    t = _CTYPES[row.ctype]
+    return t * row.count if row.count > 1 else t
+
+
 class _Params(ct.Structure):
-    _fields_ = [
-        ("L0", ct.c_double), ("r", ct.c_double), ("l_min", ct.c_double), ("l_max", ct.c_double),
-        ("m0", ct.c_double), ("r_h", ct.c_double), ("k1", ct.c_double), ("k2", ct.c_double),
-        ("K_b", ct.c_double), ("d", ct.c_double), ("rho_w", ct.c_double), ("g_vec", _D3),
-        ("in_water", ct.c_int), ("C_n", ct.c_double), ("C_f", ct.c_double), ("C_top", ct.c_double),
-        ("added_mass", ct.c_int), ("C_a", ct.c_double), ("kinematics", ct.c_int),
-        ("msf_order", ct.c_int), ("limit_law", ct.c_int), ("n_quad", ct.c_int),
-    ]
+    """arm_params: one field per row of the core's table, in table order."""
+    _fields_ = [(row.name, _ctype(row)) for row in ARM_PARAM_ROWS]
 
 
 class _Model(ct.Structure):
@@ -81,6 +86,8 @@ def _load(path: Path | None = None) -> ct.CDLL:
     lib.arm_energy_of.restype = _Energy
     lib.arm_elastic_force.argtypes = [ct.POINTER(_Params), ct.c_double]
     lib.arm_elastic_force.restype = ct.c_double
+    lib.arm_params_layout.argtypes = [ct.c_int, ct.POINTER(ct.c_size_t), ct.POINTER(ct.c_size_t)]
+    lib.arm_params_layout.restype = ct.c_char_p
     return lib
 
 
@@ -96,30 +103,56 @@ def lib() -> ct.CDLL:
 
 def _to_c_params(p: ArmParams) -> _Params:
     c = _Params()
-    for f in fields(p):
-        v = getattr(p, f.name)
-        if f.name == "g_vec":
-            c.g_vec = _D3(*v)
-        elif isinstance(v, bool):
-            setattr(c, f.name, int(v))
-        else:
-            setattr(c, f.name, v)
+    for row in ARM_PARAM_ROWS:
+        v = getattr(p, row.name)
+        if row.count > 1:
+            v = _ctype(row)(*v)
+        elif row.kind == "boolean":
+            v = int(v)
+        setattr(c, row.name, v)
     return c
+
+
+def _from_c_params(c: _Params) -> ArmParams:
+    values: dict[str, Any] = {}
+    for row in ARM_PARAM_ROWS:
+        v = getattr(c, row.name)
+        if row.count > 1:
+            v = tuple(v)
+        elif row.kind == "boolean":
+            v = bool(v)
+        values[row.name] = v
+    return ArmParams(**values)
 
 
 def default_params() -> ArmParams:
     """Table I as the C core defines it (a test checks it equals ArmParams())."""
     c = _Params()
     lib().arm_params_default(ct.byref(c))
-    values = {}
-    for f in fields(ArmParams):
-        v = getattr(c, f.name)
-        if f.name == "g_vec":
-            v = tuple(v)
-        elif f.name in ("in_water", "added_mass"):
-            v = bool(v)
-        values[f.name] = v
-    return ArmParams(**values)  # type: ignore[arg-type]
+    return _from_c_params(c)
+
+
+def c_layout() -> tuple[int, list[tuple[str, int]]]:
+    """(sizeof(arm_params), [(field, byte offset)...]) as the C library reports them."""
+    size, offset = ct.c_size_t(), ct.c_size_t()
+    out = []
+    k = 0
+    while (name := lib().arm_params_layout(k, ct.byref(offset), ct.byref(size))) is not None:
+        out.append((name.decode(), offset.value))
+        k += 1
+    return size.value, out
+
+
+def layout_mismatches() -> list[str]:
+    """How the ctypes mirror of arm_params differs from the C struct (empty: it does not)."""
+    size, fields_c = c_layout()
+    problems = []
+    if ct.sizeof(_Params) != size:
+        problems.append(f"sizeof: ctypes {ct.sizeof(_Params)}, C {size}")
+    ours = [(name, getattr(_Params, name).offset) for name, _ in _Params._fields_]
+    if ours != fields_c:
+        problems.append(f"fields and offsets: ctypes {ours}, C {fields_c}")
+    return problems
 
 
 def validate(p: ArmParams) -> tuple[int, str]:

@@ -1,41 +1,31 @@
 """The arm's parameter record, shared by the numpy twin and the C-core binding.
 
-Field names, units and defaults are those of MODEL.md (Table I and section 9).
+The fields, their types and defaults are not written here: they are the rows of the C core's
+table (``fmu_src/arm/arm_params_table.h``: names and units of MODEL.md, Table I), through the
+generated ``arm_params_table`` module. ``ARM_PARAM_ROWS`` also gives each field's unit, range
+and description.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
-KINEMATICS_EXACT = 0
-KINEMATICS_MSF = 1
-LIMIT_CONTINUOUS = 0
-LIMIT_PAPER = 1
+from .arm_params_table import ARM_FMU_SETTING_ROWS, ARM_PARAM_ROWS, ArmParamsFields
+from .param_rows import ParamRow
+
+__all__ = ["ARM_FMU_SETTING_ROWS", "ARM_PARAM_ROWS", "ArmParams", "ParamRow",
+           "KINEMATICS_EXACT", "KINEMATICS_MSF", "LIMIT_CONTINUOUS", "LIMIT_PAPER"]
+
+_ROW = {row.name: row for row in ARM_PARAM_ROWS}
+
+# the enumeration values, by the labels of the table
+KINEMATICS_EXACT = _ROW["kinematics"].items.index("exact")
+KINEMATICS_MSF = _ROW["kinematics"].items.index("msf")
+LIMIT_CONTINUOUS = _ROW["limit_law"].items.index("continuous")
+LIMIT_PAPER = _ROW["limit_law"].items.index("paper")
 
 
-@dataclass(frozen=True)
-class ArmParams:
-    L0: float = 0.15          # [m] actuator length at q = 0
-    r: float = 0.009          # [m] actuator pitch radius
-    l_min: float = 0.0        # [m]
-    l_max: float = 0.044      # [m]
-    m0: float = 0.05          # [kg]
-    r_h: float = 0.0025       # [m] actuator bore radius
-    k1: float = 700.0         # [N/m]
-    k2: float = 1e6           # [N/m]
-    K_b: float = 0.1          # [N m/rad]
-    d: float = 15.0           # [N s/m]
-    rho_w: float = 1000.0     # [kg/m^3]
-    g_vec: tuple[float, float, float] = field(default=(0.0, 0.0, -9.81))  # [m/s^2]
-    in_water: bool = False
-    C_n: float = 1.2
-    C_f: float = 0.02
-    C_top: float = 1.17
-    added_mass: bool = False
-    C_a: float = 1.0
-    kinematics: int = KINEMATICS_EXACT
-    msf_order: int = 8
-    limit_law: int = LIMIT_CONTINUOUS
-    n_quad: int = 12
+class ArmParams(ArmParamsFields):
+    """Frozen record of arm_params: one field per table row, with the C defaults."""
 
     def with_(self, **changes: object) -> "ArmParams":
         """A copy with some fields changed (raises TypeError on an unknown name)."""

@@ -43,29 +43,35 @@ static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initia
     return 1;
 }
 
-static int write_python(const char *path) {
+/* The rows of ARM_FMU_SETTINGS (start state and solver). */
+static const int settings[] = {
+#define SETTING(id, ...) ARM_FMU_ROW_##id,
+    ARM_FMU_SETTINGS(SETTING)
+#undef SETTING
+};
+
+static int write_python(const char *path, const double start[VR_COUNT]) {
     arm_params dp;
-    FILE *f;
+    const fmu_py_record core = {arm_params_rows, &dp};
+    const fmu_py_vars own = {arm_fmu_vars, settings, start};
+    const fmu_py_rows tables[] = {
+        {"ARM_PARAM_ROWS", "the fields of arm_params (the C core's), in table order",
+         ARM_PARAMS_NROWS, fmu_py_record_row, fmu_py_record_value, &core},
+        {"ARM_FMU_SETTING_ROWS", "the FMU's own parameters (start state and solver)",
+         (int)(sizeof settings / sizeof settings[0]), fmu_py_vars_row, fmu_py_vars_value, &own},
+    };
     const fmu_py_module m = {
-        "The arm's parameter rows and record fields, from the C core's table.",
+        "The arm's parameter rows and record fields, from the C tables.",
         "fmu_src/arm_fmu/gen_model_description.c",
-        "fmu_src/arm/arm_params_table.h",
+        "fmu_src/arm/arm_params_table.h and fmu_src/arm_fmu/variables.h",
         "from .param_rows import ParamRow",
-        "ARM_PARAM_ROWS",
+        tables,
+        2,
         "ArmParamsFields",
         "The fields of arm_params with the C defaults (Table I), in table order.",
-        arm_params_rows,
-        ARM_PARAMS_NROWS,
-        &dp,
     };
     arm_params_default(&dp);
-    f = fopen(path, "w");
-    if (f == NULL) {
-        perror(path);
-        return 1;
-    }
-    fmu_py_write(f, &m);
-    return fclose(f) == 0 ? 0 : 1;
+    return fmu_py_write_file(path, &m);
 }
 
 int main(int argc, char **argv) {
@@ -88,7 +94,7 @@ int main(int argc, char **argv) {
     md.vars = &arm_fmu_table;
     md.start = start;
     md.deps = dependencies;
-    if (argc == 3 && strcmp(argv[1], "python") == 0) return write_python(argv[2]);
+    if (argc == 3 && strcmp(argv[1], "python") == 0) return write_python(argv[2], start);
     rc = fmu_md_main(&md, argc, argv);
     if (rc == 2)
         fprintf(stderr, "usage: %s xml OUT | html TEMPLATE OUT | python OUT\n", argv[0]);

@@ -30,27 +30,23 @@ static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initia
 
 static int write_python(const char *path) {
     pid_params dp;
-    FILE *f;
+    const fmu_py_record law = {pid_params_rows, &dp};
+    const fmu_py_rows tables[] = {
+        {"PID_PARAM_ROWS", "the fields of pid_params (the C law's), in table order",
+         PID_PARAMS_NROWS, fmu_py_record_row, fmu_py_record_value, &law},
+    };
     const fmu_py_module m = {
         "The joint PID's parameter rows and record fields, from the C law's table.",
         "fmu_src/pid/pid_gen_md.c",
         "fmu_src/pid/pid_params_table.h",
-        "from .param_rows import ParamRow",
-        "PID_PARAM_ROWS",
+        "from ..model.param_rows import ParamRow",
+        tables,
+        1,
         "PIDParamsFields",
         "The fields of pid_params with the C defaults (MODEL.md section 7), in table order.",
-        pid_params_rows,
-        PID_PARAMS_NROWS,
-        &dp,
     };
     pid_params_default(&dp);
-    f = fopen(path, "w");
-    if (f == NULL) {
-        perror(path);
-        return 1;
-    }
-    fmu_py_write(f, &m);
-    return fclose(f) == 0 ? 0 : 1;
+    return fmu_py_write_file(path, &m);
 }
 
 int main(int argc, char **argv) {

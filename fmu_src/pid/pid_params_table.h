@@ -6,7 +6,7 @@
  * checks of pid_params_validate (pid_law.c); in the FMU (pid_variables.h)
  * the parameter variables with their value references, start values,
  * getters, setters, modelDescription.xml and documentation; and the Python
- * mirror contarm/model/pid_params_table.py.
+ * mirror contarm/control/pid_params_table.py (PIDParams).
  *
  *   X(ctx, field, dims, type, default, lo, hi, unit, quantity, description)
  *
