@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import fmi2Error, fmi2Discard, fmi2LastSuccessfulTime
+from fmpy.fmi2 import fmi2Discard, fmi2Error, fmi2LastSuccessfulTime, fmi2Terminated
 
 from test_fmu_helpers import OUTPUTS, ROOT, STATE, UNDER_ASAN, Arm, model, water_scene
 
@@ -441,6 +441,8 @@ def test_solver_failure_is_a_discard_with_last_successful_time(arm):
     assert 0.0 < t_last < 1e-3
     l = arm.reals(STATE)
     assert all(math.isfinite(x) for x in l)
+    # the model does not ask to stop: the master may go on from a restored state
+    assert arm.fmu.getBooleanStatus(fmi2Terminated) is False
     arm.fmu.terminate()
 
 

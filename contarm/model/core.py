@@ -24,7 +24,7 @@ _D3 = ct.c_double * 3
 _D33 = (ct.c_double * 3) * 3
 
 
-_CTYPES = {"double": ct.c_double, "int": ct.c_int}
+_CTYPES: dict[str, Any] = {"double": ct.c_double, "int": ct.c_int}
 
 
 def _ctype(row: ParamRow) -> Any:
@@ -149,7 +149,7 @@ def layout_mismatches() -> list[str]:
     problems = []
     if ct.sizeof(_Params) != size:
         problems.append(f"sizeof: ctypes {ct.sizeof(_Params)}, C {size}")
-    ours = [(name, getattr(_Params, name).offset) for name, _ in _Params._fields_]
+    ours = [(name, getattr(_Params, name).offset) for name, *_ in _Params._fields_]
     if ours != fields_c:
         problems.append(f"fields and offsets: ctypes {ours}, C {fields_c}")
     return problems

@@ -8,12 +8,14 @@ the tests are made from the rows.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple, Union
+from dataclasses import dataclass
+from typing import Union
 
 Default = Union[float, int, bool, tuple[float, ...], tuple[int, ...], tuple[bool, ...]]
 
 
-class ParamRow(NamedTuple):
+@dataclass(frozen=True)
+class ParamRow:
     name: str               # C field and FMI name; elements "name[k]", k from 1
     ctype: str              # "double" or "int": the field's C element type
     count: int              # elements (1: a scalar)

@@ -1,0 +1,275 @@
+"""One declaration per parameter: every layer agrees with the C tables.
+
+The tables are fmu_src/arm/arm_params_table.h (the core's parameters), fmu_src/arm_fmu/
+variables.h (the FMU's own parameters) and fmu_src/pid/pid_params_table.h (the PID's). The
+build writes the Python rows from them (contarm/model/arm_params_table.py,
+contarm/control/pid_params_table.py, committed); these tests check that the committed rows are
+what the tables give now, and that the C struct (through the core library), both
+modelDescription.xml files, both documentation pages, the Python records and the validation
+(the core's, both FMUs', the Python PID's) say what the rows say: names, order, types, units,
+quantities, defaults, ranges and descriptions.
+"""
+from __future__ import annotations
+
+import ctypes as ct
+import dataclasses
+import html
+import math
+import re
+import subprocess
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from contarm.control.pid import PID_PARAM_ROWS, PIDParams
+from contarm.model import core
+from contarm.model.params import ARM_FMU_SETTING_ROWS, ARM_PARAM_ROWS, ArmParams, ParamRow
+from test_fmu_helpers import Arm
+from test_pid_law import PIDFMU, build_pid_fmu
+
+ROOT = Path(__file__).resolve().parents[1]
+BIN = ROOT / "build" / "cmake" / "bin"
+ARM_FMU = ROOT / "build" / "ContinuumArm.fmu"
+
+GENERATED = [
+    (BIN / "gen_model_description", ROOT / "contarm" / "model" / "arm_params_table.py"),
+    (BIN / "pid_gen_md", ROOT / "contarm" / "control" / "pid_params_table.py"),
+]
+
+# The SI unit of each quantity the tables use.
+QUANTITY_UNIT = {
+    "Length": "m", "Mass": "kg", "Density": "kg/m3", "Acceleration": "m/s2", "Force": "N",
+    "Time": "s", "Velocity": "m/s", "Angle": "rad", "Energy": "J",
+    "TranslationalSpringConstant": "N/m", "RotationalSpringConstant": "N.m/rad",
+    "TranslationalDampingConstant": "N.s/m",
+}
+
+ALL_ROWS = list(ARM_PARAM_ROWS) + list(ARM_FMU_SETTING_ROWS) + list(PID_PARAM_ROWS)
+
+
+@pytest.mark.parametrize("generator,committed", GENERATED, ids=lambda x: Path(x).name)
+def test_generated_python_rows_are_current(tmp_path: Path, generator: Path,
+                                           committed: Path) -> None:
+    fresh = tmp_path / committed.name
+    subprocess.run([str(generator), "python", str(fresh)], check=True)
+    assert fresh.read_bytes() == committed.read_bytes(), \
+        "regenerate: cmake --build build/cmake --target update_generated"
+
+
+def test_ctypes_struct_has_the_c_layout() -> None:
+    size, fields_c = core.c_layout()
+    assert [name for name, _ in fields_c] == [row.name for row in ARM_PARAM_ROWS]
+    assert ct.sizeof(core._Params) == size
+    for (name, offset), row in zip(fields_c, ARM_PARAM_ROWS):
+        field = getattr(core._Params, name)
+        assert field.offset == offset, name
+        element = ct.sizeof(ct.c_double if row.ctype == "double" else ct.c_int)
+        assert field.size == row.count * element, name
+    assert core.layout_mismatches() == []
+
+
+def _python_type(row: ParamRow) -> Any:
+    scalar = {"real": float, "boolean": bool}.get(row.kind, int)
+    return scalar if row.count == 1 else tuple
+
+
+@pytest.mark.parametrize("record,rows", [(ArmParams, ARM_PARAM_ROWS), (PIDParams, PID_PARAM_ROWS)],
+                         ids=["ArmParams", "PIDParams"])
+def test_python_records_are_the_rows(record: Any, rows: tuple[ParamRow, ...]) -> None:
+    fields = dataclasses.fields(record)
+    assert [f.name for f in fields] == [row.name for row in rows]
+    defaults = record()
+    for row in rows:
+        value = getattr(defaults, row.name)
+        assert type(value) is _python_type(row), row.name
+        assert value == row.default, row.name
+        if row.count > 1:
+            assert len(value) == row.count and all(type(x) is float for x in value), row.name
+
+
+def test_c_defaults_are_the_rows() -> None:
+    assert core.default_params() == ArmParams()
+
+
+def test_quantities_and_units_agree() -> None:
+    for row in ALL_ROWS:
+        if row.quantity:
+            assert QUANTITY_UNIT[row.quantity] == row.unit, row.name
+        if row.kind != "real":
+            assert row.unit == "" and row.quantity == "", row.name
+        if row.kind == "enumeration":
+            assert row.lo_inclusive and row.hi_inclusive and row.lo is not None
+            assert row.hi is not None and len(row.items) == row.hi - row.lo + 1, row.name
+
+
+def _model_variables(fmu: Path) -> list[ET.Element]:
+    with zipfile.ZipFile(fmu) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    return root.find("ModelVariables").findall("ScalarVariable")
+
+
+def _start(row: ParamRow, text: str | None) -> float:
+    assert text is not None, row.name
+    if row.kind == "boolean":
+        assert text in ("true", "false")
+        return float(text == "true")
+    return float(text)
+
+
+def _check_parameters(svs: list[ET.Element], rows: list[ParamRow]) -> None:
+    """The rows' elements are one block of consecutive parameters, in table order."""
+    names = [sv.get("name") for sv in svs]
+    expected = [name for row in rows for name in row.element_names()]
+    first = names.index(expected[0])
+    assert names[first:first + len(expected)] == expected
+    block = iter(svs[first:first + len(expected)])
+    for row in rows:
+        for default in row.defaults():
+            sv = next(block)
+            t = sv[0]
+            assert (sv.get("causality"), sv.get("variability"), sv.get("initial")) == \
+                ("parameter", "fixed", "exact"), row.name
+            assert t.tag == row.fmi_type, row.name
+            assert (t.get("unit") or "") == row.unit, row.name
+            assert _start(row, t.get("start")) == default, row.name
+            assert sv.get("description") == row.description, row.name
+
+
+def test_arm_model_description_is_the_rows() -> None:
+    svs = _model_variables(ARM_FMU)
+    _check_parameters(svs, list(ARM_PARAM_ROWS) + list(ARM_FMU_SETTING_ROWS))
+    assert svs[-1].get("name") == ARM_FMU_SETTING_ROWS[-1].element_names()[-1]
+
+
+def test_pid_model_description_is_the_rows() -> None:
+    svs = _model_variables(build_pid_fmu())
+    _check_parameters(svs, list(PID_PARAM_ROWS))
+    assert svs[-1].get("name") == PID_PARAM_ROWS[-1].element_names()[-1]
+
+
+def _doc_ranges(fmu: Path) -> dict[str, str]:
+    with zipfile.ZipFile(fmu) as z:
+        text = z.read("documentation/index.html").decode()
+    cells = re.findall(r"<tr><td><code>([^<]*)</code></td>(?:<td>[^<]*</td>){4}<td>([^<]*)</td>",
+                       text)
+    return {html.unescape(name): html.unescape(cell) for name, cell in cells}
+
+
+@pytest.mark.parametrize("which", ["arm", "pid"])
+def test_documentation_states_each_range(which: str) -> None:
+    """The C range text (documentation) and the Python mirror of it agree, for every element."""
+    fmu, rows = ((ARM_FMU, list(ARM_PARAM_ROWS) + list(ARM_FMU_SETTING_ROWS)) if which == "arm"
+                 else (build_pid_fmu(), list(PID_PARAM_ROWS)))
+    ranges = _doc_ranges(fmu)
+    for row in rows:
+        for name in row.element_names():
+            assert ranges[name] == row.range_text(), name
+
+
+def _below(x: float, row: ParamRow) -> float:
+    return x - 1 if row.kind != "real" else math.nextafter(x, -math.inf)
+
+
+def _above(x: float, row: ParamRow) -> float:
+    return x + 1 if row.kind != "real" else math.nextafter(x, math.inf)
+
+
+def bound_cases(rows: list[ParamRow]) -> list[tuple[ParamRow, int, float, bool]]:
+    """(row, element, value, accepted): just outside and just inside each bound."""
+    cases = []
+    for row in rows:
+        for elem in range(row.count):
+            if row.lo is not None:
+                cases.append((row, elem, row.lo if not row.lo_inclusive else _below(row.lo, row), False))
+                cases.append((row, elem, _above(row.lo, row) if not row.lo_inclusive else row.lo, True))
+            if row.hi is not None:
+                cases.append((row, elem, row.hi if not row.hi_inclusive else _above(row.hi, row), False))
+                cases.append((row, elem, _below(row.hi, row) if not row.hi_inclusive else row.hi, True))
+            if row.kind == "real":
+                cases.append((row, elem, math.nan, False))
+            if row.kind == "boolean":
+                cases += [(row, elem, 2.0, False), (row, elem, 1.0, True), (row, elem, 0.0, True)]
+    return cases
+
+
+def _case_id(case: tuple[ParamRow, int, float, bool]) -> str:
+    row, elem, value, ok = case
+    return f"{row.element_names()[elem]}={value!r}-{'in' if ok else 'out'}"
+
+
+def _record_value(row: ParamRow, default: Any, elem: int, value: float) -> Any:
+    if row.count > 1:
+        items = list(default)
+        items[elem] = value
+        return tuple(items)
+    return {"real": float, "boolean": int}.get(row.kind, int)(value)
+
+
+CORE_CASES = bound_cases(list(ARM_PARAM_ROWS))
+
+
+@pytest.mark.parametrize("case", CORE_CASES, ids=[_case_id(c) for c in CORE_CASES])
+def test_core_validation_is_the_rows(case: tuple[ParamRow, int, float, bool]) -> None:
+    row, elem, value, accepted = case
+    name = row.element_names()[elem]
+    p = ArmParams().with_(**{row.name: _record_value(row, row.default, elem, value)})
+    count, msg = core.validate(p)
+    assert (row.problem(value) is None) == accepted
+    if accepted:
+        assert count == 0, msg
+    else:
+        lines = [line for line in msg.splitlines() if line.startswith(f"{name} = ")]
+        assert count == 1 and len(lines) == 1, msg
+        assert lines[0].split(": ", 1)[1] == row.problem(value)
+
+
+SETTING_CASES = [c for c in bound_cases(list(ARM_FMU_SETTING_ROWS)) if c[0].kind != "boolean"
+                 and not math.isnan(c[2])]  # fmi2SetReal refuses NaN, fmi2Boolean is 0/1
+
+
+@pytest.mark.parametrize("case", SETTING_CASES, ids=[_case_id(c) for c in SETTING_CASES])
+def test_arm_fmu_validation_is_the_rows(case: tuple[ParamRow, int, float, bool]) -> None:
+    row, elem, value, accepted = case
+    name = row.element_names()[elem]
+    arm = Arm()
+    try:
+        if accepted:
+            arm.init(**{name: value})
+        else:
+            with pytest.raises(FMICallException):
+                arm.init(**{name: value})
+            lines = [m for m in arm.log.text().splitlines() if f"invalid parameter: {name} = " in m]
+            assert len(lines) == 1, arm.log.text()
+            assert lines[0].endswith(f": {row.problem(value)}")
+    finally:
+        arm.free()
+
+
+PID_CASES = [c for c in bound_cases(list(PID_PARAM_ROWS)) if c[0].kind != "boolean"]
+
+
+@pytest.mark.parametrize("case", PID_CASES, ids=[_case_id(c) for c in PID_CASES])
+def test_pid_validation_is_the_rows(case: tuple[ParamRow, int, float, bool]) -> None:
+    row, _, value, accepted = case
+    python = PIDParams(**{row.name: value}).validate()
+    assert (python == []) == accepted
+    if math.isnan(value):  # fmi2SetReal refuses it before the law sees it
+        return
+    f = PIDFMU.__new__(PIDFMU)
+    try:
+        if accepted:
+            PIDFMU.__init__(f, build_pid_fmu(), {row.name: value})
+        else:
+            with pytest.raises(FMICallException):
+                PIDFMU.__init__(f, build_pid_fmu(), {row.name: value})
+            messages = " | ".join(m for _, m in f.messages)
+            assert f"invalid parameter: {row.name} = " in messages
+            assert f": {row.problem(value)}" in messages
+            assert python[0].startswith(f"{row.name} = ") and python[0].endswith(
+                f": {row.problem(value)}")
+    finally:
+        f.fmu.freeInstance()
