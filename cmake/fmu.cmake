@@ -38,6 +38,36 @@ set(FMU_WRITER_SOURCES "${FMU_COMMON_DIR}/md_writer.c" "${FMU_COMMON_DIR}/py_wri
 set(FMU_WARNINGS -Wall -Wextra -Wpedantic -Werror)
 set(FMU_CMAKE_DIR "${CMAKE_CURRENT_LIST_DIR}")
 
+# fmu_generated(NAME JointPID GENERATOR pid_gen_md SOURCES pid_gen_md.c ...
+#               [LINK_LIBRARIES ...] TEMPLATE doc/index.html.in PYTHON pid_params_table.py)
+# builds the generator program (its sources plus the shared writers) into
+# build/cmake/bin/ and runs it into build/cmake/generated/NAME/: modelDescription.xml,
+# index.html (from TEMPLATE) and the Python rows PYTHON. Defines the target
+# NAME_generated and sets NAME_GENERATED (that directory) in the caller's scope.
+function(fmu_generated)
+  cmake_parse_arguments(G "" "NAME;GENERATOR;TEMPLATE;PYTHON" "SOURCES;LINK_LIBRARIES" ${ARGN})
+  add_executable(${G_GENERATOR} ${G_SOURCES} ${FMU_WRITER_SOURCES})
+  target_include_directories(${G_GENERATOR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FMU_COMMON_DIR}
+                             ${FMI_HEADERS_DIR})
+  target_compile_options(${G_GENERATOR} PRIVATE ${FMU_WARNINGS})
+  target_link_libraries(${G_GENERATOR} PRIVATE ${G_LINK_LIBRARIES} m)
+  set_target_properties(${G_GENERATOR} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                        RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  set(_gen "${CMAKE_BINARY_DIR}/generated/${G_NAME}")
+  get_filename_component(_template "${G_TEMPLATE}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+  set(_out "${_gen}/modelDescription.xml" "${_gen}/index.html" "${_gen}/${G_PYTHON}")
+  add_custom_command(
+    OUTPUT ${_out}
+    COMMAND "${CMAKE_COMMAND}" -E make_directory "${_gen}"
+    COMMAND ${G_GENERATOR} xml "${_gen}/modelDescription.xml"
+    COMMAND ${G_GENERATOR} html "${_template}" "${_gen}/index.html"
+    COMMAND ${G_GENERATOR} python "${_gen}/${G_PYTHON}"
+    DEPENDS ${G_GENERATOR} "${_template}"
+    COMMENT "Generating ${G_NAME} modelDescription.xml, index.html, ${G_PYTHON}" VERBATIM)
+  add_custom_target(${G_NAME}_generated ALL DEPENDS ${_out})
+  set(${G_NAME}_GENERATED "${_gen}" PARENT_SCOPE)
+endfunction()
+
 function(_fmu_rel out file)
   file(RELATIVE_PATH _rel "${CMAKE_SOURCE_DIR}/fmu_src" "${file}")
   if(_rel MATCHES "^\\.\\.")

@@ -4,27 +4,10 @@ set(ARM_FMU_HEADERS arm_fmu.h integrator.h variables.h)
 
 # modelDescription.xml, documentation/index.html and the Python mirror of the
 # core's parameter table, from the tables (vars.c holds the rows)
-add_executable(gen_model_description gen_model_description.c vars.c ${FMU_WRITER_SOURCES})
-target_include_directories(gen_model_description PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                           ${FMU_COMMON_DIR} ${FMI_HEADERS_DIR})
-target_compile_options(gen_model_description PRIVATE ${FMU_WARNINGS})
-target_link_libraries(gen_model_description PRIVATE arm_core m)
-set_target_properties(gen_model_description PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-
-set(_gen "${CMAKE_BINARY_DIR}/generated/ContinuumArm")
-add_custom_command(
-  OUTPUT "${_gen}/modelDescription.xml" "${_gen}/index.html" "${_gen}/arm_params_table.py"
-  COMMAND "${CMAKE_COMMAND}" -E make_directory "${_gen}"
-  COMMAND gen_model_description xml "${_gen}/modelDescription.xml"
-  COMMAND gen_model_description html "${CMAKE_CURRENT_SOURCE_DIR}/doc/index.html.in"
-          "${_gen}/index.html"
-  COMMAND gen_model_description python "${_gen}/arm_params_table.py"
-  DEPENDS gen_model_description "${CMAKE_CURRENT_SOURCE_DIR}/doc/index.html.in"
-  COMMENT "Generating ContinuumArm modelDescription.xml, index.html, arm_params_table.py"
-  VERBATIM)
-add_custom_target(ContinuumArm_generated ALL DEPENDS "${_gen}/modelDescription.xml"
-                  "${_gen}/index.html" "${_gen}/arm_params_table.py")
+fmu_generated(NAME ContinuumArm GENERATOR gen_model_description
+              SOURCES gen_model_description.c vars.c LINK_LIBRARIES arm_core
+              TEMPLATE doc/index.html.in PYTHON arm_params_table.py)
+set(_gen "${ContinuumArm_GENERATED}")
 
 add_fmu(NAME ContinuumArm
         SOURCES ${ARM_FMU_SOURCES}

@@ -179,70 +179,27 @@ fmi2Status fmi2Reset(fmi2Component c) {
 
 /* ---- getters and setters (rows of variables.h, through fmu_vars.c) ---- */
 
-static fmi2Status get_values(arm_instance *inst, const char *fn, fmu_type type,
-                             const fmi2ValueReference vr[], size_t nvr, void *value) {
+fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type,
+                         const fmi2ValueReference vr[], size_t nvr, void *value) {
+    arm_instance *inst = (arm_instance *)b;
     size_t i;
     int groups = 0;
-    if (fmu_vars_check(&inst->base, &arm_fmu_table, fn, type, vr, nvr, value) != 0)
-        return fmi2Error;
+    if (fmu_vars_check(b, &arm_fmu_table, fn, type, vr, nvr, value) != 0) return fmi2Error;
     for (i = 0; i < nvr; i++) groups |= arm_fmu_outputs_needed((arm_fmu_vr)vr[i]);
-    if (inst->base.state == FMU_ST_INIT_MODE && fmu_vars_any_output(&arm_fmu_table, vr, nvr)) {
+    if (b->state == FMU_ST_INIT_MODE && fmu_vars_any_output(&arm_fmu_table, vr, nvr)) {
         fmi2Status st = init_mode_outputs(inst, fn);
         if (st != fmi2OK) return st;
     } else if ((groups & inst->stale) != 0 && arm_fmu_refresh_outputs(inst, groups) != 0) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs at t = %.17g",
-                       inst->base.time);
+        fmu_log_status(b, fmi2Error, fn, "non-finite outputs at t = %.17g", b->time);
         return fmi2Error;
     }
     fmu_vars_copy_out(inst->v, type, vr, nvr, value);
     return fmi2OK;
 }
 
-static fmi2Status set_values(arm_instance *inst, const char *fn, fmu_type type,
-                             const fmi2ValueReference vr[], size_t nvr, const void *value) {
-    return fmu_vars_set(&inst->base, &arm_fmu_table, inst->v, fn, type, vr, nvr, value);
-}
-
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                       fmi2Real value[]) {
-    FMU_BEGIN(c, "fmi2GetReal", FMU_MASK_GET);
-    FMU_CHECK(get_values((arm_instance *)c, FMU_FN, FMU_REAL, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Integer value[]) {
-    FMU_BEGIN(c, "fmi2GetInteger", FMU_MASK_GET);
-    FMU_CHECK(get_values((arm_instance *)c, FMU_FN, FMU_INTEGER, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Boolean value[]) {
-    FMU_BEGIN(c, "fmi2GetBoolean", FMU_MASK_GET);
-    FMU_CHECK(get_values((arm_instance *)c, FMU_FN, FMU_BOOLEAN, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                       const fmi2Real value[]) {
-    FMU_BEGIN(c, "fmi2SetReal", FMU_MASK_SET);
-    FMU_CHECK(set_values((arm_instance *)c, FMU_FN, FMU_REAL, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Integer value[]) {
-    FMU_BEGIN(c, "fmi2SetInteger", FMU_MASK_SET);
-    FMU_CHECK(set_values((arm_instance *)c, FMU_FN, FMU_INTEGER, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Boolean value[]) {
-    FMU_BEGIN(c, "fmi2SetBoolean", FMU_MASK_SET);
-    FMU_CHECK(set_values((arm_instance *)c, FMU_FN, FMU_BOOLEAN, vr, nvr, value));
-    FMU_END();
+fmi2Status fmu_model_set(fmu_base *b, const char *fn, fmu_type type,
+                         const fmi2ValueReference vr[], size_t nvr, const void *value) {
+    return fmu_vars_set(b, &arm_fmu_table, ((arm_instance *)b)->v, fn, type, vr, nvr, value);
 }
 
 /* ---- input and output derivatives ---- */
@@ -387,10 +344,6 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     FMU_END();
 }
 
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[],
-                                   size_t size, fmi2FMUstate *FMUstate) {
-    FMU_BEGIN(c, "fmi2DeSerializeFMUstate", FMU_MASK_SERIALIZE);
-    FMU_CHECK(fmu_snapshot_from_bytes(FMU_BASE, FMU_FN, serializedState, size,
-                                      arm_fmu_state_check, FMUstate));
-    FMU_END();
+int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size) {
+    return arm_fmu_state_check(buf, size, msg, msg_size);
 }

@@ -228,8 +228,11 @@ void fmu_buf_get(fmu_buf *buf, void *dst, size_t n);
  *   fmi2GetIntegerStatus, fmi2GetBooleanStatus (fmi2Terminated: never, neither
  *   model asks to stop),
  *   fmi2GetStringStatus,
- *   fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate (for
- *   the snapshots of fmu_state.h).
+ *   fmi2GetReal, fmi2GetInteger, fmi2GetBoolean, fmi2SetReal, fmi2SetInteger,
+ *   fmi2SetBoolean (through the FMU's fmu_model_get, fmu_model_set: fmu_vars.h),
+ *   fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate,
+ *   fmi2DeSerializeFMUstate (the snapshots of fmu_state.h, checked by the
+ *   FMU's fmu_model_state_check).
  */
 
 #ifdef __cplusplus

@@ -4,6 +4,7 @@
 
 #include "fmu_common.h"
 #include "fmu_state.h"
+#include "fmu_vars.h"
 
 const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
 
@@ -42,6 +43,50 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
     FMU_BEGIN(c, "fmi2EnterInitializationMode", FMU_MASK_ENTER_INIT);
     FMU_BASE->state = FMU_ST_INIT_MODE;
+    FMU_END();
+}
+
+/* ---- getters and setters: the FMU's fmu_model_get and fmu_model_set ---- */
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                       fmi2Real value[]) {
+    FMU_BEGIN(c, "fmi2GetReal", FMU_MASK_GET);
+    FMU_CHECK(fmu_model_get(FMU_BASE, FMU_FN, FMU_REAL, vr, nvr, value));
+    FMU_END();
+}
+
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                          fmi2Integer value[]) {
+    FMU_BEGIN(c, "fmi2GetInteger", FMU_MASK_GET);
+    FMU_CHECK(fmu_model_get(FMU_BASE, FMU_FN, FMU_INTEGER, vr, nvr, value));
+    FMU_END();
+}
+
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                          fmi2Boolean value[]) {
+    FMU_BEGIN(c, "fmi2GetBoolean", FMU_MASK_GET);
+    FMU_CHECK(fmu_model_get(FMU_BASE, FMU_FN, FMU_BOOLEAN, vr, nvr, value));
+    FMU_END();
+}
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                       const fmi2Real value[]) {
+    FMU_BEGIN(c, "fmi2SetReal", FMU_MASK_SET);
+    FMU_CHECK(fmu_model_set(FMU_BASE, FMU_FN, FMU_REAL, vr, nvr, value));
+    FMU_END();
+}
+
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                          const fmi2Integer value[]) {
+    FMU_BEGIN(c, "fmi2SetInteger", FMU_MASK_SET);
+    FMU_CHECK(fmu_model_set(FMU_BASE, FMU_FN, FMU_INTEGER, vr, nvr, value));
+    FMU_END();
+}
+
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                          const fmi2Boolean value[]) {
+    FMU_BEGIN(c, "fmi2SetBoolean", FMU_MASK_SET);
+    FMU_CHECK(fmu_model_set(FMU_BASE, FMU_FN, FMU_BOOLEAN, vr, nvr, value));
     FMU_END();
 }
 
@@ -143,5 +188,13 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
         FMU_FAIL(fmi2Error, "size = %lu: the serialised state has %lu bytes",
                  (unsigned long)size, (unsigned long)s->size);
     memcpy(serializedState, s->data, s->size);
+    FMU_END();
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[],
+                                   size_t size, fmi2FMUstate *FMUstate) {
+    FMU_BEGIN(c, "fmi2DeSerializeFMUstate", FMU_MASK_SERIALIZE);
+    FMU_CHECK(fmu_snapshot_from_bytes(FMU_BASE, FMU_FN, serializedState, size,
+                                      fmu_model_state_check, FMUstate));
     FMU_END();
 }

@@ -12,8 +12,8 @@
  *   uint32 total size, uint32 number of variables
  *
  * (native byte order, no pointers). fmi2FreeFMUstate,
- * fmi2SerializedFMUstateSize and fmi2SerializeFMUstate are defined once, in
- * fmu_common_fmi2.c.
+ * fmi2SerializedFMUstateSize, fmi2SerializeFMUstate and
+ * fmi2DeSerializeFMUstate are defined once, in fmu_common_fmi2.c.
  */
 #ifndef FMU_STATE_H
 #define FMU_STATE_H
@@ -46,6 +46,11 @@ typedef int (*fmu_state_check_fn)(const unsigned char *buf, size_t size, char *m
 fmi2Status fmu_snapshot_from_bytes(const fmu_base *b, const char *fn, const fmi2Byte data[],
                                    size_t size, fmu_state_check_fn check,
                                    fmi2FMUstate *FMUstate);
+
+/* Provided by each FMU, called by fmi2DeSerializeFMUstate of
+   fmu_common_fmi2.c: checks a serialised layout (magic, version, size,
+   contents). 0, or -1 with a message. */
+int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size);
 
 /* The identity of a layout: what its header must say. */
 typedef struct {

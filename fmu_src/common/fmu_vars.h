@@ -99,6 +99,14 @@ fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], c
                         fmu_type type, const fmi2ValueReference vr[], size_t nvr,
                         const void *value);
 
+/* Provided by each FMU, called by the fmi2Get* and fmi2Set* functions of
+   fmu_common_fmi2.c (after FMU_BEGIN): the getter and the setter of its
+   variables. fmi2Status, logged on failure. */
+fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type,
+                         const fmi2ValueReference vr[], size_t nvr, void *value);
+fmi2Status fmu_model_set(fmu_base *b, const char *fn, fmu_type type,
+                         const fmi2ValueReference vr[], size_t nvr, const void *value);
+
 #ifdef __cplusplus
 }
 #endif

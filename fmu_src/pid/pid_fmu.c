@@ -87,15 +87,15 @@ fmi2Status fmi2Reset(fmi2Component c) {
 
 /* ---- getters and setters (rows of pid_variables.h, through fmu_vars.c) ---- */
 
-static fmi2Status get_values(pid_instance *inst, const char *fn, fmu_type type,
-                             const fmi2ValueReference vr[], size_t nvr, void *value) {
-    if (fmu_vars_check(&inst->base, &pid_fmu_table, fn, type, vr, nvr, value) != 0)
-        return fmi2Error;
+fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type,
+                         const fmi2ValueReference vr[], size_t nvr, void *value) {
+    pid_instance *inst = (pid_instance *)b;
+    if (fmu_vars_check(b, &pid_fmu_table, fn, type, vr, nvr, value) != 0) return fmi2Error;
     if (fmu_vars_any_output(&pid_fmu_table, vr, nvr)) {
         /* u feeds through from r and y: computed at each get. In
            initialisation mode the parameters are those set so far. */
         pid_params p = inst->p;
-        if (inst->base.state == FMU_ST_INIT_MODE) pid_fmu_params(inst->v, &p);
+        if (b->state == FMU_ST_INIT_MODE) pid_fmu_params(inst->v, &p);
         pid_output(&p, &inst->s, inst->v + PID_VR_R, inst->v + PID_VR_Y, inst->v + PID_VR_U,
                    NULL);
     }
@@ -103,51 +103,9 @@ static fmi2Status get_values(pid_instance *inst, const char *fn, fmu_type type,
     return fmi2OK;
 }
 
-static fmi2Status set_values(pid_instance *inst, const char *fn, fmu_type type,
-                             const fmi2ValueReference vr[], size_t nvr, const void *value) {
-    return fmu_vars_set(&inst->base, &pid_fmu_table, inst->v, fn, type, vr, nvr, value);
-}
-
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                       fmi2Real value[]) {
-    FMU_BEGIN(c, "fmi2GetReal", FMU_MASK_GET);
-    FMU_CHECK(get_values((pid_instance *)c, FMU_FN, FMU_REAL, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Integer value[]) {
-    FMU_BEGIN(c, "fmi2GetInteger", FMU_MASK_GET);
-    FMU_CHECK(get_values((pid_instance *)c, FMU_FN, FMU_INTEGER, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Boolean value[]) {
-    FMU_BEGIN(c, "fmi2GetBoolean", FMU_MASK_GET);
-    FMU_CHECK(get_values((pid_instance *)c, FMU_FN, FMU_BOOLEAN, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                       const fmi2Real value[]) {
-    FMU_BEGIN(c, "fmi2SetReal", FMU_MASK_SET);
-    FMU_CHECK(set_values((pid_instance *)c, FMU_FN, FMU_REAL, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Integer value[]) {
-    FMU_BEGIN(c, "fmi2SetInteger", FMU_MASK_SET);
-    FMU_CHECK(set_values((pid_instance *)c, FMU_FN, FMU_INTEGER, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Boolean value[]) {
-    FMU_BEGIN(c, "fmi2SetBoolean", FMU_MASK_SET);
-    FMU_CHECK(set_values((pid_instance *)c, FMU_FN, FMU_BOOLEAN, vr, nvr, value));
-    FMU_END();
+fmi2Status fmu_model_set(fmu_base *b, const char *fn, fmu_type type,
+                         const fmi2ValueReference vr[], size_t nvr, const void *value) {
+    return fmu_vars_set(b, &pid_fmu_table, ((pid_instance *)b)->v, fn, type, vr, nvr, value);
 }
 
 /* ---- input and output derivatives ---- */
@@ -223,10 +181,6 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     FMU_END();
 }
 
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[],
-                                   size_t size, fmi2FMUstate *FMUstate) {
-    FMU_BEGIN(c, "fmi2DeSerializeFMUstate", FMU_MASK_SERIALIZE);
-    FMU_CHECK(fmu_snapshot_from_bytes(FMU_BASE, FMU_FN, serializedState, size,
-                                      pid_fmu_state_check, FMUstate));
-    FMU_END();
+int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size) {
+    return pid_fmu_state_check(buf, size, msg, msg_size);
 }
