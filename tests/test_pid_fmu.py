@@ -12,6 +12,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 
 from contarm.control.pid import PID_PARAM_ROWS
+from contarm.cosim.fmu import Status
 from test_pid_law import PIDFMU, build_pid_fmu
 
 
@@ -40,7 +41,7 @@ def test_model_description_agrees_with_the_table(pid_fmu_path: Path) -> None:
     outs = root.find("ModelStructure").find("Outputs").findall("Unknown")
     assert [(u.get("index"), u.get("dependencies")) for u in outs] == [
         (index[f"u[{i}]"], f"{index[f'r[{i}]']} {index[f'y[{i}]']}") for i in (1, 2, 3)]
-    # the defaults of the table are those of MODEL.md section 7
+    # the defaults of the table are those of docs/model.md section 7
     start = {sv.get("name"): sv[0].get("start") for sv in svs}
     assert [float(start[n]) for n in ("Kp", "Ki", "Kd", "u_min", "u_max")] == \
         [2e4, 4e4, 1e2, 0.0, 50.0]
@@ -73,7 +74,7 @@ def test_nan_input_is_an_error_naming_it(pid_fmu_path: Path) -> None:
     try:
         with pytest.raises(FMICallException) as exc:
             f.fmu.setReal([f.vr["y[2]"]], [float("nan")])
-        assert exc.value.status == 3
+        assert exc.value.status == Status.ERROR
         assert "y[2] = nan: not a finite number" in _messages(f)
     finally:
         f.close()
@@ -90,7 +91,7 @@ def test_invalid_parameter_rejected_with_message(pid_fmu_path: Path, name: str, 
     f = PIDFMU.__new__(PIDFMU)
     with pytest.raises(FMICallException) as exc:
         PIDFMU.__init__(f, pid_fmu_path, {name: value})
-    assert exc.value.status == 3
+    assert exc.value.status == Status.ERROR
     assert exc.value.function == function
     assert text in _messages(f)
     f.fmu.freeInstance()

@@ -45,7 +45,7 @@ PID_PARAM_ROWS: tuple[ParamRow, ...] = (
 
 @dataclass(frozen=True)
 class PIDParamsFields:
-    """The fields of pid_params with the C defaults (MODEL.md section 7), in table order."""
+    """The fields of pid_params with the C defaults (docs/model.md section 7), in table order."""
 
     Kp: float = 20000.0  # [N/m] proportional gain
     Ki: float = 40000.0  # [N/(m.s)] integral gain

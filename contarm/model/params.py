@@ -1,7 +1,7 @@
 """The arm's parameter record, shared by the numpy twin and the C-core binding.
 
 The fields, their types and defaults are not written here: they are the rows of the C core's
-table (``fmu_src/arm/arm_params_table.h``: names and units of MODEL.md, Table I), through the
+table (``fmu_src/arm/arm_params_table.h``: names and units of docs/model.md, Table I), through the
 generated ``arm_params_table`` module. ``ARM_PARAM_ROWS`` also gives each field's unit, range
 and description.
 """

@@ -1,6 +1,6 @@
 /*
  * arm_params_table.h -- the one declaration of each physical and numerical
- * parameter of the arm (names and units of MODEL.md; defaults of Table I).
+ * parameter of the arm (names and units of docs/model.md; defaults of Table I).
  *
  * Made from it: the struct arm_params, arm_params_default, the range checks
  * of arm_params_validate and their messages (params.c), the row table

@@ -43,7 +43,7 @@ static int write_python(const char *path) {
         tables,
         1,
         "PIDParamsFields",
-        "The fields of pid_params with the C defaults (MODEL.md section 7), in table order.",
+        "The fields of pid_params with the C defaults (docs/model.md section 7), in table order.",
     };
     pid_params_default(&dp);
     return fmu_py_write_file(path, &m);

@@ -1,6 +1,6 @@
 /*
  * pid_params_table.h -- the one declaration of each parameter of the joint
- * PID (names of MODEL.md section 9, defaults of section 7).
+ * PID (names of docs/model.md section 9, defaults of section 7).
  *
  * Made from it: the struct pid_params, pid_params_default and the range
  * checks of pid_params_validate (pid_law.c); in the FMU (pid_variables.h)
