@@ -4,9 +4,10 @@ the C core's rules).
 Every import of a ``contarm`` module, at the top of a file or inside a function, absolute or
 relative, is read with ``ast`` and mapped to the layer it lands in. From the bottom:
 
-- ``paths`` imports nothing of the package;
-- ``model`` (parameters, twin, C binding) and ``control`` (the PID law) only ``paths``, and
-  not each other;
+- ``paths`` and ``param_rows`` (the rows of the C parameter tables) import nothing of the
+  package, and every layer may import them;
+- ``model`` (parameters, twin, C binding) and ``control`` (the PID law) only those, and not
+  each other;
 - ``cosim`` (FMU wrapper, scenes, master, SSP, libcosim) adds ``control`` (the Python PID
   unit); it does not know the model's Python side;
 - ``analysis`` (metrics, plots, measured tables) adds ``model`` and ``cosim``;
@@ -24,17 +25,18 @@ PACKAGE = Path(__file__).resolve().parents[1] / "contarm"
 
 ALLOWED: dict[str, set[str]] = {
     "paths": set(),
-    "model": {"paths"},
-    "control": {"paths"},
-    "cosim": {"paths", "control"},
-    "analysis": {"paths", "model", "control", "cosim"},
-    "studies": {"paths", "model", "control", "cosim", "analysis"},
-    "bench": {"paths", "model", "control", "cosim", "analysis"},
-    "cli": {"paths", "model", "control", "cosim", "analysis", "studies", "bench"},
+    "param_rows": set(),
+    "model": {"paths", "param_rows"},
+    "control": {"paths", "param_rows"},
+    "cosim": {"paths", "param_rows", "control"},
+    "analysis": {"paths", "param_rows", "model", "control", "cosim"},
+    "studies": {"paths", "param_rows", "model", "control", "cosim", "analysis"},
+    "bench": {"paths", "param_rows", "model", "control", "cosim", "analysis"},
+    "cli": {"paths", "param_rows", "model", "control", "cosim", "analysis", "studies", "bench"},
     "__main__": {"cli"},
-    "__init__": {"paths", "model", "control", "cosim", "analysis"},
+    "__init__": {"paths", "param_rows", "model", "control", "cosim", "analysis"},
 }
-LIBRARY = ("paths", "model", "control", "cosim", "analysis")
+LIBRARY = ("paths", "param_rows", "model", "control", "cosim", "analysis")
 
 
 def layer_of(path: Path) -> str:

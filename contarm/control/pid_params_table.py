@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..model.param_rows import ParamRow
+from ..param_rows import ParamRow
 
 # the fields of pid_params (the C law's), in table order
 PID_PARAM_ROWS: tuple[ParamRow, ...] = (

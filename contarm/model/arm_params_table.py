@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .param_rows import ParamRow
+from ..param_rows import ParamRow
 
 # the fields of arm_params (the C core's), in table order
 ARM_PARAM_ROWS: tuple[ParamRow, ...] = (

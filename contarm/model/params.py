@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from .arm_params_table import ARM_FMU_SETTING_ROWS, ARM_PARAM_ROWS, ArmParamsFields
-from .param_rows import ParamRow
+from ..param_rows import ParamRow
 
 __all__ = ["ARM_FMU_SETTING_ROWS", "ARM_PARAM_ROWS", "ArmParams", "ParamRow",
            "KINEMATICS_EXACT", "KINEMATICS_MSF", "LIMIT_CONTINUOUS", "LIMIT_PAPER"]

@@ -64,7 +64,7 @@ static int write_python(const char *path, const double start[VR_COUNT]) {
         "The arm's parameter rows and record fields, from the C tables.",
         "fmu_src/arm_fmu/gen_model_description.c",
         "fmu_src/arm/arm_params_table.h and fmu_src/arm_fmu/variables.h",
-        "from .param_rows import ParamRow",
+        "from ..param_rows import ParamRow",
         tables,
         2,
         "ArmParamsFields",

@@ -49,7 +49,7 @@ typedef struct {
     const char *doc;          /* the module docstring's first line */
     const char *generator;    /* the generator program's source */
     const char *source;       /* the table header(s) */
-    const char *import_line;  /* imports ParamRow */
+    const char *import_line;  /* imports ParamRow: "from ..param_rows import ParamRow" */
     const fmu_py_rows *tables;
     int n_tables;
     const char *class_name;   /* the dataclass of tables[0] */

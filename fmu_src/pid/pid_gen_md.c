@@ -39,7 +39,7 @@ static int write_python(const char *path) {
         "The joint PID's parameter rows and record fields, from the C law's table.",
         "fmu_src/pid/pid_gen_md.c",
         "fmu_src/pid/pid_params_table.h",
-        "from ..model.param_rows import ParamRow",
+        "from ..param_rows import ParamRow",
         tables,
         1,
         "PIDParamsFields",

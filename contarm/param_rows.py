@@ -1,5 +1,6 @@
 """One row of a C parameter table (``fmu_src/common/param_rows.h``), as the generated modules
 ``contarm/model/arm_params_table.py`` and ``contarm/control/pid_params_table.py`` list them.
+Imports nothing of the package (like ``paths``): every layer may use it.
 
 The C tables are the one declaration of every parameter; the build writes these modules from
 them, and the records (``ArmParams``, ``PIDParams``), the ctypes mirror of ``arm_params`` and
