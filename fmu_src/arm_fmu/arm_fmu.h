@@ -48,13 +48,28 @@ int arm_fmu_outputs_needed(arm_fmu_vr vr);
 /* Computes the stale groups among `groups`; 0, or -1 if an output is not finite. */
 int arm_fmu_refresh_outputs(arm_instance *inst, int groups);
 
-/* FMU state snapshots (state.c). */
+/* The contents of an FMU state: what fmi2GetFMUstate saves of an instance
+   and fmi2SetFMUstate gives back (not the callbacks, not the model, which
+   follows from the parameters in v). */
+typedef struct {
+    unsigned fmu_state;           /* one FMU_ST_* bit */
+    double time;
+    double v[VR_COUNT];
+    double dtau[ARM_NQ];          /* input derivatives for the next doStep */
+    int tolerance_defined;
+    double tolerance, start_time;
+    int stop_time_defined;
+    double stop_time;
+    arm_integ_snapshot integ;     /* the integrator's time, state, input, statistics */
+} arm_fmu_saved;
+
+/* Serialised FMU states (state.c): a versioned byte layout of arm_fmu_saved. */
 size_t arm_fmu_state_size(void);
-int arm_fmu_state_write(const arm_instance *inst, unsigned char *buf, size_t size);
-/* Checks magic, version, byte order, size and contents. 0, or -1 with msg. */
-int arm_fmu_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size);
-/* Fills the state of inst (time, values, integrator state and statistics,
-   not the callbacks) from a buffer that arm_fmu_state_check accepted. */
-void arm_fmu_state_read(arm_instance *inst, const unsigned char *buf, size_t size);
+/* Writes `saved` into buf (size must be arm_fmu_state_size()). 0, or -1. */
+int arm_fmu_state_write(const arm_fmu_saved *saved, unsigned char *buf, size_t size);
+/* Reads a serialised state into *saved, checking magic, version, byte order,
+   size, the FMI state and the statistics. 0, or -1 with a message in msg. */
+int arm_fmu_state_read(const unsigned char *buf, size_t size, arm_fmu_saved *saved, char *msg,
+                       size_t msg_size);
 
 #endif /* ARM_FMU_H */

@@ -112,12 +112,19 @@ static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]) {
     }
 }
 
+/* The input variables tau_e. */
+static void input_values(const arm_instance *inst, double tau[ARM_NQ]) {
+    int i;
+    for (i = 0; i < ARM_NQ; i++) tau[i] = inst->v[VR_TAU_E_1 + i];
+}
+
 /* Outputs during initialisation mode: from the start values. */
 static fmi2Status init_mode_outputs(arm_instance *inst, const char *fn) {
+    double y0[ARM_INTEG_NY];
     fmi2Status st = check_params(inst, fn);
     if (st != fmi2OK) return st;
-    inst->integ.model = &inst->model;
-    initial_state(inst, inst->integ.y);
+    initial_state(inst, y0);
+    arm_integ_set_state(&inst->integ, inst->start_time, y0); /* not created yet */
     if (arm_fmu_update_outputs(inst) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs at the start values");
         return fmi2Error;
@@ -125,33 +132,31 @@ static fmi2Status init_mode_outputs(arm_instance *inst, const char *fn) {
     return fmi2OK;
 }
 
-/* Creates the integrator from the parameters (inst->model must be valid). */
-static fmi2Status create_integrator(arm_instance *inst, const char *fn, double t0,
+/* The integrator's settings from the (validated) parameters. */
+static void integ_config(const arm_instance *inst, arm_integ_config *cfg) {
+    memset(cfg, 0, sizeof *cfg);
+    cfg->solver = (arm_solver_kind)(int)inst->v[VR_SOLVER];
+    cfg->rtol = inst->tolerance_defined ? inst->tolerance : inst->v[VR_RTOL];
+    cfg->atol = inst->v[VR_ATOL];
+    cfg->h_max = inst->v[VR_H_MAX];
+    cfg->rk4_substeps = (int)inst->v[VR_RK4_SUBSTEPS];
+    cfg->limit_events = inst->v[VR_LIMIT_EVENTS] != 0;
+    cfg->overstep = inst->v[VR_OVERSTEP] != 0;
+    cfg->t_stop_defined = inst->stop_time_defined;
+    cfg->t_stop = inst->stop_time;
+}
+
+/* (Re)creates the integrator at (t0, y0) with the current input
+   (inst->model must be valid). */
+static fmi2Status create_integrator(arm_instance *inst, const char *fn,
+                                    const arm_integ_config *cfg, double t0,
                                     const double y0[ARM_INTEG_NY]) {
-    arm_integ *g = &inst->integ;
-    int i;
-    arm_integ_free(g);
-    memset(g, 0, sizeof *g);
-    g->solver = (int)inst->v[VR_SOLVER];
-    g->rtol = inst->tolerance_defined ? inst->tolerance : inst->v[VR_RTOL];
-    g->atol = inst->v[VR_ATOL];
-    g->h_max = inst->v[VR_H_MAX];
-    g->rk4_substeps = (int)inst->v[VR_RK4_SUBSTEPS];
-    g->limit_events = inst->v[VR_LIMIT_EVENTS] != 0;
-    g->overstep = inst->v[VR_OVERSTEP] != 0;
-    g->t_stop_defined = inst->stop_time_defined;
-    g->t_stop = inst->stop_time;
-    g->model = &inst->model;
-    g->log = integ_log;
-    g->log_ctx = inst;
-    for (i = 0; i < ARM_NQ; i++) {
-        g->tau[i] = inst->v[VR_TAU_E_1 + i];
-        g->dtau[i] = 0.0;
-    }
-    g->t_tau = t0;
-    if (arm_integ_create(g, t0, y0) != 0) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "solver setup failed: %s", g->msg);
-        arm_integ_free(g);
+    double tau[ARM_NQ];
+    input_values(inst, tau);
+    arm_integ_free(&inst->integ);
+    if (arm_integ_create(&inst->integ, cfg, &inst->model, integ_log, inst, t0, y0, tau) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "solver setup failed: %s", inst->integ.msg);
+        arm_integ_free(&inst->integ);
         return fmi2Error;
     }
     return fmi2OK;
@@ -161,17 +166,18 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     FMU_BEGIN(c, "fmi2ExitInitializationMode", FMU_MASK_EXIT_INIT);
     arm_instance *inst = (arm_instance *)c;
     double y0[ARM_INTEG_NY];
+    arm_integ_config cfg;
     FMU_CHECK(check_params(inst, FMU_FN));
     initial_state(inst, y0);
-    FMU_CHECK(create_integrator(inst, FMU_FN, inst->start_time, y0));
+    integ_config(inst, &cfg);
+    FMU_CHECK(create_integrator(inst, FMU_FN, &cfg, inst->start_time, y0));
     inst->base.time = inst->start_time;
     if (arm_fmu_update_outputs(inst) != 0)
         FMU_FAIL(fmi2Error, "non-finite outputs at the start values");
     FMU_BASE->state = FMU_ST_STEP_COMPLETE;
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS,
             "initialised at t = %g: solver %d, rtol %g, atol %g, in_water %d",
-            inst->start_time, inst->integ.solver, inst->integ.rtol, inst->integ.atol,
-            inst->model.p.in_water);
+            inst->start_time, (int)cfg.solver, cfg.rtol, cfg.atol, inst->model.p.in_water);
     FMU_END();
 }
 
@@ -190,7 +196,6 @@ fmi2Status fmi2Reset(fmi2Component c) {
     FMU_BEGIN(c, "fmi2Reset", FMU_MASK_RESET);
     arm_instance *inst = (arm_instance *)c;
     arm_integ_free(&inst->integ);
-    memset(&inst->integ, 0, sizeof inst->integ);
     reset_values(inst);
     FMU_BASE->state = FMU_ST_INSTANTIATED;
     FMU_END();
@@ -365,30 +370,22 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     arm_instance *inst = (arm_instance *)c;
     arm_integ *g = &inst->integ;
     const double t = currentCommunicationPoint, h = communicationStepSize;
-    double t_end;
+    double t_end, tau[ARM_NQ];
     arm_integ_result res;
-    int i, changed = 0;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (!isfinite(t) || fabs(t - inst->base.time) > 1e-9 * fmax(1.0, fabs(inst->base.time)))
+    if (!isfinite(t) || fabs(t - inst->base.time) > fmu_time_slack(inst->base.time))
         FMU_FAIL(fmi2Error, "currentCommunicationPoint = %.17g does not match the time %.17g",
                  t, inst->base.time);
     if (!(h > 0) || !isfinite(h))
         FMU_FAIL(fmi2Error, "communicationStepSize = %g: must be > 0 and finite", h);
     t_end = t + h;
-    if (inst->stop_time_defined && t_end > inst->stop_time + 1e-9 * fmax(1.0, fabs(t_end)))
+    if (inst->stop_time_defined && t_end > inst->stop_time + fmu_time_slack(t_end))
         FMU_FAIL(fmi2Error, "the step to %.17g passes the stop time %.17g", t_end,
                  inst->stop_time);
     /* the input over this step: tau_e(t') = tau_e + der(tau_e) (t' - t) */
-    for (i = 0; i < ARM_NQ; i++) {
-        const double tau = inst->v[VR_TAU_E_1 + i], dtau = inst->dtau[i];
-        if (tau != g->tau[i] || dtau != g->dtau[i] || (dtau != 0 && t != g->t_tau)) changed = 1;
-        g->tau[i] = tau;
-        g->dtau[i] = dtau;
-    }
-    if (changed) g->need_restart = 1;
-    g->t_tau = t;
-    g->t = t; /* the host's time value, to avoid drift */
-    res = arm_integ_advance(g, t_end);
+    input_values(inst, tau);
+    arm_integ_set_input(g, tau, inst->dtau, t);
+    res = arm_integ_advance(g, t, h); /* from the host's time value, to avoid drift */
     memset(inst->dtau, 0, sizeof inst->dtau); /* derivatives hold for one step */
     if (res == ARM_INTEG_ERROR) FMU_FAIL(fmi2Error, "at t = %.17g: %s", g->t, g->msg);
     inst->base.time = res == ARM_INTEG_OK ? t_end : g->t;
@@ -407,41 +404,61 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
 typedef struct {
     size_t size;
     unsigned char data[1]; /* size bytes: the serialised layout of state.c */
-} arm_snapshot;
+} arm_state_blob;
 
 /* The snapshot to hold `size` bytes: `given` if it is not NULL (it must have
    that size), else a new one. NULL (logged) on a wrong size or no memory. */
-static arm_snapshot *snapshot_slot(const arm_instance *inst, const char *fn,
+static arm_state_blob *snapshot_slot(const arm_instance *inst, const char *fn,
                                    fmi2FMUstate given, size_t size) {
-    arm_snapshot *s = (arm_snapshot *)given;
+    arm_state_blob *s = (arm_state_blob *)given;
     if (s != NULL && s->size != size) {
         fmu_log_status(&inst->base, fmi2Error, fn, "FMUstate of the wrong size");
         return NULL;
     }
     if (s == NULL) {
-        s = (arm_snapshot *)fmu_alloc(&inst->base.cb, 1, sizeof(arm_snapshot) + size);
+        s = (arm_state_blob *)fmu_alloc(&inst->base.cb, 1, sizeof(arm_state_blob) + size);
         if (s == NULL) fmu_log_status(&inst->base, fmi2Error, fn, "out of memory");
         else s->size = size;
     }
     return s;
 }
 
+/* The instance's FMU state. Saving restarts the live integrator at this
+   point (see arm_integ_save). */
+static fmi2Status capture(arm_instance *inst, const char *fn, arm_fmu_saved *s) {
+    memset(s, 0, sizeof *s);
+    s->fmu_state = inst->base.state;
+    s->time = inst->base.time;
+    memcpy(s->v, inst->v, sizeof s->v);
+    memcpy(s->dtau, inst->dtau, sizeof s->dtau);
+    s->tolerance_defined = inst->tolerance_defined;
+    s->tolerance = inst->tolerance;
+    s->start_time = inst->start_time;
+    s->stop_time_defined = inst->stop_time_defined;
+    s->stop_time = inst->stop_time;
+    if (arm_integ_save(&inst->integ, &s->integ) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "saving the solver state failed: %s",
+                       inst->integ.msg);
+        return fmi2Error;
+    }
+    return fmi2OK;
+}
+
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     FMU_BEGIN(c, "fmi2GetFMUstate", FMU_MASK_GET_FMU_STATE);
     arm_instance *inst = (arm_instance *)c;
     const size_t size = arm_fmu_state_size();
-    arm_snapshot *s;
+    arm_fmu_saved saved;
+    arm_state_blob *s;
     if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
+    FMU_CHECK(capture(inst, FMU_FN, &saved));
     s = snapshot_slot(inst, FMU_FN, *FMUstate, size);
     if (s == NULL) FMU_CHECK(fmi2Error);
-    if (arm_fmu_state_write(inst, s->data, size) != 0) {
+    if (arm_fmu_state_write(&saved, s->data, size) != 0) {
         if (*FMUstate == NULL) fmu_free(&inst->base.cb, s);
         FMU_FAIL(fmi2Error, "state layout overflow");
     }
     *FMUstate = s;
-    /* CVODE's history cannot be saved: the live run restarts here too, so that
-       it and any run restored from this state continue bit-identically. */
-    inst->integ.need_restart = 1;
     FMU_END();
 }
 
@@ -449,37 +466,41 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
 static fmi2Status restore(arm_instance *inst, const char *fn, const unsigned char *data,
                           size_t size) {
     char msg[MSG_SIZE];
-    if (arm_fmu_state_check(data, size, msg, sizeof msg) != 0) {
+    arm_fmu_saved s;
+    if (arm_fmu_state_read(data, size, &s, msg, sizeof msg) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "%s", msg);
         return fmi2Error;
     }
     arm_integ_free(&inst->integ);
-    memset(&inst->integ, 0, sizeof inst->integ);
-    arm_fmu_state_read(inst, data, size);
+    inst->base.state = s.fmu_state;
+    inst->base.time = s.time;
+    memcpy(inst->v, s.v, sizeof s.v);
+    memcpy(inst->dtau, s.dtau, sizeof s.dtau);
+    inst->tolerance_defined = s.tolerance_defined;
+    inst->tolerance = s.tolerance;
+    inst->start_time = s.start_time;
+    inst->stop_time_defined = s.stop_time_defined;
+    inst->stop_time = s.stop_time;
     if (inst->base.state & (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED |
                             FMU_ST_ERROR)) {
-        arm_integ saved = inst->integ; /* filled by arm_fmu_state_read */
+        arm_integ_config cfg;
         fmi2Status st = check_params(inst, fn);
         if (st != fmi2OK) return st;
-        st = create_integrator(inst, fn, saved.t, saved.y);
+        integ_config(inst, &cfg);
+        st = create_integrator(inst, fn, &cfg, s.integ.t, s.integ.y);
         if (st != fmi2OK) return st;
-        memcpy(inst->integ.tau, saved.tau, sizeof saved.tau);
-        memcpy(inst->integ.dtau, saved.dtau, sizeof saved.dtau);
-        inst->integ.t_tau = saved.t_tau;
-        arm_integ_restore(&inst->integ, saved.t, saved.y, &saved.stats);
+        arm_integ_restore(&inst->integ, &s.integ);
         if (arm_fmu_update_outputs(inst) != 0) {
             fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs in the state");
             return fmi2Error;
         }
-    } else {
-        memset(&inst->integ, 0, sizeof inst->integ);
     }
     return fmi2OK;
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     FMU_BEGIN(c, "fmi2SetFMUstate", FMU_MASK_SET_FMU_STATE);
-    const arm_snapshot *s = (const arm_snapshot *)FMUstate;
+    const arm_state_blob *s = (const arm_state_blob *)FMUstate;
     if (s == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
     FMU_CHECK(restore((arm_instance *)c, FMU_FN, s->data, s->size));
     FMU_END();
@@ -495,7 +516,7 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
     FMU_BEGIN(c, "fmi2SerializedFMUstateSize", FMU_MASK_SERIALIZE);
-    const arm_snapshot *s = (const arm_snapshot *)FMUstate;
+    const arm_state_blob *s = (const arm_state_blob *)FMUstate;
     if (s == NULL || size == NULL) FMU_FAIL(fmi2Error, "NULL argument");
     *size = s->size;
     FMU_END();
@@ -504,7 +525,7 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, si
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
                                  fmi2Byte serializedState[], size_t size) {
     FMU_BEGIN(c, "fmi2SerializeFMUstate", FMU_MASK_SERIALIZE);
-    const arm_snapshot *s = (const arm_snapshot *)FMUstate;
+    const arm_state_blob *s = (const arm_state_blob *)FMUstate;
     if (s == NULL || serializedState == NULL) FMU_FAIL(fmi2Error, "NULL argument");
     if (size != s->size)
         FMU_FAIL(fmi2Error, "size = %lu: the serialised state has %lu bytes",
@@ -517,13 +538,15 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
                                    size_t size, fmi2FMUstate *FMUstate) {
     FMU_BEGIN(c, "fmi2DeSerializeFMUstate", FMU_MASK_SERIALIZE);
     arm_instance *inst = (arm_instance *)c;
-    arm_snapshot *s;
+    arm_state_blob *s;
+    arm_fmu_saved saved;
     char msg[MSG_SIZE];
     if (serializedState == NULL || FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL argument");
     if (size != arm_fmu_state_size())
         FMU_FAIL(fmi2Error, "size = %lu: a ContinuumArm state has %lu bytes",
                  (unsigned long)size, (unsigned long)arm_fmu_state_size());
-    if (arm_fmu_state_check((const unsigned char *)serializedState, size, msg, sizeof msg))
+    if (arm_fmu_state_read((const unsigned char *)serializedState, size, &saved, msg,
+                           sizeof msg) != 0)
         FMU_FAIL(fmi2Error, "%s", msg);
     s = snapshot_slot(inst, FMU_FN, *FMUstate, size);
     if (s == NULL) FMU_CHECK(fmi2Error);

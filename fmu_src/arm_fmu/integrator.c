@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cvode/cvode.h>
@@ -11,8 +12,31 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+/* The callbacks read CVODE's vectors as double arrays and memcpy them into
+   the double fields here: SUNDIALS must be built in double precision. */
+#if !defined(SUNDIALS_DOUBLE_PRECISION)
+#error "SUNDIALS must be built with double precision (sunrealtype = double)"
+#endif
+typedef char arm_integ_sunrealtype_is_double[sizeof(sunrealtype) == sizeof(double) ? 1 : -1];
+
+/* arm_integ_stats is serialised as an array of ARM_INTEG_NSTATS counters. */
+typedef char arm_integ_nstats_matches[sizeof(arm_integ_stats) == ARM_INTEG_NSTATS * sizeof(long)
+                                          ? 1 : -1];
+
 /* Most internal steps CVODE may take within one communication step. */
 enum { ARM_INTEG_MAX_STEPS = 100000 };
+
+/* The difference-quotient Jacobian perturbs y_j by sqrt(DBL_EPSILON) *
+   max(|y_j|, scale_j): relative to y_j where it is large, and relative to a
+   typical magnitude where y_j is near zero. The straight start (l = 0, ldot =
+   0) is such a point: a purely relative perturbation would vanish there and
+   the quotient would be rounding noise. The scales are small against each
+   state's range, so that the perturbation stays local: 1 mm against the
+   stroke (l_max = 44 mm by default), 1 cm/s against the rates in the scenes
+   (0.05 to 2 m/s). */
+static const double JAC_SQRT_EPS = 1.4901161193847656e-08; /* sqrt(DBL_EPSILON) */
+static const double JAC_SCALE_L = 1e-3;                    /* [m] */
+static const double JAC_SCALE_LDOT = 1e-2;                 /* [m/s] */
 
 static void input_at(const arm_integ *integ, double t, double tau[ARM_NQ]) {
     int i;
@@ -44,16 +68,15 @@ static int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *
                      N_Vector tmp1, N_Vector tmp2, N_Vector tmp3) {
     arm_integ *integ = (arm_integ *)user_data;
     const double *y0 = N_VGetArrayPointer(y), *f0 = N_VGetArrayPointer(fy);
-    const double srur = 1.4901161193847656e-08; /* sqrt(DBL_EPSILON) */
     double yy[ARM_INTEG_NY], f1[ARM_INTEG_NY];
     int i, j;
     (void)tmp1; (void)tmp2; (void)tmp3;
     memcpy(yy, y0, sizeof yy);
     for (j = 0; j < ARM_INTEG_NY; j++) {
-        const double scale = j < ARM_NQ ? 1e-3 : 1e-2; /* [m], [m/s] */
+        const double scale = j < ARM_NQ ? JAC_SCALE_L : JAC_SCALE_LDOT;
         double *col = SUNDenseMatrix_Column(J, j);
         double dy;
-        yy[j] = y0[j] + srur * fmax(fabs(y0[j]), scale);
+        yy[j] = y0[j] + JAC_SQRT_EPS * fmax(fabs(y0[j]), scale);
         dy = yy[j] - y0[j];
         integ->jac_rhs_evals++;
         if (arm_integ_rhs(integ, t, yy, f1) != 0) return 1;
@@ -105,31 +128,52 @@ static void stats_add(arm_integ_stats *a, const arm_integ_stats *b) {
     a->err_test_fails += b->err_test_fails;
 }
 
-/* CVODE's counters since its last (re)initialisation. */
-static arm_integ_stats cvode_counts(const arm_integ *integ) {
-    arm_integ_stats s;
+/* CVODE's counters since its last (re)initialisation into *s (zeros if they
+   do not belong to this run). 0, or -1 with "<call> failed (<flag>)" in err
+   (*s then zeros). */
+static int cvode_counts(const arm_integ *integ, arm_integ_stats *s, char *err, size_t err_size) {
     long nfe = 0, nfe_ls = 0;
-    memset(&s, 0, sizeof s);
-    if (integ->cvode == NULL || !integ->counts_valid) return s;
-    CVodeGetNumSteps(integ->cvode, &s.steps);
-    CVodeGetNumRhsEvals(integ->cvode, &nfe);
-    CVodeGetNumLinRhsEvals(integ->cvode, &nfe_ls);
-    CVodeGetNumJacEvals(integ->cvode, &s.jac_evals);
-    CVodeGetNumErrTestFails(integ->cvode, &s.err_test_fails);
-    s.rhs_evals = nfe + nfe_ls;
-    return s;
+    int rc = 0;
+    const char *call = "";
+    memset(s, 0, sizeof *s);
+    if (integ->cvode == NULL || !integ->counts_valid) return 0;
+#define GET(c) (rc = (c), call = #c, rc >= 0)
+    if (GET(CVodeGetNumSteps(integ->cvode, &s->steps)) &&
+        GET(CVodeGetNumRhsEvals(integ->cvode, &nfe)) &&
+        GET(CVodeGetNumLinRhsEvals(integ->cvode, &nfe_ls)) &&
+        GET(CVodeGetNumJacEvals(integ->cvode, &s->jac_evals)) &&
+        GET(CVodeGetNumErrTestFails(integ->cvode, &s->err_test_fails))) {
+        s->rhs_evals = nfe + nfe_ls;
+        return 0;
+    }
+#undef GET
+    snprintf(err, err_size, "%s failed (%d)", call, rc);
+    memset(s, 0, sizeof *s);
+    return -1;
+}
+
+/* The totals of arm_integ_get_stats; -1 with a message in err if CVODE's
+   counters could not be read (*out then leaves the current run out). */
+static int stats_total(const arm_integ *integ, arm_integ_stats *out, char *err,
+                       size_t err_size) {
+    arm_integ_stats c;
+    int rc;
+    *out = integ->stats;
+    if (integ->cfg.solver == ARM_SOLVER_RK4) return 0;
+    rc = cvode_counts(integ, &c, err, err_size);
+    *out = integ->cvode_acc;
+    out->restarts = integ->stats.restarts;
+    out->roots = integ->stats.roots;
+    stats_add(out, &c);
+    out->rhs_evals += integ->jac_rhs_evals;
+    return rc;
 }
 
 arm_integ_stats arm_integ_get_stats(const arm_integ *integ) {
-    arm_integ_stats s = integ->stats;
-    if (integ->solver != ARM_SOLVER_RK4) {
-        arm_integ_stats c = cvode_counts(integ);
-        s = integ->cvode_acc;
-        s.restarts = integ->stats.restarts;
-        s.roots = integ->stats.roots;
-        stats_add(&s, &c);
-        s.rhs_evals += integ->jac_rhs_evals;
-    }
+    arm_integ_stats s;
+    char err[ARM_INTEG_MSG];
+    if (stats_total(integ, &s, err, sizeof err) != 0 && integ->log)
+        integ->log(integ->log_ctx, 1, err);
     return s;
 }
 
@@ -143,20 +187,24 @@ arm_integ_stats arm_integ_get_stats(const arm_integ *integ) {
         }                                                                                 \
     } while (0)
 
-int arm_integ_create(arm_integ *integ, double t0, const double y0[ARM_INTEG_NY]) {
+int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_model *model,
+                     arm_integ_log_fn log, void *log_ctx, double t0,
+                     const double y0[ARM_INTEG_NY], const double tau0[ARM_NQ]) {
     SUNContext ctx = NULL;
     N_Vector nv;
     SUNMatrix A;
     SUNLinearSolver LS;
-    integ->msg[0] = '\0';
+    memset(integ, 0, sizeof *integ);
+    integ->cfg = *cfg;
+    integ->model = model;
+    integ->log = log;
+    integ->log_ctx = log_ctx;
     integ->t = t0;
     memcpy(integ->y, y0, sizeof integ->y);
-    memset(&integ->stats, 0, sizeof integ->stats);
-    memset(&integ->cvode_acc, 0, sizeof integ->cvode_acc);
-    integ->jac_rhs_evals = 0;
-    integ->need_restart = 0;
+    memcpy(integ->tau, tau0, sizeof integ->tau);
+    integ->t_tau = t0;
     integ->counts_valid = 1;
-    if (integ->solver == ARM_SOLVER_RK4) return 0;
+    if (cfg->solver == ARM_SOLVER_RK4) return 0;
 
 #if SUNDIALS_VERSION_MAJOR >= 7
     CV_TRY(SUNContext_Create(SUN_COMM_NULL, &ctx));
@@ -176,7 +224,7 @@ int arm_integ_create(arm_integ *integ, double t0, const double y0[ARM_INTEG_NY])
     integ->nv_y = nv;
     N_VEnableFusedOps_Serial(nv, SUNTRUE); /* fewer vector calls per step */
     memcpy(N_VGetArrayPointer(nv), y0, sizeof integ->y);
-    integ->cvode = CVodeCreate(integ->solver == ARM_SOLVER_ADAMS ? CV_ADAMS : CV_BDF, ctx);
+    integ->cvode = CVodeCreate(cfg->solver == ARM_SOLVER_ADAMS ? CV_ADAMS : CV_BDF, ctx);
     if (integ->cvode == NULL) {
         snprintf(integ->msg, sizeof integ->msg, "CVodeCreate failed");
         return -1;
@@ -186,9 +234,9 @@ int arm_integ_create(arm_integ *integ, double t0, const double y0[ARM_INTEG_NY])
 #endif
     CV_TRY(CVodeInit(integ->cvode, cvode_rhs, t0, nv));
     CV_TRY(CVodeSetUserData(integ->cvode, integ));
-    CV_TRY(CVodeSStolerances(integ->cvode, integ->rtol, integ->atol));
+    CV_TRY(CVodeSStolerances(integ->cvode, cfg->rtol, cfg->atol));
     CV_TRY(CVodeSetMaxNumSteps(integ->cvode, ARM_INTEG_MAX_STEPS));
-    if (integ->h_max > 0) CV_TRY(CVodeSetMaxStep(integ->cvode, integ->h_max));
+    if (cfg->h_max > 0) CV_TRY(CVodeSetMaxStep(integ->cvode, cfg->h_max));
     A = SUNDenseMatrix(ARM_INTEG_NY, ARM_INTEG_NY, ctx);
     if (A == NULL) {
         snprintf(integ->msg, sizeof integ->msg, "SUNDenseMatrix failed");
@@ -203,7 +251,7 @@ int arm_integ_create(arm_integ *integ, double t0, const double y0[ARM_INTEG_NY])
     integ->ls = LS;
     CV_TRY(CVodeSetLinearSolver(integ->cvode, LS, A));
     CV_TRY(CVodeSetJacFn(integ->cvode, cvode_jac));
-    if (integ->limit_events) CV_TRY(CVodeRootInit(integ->cvode, ARM_INTEG_NROOTS, cvode_roots));
+    if (cfg->limit_events) CV_TRY(CVodeRootInit(integ->cvode, ARM_INTEG_NROOTS, cvode_roots));
     return 0;
 }
 
@@ -216,7 +264,7 @@ void arm_integ_free(arm_integ *integ) {
         SUNContext ctx = (SUNContext)integ->sunctx;
         SUNContext_Free(&ctx);
     }
-    integ->cvode = integ->ls = integ->mat = integ->nv_y = integ->sunctx = NULL;
+    memset(integ, 0, sizeof *integ);
 }
 
 void arm_integ_set_state(arm_integ *integ, double t, const double y[ARM_INTEG_NY]) {
@@ -225,13 +273,40 @@ void arm_integ_set_state(arm_integ *integ, double t, const double y[ARM_INTEG_NY
     integ->need_restart = 1;
 }
 
-void arm_integ_restore(arm_integ *integ, double t, const double y[ARM_INTEG_NY],
-                       const arm_integ_stats *stats) {
-    arm_integ_set_state(integ, t, y);
-    integ->stats = *stats;
-    integ->cvode_acc = *stats;
-    integ->counts_valid = 0; /* CVODE's counters belong to the abandoned run */
-    integ->jac_rhs_evals = 0;  /* included in stats */
+void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const double dtau[ARM_NQ],
+                         double t) {
+    int i, changed = 0;
+    for (i = 0; i < ARM_NQ; i++) {
+        if (tau[i] != integ->tau[i] || dtau[i] != integ->dtau[i] ||
+            (dtau[i] != 0 && t != integ->t_tau))
+            changed = 1;
+        integ->tau[i] = tau[i];
+        integ->dtau[i] = dtau[i];
+    }
+    if (changed) integ->need_restart = 1;
+    integ->t_tau = t;
+}
+
+int arm_integ_save(arm_integ *integ, arm_integ_snapshot *snap) {
+    if (stats_total(integ, &snap->stats, integ->msg, sizeof integ->msg) != 0) return -1;
+    snap->t = integ->t;
+    memcpy(snap->y, integ->y, sizeof snap->y);
+    memcpy(snap->tau, integ->tau, sizeof snap->tau);
+    memcpy(snap->dtau, integ->dtau, sizeof snap->dtau);
+    snap->t_tau = integ->t_tau;
+    integ->need_restart = 1;
+    return 0;
+}
+
+void arm_integ_restore(arm_integ *integ, const arm_integ_snapshot *snap) {
+    arm_integ_set_state(integ, snap->t, snap->y);
+    memcpy(integ->tau, snap->tau, sizeof integ->tau);
+    memcpy(integ->dtau, snap->dtau, sizeof integ->dtau);
+    integ->t_tau = snap->t_tau;
+    integ->stats = snap->stats;
+    integ->cvode_acc = snap->stats;
+    integ->counts_valid = 0;  /* CVODE's counters belong to the abandoned run */
+    integ->jac_rhs_evals = 0; /* included in stats */
 }
 
 static int state_finite(const double y[ARM_INTEG_NY]) {
@@ -242,7 +317,7 @@ static int state_finite(const double y[ARM_INTEG_NY]) {
 }
 
 static arm_integ_result advance_rk4(arm_integ *integ, double t_end) {
-    const int n = integ->rk4_substeps;
+    const int n = integ->cfg.rk4_substeps;
     const double t0 = integ->t, H = t_end - t0;
     double y[ARM_INTEG_NY], k1[ARM_INTEG_NY], k2[ARM_INTEG_NY], k3[ARM_INTEG_NY],
         k4[ARM_INTEG_NY], tmp[ARM_INTEG_NY];
@@ -275,10 +350,17 @@ static arm_integ_result advance_rk4(arm_integ *integ, double t_end) {
 }
 
 static int cvode_restart(arm_integ *integ) {
-    arm_integ_stats c = cvode_counts(integ);
+    arm_integ_stats c;
+    int rc;
+    if (cvode_counts(integ, &c, integ->msg, sizeof integ->msg) != 0) return -1;
     stats_add(&integ->cvode_acc, &c);
     memcpy(N_VGetArrayPointer((N_Vector)integ->nv_y), integ->y, sizeof integ->y);
-    if (CVodeReInit(integ->cvode, integ->t, (N_Vector)integ->nv_y) < 0) return -1;
+    rc = CVodeReInit(integ->cvode, integ->t, (N_Vector)integ->nv_y);
+    if (rc < 0) {
+        if (integ->msg[0] == '\0')
+            snprintf(integ->msg, sizeof integ->msg, "CVodeReInit failed (%d)", rc);
+        return -1;
+    }
     /* CVODE zeroes its counters here and its linear solver's at the next CVode */
     integ->counts_valid = 1;
     integ->stats.restarts++;
@@ -288,9 +370,20 @@ static int cvode_restart(arm_integ *integ) {
 /* The stop time of the next CVode call: the communication point, or in
    overstep mode only the experiment's stop time. */
 static int set_stop(arm_integ *integ, double t_end) {
-    if (!integ->overstep) return CVodeSetStopTime(integ->cvode, t_end);
-    if (integ->t_stop_defined) return CVodeSetStopTime(integ->cvode, integ->t_stop);
-    return 0;
+    int rc = 0;
+    if (!integ->cfg.overstep) rc = CVodeSetStopTime(integ->cvode, t_end);
+    else if (integ->cfg.t_stop_defined) rc = CVodeSetStopTime(integ->cvode, integ->cfg.t_stop);
+    if (rc < 0 && integ->msg[0] == '\0')
+        snprintf(integ->msg, sizeof integ->msg, "CVodeSetStopTime failed (%d)", rc);
+    return rc;
+}
+
+/* "CVode failed with flag <flag> (<name>)" into integ->msg. */
+static void flag_message(arm_integ *integ, int flag) {
+    char *name = CVodeGetReturnFlagName(flag); /* malloc'ed by SUNDIALS */
+    snprintf(integ->msg, sizeof integ->msg, "CVode failed with flag %d (%s)", flag,
+             name != NULL ? name : "?");
+    free(name);
 }
 
 static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
@@ -313,9 +406,7 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
                 integ->t = tret;
             }
             integ->need_restart = 1;
-            if (integ->msg[0] == '\0')
-                snprintf(integ->msg, sizeof integ->msg, "CVode failed with flag %d (%s)",
-                         flag, CVodeGetReturnFlagName(flag));
+            if (integ->msg[0] == '\0') flag_message(integ, flag);
             switch (flag) {
             case CV_TOO_MUCH_WORK: case CV_TOO_MUCH_ACC: case CV_ERR_FAILURE:
             case CV_CONV_FAILURE: case CV_LSETUP_FAIL: case CV_LSOLVE_FAIL:
@@ -336,7 +427,11 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
             int roots[ARM_INTEG_NROOTS], k;
             char buf[ARM_INTEG_MSG];
             size_t used = 0;
-            CVodeGetRootInfo(integ->cvode, roots);
+            int rc = CVodeGetRootInfo(integ->cvode, roots);
+            if (rc < 0) {
+                snprintf(integ->msg, sizeof integ->msg, "CVodeGetRootInfo failed (%d)", rc);
+                return ARM_INTEG_ERROR;
+            }
             integ->stats.roots++;
             used += (size_t)snprintf(buf, sizeof buf, "limit event at t = %.17g:", tret);
             for (k = 0; k < ARM_INTEG_NROOTS && used < sizeof buf; k++)
@@ -367,7 +462,9 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
     return ARM_INTEG_OK;
 }
 
-arm_integ_result arm_integ_advance(arm_integ *integ, double t_end) {
-    if (integ->solver == ARM_SOLVER_RK4) return advance_rk4(integ, t_end);
+arm_integ_result arm_integ_advance(arm_integ *integ, double t_start, double h) {
+    const double t_end = t_start + h;
+    integ->t = t_start;
+    if (integ->cfg.solver == ARM_SOLVER_RK4) return advance_rk4(integ, t_end);
     return advance_cvode(integ, t_end);
 }

@@ -6,17 +6,27 @@
  * State y = (l[1..3], ldot[1..3]). The input over a step is linear:
  * tau_e(t) = tau + dtau * (t - t_tau).
  *
+ * The integrator owns its state: the FMU fills an arm_integ_config, creates
+ * the integrator from it, sets the input and advances through the functions
+ * below, and saves or restores it as an arm_integ_snapshot. It reads the
+ * fields t, y (the current time and state) and msg, and writes no field.
+ *
  * arm_integ_advance integrates from the current time to t_end, stopping
  * exactly there (CVodeSetStopTime). CVODE's history is kept from step to step
  * unless a restart is due: a changed input, a state set from outside, a
- * limit crossing located by rootfinding (l_i - l_max, l_i - l_min).
+ * saved or restored snapshot, a limit crossing located by rootfinding
+ * (l_i - l_max, l_i - l_min).
  */
 #ifndef ARM_FMU_INTEGRATOR_H
 #define ARM_FMU_INTEGRATOR_H
 
 #include "arm.h"
 
-enum { ARM_INTEG_NY = 2 * ARM_NQ, ARM_INTEG_NROOTS = 2 * ARM_NQ, ARM_INTEG_MSG = 512 };
+enum {
+    ARM_INTEG_NY = 2 * ARM_NQ,     /* the state size: l and ldot */
+    ARM_INTEG_NROOTS = 2 * ARM_NQ, /* each l_i against l_max and l_min */
+    ARM_INTEG_MSG = 512
+};
 
 /* Limit events allowed in one communication step. A discontinuous law (the
    paper's, limit_law = 1) pushed into a limit switches ever faster (a sliding
@@ -39,15 +49,35 @@ typedef struct {
     long steps, rhs_evals, jac_evals, err_test_fails, restarts, roots;
 } arm_integ_stats;
 
+/* The number of counters in arm_integ_stats (a serialised state stores them
+   as an array). */
+enum { ARM_INTEG_NSTATS = 6 };
+
+/* What the FMU sets: fixed for the integrator's life. */
 typedef struct {
-    /* settings, fixed after arm_integ_create */
-    int solver;         /* arm_solver_kind */
-    double rtol, atol, h_max;
-    int rk4_substeps;
-    int limit_events;
+    arm_solver_kind solver;
+    double rtol, atol;
+    double h_max;       /* largest internal step, 0: no limit */
+    int rk4_substeps;   /* RK4 steps per communication step */
+    int limit_events;   /* locate limit crossings and restart there (CVODE) */
     int overstep;       /* CVODE may step past t_end and interpolate */
     int t_stop_defined; /* the experiment's stop time, never passed */
     double t_stop;
+} arm_integ_config;
+
+/* Everything an FMU state needs to continue a run: the time, the state, the
+   input of the last step and the statistics. CVODE's history is not in it
+   (it cannot be saved): a restored run restarts CVODE at t. */
+typedef struct {
+    double t;
+    double y[ARM_INTEG_NY];
+    double tau[ARM_NQ], dtau[ARM_NQ], t_tau;
+    arm_integ_stats stats;
+} arm_integ_snapshot;
+
+/* The integrator. Read t, y and msg; every other field is private. */
+typedef struct {
+    arm_integ_config cfg;
     /* the model and the logger (not owned) */
     const arm_model *model;
     arm_integ_log_fn log;
@@ -70,24 +100,44 @@ typedef struct {
     void *ls;
 } arm_integ;
 
-/* Creates the solver at (t0, y0); settings must be filled in before.
-   Returns 0, or -1 with a message in integ->msg. */
-int arm_integ_create(arm_integ *integ, double t0, const double y0[ARM_INTEG_NY]);
+/* Creates the integrator in *integ (any previous content is overwritten, not
+   freed) at (t0, y0) with the constant input tau0. model and log_ctx must
+   outlive it; log may be NULL. Returns 0, or -1 with a message in integ->msg
+   (free it then too). */
+int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_model *model,
+                     arm_integ_log_fn log, void *log_ctx, double t0,
+                     const double y0[ARM_INTEG_NY], const double tau0[ARM_NQ]);
 
-/* Frees the CVODE objects (safe on a zeroed or freed struct). */
+/* Frees the CVODE objects and zeroes *integ, as if never created (safe on a
+   zeroed or freed struct). */
 void arm_integ_free(arm_integ *integ);
 
-/* Sets the state from outside (restarts the solver at the next advance). */
+/* Sets the state from outside (restarts the solver at the next advance).
+   Also on an integrator not created (zeroed): it then only holds the state,
+   which the FMU's outputs are computed from during initialisation. */
 void arm_integ_set_state(arm_integ *integ, double t, const double y[ARM_INTEG_NY]);
 
-/* Sets state and statistics from a saved FMU state (restarts the solver). */
-void arm_integ_restore(arm_integ *integ, double t, const double y[ARM_INTEG_NY],
-                       const arm_integ_stats *stats);
+/* The input over the next step: tau_e(t') = tau + dtau (t' - t). A changed
+   input restarts the solver. */
+void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const double dtau[ARM_NQ],
+                         double t);
 
-/* Integrates to t_end. On DISCARD the state is the last successful one. */
-arm_integ_result arm_integ_advance(arm_integ *integ, double t_end);
+/* Integrates from t_start to t_start + h. t_start is the host's value of the
+   current time (adopted, so that the time does not drift from the host's).
+   On DISCARD the state is the last successful one, at integ->t. */
+arm_integ_result arm_integ_advance(arm_integ *integ, double t_start, double h);
 
-/* Totals of the statistics, including the current CVODE run. */
+/* Saves what a restored run needs. The live run restarts the solver at this
+   point too (CVODE's history is not saved), so that it and any run restored
+   from the snapshot continue bit-identically. Returns 0, or -1 with a message
+   in integ->msg if the statistics could not be read. */
+int arm_integ_save(arm_integ *integ, arm_integ_snapshot *snap);
+
+/* Continues from a snapshot on a created integrator (restarts the solver). */
+void arm_integ_restore(arm_integ *integ, const arm_integ_snapshot *snap);
+
+/* Totals of the statistics, including the current CVODE run. Should CVODE's
+   counters not be readable, it logs a warning and leaves the current run out. */
 arm_integ_stats arm_integ_get_stats(const arm_integ *integ);
 
 /* The right-hand side dy/dt at (t, y). Returns 0, or nonzero if not finite. */

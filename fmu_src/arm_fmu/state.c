@@ -8,12 +8,14 @@
  *            double v[VR_COUNT] (every variable), double der(tau_e)[3],
  *            int32 tolerance_defined, double tolerance, double start_time,
  *            int32 stop_time_defined, double stop_time,
- *            double t, double y[6] (l, ldot), double tau[3], dtau[3], t_tau
- *            (the input of the last step), int64 statistics[6]
+ *            then the integrator's arm_integ_snapshot: double t, double y[6]
+ *            (l, ldot), double tau[3], dtau[3], t_tau (the input of the last
+ *            step), int64 statistics[6] (the arm_integ_stats fields in order)
  *
  * CVODE's history (Nordsieck array, step size, order) is not part of it: a
- * restored instance restarts CVODE at the saved time. fmi2GetFMUstate makes
- * the live instance restart there too, so both continue bit-identically.
+ * restored instance restarts CVODE at the saved time. Saving makes the live
+ * instance restart there too (arm_integ_save), so both continue
+ * bit-identically.
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -25,19 +27,6 @@
 enum { STATE_VERSION = 1 };
 static const uint32_t BYTE_ORDER_MARK = 0x01020304u;
 
-typedef struct {
-    uint32_t fmu_state;
-    double time;
-    double v[VR_COUNT];
-    double dtau_next[ARM_NQ];
-    int32_t tolerance_defined;
-    double tolerance, start_time;
-    int32_t stop_time_defined;
-    double stop_time;
-    double t, y[ARM_INTEG_NY], tau[ARM_NQ], dtau[ARM_NQ], t_tau;
-    int64_t stats[6];
-} payload;
-
 /* Every field through one function, so that writing, reading and counting
    agree by construction. */
 static void io_field(fmu_buf *b, void *x, size_t n, int reading) {
@@ -47,22 +36,40 @@ static void io_field(fmu_buf *b, void *x, size_t n, int reading) {
 
 #define io(b, x, n) io_field(b, x, n, reading)
 
-static void transfer(fmu_buf *b, payload *p, int reading) {
-    io(b, &p->fmu_state, sizeof p->fmu_state);
+/* The payload in the layout's fixed-width types: converted to them before
+   writing, from them after reading. */
+static void transfer(fmu_buf *b, arm_fmu_saved *p, int reading) {
+    const arm_integ_snapshot *g = &p->integ;
+    uint32_t fmu_state = p->fmu_state;
+    int32_t tolerance_defined = p->tolerance_defined, stop_time_defined = p->stop_time_defined;
+    int64_t stats[ARM_INTEG_NSTATS] = {g->stats.steps, g->stats.rhs_evals, g->stats.jac_evals,
+                                       g->stats.err_test_fails, g->stats.restarts,
+                                       g->stats.roots};
+    io(b, &fmu_state, sizeof fmu_state);
     io(b, &p->time, sizeof p->time);
     io(b, p->v, sizeof p->v);
-    io(b, p->dtau_next, sizeof p->dtau_next);
-    io(b, &p->tolerance_defined, sizeof p->tolerance_defined);
+    io(b, p->dtau, sizeof p->dtau);
+    io(b, &tolerance_defined, sizeof tolerance_defined);
     io(b, &p->tolerance, sizeof p->tolerance);
     io(b, &p->start_time, sizeof p->start_time);
-    io(b, &p->stop_time_defined, sizeof p->stop_time_defined);
+    io(b, &stop_time_defined, sizeof stop_time_defined);
     io(b, &p->stop_time, sizeof p->stop_time);
-    io(b, &p->t, sizeof p->t);
-    io(b, p->y, sizeof p->y);
-    io(b, p->tau, sizeof p->tau);
-    io(b, p->dtau, sizeof p->dtau);
-    io(b, &p->t_tau, sizeof p->t_tau);
-    io(b, p->stats, sizeof p->stats);
+    io(b, &p->integ.t, sizeof p->integ.t);
+    io(b, p->integ.y, sizeof p->integ.y);
+    io(b, p->integ.tau, sizeof p->integ.tau);
+    io(b, p->integ.dtau, sizeof p->integ.dtau);
+    io(b, &p->integ.t_tau, sizeof p->integ.t_tau);
+    io(b, stats, sizeof stats);
+    if (!reading) return;
+    p->fmu_state = fmu_state;
+    p->tolerance_defined = tolerance_defined;
+    p->stop_time_defined = stop_time_defined;
+    p->integ.stats.steps = (long)stats[0];
+    p->integ.stats.rhs_evals = (long)stats[1];
+    p->integ.stats.jac_evals = (long)stats[2];
+    p->integ.stats.err_test_fails = (long)stats[3];
+    p->integ.stats.restarts = (long)stats[4];
+    p->integ.stats.roots = (long)stats[5];
 }
 
 static void header(fmu_buf *b, uint32_t *version, uint32_t *bom, uint32_t *size,
@@ -78,7 +85,7 @@ static void header(fmu_buf *b, uint32_t *version, uint32_t *bom, uint32_t *size,
 
 size_t arm_fmu_state_size(void) {
     fmu_buf b = {NULL, 0, 0, 1};
-    payload p;
+    arm_fmu_saved p;
     uint32_t version = 0, bom = 0, size = 0, count = 0;
     char magic[4] = {0, 0, 0, 0};
     memset(&p, 0, sizeof p);
@@ -87,35 +94,13 @@ size_t arm_fmu_state_size(void) {
     return b.pos;
 }
 
-int arm_fmu_state_write(const arm_instance *inst, unsigned char *buf, size_t size) {
+int arm_fmu_state_write(const arm_fmu_saved *saved, unsigned char *buf, size_t size) {
     fmu_buf b;
-    payload p;
+    arm_fmu_saved p = *saved; /* transfer takes a writable one (it also reads) */
     uint32_t version = STATE_VERSION, bom = BYTE_ORDER_MARK, total = (uint32_t)size,
              count = VR_COUNT;
     char magic[4];
-    arm_integ_stats st = arm_integ_get_stats(&inst->integ);
     memcpy(magic, STATE_MAGIC, 4);
-    memset(&p, 0, sizeof p);
-    p.fmu_state = inst->base.state;
-    p.time = inst->base.time;
-    memcpy(p.v, inst->v, sizeof p.v);
-    memcpy(p.dtau_next, inst->dtau, sizeof p.dtau_next);
-    p.tolerance_defined = inst->tolerance_defined;
-    p.tolerance = inst->tolerance;
-    p.start_time = inst->start_time;
-    p.stop_time_defined = inst->stop_time_defined;
-    p.stop_time = inst->stop_time;
-    p.t = inst->integ.t;
-    memcpy(p.y, inst->integ.y, sizeof p.y);
-    memcpy(p.tau, inst->integ.tau, sizeof p.tau);
-    memcpy(p.dtau, inst->integ.dtau, sizeof p.dtau);
-    p.t_tau = inst->integ.t_tau;
-    p.stats[0] = st.steps;
-    p.stats[1] = st.rhs_evals;
-    p.stats[2] = st.jac_evals;
-    p.stats[3] = st.err_test_fails;
-    p.stats[4] = st.restarts;
-    p.stats[5] = st.roots;
     if (size != arm_fmu_state_size()) return -1;
     b.data = buf;
     b.size = size;
@@ -126,14 +111,14 @@ int arm_fmu_state_write(const arm_instance *inst, unsigned char *buf, size_t siz
     return b.ok && b.pos == size ? 0 : -1;
 }
 
-static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg,
-                    size_t msg_size) {
+int arm_fmu_state_read(const unsigned char *buf, size_t size, arm_fmu_saved *p, char *msg,
+                       size_t msg_size) {
     fmu_buf b;
     uint32_t version = 0, bom = 0, total = 0, count = 0;
     char magic[4];
     const uint32_t valid_states = FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE |
                                   FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | FMU_ST_ERROR;
-    int i;
+    const arm_integ_stats *st = &p->integ.stats;
     if (buf == NULL || size != arm_fmu_state_size()) {
         snprintf(msg, msg_size, "serialised state of %lu bytes: expected %lu",
                  (unsigned long)size, (unsigned long)arm_fmu_state_size());
@@ -159,6 +144,7 @@ static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg
                  (unsigned)count, STATE_VERSION, (unsigned long)size, (int)VR_COUNT);
         return -1;
     }
+    memset(p, 0, sizeof *p);
     transfer(&b, p, 1);
     if (!b.ok || b.pos != size) {
         snprintf(msg, msg_size, "truncated state");
@@ -168,41 +154,10 @@ static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg
         snprintf(msg, msg_size, "invalid FMI state %u in the saved state", (unsigned)p->fmu_state);
         return -1;
     }
-    for (i = 0; i < 6; i++)
-        if (p->stats[i] < 0) {
-            snprintf(msg, msg_size, "negative solver statistics in the saved state");
-            return -1;
-        }
+    if (st->steps < 0 || st->rhs_evals < 0 || st->jac_evals < 0 || st->err_test_fails < 0 ||
+        st->restarts < 0 || st->roots < 0) {
+        snprintf(msg, msg_size, "negative solver statistics in the saved state");
+        return -1;
+    }
     return 0;
-}
-
-int arm_fmu_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size) {
-    payload p;
-    return read_all(buf, size, &p, msg, msg_size);
-}
-
-void arm_fmu_state_read(arm_instance *inst, const unsigned char *buf, size_t size) {
-    payload p;
-    char msg[256];
-    if (read_all(buf, size, &p, msg, sizeof msg) != 0) return;
-    inst->base.state = p.fmu_state;
-    inst->base.time = p.time;
-    memcpy(inst->v, p.v, sizeof p.v);
-    memcpy(inst->dtau, p.dtau_next, sizeof p.dtau_next);
-    inst->tolerance_defined = p.tolerance_defined;
-    inst->tolerance = p.tolerance;
-    inst->start_time = p.start_time;
-    inst->stop_time_defined = p.stop_time_defined;
-    inst->stop_time = p.stop_time;
-    inst->integ.t = p.t;
-    memcpy(inst->integ.y, p.y, sizeof p.y);
-    memcpy(inst->integ.tau, p.tau, sizeof p.tau);
-    memcpy(inst->integ.dtau, p.dtau, sizeof p.dtau);
-    inst->integ.t_tau = p.t_tau;
-    inst->integ.stats.steps = p.stats[0];
-    inst->integ.stats.rhs_evals = p.stats[1];
-    inst->integ.stats.jac_evals = p.stats[2];
-    inst->integ.stats.err_test_fails = p.stats[3];
-    inst->integ.stats.restarts = p.stats[4];
-    inst->integ.stats.roots = p.stats[5];
 }

@@ -1,6 +1,7 @@
-/* fmu_common.c -- helpers of fmu_common.h: state checks, logging, buffers. */
+/* fmu_common.c -- helpers of fmu_common.h: state checks, logging, times, buffers. */
 #include "fmu_common.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -195,6 +196,8 @@ fmi2Status fmu_finish(fmu_base *b, const char *fn, fmi2Status status) {
                 : status == fmi2Fatal ? "fmi2Fatal" : "fmi2Pending");
     return status;
 }
+
+double fmu_time_slack(double t) { return FMU_TIME_RTOL * fmax(1.0, fabs(t)); }
 
 void fmu_buf_put(fmu_buf *buf, const void *src, size_t n) {
     if (!buf->ok) return;

@@ -204,6 +204,18 @@ fmi2Status fmu_finish(fmu_base *b, const char *fn, fmi2Status status);
     fmu_end_:                                                                    \
     return fmu_finish(fmu_b_, fmu_fn_, fmu_status_)
 
+/* ---- communication times ---- */
+
+/* Relative tolerance of time comparisons: a communication point matches the
+   FMU's time t when they differ by at most fmu_time_slack(t). Hosts
+   accumulate t += h in floating point, which drifts from the FMU's own sum by
+   rounding (a few ulps per step); 1e-9 allows that for ~1e6 steps while
+   catching any skipped or repeated step longer than 1e-9 |t|. */
+#define FMU_TIME_RTOL 1e-9
+
+/* FMU_TIME_RTOL * max(1, |t|). */
+double fmu_time_slack(double t);
+
 /* ---- byte buffers for serialised FMU states (no pointers, size-checked) ---- */
 typedef struct {
     unsigned char *data;  /* NULL: only count the size */
