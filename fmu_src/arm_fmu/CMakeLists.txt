@@ -1,5 +1,5 @@
 # The ContinuumArm FMU: build/ContinuumArm.fmu (and build/asan/ContinuumArm.fmu).
-set(ARM_FMU_SOURCES vars.c integrator.c state.c fmi2_arm.c)
+set(ARM_FMU_SOURCES vars.c integrator.c checks.c state.c fmi2_arm.c)
 set(ARM_FMU_HEADERS arm_fmu.h integrator.h variables.h)
 
 # modelDescription.xml and documentation/index.html from the variable table

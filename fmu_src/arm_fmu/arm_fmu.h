@@ -4,7 +4,9 @@
  *   variables.h   the variable table (one source of truth)
  *   vars.c        start values, parameters -> arm_params, outputs from the core
  *   integrator.c  CVODE BDF / Adams and RK4
- *   state.c       FMU states: get, set, serialise (versioned byte layout)
+ *   checks.c      the rules for values from outside (setters, experiment,
+ *                 start values, restored states)
+ *   state.c       the serialised FMU state (versioned byte layout)
  *   fmi2_arm.c    the FMI 2.0 functions
  */
 #ifndef ARM_FMU_H
@@ -71,5 +73,28 @@ int arm_fmu_state_write(const arm_fmu_saved *saved, unsigned char *buf, size_t s
    size, the FMI state and the statistics. 0, or -1 with a message in msg. */
 int arm_fmu_state_read(const unsigned char *buf, size_t size, arm_fmu_saved *saved, char *msg,
                        size_t msg_size);
+
+/* ---- the rules for values from outside (checks.c) ----
+   Each check returns the number of problems and writes one "what = value:
+   reason" line per problem into msg (truncated at size; msg may be NULL). */
+
+/* Why x is not a valid value of variable vr (NULL if it is): Reals finite,
+   Integers integral (32 bits), Booleans 0 or 1. */
+const char *arm_fmu_value_problem(arm_fmu_vr vr, double x);
+/* fmi2SetupExperiment's arguments. */
+int arm_fmu_check_experiment(int tolerance_defined, double tolerance, double start,
+                             int stop_defined, double stop, char *msg, size_t size);
+/* A motion state y = (l, ldot), named by the variables from l_vr and ldot_vr:
+   finite, and L0 + l_i > 0. */
+int arm_fmu_check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_fmu_vr l_vr,
+                         arm_fmu_vr ldot_vr, char *msg, size_t size);
+/* Whether a saved state is one after initialisation (with an integrator). */
+int arm_fmu_saved_initialised(const arm_fmu_saved *s);
+/* Everything of a saved state that needs no model: every variable value and
+   input derivative, the experiment, the times (finite, from the start time
+   on, not past the stop time, the solver's time the same instant), the
+   input of the last step. The parameters and the motion state are checked
+   by the initialisation's own checks (fmi2_arm.c). */
+int arm_fmu_check_saved(const arm_fmu_saved *s, char *msg, size_t size);
 
 #endif /* ARM_FMU_H */

@@ -18,8 +18,9 @@ static void integ_log(void *ctx, int level, const char *msg) {
     else fmu_log(&inst->base, fmi2Warning, FMU_LOG_SOLVER, "%s", msg);
 }
 
-/* Logs each "name = value: reason" line of msg. */
-static void log_lines(const arm_instance *inst, const char *fn, const char *msg) {
+/* Logs each "name = value: reason" line of msg as "<fn>: <what>: <line>". */
+static void log_lines(const arm_instance *inst, const char *fn, const char *what,
+                      const char *msg) {
     char line[512];
     const char *p = msg;
     while (*p != '\0') {
@@ -27,7 +28,7 @@ static void log_lines(const arm_instance *inst, const char *fn, const char *msg)
         size_t k = n < sizeof line - 1 ? n : sizeof line - 1;
         memcpy(line, p, k);
         line[k] = '\0';
-        if (k > 0) fmu_log_status(&inst->base, fmi2Error, fn, "invalid parameter: %s", line);
+        if (k > 0) fmu_log_status(&inst->base, fmi2Error, fn, "%s: %s", what, line);
         p += n;
         if (*p == '\n') p++;
     }
@@ -75,11 +76,12 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
                                fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
     FMU_BEGIN(c, "fmi2SetupExperiment", FMU_MASK_SETUP_EXPERIMENT);
     arm_instance *inst = (arm_instance *)c;
-    if (!isfinite(startTime)) FMU_FAIL(fmi2Error, "startTime = %g: not finite", startTime);
-    if (toleranceDefined && !(tolerance > 0 && tolerance < 1))
-        FMU_FAIL(fmi2Error, "tolerance = %g: must be in (0, 1)", tolerance);
-    if (stopTimeDefined && !(stopTime >= startTime))
-        FMU_FAIL(fmi2Error, "stopTime = %g: must be >= startTime = %g", stopTime, startTime);
+    char msg[MSG_SIZE];
+    if (arm_fmu_check_experiment(toleranceDefined, tolerance, startTime, stopTimeDefined,
+                                 stopTime, msg, sizeof msg) != 0) {
+        log_lines(inst, FMU_FN, "invalid argument", msg);
+        FMU_CHECK(fmi2Error);
+    }
     inst->tolerance_defined = toleranceDefined ? 1 : 0;
     inst->tolerance = tolerance;
     inst->start_time = startTime;
@@ -89,27 +91,35 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
     FMU_END();
 }
 
-/* Validates all parameters and fills inst->model; logs each problem. */
-static fmi2Status check_params(arm_instance *inst, const char *fn) {
-    char msg[MSG_SIZE];
-    arm_params p;
-    int bad;
-    arm_fmu_params(inst, &p);
-    bad = arm_model_init(&inst->model, &p, msg, sizeof msg);
-    if (bad != 0) log_lines(inst, fn, msg);
-    if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, msg);
-        bad = 1;
-    }
-    return bad ? fmi2Error : fmi2OK;
-}
-
 static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]) {
     int i;
     for (i = 0; i < ARM_NQ; i++) {
         y[i] = inst->v[VR_L_START_1 + i];
         y[ARM_NQ + i] = inst->v[VR_LDOT_START_1 + i];
     }
+}
+
+/* Validates all parameters, the solver settings and the start values, and
+   fills inst->model; logs each problem. */
+static fmi2Status check_params(arm_instance *inst, const char *fn) {
+    char msg[MSG_SIZE];
+    arm_params p;
+    double y0[ARM_INTEG_NY];
+    int bad;
+    arm_fmu_params(inst, &p);
+    bad = arm_model_init(&inst->model, &p, msg, sizeof msg);
+    if (bad != 0) log_lines(inst, fn, "invalid parameter", msg);
+    if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid parameter", msg);
+        bad = 1;
+    }
+    initial_state(inst, y0);
+    if (bad == 0 && arm_fmu_check_motion(&p, y0, VR_L_START_1, VR_LDOT_START_1, msg,
+                                         sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid parameter", msg);
+        bad = 1;
+    }
+    return bad ? fmi2Error : fmi2OK;
 }
 
 /* The input variables tau_e. */
@@ -144,6 +154,7 @@ static void integ_config(const arm_instance *inst, arm_integ_config *cfg) {
     cfg->overstep = inst->v[VR_OVERSTEP] != 0;
     cfg->t_stop_defined = inst->stop_time_defined;
     cfg->t_stop = inst->stop_time;
+    cfg->t_origin = inst->start_time;
 }
 
 /* (Re)creates the integrator at (t0, y0) with the current input
@@ -236,6 +247,12 @@ static fmi2Status get_values(arm_instance *inst, const char *fn, arm_fmu_type ty
                        inst->base.time);
         return fmi2Error;
     }
+    for (i = 0; i < nvr; i++)
+        if (!isfinite(inst->v[vr[i]])) {
+            fmu_log_status(&inst->base, fmi2Error, fn, "%s = %g at t = %.17g: not a finite number",
+                           arm_fmu_vars[vr[i]].name, inst->v[vr[i]], inst->base.time);
+            return fmi2Error;
+        }
     for (i = 0; i < nvr; i++) {
         double x = inst->v[vr[i]];
         switch (type) {
@@ -270,10 +287,13 @@ static fmi2Status set_values(arm_instance *inst, const char *fn, arm_fmu_type ty
                            info->name);
             return fmi2Error;
         }
-        if (type == ARM_FMU_R && !isfinite(((const fmi2Real *)value)[i])) {
-            fmu_log_status(&inst->base, fmi2Error, fn, "%s = %g: not a finite number",
-                           info->name, ((const fmi2Real *)value)[i]);
-            return fmi2Error;
+        if (type == ARM_FMU_R) {
+            const double x = ((const fmi2Real *)value)[i];
+            const char *why = arm_fmu_value_problem((arm_fmu_vr)vr[i], x);
+            if (why != NULL) {
+                fmu_log_status(&inst->base, fmi2Error, fn, "%s = %g: %s", info->name, x, why);
+                return fmi2Error;
+            }
         }
     }
     for (i = 0; i < nvr; i++) {
@@ -344,9 +364,9 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
         if (order[i] != 1)
             FMU_FAIL(fmi2Error, "order %d of %s: only order 1 is supported", (int)order[i],
                      arm_fmu_vars[vr[i]].name);
-        if (!isfinite(value[i]))
-            FMU_FAIL(fmi2Error, "der(%s) = %g: not a finite number", arm_fmu_vars[vr[i]].name,
-                     value[i]);
+        if (arm_fmu_value_problem((arm_fmu_vr)vr[i], value[i]) != NULL)
+            FMU_FAIL(fmi2Error, "der(%s) = %g: %s", arm_fmu_vars[vr[i]].name, value[i],
+                     arm_fmu_value_problem((arm_fmu_vr)vr[i], value[i]));
     }
     for (i = 0; i < nvr; i++) inst->dtau[vr[i] - VR_TAU_E_1] = value[i];
     FMU_END();
@@ -373,7 +393,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     double t_end, tau[ARM_NQ];
     arm_integ_result res;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (!isfinite(t) || fabs(t - inst->base.time) > fmu_time_slack(inst->base.time))
+    if (!(fabs(t - inst->base.time) <= fmu_time_slack(inst->base.time))) /* also NaN */
         FMU_FAIL(fmi2Error, "currentCommunicationPoint = %.17g does not match the time %.17g",
                  t, inst->base.time);
     if (!(h > 0) || !isfinite(h))
@@ -384,17 +404,18 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                  inst->stop_time);
     /* the input over this step: tau_e(t') = tau_e + der(tau_e) (t' - t) */
     input_values(inst, tau);
-    arm_integ_set_input(g, tau, inst->dtau, t);
-    res = arm_integ_advance(g, t, h); /* from the host's time value, to avoid drift */
+    arm_integ_set_input(g, tau, inst->dtau);
+    res = arm_integ_advance(g, t, h);
     memset(inst->dtau, 0, sizeof inst->dtau); /* derivatives hold for one step */
-    if (res == ARM_INTEG_ERROR) FMU_FAIL(fmi2Error, "at t = %.17g: %s", g->t, g->msg);
-    inst->base.time = res == ARM_INTEG_OK ? t_end : g->t;
+    if (res == ARM_INTEG_ERROR)
+        FMU_FAIL(fmi2Error, "at t = %.17g: %s", arm_integ_time(g), g->msg);
+    inst->base.time = res == ARM_INTEG_OK ? t_end : arm_integ_time(g);
     arm_fmu_update_state_outputs(inst); /* the rest on demand (the state is finite) */
     if (res == ARM_INTEG_DISCARD) {
         FMU_BASE->state = FMU_ST_STEP_FAILED;
         FMU_FAIL(fmi2Discard,
                  "the solver stopped at t = %.17g before %.17g: %s (fmi2LastSuccessfulTime "
-                 "gives the time reached)", g->t, t_end, g->msg);
+                 "gives the time reached)", inst->base.time, t_end, g->msg);
     }
     FMU_END();
 }
@@ -423,19 +444,24 @@ static arm_state_blob *snapshot_slot(const arm_instance *inst, const char *fn,
     return s;
 }
 
+/* The fields that an instance and a saved state share by name. */
+#define SHARED_FIELDS(X) \
+    X(v) X(dtau) X(tolerance_defined) X(tolerance) X(start_time) X(stop_time_defined) X(stop_time)
+#define COPY(dst, src, f)                                                      \
+    do {                                                                       \
+        (void)sizeof(char[sizeof(dst)->f == sizeof(src)->f ? 1 : -1]);         \
+        memcpy(&(dst)->f, &(src)->f, sizeof(dst)->f);                          \
+    } while (0);
+
 /* The instance's FMU state. Saving restarts the live integrator at this
    point (see arm_integ_save). */
 static fmi2Status capture(arm_instance *inst, const char *fn, arm_fmu_saved *s) {
     memset(s, 0, sizeof *s);
     s->fmu_state = inst->base.state;
     s->time = inst->base.time;
-    memcpy(s->v, inst->v, sizeof s->v);
-    memcpy(s->dtau, inst->dtau, sizeof s->dtau);
-    s->tolerance_defined = inst->tolerance_defined;
-    s->tolerance = inst->tolerance;
-    s->start_time = inst->start_time;
-    s->stop_time_defined = inst->stop_time_defined;
-    s->stop_time = inst->stop_time;
+#define SAVE(f) COPY(s, inst, f)
+    SHARED_FIELDS(SAVE)
+#undef SAVE
     if (arm_integ_save(&inst->integ, &s->integ) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "saving the solver state failed: %s",
                        inst->integ.msg);
@@ -462,39 +488,70 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     FMU_END();
 }
 
-/* Rebuilds model and integrator around a state read from a snapshot. */
+/* The values of a saved state into an instance (not the integrator). */
+static void load(arm_instance *inst, const arm_fmu_saved *s) {
+    inst->base.state = s->fmu_state;
+    inst->base.time = s->time;
+#define LOAD(f) COPY(inst, s, f)
+    SHARED_FIELDS(LOAD)
+#undef LOAD
+}
+
+/* Checks a saved state as the setters, fmi2SetupExperiment and the
+   initialisation check what they take in, plus the state (the motion at the
+   saved time and its outputs) by the start values' rules. Leaves inst as it
+   is; fills *model for an initialised state. Logs each problem. */
+static fmi2Status check_saved(const arm_instance *inst, const char *fn, const arm_fmu_saved *s,
+                              arm_model *model) {
+    char msg[MSG_SIZE];
+    arm_instance tmp = *inst; /* only for the checks that read an instance */
+    if (arm_fmu_check_saved(s, msg, sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid saved state", msg);
+        return fmi2Error;
+    }
+    if (!arm_fmu_saved_initialised(s)) return fmi2OK;
+    load(&tmp, s);
+    memset(&tmp.integ, 0, sizeof tmp.integ); /* never run: holds the state for the outputs */
+    if (check_params(&tmp, fn) != fmi2OK) return fmi2Error;
+    if (arm_fmu_check_motion(&tmp.model.p, s->integ.y, VR_L_1, VR_LDOT_1, msg, sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid saved state", msg);
+        return fmi2Error;
+    }
+    arm_integ_set_state(&tmp.integ, s->time, s->integ.y);
+    if (arm_fmu_update_outputs(&tmp) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "invalid saved state: non-finite outputs");
+        return fmi2Error;
+    }
+    *model = tmp.model;
+    return fmi2OK;
+}
+
+/* Restores a serialised state after checking all of it: on any problem the
+   instance stays as it was. Only a failed allocation while the integrator is
+   rebuilt leaves it changed (then without an integrator, in the error state). */
 static fmi2Status restore(arm_instance *inst, const char *fn, const unsigned char *data,
                           size_t size) {
     char msg[MSG_SIZE];
     arm_fmu_saved s;
+    arm_model model;
+    arm_integ_config cfg;
+    fmi2Status st;
     if (arm_fmu_state_read(data, size, &s, msg, sizeof msg) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "%s", msg);
         return fmi2Error;
     }
-    arm_integ_free(&inst->integ);
-    inst->base.state = s.fmu_state;
-    inst->base.time = s.time;
-    memcpy(inst->v, s.v, sizeof s.v);
-    memcpy(inst->dtau, s.dtau, sizeof s.dtau);
-    inst->tolerance_defined = s.tolerance_defined;
-    inst->tolerance = s.tolerance;
-    inst->start_time = s.start_time;
-    inst->stop_time_defined = s.stop_time_defined;
-    inst->stop_time = s.stop_time;
-    if (inst->base.state & (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED |
-                            FMU_ST_ERROR)) {
-        arm_integ_config cfg;
-        fmi2Status st = check_params(inst, fn);
-        if (st != fmi2OK) return st;
-        integ_config(inst, &cfg);
-        st = create_integrator(inst, fn, &cfg, s.integ.t, s.integ.y);
-        if (st != fmi2OK) return st;
-        arm_integ_restore(&inst->integ, &s.integ);
-        if (arm_fmu_update_outputs(inst) != 0) {
-            fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs in the state");
-            return fmi2Error;
-        }
+    if (check_saved(inst, fn, &s, &model) != fmi2OK) return fmi2Error;
+    load(inst, &s);
+    if (!arm_fmu_saved_initialised(&s)) {
+        arm_integ_free(&inst->integ);
+        return fmi2OK;
     }
+    inst->model = model;
+    integ_config(inst, &cfg);
+    st = create_integrator(inst, fn, &cfg, inst->start_time + s.integ.t, s.integ.y);
+    if (st != fmi2OK) return st;
+    arm_integ_restore(&inst->integ, &s.integ);
+    arm_fmu_update_outputs(inst); /* finite: checked above */
     return fmi2OK;
 }
 

@@ -1,6 +1,7 @@
 /* integrator.c -- CVODE (BDF, Adams) and fixed-step RK4 for the arm FMU. */
 #include "integrator.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -199,10 +200,10 @@ int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_mo
     integ->model = model;
     integ->log = log;
     integ->log_ctx = log_ctx;
-    integ->t = t0;
+    integ->t = t0 - cfg->t_origin;
     memcpy(integ->y, y0, sizeof integ->y);
     memcpy(integ->tau, tau0, sizeof integ->tau);
-    integ->t_tau = t0;
+    integ->t_tau = integ->t;
     integ->counts_valid = 1;
     if (cfg->solver == ARM_SOLVER_RK4) return 0;
 
@@ -232,7 +233,7 @@ int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_mo
 #if SUNDIALS_VERSION_MAJOR < 7
     CV_TRY(CVodeSetErrHandlerFn(integ->cvode, cvode_error, integ));
 #endif
-    CV_TRY(CVodeInit(integ->cvode, cvode_rhs, t0, nv));
+    CV_TRY(CVodeInit(integ->cvode, cvode_rhs, integ->t, nv));
     CV_TRY(CVodeSetUserData(integ->cvode, integ));
     CV_TRY(CVodeSStolerances(integ->cvode, cfg->rtol, cfg->atol));
     CV_TRY(CVodeSetMaxNumSteps(integ->cvode, ARM_INTEG_MAX_STEPS));
@@ -268,24 +269,22 @@ void arm_integ_free(arm_integ *integ) {
 }
 
 void arm_integ_set_state(arm_integ *integ, double t, const double y[ARM_INTEG_NY]) {
-    integ->t = t;
+    integ->t = t - integ->cfg.t_origin;
     memcpy(integ->y, y, sizeof integ->y);
     integ->need_restart = 1;
 }
 
-void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const double dtau[ARM_NQ],
-                         double t) {
+void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const double dtau[ARM_NQ]) {
     int i, changed = 0;
     for (i = 0; i < ARM_NQ; i++) {
-        if (tau[i] != integ->tau[i] || dtau[i] != integ->dtau[i] ||
-            (dtau[i] != 0 && t != integ->t_tau))
-            changed = 1;
+        if (tau[i] != integ->tau[i] || dtau[i] != integ->dtau[i]) changed = 1;
         integ->tau[i] = tau[i];
         integ->dtau[i] = dtau[i];
     }
     if (changed) integ->need_restart = 1;
-    integ->t_tau = t;
 }
+
+double arm_integ_time(const arm_integ *integ) { return integ->cfg.t_origin + integ->t; }
 
 int arm_integ_save(arm_integ *integ, arm_integ_snapshot *snap) {
     if (stats_total(integ, &snap->stats, integ->msg, sizeof integ->msg) != 0) return -1;
@@ -299,7 +298,9 @@ int arm_integ_save(arm_integ *integ, arm_integ_snapshot *snap) {
 }
 
 void arm_integ_restore(arm_integ *integ, const arm_integ_snapshot *snap) {
-    arm_integ_set_state(integ, snap->t, snap->y);
+    integ->t = snap->t; /* since the start, as saved */
+    memcpy(integ->y, snap->y, sizeof integ->y);
+    integ->need_restart = 1;
     memcpy(integ->tau, snap->tau, sizeof integ->tau);
     memcpy(integ->dtau, snap->dtau, sizeof integ->dtau);
     integ->t_tau = snap->t_tau;
@@ -338,7 +339,7 @@ static arm_integ_result advance_rk4(arm_integ *integ, double t_end) {
         if (bad || !state_finite(tmp)) {
             snprintf(integ->msg, sizeof integ->msg,
                      "RK4: non-finite right-hand side or state at t = %.17g (h = %g); "
-                     "increase rk4_substeps", t, h);
+                     "increase rk4_substeps", integ->cfg.t_origin + t, h);
             return ARM_INTEG_DISCARD; /* integ->y, integ->t: still the step's start */
         }
         memcpy(y, tmp, sizeof y);
@@ -372,7 +373,8 @@ static int cvode_restart(arm_integ *integ) {
 static int set_stop(arm_integ *integ, double t_end) {
     int rc = 0;
     if (!integ->cfg.overstep) rc = CVodeSetStopTime(integ->cvode, t_end);
-    else if (integ->cfg.t_stop_defined) rc = CVodeSetStopTime(integ->cvode, integ->cfg.t_stop);
+    else if (integ->cfg.t_stop_defined)
+        rc = CVodeSetStopTime(integ->cvode, integ->cfg.t_stop - integ->cfg.t_origin);
     if (rc < 0 && integ->msg[0] == '\0')
         snprintf(integ->msg, sizeof integ->msg, "CVodeSetStopTime failed (%d)", rc);
     return rc;
@@ -384,6 +386,42 @@ static void flag_message(arm_integ *integ, int flag) {
     snprintf(integ->msg, sizeof integ->msg, "CVode failed with flag %d (%s)", flag,
              name != NULL ? name : "?");
     free(name);
+}
+
+/* CVODE's FUZZ_FACTOR: its tests of "at the stop time" allow this many
+   roundoffs of the time. */
+static const double CVODE_FUZZ = 100.0;
+
+/* Whether CVODE, reporting success at tret, stayed behind it. After a first
+   step that underflowed to h = 0, CVode returns success with tret = tout
+   although its time tn did not move (its interpolation to tout failed with
+   CVodeGetDky's "illegal t"). At a stop time tn may fall short by roundoff,
+   as CVODE's own stop test allows. 0: reached; 1: not (integ->t, integ->y
+   then at tn, msg says why); -1: a CVodeGet* call failed (msg). */
+static int stopped_short(arm_integ *integ, double tret) {
+    N_Vector nv = (N_Vector)integ->nv_y;
+    sunrealtype tn = 0, hu = 0;
+    char why[ARM_INTEG_MSG];
+    int rc = CVodeGetCurrentTime(integ->cvode, &tn);
+    if (rc >= 0) rc = CVodeGetLastStep(integ->cvode, &hu);
+    if (rc < 0) {
+        snprintf(integ->msg, sizeof integ->msg, "CVodeGetCurrentTime/LastStep failed (%d)", rc);
+        return -1;
+    }
+    if (!(tret - tn > CVODE_FUZZ * DBL_EPSILON * (fabs(tn) + fabs(hu)))) return 0;
+    snprintf(why, sizeof why, "%s", integ->msg[0] != '\0' ? integ->msg : "no message");
+    snprintf(integ->msg, sizeof integ->msg,
+             "CVODE did not reach t = %.17g: its step size vanished (h = %g) at t = %.17g "
+             "(%.300s)",
+             integ->cfg.t_origin + tret, hu, integ->cfg.t_origin + tn, why);
+    if (tn > integ->t) {
+        rc = CVodeGetDky(integ->cvode, tn, 0, nv);
+        if (rc >= 0 && state_finite(N_VGetArrayPointer(nv))) {
+            memcpy(integ->y, N_VGetArrayPointer(nv), sizeof integ->y);
+            integ->t = tn;
+        }
+    }
+    return 1;
 }
 
 static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
@@ -417,10 +455,16 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
                 return ARM_INTEG_ERROR;
             }
         }
+        switch (stopped_short(integ, tret)) {
+        case 0: break;
+        case 1: integ->need_restart = 1; return ARM_INTEG_DISCARD;
+        default: return ARM_INTEG_ERROR;
+        }
         memcpy(integ->y, N_VGetArrayPointer(nv), sizeof integ->y);
         integ->t = tret;
         if (!state_finite(integ->y)) {
-            snprintf(integ->msg, sizeof integ->msg, "non-finite state at t = %.17g", tret);
+            snprintf(integ->msg, sizeof integ->msg, "non-finite state at t = %.17g",
+                     integ->cfg.t_origin + tret);
             return ARM_INTEG_ERROR;
         }
         if (flag == CV_ROOT_RETURN) {
@@ -433,7 +477,8 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
                 return ARM_INTEG_ERROR;
             }
             integ->stats.roots++;
-            used += (size_t)snprintf(buf, sizeof buf, "limit event at t = %.17g:", tret);
+            used += (size_t)snprintf(buf, sizeof buf, "limit event at t = %.17g:",
+                                     integ->cfg.t_origin + tret);
             for (k = 0; k < ARM_INTEG_NROOTS && used < sizeof buf; k++)
                 if (roots[k] != 0)
                     used += (size_t)snprintf(buf + used, sizeof buf - used, " l[%d] %s %s",
@@ -445,7 +490,8 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
                 snprintf(integ->msg, sizeof integ->msg,
                          "%d limit events within one communication step, the last at t = %.17g: "
                          "the elastic law chatters at a limit (with limit_law = 1 its force jumps "
-                         "there); use limit_law = 0, or limit_events = 0", events, tret);
+                         "there); use limit_law = 0, or limit_events = 0", events,
+                         integ->cfg.t_origin + tret);
                 return ARM_INTEG_DISCARD;
             }
             if (tret >= t_end) {
@@ -462,9 +508,35 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
     return ARM_INTEG_OK;
 }
 
+/* Where a step from the host's communication point t starts, in time since
+   the start. The host's value t - t_origin while t is not large against it:
+   it keeps the integrator in step with the host's clock (and with t_origin
+   = 0 it is t itself, the arithmetic of an absolute time). Once |t| exceeds
+   4 |t - t_origin|, the spacing of doubles at t is more than twice that at
+   t - t_origin: the host's value then carries the rounding of the large
+   number (up to 6e-5 s at 1e12), and the integrator's own time is the better
+   one (the FMU checked that the two denote the same communication point). */
+static double step_start(const arm_integ *integ, double t) {
+    const double t_host = t - integ->cfg.t_origin;
+    return fabs(t) > 4.0 * fabs(t_host) ? integ->t : t_host;
+}
+
 arm_integ_result arm_integ_advance(arm_integ *integ, double t_start, double h) {
-    const double t_end = t_start + h;
-    integ->t = t_start;
+    const double t0 = step_start(integ, t_start), t_end = t0 + h;
+    int i;
+    integ->msg[0] = '\0';
+    if (!(t_end > t0) || !(t_end > integ->t)) {
+        snprintf(integ->msg, sizeof integ->msg,
+                 "the step of %g s from t = %.17g ends at %.17g s since the start, not after "
+                 "the solver's %.17g s: it is below the resolution of the time there",
+                 h, t_start, t_end, integ->t);
+        return ARM_INTEG_DISCARD;
+    }
+    /* a linear input is a new one at each step start */
+    for (i = 0; i < ARM_NQ; i++)
+        if (integ->dtau[i] != 0 && t0 != integ->t_tau) integ->need_restart = 1;
+    integ->t_tau = t0;
+    integ->t = t0;
     if (integ->cfg.solver == ARM_SOLVER_RK4) return advance_rk4(integ, t_end);
     return advance_cvode(integ, t_end);
 }

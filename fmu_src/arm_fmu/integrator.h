@@ -9,7 +9,14 @@
  * The integrator owns its state: the FMU fills an arm_integ_config, creates
  * the integrator from it, sets the input and advances through the functions
  * below, and saves or restores it as an arm_integ_snapshot. It reads the
- * fields t, y (the current time and state) and msg, and writes no field.
+ * state y and the message msg, and writes no field.
+ *
+ * Times: the functions take and give the FMU's (absolute) time; inside,
+ * CVODE and RK4 integrate in the time since the experiment's start
+ * (cfg.t_origin), whose resolution does not degrade with a large start time
+ * (the spacing of doubles near 1e12 is 1.2e-4 s). With t_origin = 0 that is
+ * the absolute time, in the same arithmetic. The fields t and t_tau and a
+ * snapshot's times are such times since the start.
  *
  * arm_integ_advance integrates from the current time to t_end, stopping
  * exactly there (CVodeSetStopTime). CVODE's history is kept from step to step
@@ -38,7 +45,7 @@ typedef enum { ARM_SOLVER_BDF = 0, ARM_SOLVER_ADAMS = 1, ARM_SOLVER_RK4 = 2 } ar
 
 typedef enum {
     ARM_INTEG_OK = 0,
-    ARM_INTEG_DISCARD = 1, /* the solver failed; the state is at t (< t_end) */
+    ARM_INTEG_DISCARD = 1, /* the solver did not reach t_end; the state is at t */
     ARM_INTEG_ERROR = 2    /* setup failure or non-finite state */
 } arm_integ_result;
 
@@ -63,19 +70,22 @@ typedef struct {
     int overstep;       /* CVODE may step past t_end and interpolate */
     int t_stop_defined; /* the experiment's stop time, never passed */
     double t_stop;
+    double t_origin;    /* the experiment's start time: CVODE's time is t - t_origin */
 } arm_integ_config;
 
 /* Everything an FMU state needs to continue a run: the time, the state, the
    input of the last step and the statistics. CVODE's history is not in it
    (it cannot be saved): a restored run restarts CVODE at t. */
 typedef struct {
-    double t;
+    double t;                       /* time since the start */
     double y[ARM_INTEG_NY];
-    double tau[ARM_NQ], dtau[ARM_NQ], t_tau;
+    double tau[ARM_NQ], dtau[ARM_NQ];
+    double t_tau;                   /* start of the last step, since the start */
     arm_integ_stats stats;
 } arm_integ_snapshot;
 
-/* The integrator. Read t, y and msg; every other field is private. */
+/* The integrator. Read y and msg (and the time through arm_integ_time);
+   every other field is private. */
 typedef struct {
     arm_integ_config cfg;
     /* the model and the logger (not owned) */
@@ -83,7 +93,7 @@ typedef struct {
     arm_integ_log_fn log;
     void *log_ctx;
     /* state */
-    double t;
+    double t;                  /* time since the start (cfg.t_origin) */
     double y[ARM_INTEG_NY];
     double tau[ARM_NQ], dtau[ARM_NQ], t_tau;
     int need_restart;
@@ -117,15 +127,23 @@ void arm_integ_free(arm_integ *integ);
    which the FMU's outputs are computed from during initialisation. */
 void arm_integ_set_state(arm_integ *integ, double t, const double y[ARM_INTEG_NY]);
 
-/* The input over the next step: tau_e(t') = tau + dtau (t' - t). A changed
-   input restarts the solver. */
-void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const double dtau[ARM_NQ],
-                         double t);
+/* The input over the next step: tau_e(t') = tau + dtau (t' - t_start) from
+   the step's start. A changed input restarts the solver. */
+void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const double dtau[ARM_NQ]);
 
-/* Integrates from t_start to t_start + h. t_start is the host's value of the
-   current time (adopted, so that the time does not drift from the host's).
-   On DISCARD the state is the last successful one, at integ->t. */
+/* Integrates a step of h from the host's communication point t_start (the
+   FMU has checked that it is the current time). While the host's time value
+   resolves time as finely as the time since the start, the step starts at
+   it, so that the integrator stays in step with the host's clock; with a
+   start time large against the time since the start, the host's value
+   carries the rounding of the large number, and the step starts at the
+   integrator's own time instead. DISCARD when the step vanishes against the
+   time (below its resolution) or the solver stops short; the state is then
+   the last successful one, at arm_integ_time. */
 arm_integ_result arm_integ_advance(arm_integ *integ, double t_start, double h);
+
+/* The current (last successful) time. */
+double arm_integ_time(const arm_integ *integ);
 
 /* Saves what a restored run needs. The live run restarts the solver at this
    point too (CVODE's history is not saved), so that it and any run restored

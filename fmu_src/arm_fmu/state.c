@@ -12,6 +12,9 @@
  *            (l, ldot), double tau[3], dtau[3], t_tau (the input of the last
  *            step), int64 statistics[6] (the arm_integ_stats fields in order)
  *
+ * Version 2: t and t_tau are times since start_time (the integrator's time),
+ * no longer absolute times. A state is only read by the version that wrote it.
+ *
  * CVODE's history (Nordsieck array, step size, order) is not part of it: a
  * restored instance restarts CVODE at the saved time. Saving makes the live
  * instance restart there too (arm_integ_save), so both continue
@@ -24,7 +27,7 @@
 #include "arm_fmu.h"
 
 #define STATE_MAGIC "CARM"
-enum { STATE_VERSION = 1 };
+enum { STATE_VERSION = 2 }; /* 2: the solver's times relative to the start time */
 static const uint32_t BYTE_ORDER_MARK = 0x01020304u;
 
 /* Every field through one function, so that writing, reading and counting

@@ -1,0 +1,194 @@
+/* checks.c -- the rules for what enters an instance from outside: variable
+   values (the setters), the experiment (fmi2SetupExperiment), the motion
+   state (the start values at initialisation) and, made of the same rules, a
+   saved state that fmi2SetFMUstate is to restore. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+
+#include "arm_fmu.h"
+
+/* Appends one printf-formatted line to msg (truncated at size). */
+static void add_line(char *msg, size_t size, size_t *used, const char *fmt, ...)
+    FMU_PRINTF(4, 5);
+static void add_line(char *msg, size_t size, size_t *used, const char *fmt, ...) {
+    va_list ap;
+    int n;
+    if (msg == NULL || *used + 1 >= size) return;
+    va_start(ap, fmt);
+    n = vsnprintf(msg + *used, size - *used, fmt, ap);
+    va_end(ap);
+    if (n < 0) return;
+    *used += (size_t)n;
+    if (*used + 1 < size) {
+        msg[(*used)++] = '\n';
+        msg[*used] = '\0';
+    } else {
+        *used = size - 1;
+    }
+}
+
+static void clear(char *msg, size_t size, size_t *used) {
+    *used = 0;
+    if (msg != NULL && size > 0) msg[0] = '\0';
+}
+
+const char *arm_fmu_value_problem(arm_fmu_vr vr, double x) {
+    switch (arm_fmu_vars[vr].type) {
+    case ARM_FMU_R: return isfinite(x) ? NULL : "not a finite number";
+    case ARM_FMU_I:
+        return x == floor(x) && x >= -2147483648.0 && x <= 2147483647.0 ? NULL
+                                                                          : "not an Integer";
+    case ARM_FMU_B: return x == 0.0 || x == 1.0 ? NULL : "not a Boolean (0 or 1)";
+    }
+    return "of an unknown type";
+}
+
+static int check_experiment(int tolerance_defined, double tolerance, double start,
+                            int stop_defined, double stop, char *msg, size_t size,
+                            size_t *used) {
+    int count = 0;
+    if (!isfinite(start)) {
+        add_line(msg, size, used, "startTime = %g: not finite", start);
+        count++;
+    }
+    if (tolerance_defined && !(tolerance > 0 && tolerance < 1)) {
+        add_line(msg, size, used, "tolerance = %g: must be in (0, 1)", tolerance);
+        count++;
+    }
+    if (stop_defined && !(stop >= start)) {
+        add_line(msg, size, used, "stopTime = %g: must be >= startTime = %g", stop, start);
+        count++;
+    }
+    return count;
+}
+
+int arm_fmu_check_experiment(int tolerance_defined, double tolerance, double start,
+                             int stop_defined, double stop, char *msg, size_t size) {
+    size_t used;
+    clear(msg, size, &used);
+    return check_experiment(tolerance_defined, tolerance, start, stop_defined, stop, msg, size,
+                            &used);
+}
+
+static int check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_fmu_vr l_vr,
+                        arm_fmu_vr ldot_vr, char *msg, size_t size, size_t *used) {
+    int count = 0, i;
+    for (i = 0; i < ARM_NQ; i++) {
+        const char *l = arm_fmu_vars[l_vr + i].name, *ldot = arm_fmu_vars[ldot_vr + i].name;
+        if (!isfinite(y[i])) {
+            add_line(msg, size, used, "%s = %g: not a finite number", l, y[i]);
+            count++;
+        } else if (!(p->L0 + y[i] > 0)) {
+            add_line(msg, size, used, "%s = %g: L0 + %s must be > 0 (L0 = %g): an actuator of "
+                     "positive length", l, y[i], l, p->L0);
+            count++;
+        }
+        if (!isfinite(y[ARM_NQ + i])) {
+            add_line(msg, size, used, "%s = %g: not a finite number", ldot, y[ARM_NQ + i]);
+            count++;
+        }
+    }
+    return count;
+}
+
+int arm_fmu_check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_fmu_vr l_vr,
+                         arm_fmu_vr ldot_vr, char *msg, size_t size) {
+    size_t used;
+    clear(msg, size, &used);
+    return check_motion(p, y, l_vr, ldot_vr, msg, size, &used);
+}
+
+int arm_fmu_saved_initialised(const arm_fmu_saved *s) {
+    return (s->fmu_state & (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED |
+                            FMU_ST_ERROR)) != 0;
+}
+
+/* The input of the last step: the rules of the input variables. */
+static int check_last_input(const arm_integ_snapshot *g, char *msg, size_t size, size_t *used) {
+    int count = 0, i;
+    for (i = 0; i < ARM_NQ; i++) {
+        const arm_fmu_vr vr = (arm_fmu_vr)(VR_TAU_E_1 + i);
+        const char *why = arm_fmu_value_problem(vr, g->tau[i]);
+        if (why != NULL) {
+            add_line(msg, size, used, "%s of the last step = %g: %s", arm_fmu_vars[vr].name,
+                     g->tau[i], why);
+            count++;
+        }
+        why = arm_fmu_value_problem(vr, g->dtau[i]);
+        if (why != NULL) {
+            add_line(msg, size, used, "der(%s) of the last step = %g: %s",
+                     arm_fmu_vars[vr].name, g->dtau[i], why);
+            count++;
+        }
+    }
+    return count;
+}
+
+/* The times: the FMU's time after its start (and before its stop time),
+   and for an initialised state the solver's time since the start that
+   denotes the same instant, as doStep's communication point must. */
+static int check_times(const arm_fmu_saved *s, char *msg, size_t size, size_t *used) {
+    const arm_integ_snapshot *g = &s->integ;
+    const double slack = fmu_time_slack(s->time);
+    if (!isfinite(s->time)) {
+        add_line(msg, size, used, "time = %g: not finite", s->time);
+        return 1;
+    }
+    if (!isfinite(s->start_time)) return 0; /* reported with the experiment */
+    if (!(s->time >= s->start_time - slack)) {
+        add_line(msg, size, used, "time = %.17g: before the start time %.17g", s->time,
+                 s->start_time);
+        return 1;
+    }
+    if (s->stop_time_defined && !(s->time <= s->stop_time + slack)) {
+        add_line(msg, size, used, "time = %.17g: after the stop time %.17g", s->time,
+                 s->stop_time);
+        return 1;
+    }
+    if (!arm_fmu_saved_initialised(s)) {
+        if (s->time == s->start_time) return 0;
+        add_line(msg, size, used, "time = %.17g: before initialisation it is the start time "
+                 "%.17g", s->time, s->start_time);
+        return 1;
+    }
+    if (!(isfinite(g->t) && g->t >= -slack &&
+          fabs(s->start_time + g->t - s->time) <= slack)) {
+        add_line(msg, size, used, "time = %.17g does not match the solver's time %.17g s "
+                 "since the start time %.17g", s->time, g->t, s->start_time);
+        return 1;
+    }
+    if (!(isfinite(g->t_tau) && g->t_tau >= -slack && g->t_tau <= g->t)) {
+        add_line(msg, size, used, "the last step's start time %.17g s since the start: not "
+                 "within 0..%.17g", g->t_tau, g->t);
+        return 1;
+    }
+    return 0;
+}
+
+int arm_fmu_check_saved(const arm_fmu_saved *s, char *msg, size_t size) {
+    size_t used;
+    int count = 0, i;
+    clear(msg, size, &used);
+    for (i = 0; i < VR_COUNT; i++) {
+        const char *why = arm_fmu_value_problem((arm_fmu_vr)i, s->v[i]);
+        if (why != NULL) {
+            add_line(msg, size, &used, "%s = %g: %s", arm_fmu_vars[i].name, s->v[i], why);
+            count++;
+        }
+    }
+    for (i = 0; i < ARM_NQ; i++) {
+        const arm_fmu_vr vr = (arm_fmu_vr)(VR_TAU_E_1 + i);
+        const char *why = arm_fmu_value_problem(vr, s->dtau[i]);
+        if (why != NULL) {
+            add_line(msg, size, &used, "der(%s) = %g: %s", arm_fmu_vars[vr].name, s->dtau[i],
+                     why);
+            count++;
+        }
+    }
+    count += check_experiment(s->tolerance_defined, s->tolerance, s->start_time,
+                              s->stop_time_defined, s->stop_time, msg, size, &used);
+    count += check_times(s, msg, size, &used);
+    if (arm_fmu_saved_initialised(s)) count += check_last_input(&s->integ, msg, size, &used);
+    return count;
+}
