@@ -12,6 +12,8 @@ from typing import Callable
 import pytest
 from fmpy.fmi1 import FMICallException
 
+from contarm.cosim.fmu import Status
+
 from test_pid_law import PIDFMU, ROOT, build_pid_fmu
 
 
@@ -51,7 +53,7 @@ def test_model_description_agrees_with_c_table(pid_fmu_path: Path) -> None:
     outs = root.find("ModelStructure").find("Outputs").findall("Unknown")
     assert [(u.get("index"), u.get("dependencies")) for u in outs] == [
         (index[f"u[{i}]"], f"{index[f'r[{i}]']} {index[f'y[{i}]']}") for i in (1, 2, 3)]
-    # the defaults of the table are those of MODEL.md section 7
+    # the defaults of the table are those of docs/model.md section 7
     start = {r["name"]: r["start"] for r in table}
     assert (start["Kp"], start["Ki"], start["Kd"], start["u_min"], start["u_max"]) == \
         ("20000", "40000", "100", "0", "50")
@@ -84,7 +86,7 @@ def test_nan_input_is_an_error_naming_it(pid_fmu_path: Path) -> None:
     try:
         with pytest.raises(FMICallException) as exc:
             f.fmu.setReal([f.vr["y[2]"]], [float("nan")])
-        assert exc.value.status == 3
+        assert exc.value.status == Status.ERROR
         assert "y[2] = nan is not finite" in _messages(f)
     finally:
         f.close()
@@ -101,7 +103,7 @@ def test_invalid_parameter_rejected_with_message(pid_fmu_path: Path, name: str, 
     f = PIDFMU.__new__(PIDFMU)
     with pytest.raises(FMICallException) as exc:
         PIDFMU.__init__(f, pid_fmu_path, {name: value})
-    assert exc.value.status == 3
+    assert exc.value.status == Status.ERROR
     assert exc.value.function == function
     assert text in _messages(f)
     f.fmu.freeInstance()

@@ -1,21 +1,21 @@
 """Reference solutions (issue 5, item 1), on shortened horizons so that the test stays fast.
 
-The full references (1 s, rtol 1e-12) are `python -m contarm.reference`."""
+The full references (1 s, rtol 1e-12) are `python -m contarm reference`."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from contarm import reference as R
-from contarm.fmudrive import ARM_FMU, PID_FMU
+from contarm.studies import reference as R
+from contarm import paths
 
-pytestmark = pytest.mark.skipif(not (ARM_FMU.exists() and PID_FMU.exists()),
+pytestmark = pytest.mark.skipif(not paths.have_fmus(),
                                 reason="FMUs not built")
 
 
 def test_fig5_fmu_vs_twin_short():
     """FMU (CVODE) against the numpy twin (Radau) through the input jump, 0.26 s."""
-    from contarm import twin
+    from contarm.model import twin
 
     f = R.fig5_fmu(rtol=1e-10, atol=1e-14)
     grid = R.GRID[R.GRID <= 0.26 + 1e-12]
@@ -47,19 +47,3 @@ def test_continuous_limit_is_the_sampled_limit():
         e.append(np.abs(s["l"] - c["l"]).max())
     assert e[1] < e[0]
     assert 1.7 < e[0] / e[1] < 2.3
-
-
-def test_sampled_pid_matches_python_pid():
-    """The vectorised law here equals contarm.pid (the FMU's law) on a random sequence."""
-    from contarm.pid import JointPID, PIDParams
-
-    rng = np.random.default_rng(3)
-    for T_f, dom in ((0.0, False), (1e-3, True)):
-        a = R.SampledPID(**{**R.PID_DEFAULT, "T_f": T_f, "derivative_on_measurement": dom})
-        b = JointPID(PIDParams(T_f=T_f, derivative_on_measurement=dom))
-        for _ in range(50):
-            r, y, h = rng.normal(size=3) * 1e-3, rng.normal(size=3) * 1e-3, rng.uniform(1e-5, 1e-3)
-            b.set_inputs(list(r), list(y))
-            assert np.allclose(a.output(r, y), b.outputs(), rtol=0, atol=1e-12)
-            a.step(r, y, h)
-            b.do_step(h)

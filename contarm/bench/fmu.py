@@ -1,6 +1,6 @@
 """Benchmark of the ContinuumArm FMU on the Fig. 5 water scene (issue 3, item 8).
 
-    python -m contarm.bench_fmu [--fmu build/ContinuumArm.fmu] [--repeat 5] [--no-twin]
+    python -m contarm bench fmu [--fmu build/ContinuumArm.fmu] [--repeat 5] [--no-twin]
 
 Scene: in water, tau_e = (25, 0, 0) N from t = 0.2 s, 1 s, communication step 1 ms,
 rtol 1e-6. Prints
@@ -18,21 +18,19 @@ rtol 1e-6. Prints
 """
 from __future__ import annotations
 
-import argparse
-import ctypes
 import json
-import os
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_FMU = ROOT / "build" / "ContinuumArm.fmu"
+from ..analysis.results import command_line, command_parser, write_results
+from .. import paths
+from ..cosim.fmu import FMU, extracted
+
 
 T_END, H, T_STEP, FORCE, RTOL = 1.0, 1e-3, 0.2, 25.0, 1e-6
 
@@ -147,25 +145,19 @@ int main(int argc, char **argv) {
 """
 
 
-def _fmu_files(fmu: Path) -> tuple[Any, Path]:
-    from fmpy import extract, read_model_description
-    md = read_model_description(str(fmu))
-    return md, Path(extract(str(fmu), tempfile.mkdtemp(prefix="bench_fmu_")))
-
-
 def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False) -> dict[str, Any]:
     """(a) and (d): the C host, compiled on first use into build/bench/."""
     import fmpy
-    md, unzip_dir = _fmu_files(fmu)
+    md, unzip_dir = extracted(fmu)
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    exe = ROOT / "build" / "bench" / "bench_fmu_host"
+    exe = paths.build_dir() / "bench" / "bench_fmu_host"
     exe.parent.mkdir(parents=True, exist_ok=True)
     src = exe.with_suffix(".c")
     if not exe.exists() or not src.exists() or src.read_text() != HOST_C:
         src.write_text(HOST_C)
         subprocess.run(["gcc", "-std=c99", "-O2", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
                         str(src), "-o", str(exe), "-ldl"], check=True)
-    so = unzip_dir / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
+    so = Path(unzip_dir) / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
     out = subprocess.run([str(exe), str(so), md.guid, str(vr["tau_e[1]"]), str(vr["l[1]"]),
                           str(vr["in_water"]), str(repeat), str(n_live), str(RTOL), str(T_END),
                           str(H), str(T_STEP), str(FORCE), str(vr["overstep"]),
@@ -174,25 +166,26 @@ def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False) -> dict[
     return json.loads(out)
 
 
+def _started(fmu: Path, name: str, rtol: float, params: dict[str, Any]) -> FMU:
+    """An initialised instance (setupExperiment with rtol as the tolerance, params)."""
+    f = FMU(fmu, name)
+    st = f.setup(params, 0.0, None, tolerance=rtol)
+    if st.failed:
+        f.close()
+        raise RuntimeError(f"{fmu}: initialisation returned {st.fmi_name}: {f.log[-1:]}")
+    return f
+
+
 def fmpy_in_process(fmu: Path, repeat: int, rtol: float = RTOL, atol: float | None = None,
                     overstep: bool = False) -> tuple[float, np.ndarray, dict[str, int]]:
     """(a) from Python: perf_counter around each doStep through fmpy; also the l trajectory."""
-    from fmpy.fmi2 import FMU2Slave
-    md, unzip_dir = _fmu_files(fmu)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
     best, traj, stats = np.inf, np.empty(0), {}
-    l_vr = [vr["l[1]"], vr["l[2]"], vr["l[3]"]]
     stat_names = ["n_steps", "n_rhs_evals", "n_jac_evals", "n_err_test_fails", "n_restarts"]
     for _ in range(repeat):
-        f = FMU2Slave(guid=md.guid, unzipDirectory=str(unzip_dir),
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="b")
-        f.instantiate()
-        f.setupExperiment(tolerance=rtol, startTime=0.0)
-        f.setBoolean([vr["in_water"], vr["overstep"]], [True, overstep])
-        if atol is not None:
-            f.setReal([vr["atol"]], [atol])
-        f.enterInitializationMode()
-        f.exitInitializationMode()
+        fmu_ = _started(fmu, "b", rtol, {"in_water": True, "overstep": overstep,
+                                         **({"atol": atol} if atol is not None else {})})
+        f, vr = fmu_.slave, fmu_.vr      # the raw FMU2Slave: time the ctypes call only
+        l_vr = [vr["l[1]"], vr["l[2]"], vr["l[3]"]]
         n = int(round(T_END / H))
         rows = [f.getReal(l_vr)]
         total = 0.0
@@ -205,8 +198,7 @@ def fmpy_in_process(fmu: Path, repeat: int, rtol: float = RTOL, atol: float | No
             total += time.perf_counter() - t0
             rows.append(f.getReal(l_vr))
         stats = dict(zip(stat_names, f.getInteger([vr[s] for s in stat_names])))
-        f.terminate()
-        f.freeInstance()
+        fmu_.close()
         best = min(best, total)
         traj = np.array(rows)
     return best, traj, stats
@@ -232,8 +224,8 @@ def fmpy_end_to_end(fmu: Path, repeat: int) -> float:
 def twin_matched(target_err: float, ref: np.ndarray, methods: tuple[str, ...] = ("Radau", "LSODA")
                  ) -> dict[str, dict[str, float]]:
     """(c): for each method, the largest rtol in 1e-3..1e-10 whose error is <= target_err."""
-    from contarm import twin
-    from contarm.params import ArmParams
+    from ..model import twin
+    from ..model.params import ArmParams
     p = ArmParams(in_water=True)
     t = np.linspace(0.0, T_END, int(round(T_END / H)) + 1)
     out: dict[str, dict[str, float]] = {}
@@ -258,17 +250,9 @@ def changing_input(fmu: Path, solver: int, substeps: int, h: float = 1e-5, n: in
     """(e): a closed-loop-like load: the input changes at every 10 us step, so CVODE restarts
     at every doStep. Returns (us per doStep from Python, internal steps and RHS evaluations
     per doStep, l[1] at the end)."""
-    from fmpy.fmi2 import FMU2Slave
-    md, unzip_dir = _fmu_files(fmu)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    f = FMU2Slave(guid=md.guid, unzipDirectory=str(unzip_dir),
-                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="e")
-    f.instantiate()
-    f.setupExperiment(tolerance=RTOL, startTime=0.0)
-    f.setBoolean([vr["in_water"]], [True])
-    f.setInteger([vr["solver"], vr["rk4_substeps"]], [solver, substeps])
-    f.enterInitializationMode()
-    f.exitInitializationMode()
+    fmu_ = _started(fmu, "e", RTOL, {"in_water": True, "solver": solver,
+                                     "rk4_substeps": substeps})
+    f, vr = fmu_.slave, fmu_.vr
     total = 0.0
     for k in range(n):
         f.setReal([vr["tau_e[1]"]], [20.0 + 5.0 * (k % 7) / 7])
@@ -277,23 +261,27 @@ def changing_input(fmu: Path, solver: int, substeps: int, h: float = 1e-5, n: in
         total += time.perf_counter() - t0
     steps, rhs = f.getInteger([vr["n_steps"], vr["n_rhs_evals"]])
     l1 = f.getReal([vr["l[1]"]])[0]
-    f.terminate()
-    f.freeInstance()
+    fmu_.close()
     return total / n * 1e6, steps / n, rhs / n, l1
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
+    ap = command_parser("bench fmu", __doc__.splitlines()[0], measures=True)
+    ap.add_argument("--fmu", type=Path, default=None, help="default: build/ContinuumArm.fmu")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--live", type=int, default=1000, help="instances for the memory figure")
     ap.add_argument("--no-twin", action="store_true", help="skip the scipy comparison")
     args = ap.parse_args(argv)
-    if not args.fmu.exists():
-        print(f"{args.fmu} is missing: run scripts/build.sh", file=sys.stderr)
+    try:
+        args.fmu = paths.require(args.fmu, "the FMU to benchmark") if args.fmu else paths.arm_fmu()
+    except paths.MissingFileError as exc:
+        print(f"error: {exc}", file=sys.stderr)
         return 1
-    print(f"Fig. 5 water scene: {T_END:g} s, step of ({FORCE:g}, 0, 0) N at {T_STEP:g} s, "
-          f"communication step {H * 1e3:g} ms, rtol {RTOL:g}; best of {args.repeat}")
+    scene = (f"Fig. 5 water scene: {T_END:g} s, step of ({FORCE:g}, 0, 0) N at {T_STEP:g} s, "
+             f"communication step {H * 1e3:g} ms, rtol {RTOL:g}; best of {args.repeat}")
+    print(scene)
+    md = [scene + ".", "", "| (a), (b) real-time factor | overstep | wall [ms] | real-time "
+          "factor | per doStep [us] |", "|---|---|---|---|---|"]
     host = c_host(args.fmu, args.repeat, args.live)
     trajs = {}
     for over in (False, True):
@@ -303,40 +291,64 @@ def main(argv: list[str] | None = None) -> int:
         print(f"(a) doStep timed in a C host:      {h['doStep_seconds'] * 1e3:8.2f} ms  "
               f"real-time factor {T_END / h['doStep_seconds']:7.0f}x  "
               f"({h['doStep_seconds'] / h['steps'] * 1e6:.2f} us per doStep)")
+        md.append(f"| doStep timed in a C host | {int(over)} | {h['doStep_seconds'] * 1e3:.2f} "
+                  f"| {T_END / h['doStep_seconds']:.0f}x | "
+                  f"{h['doStep_seconds'] / h['steps'] * 1e6:.2f} |")
         py, traj, stats = fmpy_in_process(args.fmu, args.repeat, overstep=over)
         trajs[over] = traj
         print(f"(a) doStep timed in Python (fmpy):  {py * 1e3:8.2f} ms  "
               f"real-time factor {T_END / py:7.0f}x  (ctypes call included)")
         print(f"    solver statistics: {stats}")
+        md.append(f"| doStep timed in Python (fmpy, ctypes call included) | {int(over)} | "
+                  f"{py * 1e3:.2f} | {T_END / py:.0f}x | {py / (T_END / H) * 1e6:.2f} |")
     traj = trajs[False]
     e2e = fmpy_end_to_end(args.fmu, args.repeat)
     print(f"(b) fmpy.simulate_fmu end to end (overstep=0):   {e2e * 1e3:8.2f} ms  "
           f"real-time factor {T_END / e2e:7.0f}x")
+    md.append(f"| fmpy.simulate_fmu end to end | 0 | {e2e * 1e3:.2f} | {T_END / e2e:.0f}x | "
+              f"{e2e / (T_END / H) * 1e6:.2f} |")
     print(f"(d) heap per instance: one {host['bytes_one_instance'] / 1024:.1f} kB, "
           f"{host['n_live']} live {host['bytes_per_instance_of_many'] / 1024:.1f} kB each; "
           f"left after free: {host['bytes_left_after_free_one']} B / "
           f"{host['bytes_left_after_free_many']} B")
     print(f"    allocations inside doStep after the first step: "
           f"{host['allocs_after_first_step']}")
+    md += ["", "| (d) memory | value |", "|---|---|",
+           f"| heap of one instance | {host['bytes_one_instance'] / 1024:.1f} kB |",
+           f"| heap per instance, {host['n_live']} live | "
+           f"{host['bytes_per_instance_of_many'] / 1024:.1f} kB |",
+           f"| left after freeing one / all | {host['bytes_left_after_free_one']} B / "
+           f"{host['bytes_left_after_free_many']} B |",
+           f"| allocations inside doStep after the first step | "
+           f"{host['allocs_after_first_step']} |"]
     print("(e) input changed at every 10 us communication step (as in a closed loop):")
+    md += ["", "| (e) input changed at every 10 us step | per doStep [us] (Python) | "
+           "solver steps per doStep | RHS evaluations per doStep | l[1](0.2 s) - BDF's [m] |",
+           "|---|---|---|---|---|"]
     l_bdf = None
     for solver, sub, name in ((0, 1, "CVODE BDF (restart per step)"), (2, 1, "RK4, 1 sub-step")):
         us, st, rhs, l1 = changing_input(args.fmu, solver, sub)
         l_bdf = l1 if l_bdf is None else l_bdf
         print(f"    {name:29s} {us:6.1f} us per doStep (Python), {st:.2f} steps, "
               f"{rhs:.2f} RHS evaluations per doStep, l[1](0.2 s) - BDF's = {l1 - l_bdf:.1e} m")
+        md.append(f"| {name} | {us:.1f} | {st:.2f} | {rhs:.2f} | {l1 - l_bdf:.1e} |")
     if not args.no_twin:
         _, ref, _ = fmpy_in_process(args.fmu, 1, rtol=1e-12, atol=1e-14)
         err = float(np.abs(traj - ref).max())
         err_over = float(np.abs(trajs[True] - ref).max())
-        print(f"(c) accuracy of the FMU at rtol {RTOL:g}: max |l - l_ref| = {err:.2e} m "
-              f"(overstep=1: {err_over:.2e} m; reference: the FMU at rtol 1e-12)")
+        acc = (f"(c) accuracy of the FMU at rtol {RTOL:g}: max |l - l_ref| = {err:.2e} m "
+               f"(overstep=1: {err_over:.2e} m; reference: the FMU at rtol 1e-12)")
+        print(acc)
+        md += ["", acc[4:] + "; the numpy twin at the largest rtol that is as accurate:", "",
+               "| (c) numpy twin, solve_ivp | rtol | wall [ms] | real-time factor | error [m] "
+               "| RHS evaluations |", "|---|---|---|---|---|---|"]
         for method, r in twin_matched(err, ref).items():
             print(f"    numpy twin, solve_ivp {method:5s} rtol {r['rtol']:.0e}: "
                   f"{r['wall'] * 1e3:8.1f} ms  real-time factor {T_END / r['wall']:6.1f}x  "
                   f"(error {r['err']:.2e} m, {r['nfev']} RHS evaluations)")
+            md.append(f"| {method} | {r['rtol']:.0e} | {r['wall'] * 1e3:.1f} | "
+                      f"{T_END / r['wall']:.1f}x | {r['err']:.2e} | {r['nfev']} |")
+    path = write_results("bench_fmu", "Speed and memory of the ContinuumArm FMU", "\n".join(md),
+                         command_line("bench fmu", argv), args.results)
+    print(f"written: {path}")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
