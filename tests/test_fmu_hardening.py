@@ -14,26 +14,19 @@ from __future__ import annotations
 
 import math
 import struct
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import fmi2Discard, fmi2Error, fmi2LastSuccessfulTime, fmi2OK
+from fmpy.fmi2 import fmi2LastSuccessfulTime
 
+from contarm.cosim.fmu import FMU, Status
 from fmu_host import ROOT, run_pytest_under_asan
 from test_fmu_helpers import FMU_PATH, OUTPUTS, STATE, UNDER_ASAN, Arm
 
-OK, DISCARD, ERROR = fmi2OK, fmi2Discard, fmi2Error
-
-
-def status_of(fn: Callable[..., Any], *args: Any) -> int:
-    """The FMI status of a call (fmpy raises for anything above Warning)."""
-    try:
-        fn(*args)
-    except FMICallException as e:
-        return int(e.status)
-    return OK
+DISCARD, ERROR = Status.DISCARD, Status.ERROR
+status_of = FMU.call  # the status of one FMU2Slave call
 
 
 @pytest.fixture
