@@ -1,6 +1,7 @@
 """JointPID FMU: modelDescription agrees with the C table, validation, bad input, FMU state."""
 from __future__ import annotations
 
+import struct
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -158,5 +159,10 @@ def test_state_get_set_and_serialise(pid_fmu_path: Path) -> None:
         with pytest.raises(FMICallException):
             f.fmu.deSerializeFMUstate(blob[:-1])
         assert f"serialised state of {len(blob) - 1} bytes" in _messages(f)
+        bad = bytearray(blob)                                   # v[vr] at 32 + 8 vr
+        struct.pack_into("<d", bad, 32 + 8 * f.vr["Kp"], float("nan"))
+        with pytest.raises(FMICallException):
+            f.fmu.deSerializeFMUstate(bytes(bad))
+        assert "Kp = nan in the saved state: not a finite number" in _messages(f)
     finally:
         f.fmu.freeInstance()

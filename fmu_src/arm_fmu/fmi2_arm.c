@@ -15,6 +15,14 @@ static void integ_log(void *ctx, int level, const char *msg) {
     else fmu_log(&inst->base, fmi2Warning, FMU_LOG_SOLVER, "%s", msg);
 }
 
+/* Logs each "name = value: reason" line of msg as "<fn>: <what>: <line>". */
+static void log_lines(const arm_instance *inst, const char *fn, const char *what,
+                      const char *msg) {
+    char prefix[64];
+    snprintf(prefix, sizeof prefix, "%s: ", what);
+    fmu_log_lines(&inst->base, fn, prefix, msg);
+}
+
 static void reset_values(arm_instance *inst) {
     arm_fmu_start_values(inst->v);
     memset(inst->dtau, 0, sizeof inst->dtau);
@@ -56,11 +64,12 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
                                fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
     FMU_BEGIN(c, "fmi2SetupExperiment", FMU_MASK_SETUP_EXPERIMENT);
     arm_instance *inst = (arm_instance *)c;
-    if (!isfinite(startTime)) FMU_FAIL(fmi2Error, "startTime = %g: not finite", startTime);
-    if (toleranceDefined && !(tolerance > 0 && tolerance < 1))
-        FMU_FAIL(fmi2Error, "tolerance = %g: must be in (0, 1)", tolerance);
-    if (stopTimeDefined && !(stopTime >= startTime))
-        FMU_FAIL(fmi2Error, "stopTime = %g: must be >= startTime = %g", stopTime, startTime);
+    char msg[MSG_SIZE];
+    if (arm_fmu_check_experiment(toleranceDefined, tolerance, startTime, stopTimeDefined,
+                                 stopTime, msg, sizeof msg) != 0) {
+        log_lines(inst, FMU_FN, "invalid argument", msg);
+        FMU_CHECK(fmi2Error);
+    }
     inst->tolerance_defined = toleranceDefined ? 1 : 0;
     inst->tolerance = tolerance;
     inst->start_time = startTime;
@@ -68,21 +77,6 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
     inst->stop_time = stopTime;
     inst->base.time = startTime;
     FMU_END();
-}
-
-/* Validates all parameters and fills inst->model; logs each problem. */
-static fmi2Status check_params(arm_instance *inst, const char *fn) {
-    char msg[MSG_SIZE];
-    arm_params p;
-    int bad;
-    arm_fmu_params(inst, &p);
-    bad = arm_model_init(&inst->model, &p, msg, sizeof msg);
-    if (bad != 0) fmu_log_lines(&inst->base, fn, "invalid parameter: ", msg);
-    if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
-        fmu_log_lines(&inst->base, fn, "invalid parameter: ", msg);
-        bad = 1;
-    }
-    return bad ? fmi2Error : fmi2OK;
 }
 
 static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]) {
@@ -93,12 +87,42 @@ static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]) {
     }
 }
 
+/* Validates all parameters, the solver settings and the start values, and
+   fills inst->model; logs each problem. */
+static fmi2Status check_params(arm_instance *inst, const char *fn) {
+    char msg[MSG_SIZE];
+    arm_params p;
+    double y0[ARM_INTEG_NY];
+    int bad;
+    arm_fmu_params(inst, &p);
+    bad = arm_model_init(&inst->model, &p, msg, sizeof msg);
+    if (bad != 0) log_lines(inst, fn, "invalid parameter", msg);
+    if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid parameter", msg);
+        bad = 1;
+    }
+    initial_state(inst, y0);
+    if (bad == 0 && arm_fmu_check_motion(&p, y0, VR_L_START, VR_LDOT_START, msg,
+                                         sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid parameter", msg);
+        bad = 1;
+    }
+    return bad ? fmi2Error : fmi2OK;
+}
+
+/* The input variables tau_e. */
+static void input_values(const arm_instance *inst, double tau[ARM_NQ]) {
+    int i;
+    for (i = 0; i < ARM_NQ; i++) tau[i] = inst->v[VR_TAU_E + i];
+}
+
 /* Outputs during initialisation mode: from the start values. */
 static fmi2Status init_mode_outputs(arm_instance *inst, const char *fn) {
+    double y0[ARM_INTEG_NY];
     fmi2Status st = check_params(inst, fn);
     if (st != fmi2OK) return st;
-    inst->integ.model = &inst->model;
-    initial_state(inst, inst->integ.y);
+    initial_state(inst, y0);
+    arm_integ_set_state(&inst->integ, inst->start_time, y0); /* not created yet */
     if (arm_fmu_update_outputs(inst) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs at the start values");
         return fmi2Error;
@@ -106,33 +130,32 @@ static fmi2Status init_mode_outputs(arm_instance *inst, const char *fn) {
     return fmi2OK;
 }
 
-/* Creates the integrator from the parameters (inst->model must be valid). */
-static fmi2Status create_integrator(arm_instance *inst, const char *fn, double t0,
+/* The integrator's settings from the (validated) parameters. */
+static void integ_config(const arm_instance *inst, arm_integ_config *cfg) {
+    memset(cfg, 0, sizeof *cfg);
+    cfg->solver = (arm_solver_kind)(int)inst->v[VR_SOLVER];
+    cfg->rtol = inst->tolerance_defined ? inst->tolerance : inst->v[VR_RTOL];
+    cfg->atol = inst->v[VR_ATOL];
+    cfg->h_max = inst->v[VR_H_MAX];
+    cfg->rk4_substeps = (int)inst->v[VR_RK4_SUBSTEPS];
+    cfg->limit_events = inst->v[VR_LIMIT_EVENTS] != 0;
+    cfg->overstep = inst->v[VR_OVERSTEP] != 0;
+    cfg->t_stop_defined = inst->stop_time_defined;
+    cfg->t_stop = inst->stop_time;
+    cfg->t_origin = inst->start_time;
+}
+
+/* (Re)creates the integrator at (t0, y0) with the current input
+   (inst->model must be valid). */
+static fmi2Status create_integrator(arm_instance *inst, const char *fn,
+                                    const arm_integ_config *cfg, double t0,
                                     const double y0[ARM_INTEG_NY]) {
-    arm_integ *g = &inst->integ;
-    int i;
-    arm_integ_free(g);
-    memset(g, 0, sizeof *g);
-    g->solver = (int)inst->v[VR_SOLVER];
-    g->rtol = inst->tolerance_defined ? inst->tolerance : inst->v[VR_RTOL];
-    g->atol = inst->v[VR_ATOL];
-    g->h_max = inst->v[VR_H_MAX];
-    g->rk4_substeps = (int)inst->v[VR_RK4_SUBSTEPS];
-    g->limit_events = inst->v[VR_LIMIT_EVENTS] != 0;
-    g->overstep = inst->v[VR_OVERSTEP] != 0;
-    g->t_stop_defined = inst->stop_time_defined;
-    g->t_stop = inst->stop_time;
-    g->model = &inst->model;
-    g->log = integ_log;
-    g->log_ctx = inst;
-    for (i = 0; i < ARM_NQ; i++) {
-        g->tau[i] = inst->v[VR_TAU_E + i];
-        g->dtau[i] = 0.0;
-    }
-    g->t_tau = t0;
-    if (arm_integ_create(g, t0, y0) != 0) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "solver setup failed: %s", g->msg);
-        arm_integ_free(g);
+    double tau[ARM_NQ];
+    input_values(inst, tau);
+    arm_integ_free(&inst->integ);
+    if (arm_integ_create(&inst->integ, cfg, &inst->model, integ_log, inst, t0, y0, tau) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "solver setup failed: %s", inst->integ.msg);
+        arm_integ_free(&inst->integ);
         return fmi2Error;
     }
     return fmi2OK;
@@ -142,17 +165,18 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     FMU_BEGIN(c, "fmi2ExitInitializationMode", FMU_MASK_EXIT_INIT);
     arm_instance *inst = (arm_instance *)c;
     double y0[ARM_INTEG_NY];
+    arm_integ_config cfg;
     FMU_CHECK(check_params(inst, FMU_FN));
     initial_state(inst, y0);
-    FMU_CHECK(create_integrator(inst, FMU_FN, inst->start_time, y0));
+    integ_config(inst, &cfg);
+    FMU_CHECK(create_integrator(inst, FMU_FN, &cfg, inst->start_time, y0));
     inst->base.time = inst->start_time;
     if (arm_fmu_update_outputs(inst) != 0)
         FMU_FAIL(fmi2Error, "non-finite outputs at the start values");
     FMU_BASE->state = FMU_ST_STEP_COMPLETE;
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS,
             "initialised at t = %g: solver %d, rtol %g, atol %g, in_water %d",
-            inst->start_time, inst->integ.solver, inst->integ.rtol, inst->integ.atol,
-            inst->model.p.in_water);
+            inst->start_time, (int)cfg.solver, cfg.rtol, cfg.atol, inst->model.p.in_water);
     FMU_END();
 }
 
@@ -171,7 +195,6 @@ fmi2Status fmi2Reset(fmi2Component c) {
     FMU_BEGIN(c, "fmi2Reset", FMU_MASK_RESET);
     arm_instance *inst = (arm_instance *)c;
     arm_integ_free(&inst->integ);
-    memset(&inst->integ, 0, sizeof inst->integ);
     reset_values(inst);
     FMU_BASE->state = FMU_ST_INSTANTIATED;
     FMU_END();
@@ -193,6 +216,7 @@ fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type,
         fmu_log_status(b, fmi2Error, fn, "non-finite outputs at t = %.17g", b->time);
         return fmi2Error;
     }
+    if (fmu_vars_check_values(b, &arm_fmu_table, inst->v, fn, vr, nvr) != 0) return fmi2Error;
     fmu_vars_copy_out(inst->v, type, vr, nvr, value);
     return fmi2OK;
 }
@@ -213,16 +237,17 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     if (fmu_check_array_args(FMU_BASE, FMU_FN, vr, nvr, value) != 0) FMU_CHECK(fmi2Error);
     if (nvr > 0 && order == NULL) FMU_FAIL(fmi2Error, "NULL order");
     for (i = 0; i < nvr; i++) {
+        const fmu_var *x = &arm_fmu_vars[ARM_FMU_ROW_TAU_E];
+        const char *why;
         char name[64];
         if (vr[i] - (fmi2ValueReference)VR_TAU_E >= (fmi2ValueReference)ARM_NQ)
             FMU_FAIL(fmi2Error, "value reference %u is not a Real input", (unsigned)vr[i]);
-        fmu_var_name(&arm_fmu_vars[ARM_FMU_ROW_TAU_E], (int)(vr[i] - VR_TAU_E), name,
-                     sizeof name);
+        fmu_var_name(x, (int)(vr[i] - VR_TAU_E), name, sizeof name);
         if (order[i] != 1)
             FMU_FAIL(fmi2Error, "order %d of %s: only order 1 is supported", (int)order[i],
                      name);
-        if (!isfinite(value[i]))
-            FMU_FAIL(fmi2Error, "der(%s) = %g: not a finite number", name, value[i]);
+        why = fmu_var_value_problem(x, value[i]);
+        if (why != NULL) FMU_FAIL(fmi2Error, "der(%s) = %g: %s", name, value[i], why);
     }
     for (i = 0; i < nvr; i++) inst->dtau[vr[i] - VR_TAU_E] = value[i];
     FMU_END();
@@ -246,93 +271,146 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     arm_instance *inst = (arm_instance *)c;
     arm_integ *g = &inst->integ;
     const double t = currentCommunicationPoint, h = communicationStepSize;
-    double t_end;
+    double t_end, tau[ARM_NQ];
     arm_integ_result res;
-    int i, changed = 0;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (!isfinite(t) || fabs(t - inst->base.time) > 1e-9 * fmax(1.0, fabs(inst->base.time)))
+    if (!(fabs(t - inst->base.time) <= fmu_time_slack(inst->base.time))) /* also NaN */
         FMU_FAIL(fmi2Error, "currentCommunicationPoint = %.17g does not match the time %.17g",
                  t, inst->base.time);
     if (!(h > 0) || !isfinite(h))
         FMU_FAIL(fmi2Error, "communicationStepSize = %g: must be > 0 and finite", h);
     t_end = t + h;
-    if (inst->stop_time_defined && t_end > inst->stop_time + 1e-9 * fmax(1.0, fabs(t_end)))
+    if (inst->stop_time_defined && t_end > inst->stop_time + fmu_time_slack(t_end))
         FMU_FAIL(fmi2Error, "the step to %.17g passes the stop time %.17g", t_end,
                  inst->stop_time);
     /* the input over this step: tau_e(t') = tau_e + der(tau_e) (t' - t) */
-    for (i = 0; i < ARM_NQ; i++) {
-        const double tau = inst->v[VR_TAU_E + i], dtau = inst->dtau[i];
-        if (tau != g->tau[i] || dtau != g->dtau[i] || (dtau != 0 && t != g->t_tau)) changed = 1;
-        g->tau[i] = tau;
-        g->dtau[i] = dtau;
-    }
-    if (changed) g->need_restart = 1;
-    g->t_tau = t;
-    g->t = t; /* the host's time value, to avoid drift */
-    res = arm_integ_advance(g, t_end);
+    input_values(inst, tau);
+    arm_integ_set_input(g, tau, inst->dtau);
+    res = arm_integ_advance(g, t, h);
     memset(inst->dtau, 0, sizeof inst->dtau); /* derivatives hold for one step */
-    if (res == ARM_INTEG_ERROR) FMU_FAIL(fmi2Error, "at t = %.17g: %s", g->t, g->msg);
-    inst->base.time = res == ARM_INTEG_OK ? t_end : g->t;
+    if (res == ARM_INTEG_ERROR)
+        FMU_FAIL(fmi2Error, "at t = %.17g: %s", arm_integ_time(g), g->msg);
+    inst->base.time = res == ARM_INTEG_OK ? t_end : arm_integ_time(g);
     arm_fmu_update_state_outputs(inst); /* the rest on demand (the state is finite) */
     if (res == ARM_INTEG_DISCARD) {
         FMU_BASE->state = FMU_ST_STEP_FAILED;
         FMU_FAIL(fmi2Discard,
                  "the solver stopped at t = %.17g before %.17g: %s (fmi2LastSuccessfulTime "
-                 "gives the time reached)", g->t, t_end, g->msg);
+                 "gives the time reached)", inst->base.time, t_end, g->msg);
     }
     FMU_END();
 }
 
 /* ---- FMU states ---- */
 
+/* The fields that an instance and a saved state share by name. */
+#define SHARED_FIELDS(X) \
+    X(v) X(dtau) X(tolerance_defined) X(tolerance) X(start_time) X(stop_time_defined) X(stop_time)
+#define COPY(dst, src, f)                                                      \
+    do {                                                                       \
+        (void)sizeof(char[sizeof(dst)->f == sizeof(src)->f ? 1 : -1]);         \
+        memcpy(&(dst)->f, &(src)->f, sizeof(dst)->f);                          \
+    } while (0);
+
+/* The instance's FMU state. Saving restarts the live integrator at this
+   point (see arm_integ_save). */
+static fmi2Status capture(arm_instance *inst, const char *fn, arm_fmu_saved *s) {
+    memset(s, 0, sizeof *s);
+    s->fmu_state = inst->base.state;
+    s->time = inst->base.time;
+#define SAVE(f) COPY(s, inst, f)
+    SHARED_FIELDS(SAVE)
+#undef SAVE
+    if (arm_integ_save(&inst->integ, &s->integ) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "saving the solver state failed: %s",
+                       inst->integ.msg);
+        return fmi2Error;
+    }
+    return fmi2OK;
+}
+
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     FMU_BEGIN(c, "fmi2GetFMUstate", FMU_MASK_GET_FMU_STATE);
     arm_instance *inst = (arm_instance *)c;
     const size_t size = arm_fmu_state_size();
+    arm_fmu_saved saved;
     fmu_snapshot *s;
     if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
-    s = fmu_snapshot_slot(&inst->base, FMU_FN, *FMUstate, size);
+    FMU_CHECK(capture(inst, FMU_FN, &saved));
+    s = fmu_snapshot_slot(FMU_BASE, FMU_FN, *FMUstate, size);
     if (s == NULL) FMU_CHECK(fmi2Error);
-    if (arm_fmu_state_write(inst, s->data, size) != 0) {
+    if (arm_fmu_state_write(&saved, s->data, size) != 0) {
         if (*FMUstate == NULL) fmu_free(&inst->base.cb, s);
         FMU_FAIL(fmi2Error, "state layout overflow");
     }
     *FMUstate = s;
-    /* CVODE's history cannot be saved: the live run restarts here too, so that
-       it and any run restored from this state continue bit-identically. */
-    inst->integ.need_restart = 1;
     FMU_END();
 }
 
-/* Rebuilds model and integrator around a state read from a snapshot. */
+/* The values of a saved state into an instance (not the integrator). */
+static void load(arm_instance *inst, const arm_fmu_saved *s) {
+    inst->base.state = s->fmu_state;
+    inst->base.time = s->time;
+#define LOAD(f) COPY(inst, s, f)
+    SHARED_FIELDS(LOAD)
+#undef LOAD
+}
+
+/* Checks a saved state as the setters, fmi2SetupExperiment and the
+   initialisation check what they take in, plus the state (the motion at the
+   saved time and its outputs) by the start values' rules. Leaves inst as it
+   is; fills *model for an initialised state. Logs each problem. */
+static fmi2Status check_saved(const arm_instance *inst, const char *fn, const arm_fmu_saved *s,
+                              arm_model *model) {
+    char msg[MSG_SIZE];
+    arm_instance tmp = *inst; /* only for the checks that read an instance */
+    if (arm_fmu_check_saved(s, msg, sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid saved state", msg);
+        return fmi2Error;
+    }
+    if (!arm_fmu_saved_initialised(s)) return fmi2OK;
+    load(&tmp, s);
+    memset(&tmp.integ, 0, sizeof tmp.integ); /* never run: holds the state for the outputs */
+    if (check_params(&tmp, fn) != fmi2OK) return fmi2Error;
+    if (arm_fmu_check_motion(&tmp.model.p, s->integ.y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid saved state", msg);
+        return fmi2Error;
+    }
+    arm_integ_set_state(&tmp.integ, s->time, s->integ.y);
+    if (arm_fmu_update_outputs(&tmp) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "invalid saved state: non-finite outputs");
+        return fmi2Error;
+    }
+    *model = tmp.model;
+    return fmi2OK;
+}
+
+/* Restores a serialised state after checking all of it: on any problem the
+   instance stays as it was. Only a failed allocation while the integrator is
+   rebuilt leaves it changed (then without an integrator, in the error state). */
 static fmi2Status restore(arm_instance *inst, const char *fn, const unsigned char *data,
                           size_t size) {
     char msg[MSG_SIZE];
-    if (arm_fmu_state_check(data, size, msg, sizeof msg) != 0) {
+    arm_fmu_saved s;
+    arm_model model;
+    arm_integ_config cfg;
+    fmi2Status st;
+    if (arm_fmu_state_read(data, size, &s, msg, sizeof msg) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "%s", msg);
         return fmi2Error;
     }
-    arm_integ_free(&inst->integ);
-    memset(&inst->integ, 0, sizeof inst->integ);
-    arm_fmu_state_read(inst, data, size);
-    if (inst->base.state & (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED |
-                            FMU_ST_ERROR)) {
-        arm_integ saved = inst->integ; /* filled by arm_fmu_state_read */
-        fmi2Status st = check_params(inst, fn);
-        if (st != fmi2OK) return st;
-        st = create_integrator(inst, fn, saved.t, saved.y);
-        if (st != fmi2OK) return st;
-        memcpy(inst->integ.tau, saved.tau, sizeof saved.tau);
-        memcpy(inst->integ.dtau, saved.dtau, sizeof saved.dtau);
-        inst->integ.t_tau = saved.t_tau;
-        arm_integ_restore(&inst->integ, saved.t, saved.y, &saved.stats);
-        if (arm_fmu_update_outputs(inst) != 0) {
-            fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs in the state");
-            return fmi2Error;
-        }
-    } else {
-        memset(&inst->integ, 0, sizeof inst->integ);
+    if (check_saved(inst, fn, &s, &model) != fmi2OK) return fmi2Error;
+    load(inst, &s);
+    if (!arm_fmu_saved_initialised(&s)) {
+        arm_integ_free(&inst->integ);
+        return fmi2OK;
     }
+    inst->model = model;
+    integ_config(inst, &cfg);
+    st = create_integrator(inst, fn, &cfg, inst->start_time + s.integ.t, s.integ.y);
+    if (st != fmi2OK) return st;
+    arm_integ_restore(&inst->integ, &s.integ);
+    arm_fmu_update_outputs(inst); /* finite: checked above */
     return fmi2OK;
 }
 
@@ -344,6 +422,8 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     FMU_END();
 }
 
+/* fmi2DeSerializeFMUstate (fmu_common_fmi2.c) takes a layout that reads. */
 int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size) {
-    return arm_fmu_state_check(buf, size, msg, msg_size);
+    arm_fmu_saved saved;
+    return arm_fmu_state_read(buf, size, &saved, msg, msg_size);
 }

@@ -36,6 +36,44 @@ void fmu_var_name(const fmu_var *x, int elem, char *buf, size_t size) {
     prow_elem_name(&x->p, elem, buf, size);
 }
 
+const char *fmu_vars_name(const fmu_var_table *t, fmi2ValueReference vr, char *buf,
+                          size_t size) {
+    int elem;
+    const fmu_var *x = fmu_var_find(t, vr, &elem);
+    if (x != NULL) fmu_var_name(x, elem, buf, size);
+    else snprintf(buf, size, "?");
+    return buf;
+}
+
+const char *fmu_var_value_problem(const fmu_var *x, double v) {
+    switch (fmu_var_type(x)) {
+    case FMU_REAL: return isfinite(v) ? NULL : "not a finite number";
+    case FMU_INTEGER:
+        return v == floor(v) && v >= -2147483648.0 && v <= 2147483647.0 ? NULL
+                                                                          : "not an Integer";
+    case FMU_BOOLEAN: return v == 0.0 || v == 1.0 ? NULL : "not a Boolean (0 or 1)";
+    }
+    return "of an unknown type";
+}
+
+int fmu_vars_check_values(const fmu_base *b, const fmu_var_table *t, const double v[],
+                          const char *fn, const fmi2ValueReference vr[], size_t nvr) {
+    size_t i;
+    for (i = 0; i < nvr; i++) {
+        int elem;
+        const fmu_var *x = fmu_var_find(t, vr[i], &elem);
+        const char *why = fmu_var_value_problem(x, v[vr[i]]);
+        if (why != NULL) {
+            char name[64];
+            fmu_var_name(x, elem, name, sizeof name);
+            fmu_log_status(b, fmi2Error, fn, "%s = %g at t = %.17g: %s", name, v[vr[i]],
+                           b->time, why);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 int fmu_vars_check(const fmu_base *b, const fmu_var_table *t, const char *fn, fmu_type type,
                    const fmi2ValueReference vr[], size_t nvr, const void *value) {
     size_t i;
@@ -105,10 +143,13 @@ fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], c
                            name);
             return fmi2Error;
         }
-        if (type == FMU_REAL && !isfinite(((const fmi2Real *)value)[i])) {
-            fmu_log_status(b, fmi2Error, fn, "%s = %g: not a finite number", name,
-                           ((const fmi2Real *)value)[i]);
-            return fmi2Error;
+        if (type == FMU_REAL) { /* fmi2Integer and fmi2Boolean values are all valid */
+            const double v_new = ((const fmi2Real *)value)[i];
+            const char *why = fmu_var_value_problem(x, v_new);
+            if (why != NULL) {
+                fmu_log_status(b, fmi2Error, fn, "%s = %g: %s", name, v_new, why);
+                return fmi2Error;
+            }
         }
     }
     for (i = 0; i < nvr; i++) {

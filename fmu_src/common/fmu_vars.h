@@ -80,6 +80,14 @@ const fmu_var *fmu_var_find(const fmu_var_table *t, fmi2ValueReference vr, int *
 /* "name" or "name[elem + 1]". */
 void fmu_var_name(const fmu_var *x, int elem, char *buf, size_t size);
 
+/* The name of the element with value reference vr into buf ("?" if none); buf. */
+const char *fmu_vars_name(const fmu_var_table *t, fmi2ValueReference vr, char *buf,
+                          size_t size);
+
+/* Why v is not a value of the row's FMI type (NULL if it is): Reals finite,
+   Integers integral within 32 bits, Booleans 0 or 1. */
+const char *fmu_var_value_problem(const fmu_var *x, double v);
+
 /* 0 if the arrays are given and every vr names a variable of the FMI type
    `type`, else logs ("unknown value reference ...") and -1. */
 int fmu_vars_check(const fmu_base *b, const fmu_var_table *t, const char *fn, fmu_type type,
@@ -88,13 +96,19 @@ int fmu_vars_check(const fmu_base *b, const fmu_var_table *t, const char *fn, fm
 /* 1 if one of vr[] is an output (vr[] checked by fmu_vars_check). */
 int fmu_vars_any_output(const fmu_var_table *t, const fmi2ValueReference vr[], size_t nvr);
 
+/* 0 if every v[vr[i]] is a value of its type (fmu_var_value_problem), else
+   logs "<name> = <value> at t = <time>: <why>" and -1 (after fmu_vars_check). */
+int fmu_vars_check_values(const fmu_base *b, const fmu_var_table *t, const double v[],
+                          const char *fn, const fmi2ValueReference vr[], size_t nvr);
+
 /* The values v[vr[i]] as fmi2Real, fmi2Integer or fmi2Boolean (after fmu_vars_check). */
 void fmu_vars_copy_out(const double v[], fmu_type type, const fmi2ValueReference vr[],
                        size_t nvr, void *value);
 
 /* fmi2Set*: checks every value first (known, of the type, not an output, a
-   fixed parameter only before fmi2ExitInitializationMode, Real values
-   finite), so that a failed call changes nothing; then stores into v[]. */
+   fixed parameter only before fmi2ExitInitializationMode, a value of its
+   type: Real values finite), so that a failed call changes nothing; then
+   stores into v[]. */
 fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], const char *fn,
                         fmu_type type, const fmi2ValueReference vr[], size_t nvr,
                         const void *value);

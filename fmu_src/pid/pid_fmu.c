@@ -99,6 +99,7 @@ fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type,
         pid_output(&p, &inst->s, inst->v + PID_VR_R, inst->v + PID_VR_Y, inst->v + PID_VR_U,
                    NULL);
     }
+    if (fmu_vars_check_values(b, &pid_fmu_table, inst->v, fn, vr, nvr) != 0) return fmi2Error;
     fmu_vars_copy_out(inst->v, type, vr, nvr, value);
     return fmi2OK;
 }

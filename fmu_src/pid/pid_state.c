@@ -9,6 +9,7 @@
  *            variable), and the law's state: double integral[3], v_prev[3],
  *            x_filt[3], h_prev, int32 started
  */
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -71,6 +72,35 @@ int pid_fmu_state_write(const pid_instance *inst, unsigned char *buf, size_t siz
     return b.ok && b.pos == size ? 0 : -1;
 }
 
+/* Every value a value of its variable's type (as the setters take them),
+   the law's state finite. */
+static int check_contents(const payload *p, char *msg, size_t msg_size) {
+    char name[64];
+    int k, i;
+    for (k = 0; k < pid_fmu_table.n_vars; k++) {
+        const fmu_var *x = &pid_fmu_vars[k];
+        for (i = 0; i < x->p.count; i++) {
+            const double v = p->v[x->vr + (unsigned)i];
+            const char *why = fmu_var_value_problem(x, v);
+            if (why != NULL) {
+                fmu_var_name(x, i, name, sizeof name);
+                snprintf(msg, msg_size, "%s = %g in the saved state: %s", name, v, why);
+                return -1;
+            }
+        }
+    }
+    for (i = 0; i < PID_N; i++)
+        if (!isfinite(p->integral[i]) || !isfinite(p->v_prev[i]) || !isfinite(p->x_filt[i])) {
+            snprintf(msg, msg_size, "non-finite law state of channel %d in the saved state", i + 1);
+            return -1;
+        }
+    if (!isfinite(p->h_prev) || (p->started != 0 && p->started != 1)) {
+        snprintf(msg, msg_size, "invalid law state in the saved state");
+        return -1;
+    }
+    return 0;
+}
+
 static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg,
                     size_t msg_size) {
     fmu_buf b;
@@ -79,11 +109,7 @@ static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg
     transfer(&b, p, 1);
     if (fmu_state_close_read(&b, msg, msg_size) != 0) return -1;
     if (fmu_state_check_fmi_state(p->fmu_state, msg, msg_size) != 0) return -1;
-    if (p->started != 0 && p->started != 1) {
-        snprintf(msg, msg_size, "invalid law state in the saved state");
-        return -1;
-    }
-    return 0;
+    return check_contents(p, msg, msg_size);
 }
 
 int pid_fmu_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size) {
