@@ -57,16 +57,21 @@ static double ns_per_qddot(const arm_params *p, long evals)
         times[rep] = (now() - t0) / evals * 1e9;
     }
     qsort(times, REPS, sizeof times[0], by_value);
-    if (sink == 12345.678) puts("");  /* keeps the loop from being optimised away */
+    if (sink == 12345.678) puts(""); /* keeps the loop from being optimised away */
     return times[0];
 }
 
 int main(int argc, char **argv)
 {
     long evals = argc > 1 ? atol(argv[1]) : 20000;
-    static const struct { const char *name; int kinematics, in_water; } configs[] = {
-        {"exact-air", ARM_KINEMATICS_EXACT, 0}, {"exact-water", ARM_KINEMATICS_EXACT, 1},
-        {"msf-air", ARM_KINEMATICS_MSF, 0}, {"msf-water", ARM_KINEMATICS_MSF, 1},
+    static const struct {
+        const char *name;
+        int kinematics, in_water;
+    } configs[] = {
+        {"exact-air", ARM_KINEMATICS_EXACT, 0},
+        {"exact-water", ARM_KINEMATICS_EXACT, 1},
+        {"msf-air", ARM_KINEMATICS_MSF, 0},
+        {"msf-water", ARM_KINEMATICS_MSF, 1},
     };
     for (size_t c = 0; c < sizeof configs / sizeof configs[0]; c++) {
         arm_params p;

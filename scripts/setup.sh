@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what the project needs on a fresh Debian machine; does nothing that
 # is already done (idempotent). Run as root (or with the tools present).
-#   - apt: gcc, make, cmake, python3 with pip and venv, dpkg-dev (apt-get source)
+#   - apt: gcc, make, cmake, python3 with pip and venv, dpkg-dev (apt-get source),
+#     clang-format (the C style test)
 #   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy, and this repository (pip install -e .)
 #   - SUNDIALS CVODE (static, PIC) into build/deps/sundials, from Debian's
 #     source package (scripts/fetch_sundials.sh), unless SUNDIALS_DIR is given
@@ -18,6 +19,7 @@ command -v make >/dev/null 2>&1 || missing+=(make)
 command -v cmake >/dev/null 2>&1 || missing+=(cmake)
 command -v dpkg-source >/dev/null 2>&1 || missing+=(dpkg-dev)
 command -v xz >/dev/null 2>&1 || missing+=(xz-utils)
+command -v clang-format >/dev/null 2>&1 || missing+=(clang-format)
 if [[ -z "$PYTHON" ]]; then missing+=(python3 python3-pip python3-venv); fi
 if [[ ${#missing[@]} -gt 0 ]]; then
     if ! command -v apt-get >/dev/null 2>&1 || [[ $(id -u) -ne 0 ]]; then

@@ -37,8 +37,8 @@ extern "C" {
 #endif
 
 enum {
-    ARM_NQ = 3,          /* joint-space dimension: three actuators */
-    ARM_MAX_QUAD = 64,   /* largest accepted n_quad */
+    ARM_NQ = 3,        /* joint-space dimension: three actuators */
+    ARM_MAX_QUAD = 64, /* largest accepted n_quad */
     ARM_MAX_MSF_ORDER = 16
 };
 
@@ -82,10 +82,10 @@ int arm_params_validate(const arm_params *p, char *msg, size_t msg_size);
 typedef struct {
     arm_params p;
     int n_quad;
-    double xi[ARM_MAX_QUAD];      /* quadrature nodes on [0, 1] */
-    double w[ARM_MAX_QUAD];       /* and weights */
-    double A[3][3];               /* u = (s - L0, a, b) = A q */
-    double B[3][3];               /* q = B u, the exact inverse of A */
+    double xi[ARM_MAX_QUAD]; /* quadrature nodes on [0, 1] */
+    double w[ARM_MAX_QUAD];  /* and weights */
+    double A[3][3];          /* u = (s - L0, a, b) = A q */
+    double B[3][3];          /* q = B u, the exact inverse of A */
     /* Scalar shape functions of y = xi^2 phi^2, as polynomials in msf mode:
        index 0 f1 (rotation), 1 f2 (rotation), 2 f1 (L0 part of p), 3 f1
        (extension part of p), 4 f2 (L0 part), 5 f2 (extension part). */
@@ -98,16 +98,15 @@ int arm_model_init(arm_model *model, const arm_params *p, char *msg, size_t msg_
 
 /* Curve parameters of MODEL.md section 1. theta is 0 when phi == 0. */
 typedef struct {
-    double s;      /* [m] neutral-axis length */
-    double phi;    /* [rad] bending angle >= 0 */
-    double theta;  /* [rad] bending-plane angle in (-pi, pi] */
+    double s;     /* [m] neutral-axis length */
+    double phi;   /* [rad] bending angle >= 0 */
+    double theta; /* [rad] bending-plane angle in (-pi, pi] */
 } arm_shape;
 
 arm_shape arm_shape_of(const arm_model *model, const double q[ARM_NQ]);
 
 /* Pose of the slice at xi in [0, 1]: R row-major 3x3, p [m]. */
-void arm_pose(const arm_model *model, const double q[ARM_NQ], double xi,
-              double R[9], double p[3]);
+void arm_pose(const arm_model *model, const double q[ARM_NQ], double xi, double R[9], double p[3]);
 
 /*
  * Body Jacobian of the slice at xi, 6x3 row-major: rows (v, omega) of its
@@ -118,19 +117,18 @@ void arm_body_jacobian(const arm_model *model, const double q[ARM_NQ], double xi
 
 /* The terms of the equation of motion at one state. */
 typedef struct {
-    double M[ARM_NQ][ARM_NQ];      /* [kg] mass matrix (incl. added mass if on) */
-    double C[ARM_NQ][ARM_NQ];      /* [kg/s] Coriolis matrix, Christoffel form */
-    double Cqdot[ARM_NQ];          /* [N] C(q, qdot) qdot */
-    double G[ARM_NQ];              /* [N] dP_gb/dq + dP_b/dq + F(q) */
-    double F_elastic[ARM_NQ];      /* [N] the actuator elastic force F(q), part of G */
-    double D_qdot[ARM_NQ];         /* [N] D_F qdot */
-    double tau_D[ARM_NQ];          /* [N] fluid drag and lift (0 in air) */
+    double M[ARM_NQ][ARM_NQ]; /* [kg] mass matrix (incl. added mass if on) */
+    double C[ARM_NQ][ARM_NQ]; /* [kg/s] Coriolis matrix, Christoffel form */
+    double Cqdot[ARM_NQ];     /* [N] C(q, qdot) qdot */
+    double G[ARM_NQ];         /* [N] dP_gb/dq + dP_b/dq + F(q) */
+    double F_elastic[ARM_NQ]; /* [N] the actuator elastic force F(q), part of G */
+    double D_qdot[ARM_NQ];    /* [N] D_F qdot */
+    double tau_D[ARM_NQ];     /* [N] fluid drag and lift (0 in air) */
 } arm_terms;
 
 /* Every term at (q, qdot). dM[k] = dM/dq_k, if dM is not NULL. */
-void arm_eval_terms(const arm_model *model, const double q[ARM_NQ],
-                    const double qdot[ARM_NQ], arm_terms *terms,
-                    double dM[ARM_NQ][ARM_NQ][ARM_NQ]);
+void arm_eval_terms(const arm_model *model, const double q[ARM_NQ], const double qdot[ARM_NQ],
+                    arm_terms *terms, double dM[ARM_NQ][ARM_NQ][ARM_NQ]);
 
 /*
  * The acceleration: solves M qddot = tau_e + tau_D - C qdot - D_F qdot - G.
@@ -146,8 +144,7 @@ typedef struct {
     double P_gb, P_b, P_e;
 } arm_energy;
 
-arm_energy arm_energy_of(const arm_model *model, const double q[ARM_NQ],
-                         const double qdot[ARM_NQ]);
+arm_energy arm_energy_of(const arm_model *model, const double q[ARM_NQ], const double qdot[ARM_NQ]);
 
 /* Actuator elastic force F_i(l_i) [N] of the chosen limit law. */
 double arm_elastic_force(const arm_params *p, double l);

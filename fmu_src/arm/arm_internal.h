@@ -21,8 +21,8 @@ void arm_gauss_legendre(int n, double xi[], double w[]);
 
 /* The six scalar shape functions of y = (xi*phi)^2 used by the kinematics. */
 enum {
-    ARM_SF_F1_ROT = 0,   /* sin(x)/x in R */
-    ARM_SF_F2_ROT = 1,   /* (1 - cos x)/x^2 in R */
+    ARM_SF_F1_ROT = 0,     /* sin(x)/x in R */
+    ARM_SF_F2_ROT = 1,     /* (1 - cos x)/x^2 in R */
     ARM_SF_F1_POS_L0 = 2,  /* sin(x)/x in p_z, L0 part */
     ARM_SF_F1_POS_EXT = 3, /* sin(x)/x in p_z, (s - L0) part */
     ARM_SF_F2_POS_L0 = 4,  /* (1 - cos x)/x^2 in p_x, p_y, L0 part */
@@ -36,8 +36,7 @@ void arm_shape_functions_init(arm_model *model);
 /* Value, first and second derivative in y of each shape function. In exact
    mode all f1 are one function and all f2 another: only ARM_SF_F1_ROT and
    ARM_SF_F2_ROT are written. */
-void arm_shape_functions_eval(const arm_model *model, double y,
-                              double f[ARM_SF_COUNT][3]);
+void arm_shape_functions_eval(const arm_model *model, double y, double f[ARM_SF_COUNT][3]);
 
 /* --- kinematics.c ------------------------------------------------------ */
 
@@ -45,12 +44,11 @@ void arm_u_of_q(const arm_model *model, const double q[ARM_NQ], double u[3]);
 
 /* The pose of the slice at xi as jets in u: exact first and second derivatives. */
 typedef struct {
-    jet R[9];   /* row-major */
+    jet R[9]; /* row-major */
     jet p[3];
 } arm_pose_jet;
 
-void arm_pose_jet_at(const arm_model *model, const double u[3], double xi,
-                     arm_pose_jet *pose);
+void arm_pose_jet_at(const arm_model *model, const double u[3], double xi, arm_pose_jet *pose);
 
 /*
  * Body Jacobian J (6x3, rows v then omega) with respect to u, and dJ[j] its
@@ -67,18 +65,18 @@ void arm_body_jacobian_of(const arm_pose_jet *pose, arm_jacobian_jet *bj);
 
 /* Integrals over xi of J^T Lambda J (and of its u-derivatives). */
 typedef struct {
-    double I_disc[3][3];        /* Lambda = diag(1,1,1, r^2/4, r^2/4, r^2/2) */
-    double I_lateral[3][3];     /* Lambda = diag(1,1,0, 0,0,0): added mass */
-    double dI_disc[3][3][3];    /* [j]: d/du_j */
+    double I_disc[3][3];     /* Lambda = diag(1,1,1, r^2/4, r^2/4, r^2/2) */
+    double I_lateral[3][3];  /* Lambda = diag(1,1,0, 0,0,0): added mass */
+    double dI_disc[3][3][3]; /* [j]: d/du_j */
     double dI_lateral[3][3][3];
 } arm_inertia_integrals;
 
-void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj,
-                            double weight, arm_inertia_integrals *acc);
+void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj, double weight,
+                            arm_inertia_integrals *acc);
 /* M_u and dM_u/du_j from the integrals and the q-dependent mass coefficients. */
 void arm_inertia_mass_matrix_u(const arm_model *model, const double u[3],
-                               const arm_inertia_integrals *acc,
-                               double M_u[3][3], double dM_u[3][3][3]);
+                               const arm_inertia_integrals *acc, double M_u[3][3],
+                               double dM_u[3][3][3]);
 /* Christoffel Coriolis matrix from dM: C_ij = sum_k Gamma_ijk qdot_k. */
 void arm_coriolis_matrix(double dM[3][3][3], const double qdot[3], double C[3][3]);
 
@@ -98,18 +96,18 @@ enum { ARM_PLANAR_MAX = ARM_MAX_QUAD };
 typedef struct {
     int n;
     double L0, sigma, a;
-    double udot[3];                           /* velocity in u, turned into the plane */
-    double L[6], dL[6];                       /* slice inertia diagonal and its d/ds */
+    double udot[3];     /* velocity in u, turned into the plane */
+    double L[6], dL[6]; /* slice inertia diagonal and its d/ds */
     double xi[ARM_PLANAR_MAX];
-    double f[ARM_SF_COUNT][3][ARM_PLANAR_MAX];  /* shape functions at y = (xi a)^2 */
+    double f[ARM_SF_COUNT][3][ARM_PLANAR_MAX]; /* shape functions at y = (xi a)^2 */
 } arm_planar_in;
 
 typedef struct {
-    double J[6][3][ARM_PLANAR_MAX];   /* body Jacobian in u */
-    double M[6][ARM_PLANAR_MAX];      /* J^T L J: entries 00 01 02 11 12 22 */
-    double Cu[3][ARM_PLANAR_MAX];     /* the slice's part of C_u udot */
-    double pos[3][ARM_PLANAR_MAX];    /* position */
-    double dpos[9][ARM_PLANAR_MAX];   /* d pos_e / du_k at [3k + e] */
+    double J[6][3][ARM_PLANAR_MAX]; /* body Jacobian in u */
+    double M[6][ARM_PLANAR_MAX];    /* J^T L J: entries 00 01 02 11 12 22 */
+    double Cu[3][ARM_PLANAR_MAX];   /* the slice's part of C_u udot */
+    double pos[3][ARM_PLANAR_MAX];  /* position */
+    double dpos[9][ARM_PLANAR_MAX]; /* d pos_e / du_k at [3k + e] */
 } arm_planar_out;
 
 /*
@@ -147,14 +145,14 @@ void arm_planar_axial_jacobian(const arm_planar_in *in, double xi, double f[ARM_
  * 1/2 grad(udot^T M udot), from the pose's derivatives along udot only.
  */
 typedef struct {
-    double M_u[3][3];   /* upper triangle accumulated, mirrored at the end */
-    double Cu[3];       /* C_u udot */
-    double Ig, dIg[3];  /* int -g . p dxi and its u-gradient */
-    double tau_u[3];    /* fluid forces in u */
+    double M_u[3][3];  /* upper triangle accumulated, mirrored at the end */
+    double Cu[3];      /* C_u udot */
+    double Ig, dIg[3]; /* int -g . p dxi and its u-gradient */
+    double tau_u[3];   /* fluid forces in u */
 } arm_velocity_integrals;
 
-void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
-                                 const double udot[3], arm_velocity_integrals *acc);
+void arm_velocity_integrals_eval(const arm_model *model, const double u[3], const double udot[3],
+                                 arm_velocity_integrals *acc);
 
 /* --- potential.c ------------------------------------------------------- */
 
@@ -176,11 +174,11 @@ double arm_elastic_potential(const arm_params *p, double l);
 void arm_fluid_slice_accumulate(const arm_params *p, double s, const double *J,
                                 const double udot[3], double weight, double tau_u[3]);
 /* Adds J_v(1)^T F_top of the top plate. */
-void arm_fluid_top_accumulate(const arm_params *p, const double *J,
-                              const double udot[3], double tau_u[3]);
+void arm_fluid_top_accumulate(const arm_params *p, const double *J, const double udot[3],
+                              double tau_u[3]);
 /* The slice forces of n planar slices at once, weights w (velocity_terms.c). */
-void arm_fluid_planar_accumulate(const arm_params *p, double s, const arm_planar_out *out,
-                                 int n, const double udot[3], const double w[], double tau_u[3]);
+void arm_fluid_planar_accumulate(const arm_params *p, double s, const arm_planar_out *out, int n,
+                                 const double udot[3], const double w[], double tau_u[3]);
 
 /* --- linalg.c ---------------------------------------------------------- */
 

@@ -28,45 +28,42 @@
 #ifndef ARM_PARAMS_TABLE_H
 #define ARM_PARAMS_TABLE_H
 
-#define ARM_PARAMS_TABLE(X, ctx)                                                             \
-    X(ctx, L0, , REAL, 0.15, GT(0), UNBOUNDED, "m", "Length", "actuator length at l = 0")     \
-    X(ctx, r, , REAL, 0.009, GT(0), UNBOUNDED, "m", "Length",                                \
-      "actuator pitch radius (and slice radius)")                                            \
-    X(ctx, l_min, , REAL, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length",                          \
-      "lower mechanical limit of each l[i]")                                                 \
-    X(ctx, l_max, , REAL, 0.044, UNBOUNDED, UNBOUNDED, "m", "Length",                        \
-      "upper mechanical limit of each l[i]")                                                 \
-    X(ctx, m0, , REAL, 0.05, GT(0), UNBOUNDED, "kg", "Mass", "construction mass")            \
-    X(ctx, r_h, , REAL, 0.0025, GE(0), UNBOUNDED, "m", "Length",                             \
-      "actuator bore radius (water inside the actuators)")                                   \
-    X(ctx, k1, , REAL, 700.0, GE(0), UNBOUNDED, "N/m", "TranslationalSpringConstant",        \
-      "actuator stiffness inside the limits")                                                \
-    X(ctx, k2, , REAL, 1e6, GE(0), UNBOUNDED, "N/m", "TranslationalSpringConstant",          \
-      "actuator stiffness beyond the limits")                                                \
-    X(ctx, K_b, , REAL, 0.1, GE(0), UNBOUNDED, "N.m/rad", "RotationalSpringConstant",        \
-      "bending stiffness")                                                                   \
-    X(ctx, d, , REAL, 15.0, GE(0), UNBOUNDED, "N.s/m", "TranslationalDampingConstant",       \
-      "inherent joint-space damping")                                                        \
-    X(ctx, rho_w, , REAL, 1000.0, GE(0), UNBOUNDED, "kg/m3", "Density", "density of water")  \
-    X(ctx, g_vec, [3], REAL, ((i) == 2 ? -9.81 : 0.0), UNBOUNDED, UNBOUNDED, "m/s2",         \
-      "Acceleration", "gravity in the base frame (x, y, z)")                                 \
-    X(ctx, in_water, , BOOL, 0, UNBOUNDED, UNBOUNDED, "", "",                                \
-      "in water: buoyancy, drag and lift")                                                   \
-    X(ctx, C_n, , REAL, 1.2, GE(0), UNBOUNDED, "", "",                                       \
-      "normal (cross-flow) drag coefficient")                                                \
-    X(ctx, C_f, , REAL, 0.02, GE(0), UNBOUNDED, "", "", "skin-friction coefficient")         \
-    X(ctx, C_top, , REAL, 1.17, GE(0), UNBOUNDED, "", "",                                    \
-      "drag coefficient of the top plate")                                                   \
-    X(ctx, added_mass, , BOOL, 0, UNBOUNDED, UNBOUNDED, "", "",                              \
-      "added mass of the entrained water (in water only)")                                   \
-    X(ctx, C_a, , REAL, 1.0, GE(0), UNBOUNDED, "", "", "added-mass coefficient")             \
-    X(ctx, kinematics, , ENUM("exact|msf"), ARM_KINEMATICS_EXACT, GE(0), LE(1), "", "",      \
-      "kinematics: 0 exact, 1 msf (modal Taylor form)")                                      \
-    X(ctx, msf_order, , INT, 8, GE(1), LE(ARM_MAX_MSF_ORDER), "", "",                        \
-      "total Taylor degree of the msf form")                                                 \
-    X(ctx, limit_law, , ENUM("continuous|paper"), ARM_LIMIT_CONTINUOUS, GE(0), LE(1), "", "", \
-      "elastic law at the limits: 0 continuous, 1 paper")                                    \
-    X(ctx, n_quad, , INT, 12, GE(4), LE(ARM_MAX_QUAD), "", "",                               \
+#define ARM_PARAMS_TABLE(X, ctx)                                                                   \
+    X(ctx, L0, , REAL, 0.15, GT(0), UNBOUNDED, "m", "Length", "actuator length at l = 0")          \
+    X(ctx, r, , REAL, 0.009, GT(0), UNBOUNDED, "m", "Length",                                      \
+      "actuator pitch radius (and slice radius)")                                                  \
+    X(ctx, l_min, , REAL, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length",                                \
+      "lower mechanical limit of each l[i]")                                                       \
+    X(ctx, l_max, , REAL, 0.044, UNBOUNDED, UNBOUNDED, "m", "Length",                              \
+      "upper mechanical limit of each l[i]")                                                       \
+    X(ctx, m0, , REAL, 0.05, GT(0), UNBOUNDED, "kg", "Mass", "construction mass")                  \
+    X(ctx, r_h, , REAL, 0.0025, GE(0), UNBOUNDED, "m", "Length",                                   \
+      "actuator bore radius (water inside the actuators)")                                         \
+    X(ctx, k1, , REAL, 700.0, GE(0), UNBOUNDED, "N/m", "TranslationalSpringConstant",              \
+      "actuator stiffness inside the limits")                                                      \
+    X(ctx, k2, , REAL, 1e6, GE(0), UNBOUNDED, "N/m", "TranslationalSpringConstant",                \
+      "actuator stiffness beyond the limits")                                                      \
+    X(ctx, K_b, , REAL, 0.1, GE(0), UNBOUNDED, "N.m/rad", "RotationalSpringConstant",              \
+      "bending stiffness")                                                                         \
+    X(ctx, d, , REAL, 15.0, GE(0), UNBOUNDED, "N.s/m", "TranslationalDampingConstant",             \
+      "inherent joint-space damping")                                                              \
+    X(ctx, rho_w, , REAL, 1000.0, GE(0), UNBOUNDED, "kg/m3", "Density", "density of water")        \
+    X(ctx, g_vec, [3], REAL, ((i) == 2 ? -9.81 : 0.0), UNBOUNDED, UNBOUNDED, "m/s2",               \
+      "Acceleration", "gravity in the base frame (x, y, z)")                                       \
+    X(ctx, in_water, , BOOL, 0, UNBOUNDED, UNBOUNDED, "", "", "in water: buoyancy, drag and lift") \
+    X(ctx, C_n, , REAL, 1.2, GE(0), UNBOUNDED, "", "", "normal (cross-flow) drag coefficient")     \
+    X(ctx, C_f, , REAL, 0.02, GE(0), UNBOUNDED, "", "", "skin-friction coefficient")               \
+    X(ctx, C_top, , REAL, 1.17, GE(0), UNBOUNDED, "", "", "drag coefficient of the top plate")     \
+    X(ctx, added_mass, , BOOL, 0, UNBOUNDED, UNBOUNDED, "", "",                                    \
+      "added mass of the entrained water (in water only)")                                         \
+    X(ctx, C_a, , REAL, 1.0, GE(0), UNBOUNDED, "", "", "added-mass coefficient")                   \
+    X(ctx, kinematics, , ENUM("exact|msf"), ARM_KINEMATICS_EXACT, GE(0), LE(1), "", "",            \
+      "kinematics: 0 exact, 1 msf (modal Taylor form)")                                            \
+    X(ctx, msf_order, , INT, 8, GE(1), LE(ARM_MAX_MSF_ORDER), "", "",                              \
+      "total Taylor degree of the msf form")                                                       \
+    X(ctx, limit_law, , ENUM("continuous|paper"), ARM_LIMIT_CONTINUOUS, GE(0), LE(1), "", "",      \
+      "elastic law at the limits: 0 continuous, 1 paper")                                          \
+    X(ctx, n_quad, , INT, 12, GE(4), LE(ARM_MAX_QUAD), "", "",                                     \
       "Gauss-Legendre nodes along the backbone")
 
 #endif /* ARM_PARAMS_TABLE_H */

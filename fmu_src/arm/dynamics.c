@@ -41,8 +41,8 @@ int arm_model_init(arm_model *model, const arm_params *p, char *msg, size_t msg_
 /* The integrals over the backbone that the terms are made of. */
 typedef struct {
     arm_inertia_integrals inertia;
-    double Ig, dIg[3];   /* int -g . p dxi and its u-gradient */
-    double tau_u[3];     /* fluid forces in u */
+    double Ig, dIg[3]; /* int -g . p dxi and its u-gradient */
+    double tau_u[3];   /* fluid forces in u */
 } backbone_integrals;
 
 static void integrate_backbone(const arm_model *model, const double u[3], const double udot[3],
@@ -62,7 +62,8 @@ static void integrate_backbone(const arm_model *model, const double u[3], const 
             for (int k = 0; k < 3; k++) dpos[k][e] = pose.p[e].g[k];
         }
         arm_gravity_accumulate(model->p.g_vec, pos, &dpos[0][0], model->w[n], &bi->Ig, bi->dIg);
-        if (with_fluid) arm_fluid_slice_accumulate(&model->p, s, &bj.J[0][0], udot, model->w[n], bi->tau_u);
+        if (with_fluid)
+            arm_fluid_slice_accumulate(&model->p, s, &bj.J[0][0], udot, model->w[n], bi->tau_u);
     }
     if (with_fluid) {
         arm_pose_jet_at(model, u, 1.0, &pose);
@@ -113,7 +114,8 @@ void arm_eval_terms(const arm_model *model, const double q[ARM_NQ], const double
     arm_mat3_transpose_apply(A, t.G_u, terms->G);
     arm_mat3_transpose_apply(A, t.bi.tau_u, terms->tau_D);
     for (int i = 0; i < 3; i++) {
-        terms->Cqdot[i] = terms->C[i][0] * qdot[0] + terms->C[i][1] * qdot[1] + terms->C[i][2] * qdot[2];
+        terms->Cqdot[i] =
+            terms->C[i][0] * qdot[0] + terms->C[i][1] * qdot[1] + terms->C[i][2] * qdot[2];
         terms->F_elastic[i] = arm_elastic_force(p, q[i]);
         terms->G[i] += terms->F_elastic[i];
         terms->D_qdot[i] = p->d * qdot[i];
@@ -125,8 +127,8 @@ void arm_eval_terms(const arm_model *model, const double q[ARM_NQ], const double
     for (int k = 0; k < 3; k++) {
         for (int a = 0; a < 3; a++) {
             for (int b = 0; b < 3; b++) {
-                dM[k][a][b] = model->A[0][k] * dM_q[0][a][b] + model->A[1][k] * dM_q[1][a][b]
-                            + model->A[2][k] * dM_q[2][a][b];
+                dM[k][a][b] = model->A[0][k] * dM_q[0][a][b] + model->A[1][k] * dM_q[1][a][b] +
+                              model->A[2][k] * dM_q[2][a][b];
             }
         }
     }
@@ -166,7 +168,8 @@ int arm_qddot(const arm_model *model, const double q[ARM_NQ], const double qdot[
         return -1;
     }
     for (int i = 0; i < 3; i++) {
-        qddot[i] = model->B[i][0] * uddot[0] + model->B[i][1] * uddot[1] + model->B[i][2] * uddot[2];
+        qddot[i] =
+            model->B[i][0] * uddot[0] + model->B[i][1] * uddot[1] + model->B[i][2] * uddot[2];
     }
     return 0;
 }
@@ -179,7 +182,7 @@ arm_energy arm_energy_of(const arm_model *model, const double q[ARM_NQ], const d
     velocity_integrals_at(model, q, qdot, u, udot, &vi);
 
     arm_energy e;
-    e.E_kin = 0.0;  /* K = udot^T M_u udot / 2, the same in u as in q */
+    e.E_kin = 0.0; /* K = udot^T M_u udot / 2, the same in u as in q */
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) e.E_kin += 0.5 * udot[i] * vi.M_u[i][j] * udot[j];
     }

@@ -16,7 +16,8 @@ static const double PI = 3.14159265358979323846;
 
 static void body_velocity(const double *J, const double udot[3], double v[3])
 {
-    for (int i = 0; i < 3; i++) v[i] = J[3 * i] * udot[0] + J[3 * i + 1] * udot[1] + J[3 * i + 2] * udot[2];
+    for (int i = 0; i < 3; i++)
+        v[i] = J[3 * i] * udot[0] + J[3 * i + 1] * udot[1] + J[3 * i + 2] * udot[2];
 }
 
 /* Force per unit xi on a slice of body velocity v, c = -rho/2 dA/dxi. */
@@ -32,7 +33,7 @@ static inline void slice_force(const arm_params *p, double c, const double v[3],
 
 static double slice_force_coefficient(const arm_params *p, double s)
 {
-    return -0.5 * p->rho_w * PI * p->r * s;  /* dA = pi r s dxi */
+    return -0.5 * p->rho_w * PI * p->r * s; /* dA = pi r s dxi */
 }
 
 void arm_fluid_slice_accumulate(const arm_params *p, double s, const double *J,
@@ -45,14 +46,14 @@ void arm_fluid_slice_accumulate(const arm_params *p, double s, const double *J,
 }
 
 ARM_VECTOR_CLONES
-void arm_fluid_planar_accumulate(const arm_params *p, double s, const arm_planar_out *out,
-                                 int n, const double udot[3], const double w[], double tau_u[3])
+void arm_fluid_planar_accumulate(const arm_params *p, double s, const arm_planar_out *out, int n,
+                                 const double udot[3], const double w[], double tau_u[3])
 {
     /* In the plane sigma and a move the slice in x-z, b along y: of J's linear
        rows only J00, J01, J12, J20, J21 are nonzero (and the kernels write only
        those; scripts/gen_planar_slice.py checks the pattern). */
     const double c = slice_force_coefficient(p, s);
-    const double (*J)[3][ARM_PLANAR_MAX] = out->J;
+    const double(*J)[3][ARM_PLANAR_MAX] = out->J;
     double t[3][ARM_PLANAR_MAX];
     for (int j = 0; j < n; j++) {
         const double v[3] = {J[0][0][j] * udot[0] + J[0][1][j] * udot[1], J[1][2][j] * udot[2],
@@ -68,8 +69,8 @@ void arm_fluid_planar_accumulate(const arm_params *p, double s, const arm_planar
     }
 }
 
-void arm_fluid_top_accumulate(const arm_params *p, const double *J,
-                              const double udot[3], double tau_u[3])
+void arm_fluid_top_accumulate(const arm_params *p, const double *J, const double udot[3],
+                              double tau_u[3])
 {
     double v[3];
     body_velocity(J, udot, v);

@@ -39,8 +39,8 @@ double arm_added_mass_coefficient_ds(const arm_params *p)
     return added_mass_active(p) ? p->rho_w * PI * p->r * p->r * p->C_a : 0.0;
 }
 
-void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj,
-                            double weight, arm_inertia_integrals *acc)
+void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj, double weight,
+                            arm_inertia_integrals *acc)
 {
     const double r2 = model->p.r * model->p.r;
     const double disc[6] = {1.0, 1.0, 1.0, 0.25 * r2, 0.25 * r2, 0.5 * r2};
@@ -52,12 +52,13 @@ void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj,
             for (int row = 0; row < 6; row++) sd += disc[row] * bj->J[row][i] * bj->J[row][k];
             acc->I_disc[i][k] += weight * sd;
             if (lateral) {
-                acc->I_lateral[i][k] += weight * (bj->J[0][i] * bj->J[0][k] + bj->J[1][i] * bj->J[1][k]);
+                acc->I_lateral[i][k] +=
+                    weight * (bj->J[0][i] * bj->J[0][k] + bj->J[1][i] * bj->J[1][k]);
             }
         }
     }
     for (int j = 0; j < 3; j++) {
-        const double (*dJ)[3] = bj->dJ[j];
+        const double(*dJ)[3] = bj->dJ[j];
         for (int i = 0; i < 3; i++) {
             for (int k = i; k < 3; k++) {
                 double sd = 0.0;
@@ -85,8 +86,8 @@ static void symmetrise_upper(double X[3][3])
 }
 
 void arm_inertia_mass_matrix_u(const arm_model *model, const double u[3],
-                               const arm_inertia_integrals *acc,
-                               double M_u[3][3], double dM_u[3][3][3])
+                               const arm_inertia_integrals *acc, double M_u[3][3],
+                               double dM_u[3][3][3])
 {
     const arm_params *p = &model->p;
     const double s = p->L0 + u[0];

@@ -11,8 +11,8 @@
 #define ARM_JET_H
 
 /* Hessian storage: the upper triangle, h[JET_H(i, j)]. */
-#define JET_H(i, j) ((i) <= (j) ? (i) * 3 - ((i) * ((i) - 1)) / 2 + (j) - (i) \
-                                : (j) * 3 - ((j) * ((j) - 1)) / 2 + (i) - (j))
+#define JET_H(i, j) \
+    ((i) <= (j) ? (i)*3 - ((i) * ((i)-1)) / 2 + (j) - (i) : (j)*3 - ((j) * ((j)-1)) / 2 + (i) - (j))
 
 typedef struct {
     double v;

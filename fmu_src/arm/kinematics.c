@@ -84,10 +84,9 @@ void arm_pose_jet_at(const arm_model *model, const double u[3], double xi, arm_p
         g1 = jet_mul(s, F[ARM_SF_F1_ROT]);
         g2 = jet_mul(s, F2);
     } else {
-        g1 = jet_add(jet_scale(F[ARM_SF_F1_POS_L0], L0),
-                          jet_mul(sigma, F[ARM_SF_F1_POS_EXT]));
-        g2 = jet_scale(jet_add(jet_scale(F[ARM_SF_F2_POS_L0], L0),
-                                         jet_mul(sigma, F[ARM_SF_F2_POS_EXT])), xi2);
+        g1 = jet_add(jet_scale(F[ARM_SF_F1_POS_L0], L0), jet_mul(sigma, F[ARM_SF_F1_POS_EXT]));
+        g2 = jet_scale(
+            jet_add(jet_scale(F[ARM_SF_F2_POS_L0], L0), jet_mul(sigma, F[ARM_SF_F2_POS_EXT])), xi2);
     }
     pose->p[0] = jet_mul(a, g2);
     pose->p[1] = jet_mul(b, g2);
@@ -182,8 +181,8 @@ void arm_body_jacobian(const arm_model *model, const double q[ARM_NQ], double xi
     /* J_q = J_u A */
     for (int row = 0; row < 6; row++) {
         for (int k = 0; k < 3; k++) {
-            J[3 * row + k] = bj.J[row][0] * model->A[0][k] + bj.J[row][1] * model->A[1][k]
-                           + bj.J[row][2] * model->A[2][k];
+            J[3 * row + k] = bj.J[row][0] * model->A[0][k] + bj.J[row][1] * model->A[1][k] +
+                             bj.J[row][2] * model->A[2][k];
         }
     }
 }

@@ -20,7 +20,10 @@ void arm_gauss_legendre(int n, double xi[], double w[])
                 p0 = p1;
                 p1 = pk;
             }
-            if (n == 1) { p1 = x; p0 = 1.0; }
+            if (n == 1) {
+                p1 = x;
+                p0 = 1.0;
+            }
             dp = n * (x * p1 - p0) / (x * x - 1.0);
             double dx = p1 / dp;
             x -= dx;

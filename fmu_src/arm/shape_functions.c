@@ -22,17 +22,17 @@
 
 #include "arm_internal.h"
 
-enum { SERIES_TERMS = 12 };  /* the 13th term is below 1e-23 at y = 1, even in f'' */
+enum { SERIES_TERMS = 12 }; /* the 13th term is below 1e-23 at y = 1, even in f'' */
 static const double Y_SWITCH = 1.0;
 
 /* Degree in u of the monomial that each shape function multiplies. */
 static const int monomial_degree[ARM_SF_COUNT] = {
-    [ARM_SF_F1_ROT] = 1,      /* f1 * a in R[0][2] */
-    [ARM_SF_F2_ROT] = 2,      /* f2 * a^2 in R[0][0] */
-    [ARM_SF_F1_POS_L0] = 0,   /* L0 * f1 in p_z */
-    [ARM_SF_F1_POS_EXT] = 1,  /* sigma * f1 in p_z */
-    [ARM_SF_F2_POS_L0] = 1,   /* L0 * f2 * a in p_x */
-    [ARM_SF_F2_POS_EXT] = 2,  /* sigma * f2 * a in p_x */
+    [ARM_SF_F1_ROT] = 1,     /* f1 * a in R[0][2] */
+    [ARM_SF_F2_ROT] = 2,     /* f2 * a^2 in R[0][0] */
+    [ARM_SF_F1_POS_L0] = 0,  /* L0 * f1 in p_z */
+    [ARM_SF_F1_POS_EXT] = 1, /* sigma * f1 in p_z */
+    [ARM_SF_F2_POS_L0] = 1,  /* L0 * f2 * a in p_x */
+    [ARM_SF_F2_POS_EXT] = 2, /* sigma * f2 * a in p_x */
 };
 /* 0 for the f1 family, 1 for the f2 family. */
 static const int family[ARM_SF_COUNT] = {0, 1, 0, 0, 1, 1};
@@ -52,7 +52,7 @@ void arm_shape_functions_init(arm_model *model)
     for (int f = 0; f < ARM_SF_COUNT; f++) {
         int n;
         if (exact) {
-            n = SERIES_TERMS;  /* the series branch below Y_SWITCH */
+            n = SERIES_TERMS; /* the series branch below Y_SWITCH */
         } else {
             /* terms with 2k + degree <= N */
             int room = model->p.msf_order - monomial_degree[f];
@@ -107,7 +107,8 @@ void arm_shape_functions_eval(const arm_model *model, double y, double f[ARM_SF_
     }
     /* the same family and monomial degree give the same truncation: the
        extension parts equal the rotation's series (see monomial_degree) */
-    static const int distinct[4] = {ARM_SF_F1_ROT, ARM_SF_F2_ROT, ARM_SF_F1_POS_L0, ARM_SF_F2_POS_L0};
+    static const int distinct[4] = {ARM_SF_F1_ROT, ARM_SF_F2_ROT, ARM_SF_F1_POS_L0,
+                                    ARM_SF_F2_POS_L0};
     for (int i = 0; i < 4; i++) {
         const int k = distinct[i];
         polynomial_eval(model->coef[k], model->n_coef[k], y, f[k]);

@@ -43,12 +43,12 @@ static void turn_back(double c, double sn, const double x[3], double v[3])
     turn(c, -sn, x, v);
 }
 
-void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
-                                 const double udot[3], arm_velocity_integrals *acc)
+void arm_velocity_integrals_eval(const arm_model *model, const double u[3], const double udot[3],
+                                 arm_velocity_integrals *acc)
 {
     const arm_params *p = &model->p;
     const double s = p->L0 + u[0];
-    const double phi = sqrt(u[1] * u[1] + u[2] * u[2]);  /* a, b are O(1): no overflow */
+    const double phi = sqrt(u[1] * u[1] + u[2] * u[2]); /* a, b are O(1): no overflow */
     const double c = phi > 0.0 ? u[1] / phi : 1.0, sn = phi > 0.0 ? u[2] / phi : 0.0;
     const int nq = model->n_quad, fluid = p->in_water;
 
@@ -71,8 +71,10 @@ void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
         }
     }
     arm_planar_out out;
-    if (n_functions == 2) arm_planar_slices_exact(&in, &out);
-    else arm_planar_slices_msf(&in, &out);
+    if (n_functions == 2)
+        arm_planar_slices_exact(&in, &out);
+    else
+        arm_planar_slices_msf(&in, &out);
 
     /* gravity in the plane's frame: Q^T g */
     const double g[3] = {c * p->g_vec[0] + sn * p->g_vec[1], -sn * p->g_vec[0] + c * p->g_vec[1],
@@ -86,7 +88,7 @@ void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
         }
         for (int i = 0; i < 3; i++) Cu[i] += w * out.Cu[i][j];
         for (int e = 0; e < 3; e++) {
-            if (g[e] == 0.0) continue;  /* usually only g_z: skip the zeros */
+            if (g[e] == 0.0) continue; /* usually only g_z: skip the zeros */
             if (nz->pos[e]) Ig -= w * g[e] * out.pos[e][j];
             for (int k = 0; k < 3; k++) {
                 if (nz->dpos[3 * k + e]) dIg[k] -= w * g[e] * out.dpos[3 * k + e][j];

@@ -21,17 +21,17 @@
 #include "variables.h"
 
 typedef struct {
-    fmu_base base;               /* first member (see fmu_common.h) */
-    double v[VR_COUNT];          /* every variable's value, Integer and Boolean as 0/1.. */
-    double dtau[ARM_NQ];         /* input derivatives for the next doStep */
-    int tolerance_defined;       /* from fmi2SetupExperiment */
+    fmu_base base;         /* first member (see fmu_common.h) */
+    double v[VR_COUNT];    /* every variable's value, Integer and Boolean as 0/1.. */
+    double dtau[ARM_NQ];   /* input derivatives for the next doStep */
+    int tolerance_defined; /* from fmi2SetupExperiment */
     double tolerance;
     double start_time;
     int stop_time_defined;
     double stop_time;
-    arm_model model;             /* valid from fmi2ExitInitializationMode on */
-    arm_integ integ;             /* created in fmi2ExitInitializationMode */
-    int stale;                   /* ARM_FMU_STALE_* groups of outputs not yet computed */
+    arm_model model; /* valid from fmi2ExitInitializationMode on */
+    arm_integ integ; /* created in fmi2ExitInitializationMode */
+    int stale;       /* ARM_FMU_STALE_* groups of outputs not yet computed */
 } arm_instance;
 
 /* Output groups computed on demand (a doStep only copies l and ldot). */
@@ -58,15 +58,15 @@ int arm_fmu_refresh_outputs(arm_instance *inst, int groups);
    and fmi2SetFMUstate gives back (not the callbacks, not the model, which
    follows from the parameters in v). */
 typedef struct {
-    unsigned fmu_state;           /* one FMU_ST_* bit */
+    unsigned fmu_state; /* one FMU_ST_* bit */
     double time;
     double v[VR_COUNT];
-    double dtau[ARM_NQ];          /* input derivatives for the next doStep */
+    double dtau[ARM_NQ]; /* input derivatives for the next doStep */
     int tolerance_defined;
     double tolerance, start_time;
     int stop_time_defined;
     double stop_time;
-    arm_integ_snapshot integ;     /* the integrator's time, state, input, statistics */
+    arm_integ_snapshot integ; /* the integrator's time, state, input, statistics */
 } arm_fmu_saved;
 
 /* Serialised FMU states (state.c): a versioned byte layout of arm_fmu_saved. */

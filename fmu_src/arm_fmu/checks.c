@@ -9,9 +9,9 @@
 #include "arm_fmu.h"
 
 /* Appends one printf-formatted line to msg (truncated at size). */
+static void add_line(char *msg, size_t size, size_t *used, const char *fmt, ...) FMU_PRINTF(4, 5);
 static void add_line(char *msg, size_t size, size_t *used, const char *fmt, ...)
-    FMU_PRINTF(4, 5);
-static void add_line(char *msg, size_t size, size_t *used, const char *fmt, ...) {
+{
     va_list ap;
     int n;
     if (msg == NULL || *used + 1 >= size) return;
@@ -28,24 +28,27 @@ static void add_line(char *msg, size_t size, size_t *used, const char *fmt, ...)
     }
 }
 
-static void clear(char *msg, size_t size, size_t *used) {
+static void clear(char *msg, size_t size, size_t *used)
+{
     *used = 0;
     if (msg != NULL && size > 0) msg[0] = '\0';
 }
 
-const char *arm_fmu_value_problem(arm_fmu_vr vr, double x) {
+const char *arm_fmu_value_problem(arm_fmu_vr vr, double x)
+{
     const fmu_var *row = fmu_var_find(&arm_fmu_table, vr, NULL);
     return row != NULL ? fmu_var_value_problem(row, x) : "of no variable";
 }
 
 /* The name of the variable element vr. */
-static const char *name_of(arm_fmu_vr vr, char buf[64]) {
+static const char *name_of(arm_fmu_vr vr, char buf[64])
+{
     return fmu_vars_name(&arm_fmu_table, vr, buf, 64);
 }
 
-static int check_experiment(int tolerance_defined, double tolerance, double start,
-                            int stop_defined, double stop, char *msg, size_t size,
-                            size_t *used) {
+static int check_experiment(int tolerance_defined, double tolerance, double start, int stop_defined,
+                            double stop, char *msg, size_t size, size_t *used)
+{
     int count = 0;
     if (!isfinite(start)) {
         add_line(msg, size, used, "startTime = %g: not finite", start);
@@ -63,7 +66,8 @@ static int check_experiment(int tolerance_defined, double tolerance, double star
 }
 
 int arm_fmu_check_experiment(int tolerance_defined, double tolerance, double start,
-                             int stop_defined, double stop, char *msg, size_t size) {
+                             int stop_defined, double stop, char *msg, size_t size)
+{
     size_t used;
     clear(msg, size, &used);
     return check_experiment(tolerance_defined, tolerance, start, stop_defined, stop, msg, size,
@@ -71,7 +75,8 @@ int arm_fmu_check_experiment(int tolerance_defined, double tolerance, double sta
 }
 
 static int check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_fmu_vr l_vr,
-                        arm_fmu_vr ldot_vr, char *msg, size_t size, size_t *used) {
+                        arm_fmu_vr ldot_vr, char *msg, size_t size, size_t *used)
+{
     int count = 0, i;
     for (i = 0; i < ARM_NQ; i++) {
         char l_buf[64], ldot_buf[64];
@@ -81,8 +86,10 @@ static int check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_f
             add_line(msg, size, used, "%s = %g: not a finite number", l, y[i]);
             count++;
         } else if (!(p->L0 + y[i] > 0)) {
-            add_line(msg, size, used, "%s = %g: L0 + %s must be > 0 (L0 = %g): an actuator of "
-                     "positive length", l, y[i], l, p->L0);
+            add_line(msg, size, used,
+                     "%s = %g: L0 + %s must be > 0 (L0 = %g): an actuator of "
+                     "positive length",
+                     l, y[i], l, p->L0);
             count++;
         }
         if (!isfinite(y[ARM_NQ + i])) {
@@ -94,19 +101,22 @@ static int check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_f
 }
 
 int arm_fmu_check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_fmu_vr l_vr,
-                         arm_fmu_vr ldot_vr, char *msg, size_t size) {
+                         arm_fmu_vr ldot_vr, char *msg, size_t size)
+{
     size_t used;
     clear(msg, size, &used);
     return check_motion(p, y, l_vr, ldot_vr, msg, size, &used);
 }
 
-int arm_fmu_saved_initialised(const arm_fmu_saved *s) {
-    return (s->fmu_state & (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED |
-                            FMU_ST_ERROR)) != 0;
+int arm_fmu_saved_initialised(const arm_fmu_saved *s)
+{
+    return (s->fmu_state &
+            (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | FMU_ST_ERROR)) != 0;
 }
 
 /* The input of the last step: the rules of the input variables. */
-static int check_last_input(const arm_integ_snapshot *g, char *msg, size_t size, size_t *used) {
+static int check_last_input(const arm_integ_snapshot *g, char *msg, size_t size, size_t *used)
+{
     int count = 0, i;
     for (i = 0; i < ARM_NQ; i++) {
         const arm_fmu_vr vr = (arm_fmu_vr)(VR_TAU_E + i);
@@ -119,8 +129,7 @@ static int check_last_input(const arm_integ_snapshot *g, char *msg, size_t size,
         }
         why = arm_fmu_value_problem(vr, g->dtau[i]);
         if (why != NULL) {
-            add_line(msg, size, used, "der(%s) of the last step = %g: %s", name, g->dtau[i],
-                     why);
+            add_line(msg, size, used, "der(%s) of the last step = %g: %s", name, g->dtau[i], why);
             count++;
         }
     }
@@ -130,7 +139,8 @@ static int check_last_input(const arm_integ_snapshot *g, char *msg, size_t size,
 /* The times: the FMU's time after its start (and before its stop time),
    and for an initialised state the solver's time since the start that
    denotes the same instant, as doStep's communication point must. */
-static int check_times(const arm_fmu_saved *s, char *msg, size_t size, size_t *used) {
+static int check_times(const arm_fmu_saved *s, char *msg, size_t size, size_t *used)
+{
     const arm_integ_snapshot *g = &s->integ;
     const double slack = fmu_time_slack(s->time);
     if (!isfinite(s->time)) {
@@ -144,31 +154,36 @@ static int check_times(const arm_fmu_saved *s, char *msg, size_t size, size_t *u
         return 1;
     }
     if (s->stop_time_defined && !(s->time <= s->stop_time + slack)) {
-        add_line(msg, size, used, "time = %.17g: after the stop time %.17g", s->time,
-                 s->stop_time);
+        add_line(msg, size, used, "time = %.17g: after the stop time %.17g", s->time, s->stop_time);
         return 1;
     }
     if (!arm_fmu_saved_initialised(s)) {
         if (s->time == s->start_time) return 0;
-        add_line(msg, size, used, "time = %.17g: before initialisation it is the start time "
-                 "%.17g", s->time, s->start_time);
+        add_line(msg, size, used,
+                 "time = %.17g: before initialisation it is the start time "
+                 "%.17g",
+                 s->time, s->start_time);
         return 1;
     }
-    if (!(isfinite(g->t) && g->t >= -slack &&
-          fabs(s->start_time + g->t - s->time) <= slack)) {
-        add_line(msg, size, used, "time = %.17g does not match the solver's time %.17g s "
-                 "since the start time %.17g", s->time, g->t, s->start_time);
+    if (!(isfinite(g->t) && g->t >= -slack && fabs(s->start_time + g->t - s->time) <= slack)) {
+        add_line(msg, size, used,
+                 "time = %.17g does not match the solver's time %.17g s "
+                 "since the start time %.17g",
+                 s->time, g->t, s->start_time);
         return 1;
     }
     if (!(isfinite(g->t_tau) && g->t_tau >= -slack && g->t_tau <= g->t)) {
-        add_line(msg, size, used, "the last step's start time %.17g s since the start: not "
-                 "within 0..%.17g", g->t_tau, g->t);
+        add_line(msg, size, used,
+                 "the last step's start time %.17g s since the start: not "
+                 "within 0..%.17g",
+                 g->t_tau, g->t);
         return 1;
     }
     return 0;
 }
 
-int arm_fmu_check_saved(const arm_fmu_saved *s, char *msg, size_t size) {
+int arm_fmu_check_saved(const arm_fmu_saved *s, char *msg, size_t size)
+{
     size_t used;
     int count = 0, i;
     char name[64];
@@ -176,8 +191,7 @@ int arm_fmu_check_saved(const arm_fmu_saved *s, char *msg, size_t size) {
     for (i = 0; i < VR_COUNT; i++) {
         const char *why = arm_fmu_value_problem((arm_fmu_vr)i, s->v[i]);
         if (why != NULL) {
-            add_line(msg, size, &used, "%s = %g: %s", name_of((arm_fmu_vr)i, name), s->v[i],
-                     why);
+            add_line(msg, size, &used, "%s = %g: %s", name_of((arm_fmu_vr)i, name), s->v[i], why);
             count++;
         }
     }
@@ -185,8 +199,7 @@ int arm_fmu_check_saved(const arm_fmu_saved *s, char *msg, size_t size) {
         const arm_fmu_vr vr = (arm_fmu_vr)(VR_TAU_E + i);
         const char *why = arm_fmu_value_problem(vr, s->dtau[i]);
         if (why != NULL) {
-            add_line(msg, size, &used, "der(%s) = %g: %s", name_of(vr, name), s->dtau[i],
-                     why);
+            add_line(msg, size, &used, "der(%s) = %g: %s", name_of(vr, name), s->dtau[i], why);
             count++;
         }
     }

@@ -9,21 +9,25 @@
 
 enum { MSG_SIZE = 2048 };
 
-static void integ_log(void *ctx, int level, const char *msg) {
+static void integ_log(void *ctx, int level, const char *msg)
+{
     const arm_instance *inst = (const arm_instance *)ctx;
-    if (level == 0) fmu_log(&inst->base, fmi2OK, FMU_LOG_EVENTS, "%s", msg);
-    else fmu_log(&inst->base, fmi2Warning, FMU_LOG_SOLVER, "%s", msg);
+    if (level == 0)
+        fmu_log(&inst->base, fmi2OK, FMU_LOG_EVENTS, "%s", msg);
+    else
+        fmu_log(&inst->base, fmi2Warning, FMU_LOG_SOLVER, "%s", msg);
 }
 
 /* Logs each "name = value: reason" line of msg as "<fn>: <what>: <line>". */
-static void log_lines(const arm_instance *inst, const char *fn, const char *what,
-                      const char *msg) {
+static void log_lines(const arm_instance *inst, const char *fn, const char *what, const char *msg)
+{
     char prefix[64];
     snprintf(prefix, sizeof prefix, "%s: ", what);
     fmu_log_lines(&inst->base, fn, prefix, msg);
 }
 
-static void reset_values(arm_instance *inst) {
+static void reset_values(arm_instance *inst)
+{
     arm_fmu_start_values(inst->v);
     memset(inst->dtau, 0, sizeof inst->dtau);
     inst->tolerance_defined = 0;
@@ -37,7 +41,8 @@ static void reset_values(arm_instance *inst) {
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
                               fmi2String fmuResourceLocation,
                               const fmi2CallbackFunctions *functions, fmi2Boolean visible,
-                              fmi2Boolean loggingOn) {
+                              fmi2Boolean loggingOn)
+{
     arm_instance *inst = (arm_instance *)fmu_instance_new(
         sizeof *inst, instanceName, fmuType, fmuGUID, ARM_FMU_GUID, functions, loggingOn);
     (void)fmuResourceLocation;
@@ -49,7 +54,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     return inst;
 }
 
-void fmi2FreeInstance(fmi2Component c) {
+void fmi2FreeInstance(fmi2Component c)
+{
     arm_instance *inst = (arm_instance *)c;
     if (inst == NULL) return;
     if (fmu_check_state(&inst->base, "fmi2FreeInstance", FMU_MASK_FREE_INSTANCE) != 0 &&
@@ -59,14 +65,14 @@ void fmi2FreeInstance(fmi2Component c) {
     fmu_instance_free(&inst->base);
 }
 
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
-                               fmi2Real tolerance, fmi2Real startTime,
-                               fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
+{
     FMU_BEGIN(c, "fmi2SetupExperiment", FMU_MASK_SETUP_EXPERIMENT);
     arm_instance *inst = (arm_instance *)c;
     char msg[MSG_SIZE];
-    if (arm_fmu_check_experiment(toleranceDefined, tolerance, startTime, stopTimeDefined,
-                                 stopTime, msg, sizeof msg) != 0) {
+    if (arm_fmu_check_experiment(toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime,
+                                 msg, sizeof msg) != 0) {
         log_lines(inst, FMU_FN, "invalid argument", msg);
         FMU_CHECK(fmi2Error);
     }
@@ -79,7 +85,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
     FMU_END();
 }
 
-static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]) {
+static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY])
+{
     int i;
     for (i = 0; i < ARM_NQ; i++) {
         y[i] = inst->v[VR_L_START + i];
@@ -89,7 +96,8 @@ static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]) {
 
 /* Validates all parameters, the solver settings and the start values, and
    fills inst->model; logs each problem. */
-static fmi2Status check_params(arm_instance *inst, const char *fn) {
+static fmi2Status check_params(arm_instance *inst, const char *fn)
+{
     char msg[MSG_SIZE];
     arm_params p;
     double y0[ARM_INTEG_NY];
@@ -102,8 +110,7 @@ static fmi2Status check_params(arm_instance *inst, const char *fn) {
         bad = 1;
     }
     initial_state(inst, y0);
-    if (bad == 0 && arm_fmu_check_motion(&p, y0, VR_L_START, VR_LDOT_START, msg,
-                                         sizeof msg) != 0) {
+    if (bad == 0 && arm_fmu_check_motion(&p, y0, VR_L_START, VR_LDOT_START, msg, sizeof msg) != 0) {
         log_lines(inst, fn, "invalid parameter", msg);
         bad = 1;
     }
@@ -111,13 +118,15 @@ static fmi2Status check_params(arm_instance *inst, const char *fn) {
 }
 
 /* The input variables tau_e. */
-static void input_values(const arm_instance *inst, double tau[ARM_NQ]) {
+static void input_values(const arm_instance *inst, double tau[ARM_NQ])
+{
     int i;
     for (i = 0; i < ARM_NQ; i++) tau[i] = inst->v[VR_TAU_E + i];
 }
 
 /* Outputs during initialisation mode: from the start values. */
-static fmi2Status init_mode_outputs(arm_instance *inst, const char *fn) {
+static fmi2Status init_mode_outputs(arm_instance *inst, const char *fn)
+{
     double y0[ARM_INTEG_NY];
     fmi2Status st = check_params(inst, fn);
     if (st != fmi2OK) return st;
@@ -131,7 +140,8 @@ static fmi2Status init_mode_outputs(arm_instance *inst, const char *fn) {
 }
 
 /* The integrator's settings from the (validated) parameters. */
-static void integ_config(const arm_instance *inst, arm_integ_config *cfg) {
+static void integ_config(const arm_instance *inst, arm_integ_config *cfg)
+{
     memset(cfg, 0, sizeof *cfg);
     cfg->solver = (arm_solver_kind)(int)inst->v[VR_SOLVER];
     cfg->rtol = inst->tolerance_defined ? inst->tolerance : inst->v[VR_RTOL];
@@ -147,9 +157,9 @@ static void integ_config(const arm_instance *inst, arm_integ_config *cfg) {
 
 /* (Re)creates the integrator at (t0, y0) with the current input
    (inst->model must be valid). */
-static fmi2Status create_integrator(arm_instance *inst, const char *fn,
-                                    const arm_integ_config *cfg, double t0,
-                                    const double y0[ARM_INTEG_NY]) {
+static fmi2Status create_integrator(arm_instance *inst, const char *fn, const arm_integ_config *cfg,
+                                    double t0, const double y0[ARM_INTEG_NY])
+{
     double tau[ARM_NQ];
     input_values(inst, tau);
     arm_integ_free(&inst->integ);
@@ -161,7 +171,8 @@ static fmi2Status create_integrator(arm_instance *inst, const char *fn,
     return fmi2OK;
 }
 
-fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
+fmi2Status fmi2ExitInitializationMode(fmi2Component c)
+{
     FMU_BEGIN(c, "fmi2ExitInitializationMode", FMU_MASK_EXIT_INIT);
     arm_instance *inst = (arm_instance *)c;
     double y0[ARM_INTEG_NY];
@@ -175,23 +186,26 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         FMU_FAIL(fmi2Error, "non-finite outputs at the start values");
     FMU_BASE->state = FMU_ST_STEP_COMPLETE;
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS,
-            "initialised at t = %g: solver %d, rtol %g, atol %g, in_water %d",
-            inst->start_time, (int)cfg.solver, cfg.rtol, cfg.atol, inst->model.p.in_water);
+            "initialised at t = %g: solver %d, rtol %g, atol %g, in_water %d", inst->start_time,
+            (int)cfg.solver, cfg.rtol, cfg.atol, inst->model.p.in_water);
     FMU_END();
 }
 
-fmi2Status fmi2Terminate(fmi2Component c) {
+fmi2Status fmi2Terminate(fmi2Component c)
+{
     FMU_BEGIN(c, "fmi2Terminate", FMU_MASK_TERMINATE);
     arm_integ_stats st = arm_integ_get_stats(&((arm_instance *)c)->integ);
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_SOLVER,
             "statistics at t = %g: %ld steps, %ld RHS evaluations, %ld Jacobians, "
-            "%ld error-test failures, %ld restarts, %ld limit events", FMU_BASE->time,
-            st.steps, st.rhs_evals, st.jac_evals, st.err_test_fails, st.restarts, st.roots);
+            "%ld error-test failures, %ld restarts, %ld limit events",
+            FMU_BASE->time, st.steps, st.rhs_evals, st.jac_evals, st.err_test_fails, st.restarts,
+            st.roots);
     FMU_BASE->state = FMU_ST_TERMINATED;
     FMU_END();
 }
 
-fmi2Status fmi2Reset(fmi2Component c) {
+fmi2Status fmi2Reset(fmi2Component c)
+{
     FMU_BEGIN(c, "fmi2Reset", FMU_MASK_RESET);
     arm_instance *inst = (arm_instance *)c;
     arm_integ_free(&inst->integ);
@@ -202,8 +216,9 @@ fmi2Status fmi2Reset(fmi2Component c) {
 
 /* ---- getters and setters (rows of variables.h, through fmu_vars.c) ---- */
 
-fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type,
-                         const fmi2ValueReference vr[], size_t nvr, void *value) {
+fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
+                         size_t nvr, void *value)
+{
     arm_instance *inst = (arm_instance *)b;
     size_t i;
     int groups = 0;
@@ -221,16 +236,17 @@ fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type,
     return fmi2OK;
 }
 
-fmi2Status fmu_model_set(fmu_base *b, const char *fn, fmu_type type,
-                         const fmi2ValueReference vr[], size_t nvr, const void *value) {
+fmi2Status fmu_model_set(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
+                         size_t nvr, const void *value)
+{
     return fmu_vars_set(b, &arm_fmu_table, ((arm_instance *)b)->v, fn, type, vr, nvr, value);
 }
 
 /* ---- input and output derivatives ---- */
 
-fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[],
-                                       size_t nvr, const fmi2Integer order[],
-                                       const fmi2Real value[]) {
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                       const fmi2Integer order[], const fmi2Real value[])
+{
     FMU_BEGIN(c, "fmi2SetRealInputDerivatives", FMU_MASK_SET_INPUT_DERIVATIVES);
     arm_instance *inst = (arm_instance *)c;
     size_t i;
@@ -244,8 +260,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
             FMU_FAIL(fmi2Error, "value reference %u is not a Real input", (unsigned)vr[i]);
         fmu_var_name(x, (int)(vr[i] - VR_TAU_E), name, sizeof name);
         if (order[i] != 1)
-            FMU_FAIL(fmi2Error, "order %d of %s: only order 1 is supported", (int)order[i],
-                     name);
+            FMU_FAIL(fmi2Error, "order %d of %s: only order 1 is supported", (int)order[i], name);
         why = fmu_var_value_problem(x, value[i]);
         if (why != NULL) FMU_FAIL(fmi2Error, "der(%s) = %g: %s", name, value[i], why);
     }
@@ -253,11 +268,14 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     FMU_END();
 }
 
-fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[],
-                                        size_t nvr, const fmi2Integer order[],
-                                        fmi2Real value[]) {
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[])
+{
     FMU_BEGIN(c, "fmi2GetRealOutputDerivatives", FMU_MASK_GET_OUTPUT_DERIVATIVES);
-    (void)vr; (void)nvr; (void)order; (void)value;
+    (void)vr;
+    (void)nvr;
+    (void)order;
+    (void)value;
     FMU_FAIL(fmi2Error, "not provided (maxOutputDerivativeOrder is 0)");
     FMU_END();
 }
@@ -265,8 +283,8 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
 /* ---- stepping ---- */
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
-                      fmi2Real communicationStepSize,
-                      fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
+                      fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
+{
     FMU_BEGIN(c, "fmi2DoStep", FMU_MASK_DO_STEP);
     arm_instance *inst = (arm_instance *)c;
     arm_integ *g = &inst->integ;
@@ -275,28 +293,27 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     arm_integ_result res;
     (void)noSetFMUStatePriorToCurrentPoint;
     if (!(fabs(t - inst->base.time) <= fmu_time_slack(inst->base.time))) /* also NaN */
-        FMU_FAIL(fmi2Error, "currentCommunicationPoint = %.17g does not match the time %.17g",
-                 t, inst->base.time);
+        FMU_FAIL(fmi2Error, "currentCommunicationPoint = %.17g does not match the time %.17g", t,
+                 inst->base.time);
     if (!(h > 0) || !isfinite(h))
         FMU_FAIL(fmi2Error, "communicationStepSize = %g: must be > 0 and finite", h);
     t_end = t + h;
     if (inst->stop_time_defined && t_end > inst->stop_time + fmu_time_slack(t_end))
-        FMU_FAIL(fmi2Error, "the step to %.17g passes the stop time %.17g", t_end,
-                 inst->stop_time);
+        FMU_FAIL(fmi2Error, "the step to %.17g passes the stop time %.17g", t_end, inst->stop_time);
     /* the input over this step: tau_e(t') = tau_e + der(tau_e) (t' - t) */
     input_values(inst, tau);
     arm_integ_set_input(g, tau, inst->dtau);
     res = arm_integ_advance(g, t, h);
     memset(inst->dtau, 0, sizeof inst->dtau); /* derivatives hold for one step */
-    if (res == ARM_INTEG_ERROR)
-        FMU_FAIL(fmi2Error, "at t = %.17g: %s", arm_integ_time(g), g->msg);
+    if (res == ARM_INTEG_ERROR) FMU_FAIL(fmi2Error, "at t = %.17g: %s", arm_integ_time(g), g->msg);
     inst->base.time = res == ARM_INTEG_OK ? t_end : arm_integ_time(g);
     arm_fmu_update_state_outputs(inst); /* the rest on demand (the state is finite) */
     if (res == ARM_INTEG_DISCARD) {
         FMU_BASE->state = FMU_ST_STEP_FAILED;
         FMU_FAIL(fmi2Discard,
                  "the solver stopped at t = %.17g before %.17g: %s (fmi2LastSuccessfulTime "
-                 "gives the time reached)", inst->base.time, t_end, g->msg);
+                 "gives the time reached)",
+                 inst->base.time, t_end, g->msg);
     }
     FMU_END();
 }
@@ -306,15 +323,16 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
 /* The fields that an instance and a saved state share by name. */
 #define SHARED_FIELDS(X) \
     X(v) X(dtau) X(tolerance_defined) X(tolerance) X(start_time) X(stop_time_defined) X(stop_time)
-#define COPY(dst, src, f)                                                      \
-    do {                                                                       \
-        (void)sizeof(char[sizeof(dst)->f == sizeof(src)->f ? 1 : -1]);         \
-        memcpy(&(dst)->f, &(src)->f, sizeof(dst)->f);                          \
+#define COPY(dst, src, f)                                              \
+    do {                                                               \
+        (void)sizeof(char[sizeof(dst)->f == sizeof(src)->f ? 1 : -1]); \
+        memcpy(&(dst)->f, &(src)->f, sizeof(dst)->f);                  \
     } while (0);
 
 /* The instance's FMU state. Saving restarts the live integrator at this
    point (see arm_integ_save). */
-static fmi2Status capture(arm_instance *inst, const char *fn, arm_fmu_saved *s) {
+static fmi2Status capture(arm_instance *inst, const char *fn, arm_fmu_saved *s)
+{
     memset(s, 0, sizeof *s);
     s->fmu_state = inst->base.state;
     s->time = inst->base.time;
@@ -329,7 +347,8 @@ static fmi2Status capture(arm_instance *inst, const char *fn, arm_fmu_saved *s) 
     return fmi2OK;
 }
 
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
+{
     FMU_BEGIN(c, "fmi2GetFMUstate", FMU_MASK_GET_FMU_STATE);
     arm_instance *inst = (arm_instance *)c;
     const size_t size = arm_fmu_state_size();
@@ -348,7 +367,8 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
 }
 
 /* The values of a saved state into an instance (not the integrator). */
-static void load(arm_instance *inst, const arm_fmu_saved *s) {
+static void load(arm_instance *inst, const arm_fmu_saved *s)
+{
     inst->base.state = s->fmu_state;
     inst->base.time = s->time;
 #define LOAD(f) COPY(inst, s, f)
@@ -361,7 +381,8 @@ static void load(arm_instance *inst, const arm_fmu_saved *s) {
    saved time and its outputs) by the start values' rules. Leaves inst as it
    is; fills *model for an initialised state. Logs each problem. */
 static fmi2Status check_saved(const arm_instance *inst, const char *fn, const arm_fmu_saved *s,
-                              arm_model *model) {
+                              arm_model *model)
+{
     char msg[MSG_SIZE];
     arm_instance tmp = *inst; /* only for the checks that read an instance */
     if (arm_fmu_check_saved(s, msg, sizeof msg) != 0) {
@@ -389,7 +410,8 @@ static fmi2Status check_saved(const arm_instance *inst, const char *fn, const ar
    instance stays as it was. Only a failed allocation while the integrator is
    rebuilt leaves it changed (then without an integrator, in the error state). */
 static fmi2Status restore(arm_instance *inst, const char *fn, const unsigned char *data,
-                          size_t size) {
+                          size_t size)
+{
     char msg[MSG_SIZE];
     arm_fmu_saved s;
     arm_model model;
@@ -414,7 +436,8 @@ static fmi2Status restore(arm_instance *inst, const char *fn, const unsigned cha
     return fmi2OK;
 }
 
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
+{
     FMU_BEGIN(c, "fmi2SetFMUstate", FMU_MASK_SET_FMU_STATE);
     const fmu_snapshot *s = (const fmu_snapshot *)FMUstate;
     if (s == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
@@ -423,7 +446,8 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
 }
 
 /* fmi2DeSerializeFMUstate (fmu_common_fmi2.c) takes a layout that reads. */
-int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size) {
+int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size)
+{
     arm_fmu_saved saved;
     return arm_fmu_state_read(buf, size, &saved, msg, msg_size);
 }

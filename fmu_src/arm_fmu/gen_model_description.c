@@ -34,12 +34,15 @@ static const char *const category_descriptions[FMU_LOG_N] = {
    at initialisation l and ldot are the start values, the statistics 0, and
    shape and energies functions of (nearly) every parameter. */
 static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initial, char *buf,
-                        size_t size) {
+                        size_t size)
+{
     if (!initial) return 1;
-    if (x->vr == VR_L) fmu_md_add_dep(md, buf, size, VR_L_START + (fmi2ValueReference)elem);
+    if (x->vr == VR_L)
+        fmu_md_add_dep(md, buf, size, VR_L_START + (fmi2ValueReference)elem);
     else if (x->vr == VR_LDOT)
         fmu_md_add_dep(md, buf, size, VR_LDOT_START + (fmi2ValueReference)elem);
-    else if (fmu_var_type(x) != FMU_INTEGER) return 0;
+    else if (fmu_var_type(x) != FMU_INTEGER)
+        return 0;
     return 1;
 }
 
@@ -50,7 +53,8 @@ static const int settings[] = {
 #undef SETTING
 };
 
-static int write_python(const char *path, const double start[VR_COUNT]) {
+static int write_python(const char *path, const double start[VR_COUNT])
+{
     arm_params dp;
     const fmu_py_record core = {arm_params_rows, &dp};
     const fmu_py_vars own = {arm_fmu_vars, settings, start};
@@ -74,7 +78,8 @@ static int write_python(const char *path, const double start[VR_COUNT]) {
     return fmu_py_write_file(path, &m);
 }
 
-int main(int argc, char **argv) {
+int main(int argc, char **argv)
+{
     double start[VR_COUNT];
     fmu_md md;
     int rc;
@@ -96,7 +101,6 @@ int main(int argc, char **argv) {
     md.deps = dependencies;
     if (argc == 3 && strcmp(argv[1], "python") == 0) return write_python(argv[2], start);
     rc = fmu_md_main(&md, argc, argv);
-    if (rc == 2)
-        fprintf(stderr, "usage: %s xml OUT | html TEMPLATE OUT | python OUT\n", argv[0]);
+    if (rc == 2) fprintf(stderr, "usage: %s xml OUT | html TEMPLATE OUT | python OUT\n", argv[0]);
     return rc;
 }

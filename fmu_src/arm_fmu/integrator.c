@@ -21,8 +21,8 @@
 typedef char arm_integ_sunrealtype_is_double[sizeof(sunrealtype) == sizeof(double) ? 1 : -1];
 
 /* arm_integ_stats is serialised as an array of ARM_INTEG_NSTATS counters. */
-typedef char arm_integ_nstats_matches[sizeof(arm_integ_stats) == ARM_INTEG_NSTATS * sizeof(long)
-                                          ? 1 : -1];
+typedef char
+    arm_integ_nstats_matches[sizeof(arm_integ_stats) == ARM_INTEG_NSTATS * sizeof(long) ? 1 : -1];
 
 /* Most internal steps CVODE may take within one communication step. */
 enum { ARM_INTEG_MAX_STEPS = 100000 };
@@ -39,13 +39,15 @@ static const double JAC_SQRT_EPS = 1.4901161193847656e-08; /* sqrt(DBL_EPSILON) 
 static const double JAC_SCALE_L = 1e-3;                    /* [m] */
 static const double JAC_SCALE_LDOT = 1e-2;                 /* [m/s] */
 
-static void input_at(const arm_integ *integ, double t, double tau[ARM_NQ]) {
+static void input_at(const arm_integ *integ, double t, double tau[ARM_NQ])
+{
     int i;
     for (i = 0; i < ARM_NQ; i++) tau[i] = integ->tau[i] + integ->dtau[i] * (t - integ->t_tau);
 }
 
 int arm_integ_rhs(const arm_integ *integ, double t, const double y[ARM_INTEG_NY],
-                  double ydot[ARM_INTEG_NY]) {
+                  double ydot[ARM_INTEG_NY])
+{
     double tau[ARM_NQ];
     int i, rc;
     input_at(integ, t, tau);
@@ -57,7 +59,8 @@ int arm_integ_rhs(const arm_integ *integ, double t, const double y[ARM_INTEG_NY]
     return 0;
 }
 
-static int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data) {
+static int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
+{
     /* 1: recoverable (CVODE retries with a smaller step) */
     return arm_integ_rhs((const arm_integ *)user_data, t, N_VGetArrayPointer(y),
                          N_VGetArrayPointer(ydot));
@@ -66,12 +69,15 @@ static int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data) 
 /* Difference-quotient Jacobian, as CVODE's own but without its per-call
    vector allocations (doStep allocates nothing). */
 static int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user_data,
-                     N_Vector tmp1, N_Vector tmp2, N_Vector tmp3) {
+                     N_Vector tmp1, N_Vector tmp2, N_Vector tmp3)
+{
     arm_integ *integ = (arm_integ *)user_data;
     const double *y0 = N_VGetArrayPointer(y), *f0 = N_VGetArrayPointer(fy);
     double yy[ARM_INTEG_NY], f1[ARM_INTEG_NY];
     int i, j;
-    (void)tmp1; (void)tmp2; (void)tmp3;
+    (void)tmp1;
+    (void)tmp2;
+    (void)tmp3;
     memcpy(yy, y0, sizeof yy);
     for (j = 0; j < ARM_INTEG_NY; j++) {
         const double scale = j < ARM_NQ ? JAC_SCALE_L : JAC_SCALE_LDOT;
@@ -87,7 +93,8 @@ static int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *
     return 0;
 }
 
-static int cvode_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data) {
+static int cvode_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data)
+{
     const arm_integ *integ = (const arm_integ *)user_data;
     const double *l = N_VGetArrayPointer(y);
     int i;
@@ -101,15 +108,19 @@ static int cvode_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user_dat
 
 #if SUNDIALS_VERSION_MAJOR >= 7
 static void cvode_error(int line, const char *func, const char *file, const char *msg,
-                        SUNErrCode code, void *user_data, SUNContext ctx) {
+                        SUNErrCode code, void *user_data, SUNContext ctx)
+{
     arm_integ *integ = (arm_integ *)user_data;
-    (void)line; (void)file; (void)ctx;
+    (void)line;
+    (void)file;
+    (void)ctx;
     snprintf(integ->msg, sizeof integ->msg, "CVODE %s (%d): %s", func, (int)code, msg);
     if (integ->log) integ->log(integ->log_ctx, 1, integ->msg);
 }
 #else
 static void cvode_error(int code, const char *module, const char *function, char *msg,
-                        void *user_data) {
+                        void *user_data)
+{
     arm_integ *integ = (arm_integ *)user_data;
     if (code < 0) {
         snprintf(integ->msg, sizeof integ->msg, "%s %s (%d): %s", module, function, code, msg);
@@ -122,7 +133,8 @@ static void cvode_error(int code, const char *module, const char *function, char
 }
 #endif
 
-static void stats_add(arm_integ_stats *a, const arm_integ_stats *b) {
+static void stats_add(arm_integ_stats *a, const arm_integ_stats *b)
+{
     a->steps += b->steps;
     a->rhs_evals += b->rhs_evals;
     a->jac_evals += b->jac_evals;
@@ -132,7 +144,8 @@ static void stats_add(arm_integ_stats *a, const arm_integ_stats *b) {
 /* CVODE's counters since its last (re)initialisation into *s (zeros if they
    do not belong to this run). 0, or -1 with "<call> failed (<flag>)" in err
    (*s then zeros). */
-static int cvode_counts(const arm_integ *integ, arm_integ_stats *s, char *err, size_t err_size) {
+static int cvode_counts(const arm_integ *integ, arm_integ_stats *s, char *err, size_t err_size)
+{
     long nfe = 0, nfe_ls = 0;
     int rc = 0;
     const char *call = "";
@@ -155,8 +168,8 @@ static int cvode_counts(const arm_integ *integ, arm_integ_stats *s, char *err, s
 
 /* The totals of arm_integ_get_stats; -1 with a message in err if CVODE's
    counters could not be read (*out then leaves the current run out). */
-static int stats_total(const arm_integ *integ, arm_integ_stats *out, char *err,
-                       size_t err_size) {
+static int stats_total(const arm_integ *integ, arm_integ_stats *out, char *err, size_t err_size)
+{
     arm_integ_stats c;
     int rc;
     *out = integ->stats;
@@ -170,7 +183,8 @@ static int stats_total(const arm_integ *integ, arm_integ_stats *out, char *err,
     return rc;
 }
 
-arm_integ_stats arm_integ_get_stats(const arm_integ *integ) {
+arm_integ_stats arm_integ_get_stats(const arm_integ *integ)
+{
     arm_integ_stats s;
     char err[ARM_INTEG_MSG];
     if (stats_total(integ, &s, err, sizeof err) != 0 && integ->log)
@@ -178,19 +192,20 @@ arm_integ_stats arm_integ_get_stats(const arm_integ *integ) {
     return s;
 }
 
-#define CV_TRY(call)                                                                      \
-    do {                                                                                  \
-        int rc_ = (call);                                                                 \
-        if (rc_ < 0) {                                                                    \
-            if (integ->msg[0] == '\0')                                                    \
-                snprintf(integ->msg, sizeof integ->msg, "%s failed (%d)", #call, rc_);    \
-            return -1;                                                                    \
-        }                                                                                 \
+#define CV_TRY(call)                                                                   \
+    do {                                                                               \
+        int rc_ = (call);                                                              \
+        if (rc_ < 0) {                                                                 \
+            if (integ->msg[0] == '\0')                                                 \
+                snprintf(integ->msg, sizeof integ->msg, "%s failed (%d)", #call, rc_); \
+            return -1;                                                                 \
+        }                                                                              \
     } while (0)
 
 int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_model *model,
-                     arm_integ_log_fn log, void *log_ctx, double t0,
-                     const double y0[ARM_INTEG_NY], const double tau0[ARM_NQ]) {
+                     arm_integ_log_fn log, void *log_ctx, double t0, const double y0[ARM_INTEG_NY],
+                     const double tau0[ARM_NQ])
+{
     SUNContext ctx = NULL;
     N_Vector nv;
     SUNMatrix A;
@@ -256,7 +271,8 @@ int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_mo
     return 0;
 }
 
-void arm_integ_free(arm_integ *integ) {
+void arm_integ_free(arm_integ *integ)
+{
     if (integ->cvode != NULL) CVodeFree(&integ->cvode);
     if (integ->ls != NULL) SUNLinSolFree((SUNLinearSolver)integ->ls);
     if (integ->mat != NULL) SUNMatDestroy((SUNMatrix)integ->mat);
@@ -268,13 +284,15 @@ void arm_integ_free(arm_integ *integ) {
     memset(integ, 0, sizeof *integ);
 }
 
-void arm_integ_set_state(arm_integ *integ, double t, const double y[ARM_INTEG_NY]) {
+void arm_integ_set_state(arm_integ *integ, double t, const double y[ARM_INTEG_NY])
+{
     integ->t = t - integ->cfg.t_origin;
     memcpy(integ->y, y, sizeof integ->y);
     integ->need_restart = 1;
 }
 
-void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const double dtau[ARM_NQ]) {
+void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const double dtau[ARM_NQ])
+{
     int i, changed = 0;
     for (i = 0; i < ARM_NQ; i++) {
         if (tau[i] != integ->tau[i] || dtau[i] != integ->dtau[i]) changed = 1;
@@ -284,9 +302,13 @@ void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const doubl
     if (changed) integ->need_restart = 1;
 }
 
-double arm_integ_time(const arm_integ *integ) { return integ->cfg.t_origin + integ->t; }
+double arm_integ_time(const arm_integ *integ)
+{
+    return integ->cfg.t_origin + integ->t;
+}
 
-int arm_integ_save(arm_integ *integ, arm_integ_snapshot *snap) {
+int arm_integ_save(arm_integ *integ, arm_integ_snapshot *snap)
+{
     if (stats_total(integ, &snap->stats, integ->msg, sizeof integ->msg) != 0) return -1;
     snap->t = integ->t;
     memcpy(snap->y, integ->y, sizeof snap->y);
@@ -297,7 +319,8 @@ int arm_integ_save(arm_integ *integ, arm_integ_snapshot *snap) {
     return 0;
 }
 
-void arm_integ_restore(arm_integ *integ, const arm_integ_snapshot *snap) {
+void arm_integ_restore(arm_integ *integ, const arm_integ_snapshot *snap)
+{
     integ->t = snap->t; /* since the start, as saved */
     memcpy(integ->y, snap->y, sizeof integ->y);
     integ->need_restart = 1;
@@ -310,18 +333,20 @@ void arm_integ_restore(arm_integ *integ, const arm_integ_snapshot *snap) {
     integ->jac_rhs_evals = 0; /* included in stats */
 }
 
-static int state_finite(const double y[ARM_INTEG_NY]) {
+static int state_finite(const double y[ARM_INTEG_NY])
+{
     int i;
     for (i = 0; i < ARM_INTEG_NY; i++)
         if (!isfinite(y[i])) return 0;
     return 1;
 }
 
-static arm_integ_result advance_rk4(arm_integ *integ, double t_end) {
+static arm_integ_result advance_rk4(arm_integ *integ, double t_end)
+{
     const int n = integ->cfg.rk4_substeps;
     const double t0 = integ->t, H = t_end - t0;
-    double y[ARM_INTEG_NY], k1[ARM_INTEG_NY], k2[ARM_INTEG_NY], k3[ARM_INTEG_NY],
-        k4[ARM_INTEG_NY], tmp[ARM_INTEG_NY];
+    double y[ARM_INTEG_NY], k1[ARM_INTEG_NY], k2[ARM_INTEG_NY], k3[ARM_INTEG_NY], k4[ARM_INTEG_NY],
+        tmp[ARM_INTEG_NY];
     int j, i;
     memcpy(y, integ->y, sizeof y);
     for (j = 0; j < n; j++) {
@@ -339,7 +364,8 @@ static arm_integ_result advance_rk4(arm_integ *integ, double t_end) {
         if (bad || !state_finite(tmp)) {
             snprintf(integ->msg, sizeof integ->msg,
                      "RK4: non-finite right-hand side or state at t = %.17g (h = %g); "
-                     "increase rk4_substeps", integ->cfg.t_origin + t, h);
+                     "increase rk4_substeps",
+                     integ->cfg.t_origin + t, h);
             return ARM_INTEG_DISCARD; /* integ->y, integ->t: still the step's start */
         }
         memcpy(y, tmp, sizeof y);
@@ -350,7 +376,8 @@ static arm_integ_result advance_rk4(arm_integ *integ, double t_end) {
     return ARM_INTEG_OK;
 }
 
-static int cvode_restart(arm_integ *integ) {
+static int cvode_restart(arm_integ *integ)
+{
     arm_integ_stats c;
     int rc;
     if (cvode_counts(integ, &c, integ->msg, sizeof integ->msg) != 0) return -1;
@@ -370,9 +397,11 @@ static int cvode_restart(arm_integ *integ) {
 
 /* The stop time of the next CVode call: the communication point, or in
    overstep mode only the experiment's stop time. */
-static int set_stop(arm_integ *integ, double t_end) {
+static int set_stop(arm_integ *integ, double t_end)
+{
     int rc = 0;
-    if (!integ->cfg.overstep) rc = CVodeSetStopTime(integ->cvode, t_end);
+    if (!integ->cfg.overstep)
+        rc = CVodeSetStopTime(integ->cvode, t_end);
     else if (integ->cfg.t_stop_defined)
         rc = CVodeSetStopTime(integ->cvode, integ->cfg.t_stop - integ->cfg.t_origin);
     if (rc < 0 && integ->msg[0] == '\0')
@@ -381,7 +410,8 @@ static int set_stop(arm_integ *integ, double t_end) {
 }
 
 /* "CVode failed with flag <flag> (<name>)" into integ->msg. */
-static void flag_message(arm_integ *integ, int flag) {
+static void flag_message(arm_integ *integ, int flag)
+{
     char *name = CVodeGetReturnFlagName(flag); /* malloc'ed by SUNDIALS */
     snprintf(integ->msg, sizeof integ->msg, "CVode failed with flag %d (%s)", flag,
              name != NULL ? name : "?");
@@ -398,7 +428,8 @@ static const double CVODE_FUZZ = 100.0;
    CVodeGetDky's "illegal t"). At a stop time tn may fall short by roundoff,
    as CVODE's own stop test allows. 0: reached; 1: not (integ->t, integ->y
    then at tn, msg says why); -1: a CVodeGet* call failed (msg). */
-static int stopped_short(arm_integ *integ, double tret) {
+static int stopped_short(arm_integ *integ, double tret)
+{
     N_Vector nv = (N_Vector)integ->nv_y;
     sunrealtype tn = 0, hu = 0;
     char why[ARM_INTEG_MSG];
@@ -424,7 +455,8 @@ static int stopped_short(arm_integ *integ, double tret) {
     return 1;
 }
 
-static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
+static arm_integ_result advance_cvode(arm_integ *integ, double t_end)
+{
     N_Vector nv = (N_Vector)integ->nv_y;
     integ->msg[0] = '\0';
     if (integ->need_restart) {
@@ -446,19 +478,30 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
             integ->need_restart = 1;
             if (integ->msg[0] == '\0') flag_message(integ, flag);
             switch (flag) {
-            case CV_TOO_MUCH_WORK: case CV_TOO_MUCH_ACC: case CV_ERR_FAILURE:
-            case CV_CONV_FAILURE: case CV_LSETUP_FAIL: case CV_LSOLVE_FAIL:
-            case CV_RHSFUNC_FAIL: case CV_REPTD_RHSFUNC_ERR: case CV_UNREC_RHSFUNC_ERR:
-            case CV_FIRST_RHSFUNC_ERR: case CV_TOO_CLOSE:
+            case CV_TOO_MUCH_WORK:
+            case CV_TOO_MUCH_ACC:
+            case CV_ERR_FAILURE:
+            case CV_CONV_FAILURE:
+            case CV_LSETUP_FAIL:
+            case CV_LSOLVE_FAIL:
+            case CV_RHSFUNC_FAIL:
+            case CV_REPTD_RHSFUNC_ERR:
+            case CV_UNREC_RHSFUNC_ERR:
+            case CV_FIRST_RHSFUNC_ERR:
+            case CV_TOO_CLOSE:
                 return ARM_INTEG_DISCARD;
             default:
                 return ARM_INTEG_ERROR;
             }
         }
         switch (stopped_short(integ, tret)) {
-        case 0: break;
-        case 1: integ->need_restart = 1; return ARM_INTEG_DISCARD;
-        default: return ARM_INTEG_ERROR;
+        case 0:
+            break;
+        case 1:
+            integ->need_restart = 1;
+            return ARM_INTEG_DISCARD;
+        default:
+            return ARM_INTEG_ERROR;
         }
         memcpy(integ->y, N_VGetArrayPointer(nv), sizeof integ->y);
         integ->t = tret;
@@ -477,21 +520,22 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
                 return ARM_INTEG_ERROR;
             }
             integ->stats.roots++;
-            used += (size_t)snprintf(buf, sizeof buf, "limit event at t = %.17g:",
-                                     integ->cfg.t_origin + tret);
+            used += (size_t)snprintf(buf, sizeof buf,
+                                     "limit event at t = %.17g:", integ->cfg.t_origin + tret);
             for (k = 0; k < ARM_INTEG_NROOTS && used < sizeof buf; k++)
                 if (roots[k] != 0)
-                    used += (size_t)snprintf(buf + used, sizeof buf - used, " l[%d] %s %s",
-                                             k / 2 + 1, roots[k] > 0 ? "rises through" : "falls through",
-                                             k % 2 == 0 ? "l_max" : "l_min");
+                    used +=
+                        (size_t)snprintf(buf + used, sizeof buf - used, " l[%d] %s %s", k / 2 + 1,
+                                         roots[k] > 0 ? "rises through" : "falls through",
+                                         k % 2 == 0 ? "l_max" : "l_min");
             if (integ->log) integ->log(integ->log_ctx, 0, buf);
             if (++events > ARM_INTEG_MAX_EVENTS_PER_STEP) {
                 integ->need_restart = 1;
                 snprintf(integ->msg, sizeof integ->msg,
                          "%d limit events within one communication step, the last at t = %.17g: "
                          "the elastic law chatters at a limit (with limit_law = 1 its force jumps "
-                         "there); use limit_law = 0, or limit_events = 0", events,
-                         integ->cfg.t_origin + tret);
+                         "there); use limit_law = 0, or limit_events = 0",
+                         events, integ->cfg.t_origin + tret);
                 return ARM_INTEG_DISCARD;
             }
             if (tret >= t_end) {
@@ -516,12 +560,14 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end) {
    t - t_origin: the host's value then carries the rounding of the large
    number (up to 6e-5 s at 1e12), and the integrator's own time is the better
    one (the FMU checked that the two denote the same communication point). */
-static double step_start(const arm_integ *integ, double t) {
+static double step_start(const arm_integ *integ, double t)
+{
     const double t_host = t - integ->cfg.t_origin;
     return fabs(t) > 4.0 * fabs(t_host) ? integ->t : t_host;
 }
 
-arm_integ_result arm_integ_advance(arm_integ *integ, double t_start, double h) {
+arm_integ_result arm_integ_advance(arm_integ *integ, double t_start, double h)
+{
     const double t0 = step_start(integ, t_start), t_end = t0 + h;
     int i;
     integ->msg[0] = '\0';

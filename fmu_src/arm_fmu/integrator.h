@@ -70,17 +70,17 @@ typedef struct {
     int overstep;       /* CVODE may step past t_end and interpolate */
     int t_stop_defined; /* the experiment's stop time, never passed */
     double t_stop;
-    double t_origin;    /* the experiment's start time: CVODE's time is t - t_origin */
+    double t_origin; /* the experiment's start time: CVODE's time is t - t_origin */
 } arm_integ_config;
 
 /* Everything an FMU state needs to continue a run: the time, the state, the
    input of the last step and the statistics. CVODE's history is not in it
    (it cannot be saved): a restored run restarts CVODE at t. */
 typedef struct {
-    double t;                       /* time since the start */
+    double t; /* time since the start */
     double y[ARM_INTEG_NY];
     double tau[ARM_NQ], dtau[ARM_NQ];
-    double t_tau;                   /* start of the last step, since the start */
+    double t_tau; /* start of the last step, since the start */
     arm_integ_stats stats;
 } arm_integ_snapshot;
 
@@ -93,7 +93,7 @@ typedef struct {
     arm_integ_log_fn log;
     void *log_ctx;
     /* state */
-    double t;                  /* time since the start (cfg.t_origin) */
+    double t; /* time since the start (cfg.t_origin) */
     double y[ARM_INTEG_NY];
     double tau[ARM_NQ], dtau[ARM_NQ], t_tau;
     int need_restart;
@@ -115,8 +115,8 @@ typedef struct {
    outlive it; log may be NULL. Returns 0, or -1 with a message in integ->msg
    (free it then too). */
 int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_model *model,
-                     arm_integ_log_fn log, void *log_ctx, double t0,
-                     const double y0[ARM_INTEG_NY], const double tau0[ARM_NQ]);
+                     arm_integ_log_fn log, void *log_ctx, double t0, const double y0[ARM_INTEG_NY],
+                     const double tau0[ARM_NQ]);
 
 /* Frees the CVODE objects and zeroes *integ, as if never created (safe on a
    zeroed or freed struct). */

@@ -4,7 +4,8 @@
 
 #include "arm_fmu.h"
 
-void arm_fmu_update_state_outputs(arm_instance *inst) {
+void arm_fmu_update_state_outputs(arm_instance *inst)
+{
     int i;
     for (i = 0; i < ARM_NQ; i++) {
         inst->v[VR_L + i] = inst->integ.y[i];
@@ -13,14 +14,16 @@ void arm_fmu_update_state_outputs(arm_instance *inst) {
     inst->stale = ARM_FMU_STALE_SHAPE | ARM_FMU_STALE_ENERGY;
 }
 
-int arm_fmu_outputs_needed(arm_fmu_vr vr) {
+int arm_fmu_outputs_needed(arm_fmu_vr vr)
+{
     if (vr >= VR_PHI && vr <= VR_P_TIP_LAST_) return ARM_FMU_STALE_SHAPE;
     if (vr >= VR_N_STEPS && vr <= VR_N_ROOTS) return ARM_FMU_STALE_SHAPE;
     if (vr == VR_E_KIN || vr == VR_E_POT) return ARM_FMU_STALE_ENERGY;
     return 0;
 }
 
-int arm_fmu_refresh_outputs(arm_instance *inst, int groups) {
+int arm_fmu_refresh_outputs(arm_instance *inst, int groups)
+{
     double *v = inst->v;
     const double *q = inst->integ.y, *qdot = inst->integ.y + ARM_NQ;
     int i;
@@ -52,7 +55,8 @@ int arm_fmu_refresh_outputs(arm_instance *inst, int groups) {
     return 0;
 }
 
-int arm_fmu_update_outputs(arm_instance *inst) {
+int arm_fmu_update_outputs(arm_instance *inst)
+{
     arm_fmu_update_state_outputs(inst);
     return arm_fmu_refresh_outputs(inst, ARM_FMU_STALE_SHAPE | ARM_FMU_STALE_ENERGY);
 }

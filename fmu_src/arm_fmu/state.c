@@ -36,13 +36,14 @@ static const fmu_state_layout layout = {ARM_FMU_MODEL_NAME, {'C', 'A', 'R', 'M'}
 
 /* The payload in the layout's fixed-width types: converted to them before
    writing, from them after reading. */
-static void transfer(fmu_buf *b, arm_fmu_saved *p, int reading) {
+static void transfer(fmu_buf *b, arm_fmu_saved *p, int reading)
+{
     const arm_integ_snapshot *g = &p->integ;
     uint32_t fmu_state = p->fmu_state;
     int32_t tolerance_defined = p->tolerance_defined, stop_time_defined = p->stop_time_defined;
-    int64_t stats[ARM_INTEG_NSTATS] = {g->stats.steps, g->stats.rhs_evals, g->stats.jac_evals,
-                                       g->stats.err_test_fails, g->stats.restarts,
-                                       g->stats.roots};
+    int64_t stats[ARM_INTEG_NSTATS] = {g->stats.steps,     g->stats.rhs_evals,
+                                       g->stats.jac_evals, g->stats.err_test_fails,
+                                       g->stats.restarts,  g->stats.roots};
     io(b, &fmu_state, sizeof fmu_state);
     io(b, &p->time, sizeof p->time);
     io(b, p->v, sizeof p->v);
@@ -72,7 +73,8 @@ static void transfer(fmu_buf *b, arm_fmu_saved *p, int reading) {
 
 #undef io
 
-size_t arm_fmu_state_size(void) {
+size_t arm_fmu_state_size(void)
+{
     fmu_buf b;
     arm_fmu_saved p;
     memset(&p, 0, sizeof p);
@@ -81,7 +83,8 @@ size_t arm_fmu_state_size(void) {
     return b.pos;
 }
 
-int arm_fmu_state_write(const arm_fmu_saved *saved, unsigned char *buf, size_t size) {
+int arm_fmu_state_write(const arm_fmu_saved *saved, unsigned char *buf, size_t size)
+{
     fmu_buf b;
     arm_fmu_saved p = *saved; /* transfer takes a writable one (it also reads) */
     if (size != arm_fmu_state_size()) return -1;
@@ -91,7 +94,8 @@ int arm_fmu_state_write(const arm_fmu_saved *saved, unsigned char *buf, size_t s
 }
 
 int arm_fmu_state_read(const unsigned char *buf, size_t size, arm_fmu_saved *p, char *msg,
-                       size_t msg_size) {
+                       size_t msg_size)
+{
     fmu_buf b;
     const arm_integ_stats *st = &p->integ.stats;
     if (fmu_state_open_read(&b, &layout, buf, size, arm_fmu_state_size(), msg, msg_size) != 0)

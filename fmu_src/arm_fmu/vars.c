@@ -14,7 +14,8 @@ const fmu_var arm_fmu_vars[ARM_FMU_NROWS] = {
 
 const fmu_var_table arm_fmu_table = {arm_fmu_vars, ARM_FMU_NROWS, VR_COUNT};
 
-void arm_fmu_start_values(double v[VR_COUNT]) {
+void arm_fmu_start_values(double v[VR_COUNT])
+{
     arm_params dp;
     int i;
     arm_params_default(&dp);
@@ -24,10 +25,11 @@ void arm_fmu_start_values(double v[VR_COUNT]) {
 #undef START
 }
 
-void arm_fmu_params(const arm_instance *inst, arm_params *p) {
+void arm_fmu_params(const arm_instance *inst, arm_params *p)
+{
     int i;
     arm_params_default(p);
-#define FROM_VALUES(ctx, field, dims, type, ...)                \
+#define FROM_VALUES(ctx, field, dims, type, ...)              \
     for (i = 0; i < PROW_COUNT(arm_params, field, type); i++) \
         PROW_ELEM(p, field, type, i) = (PROW_CTYPE_##type)inst->v[VR_##field + i];
     ARM_PARAMS_TABLE(FROM_VALUES, ~)
@@ -41,7 +43,8 @@ static const int settings[] = {
 #undef SETTING
 };
 
-int arm_fmu_check_solver(const arm_instance *inst, char *msg, size_t size) {
+int arm_fmu_check_solver(const arm_instance *inst, char *msg, size_t size)
+{
     prow_problems list;
     size_t k;
     int i;
@@ -52,8 +55,7 @@ int arm_fmu_check_solver(const arm_instance *inst, char *msg, size_t size) {
             char name[64];
             fmu_var_name(x, i, name, sizeof name);
             if (x->vr == VR_RTOL && inst->tolerance_defined) /* what the solver will use */
-                prow_check_value(&list, &x->p, "tolerance (fmi2SetupExperiment)",
-                                 inst->tolerance);
+                prow_check_value(&list, &x->p, "tolerance (fmi2SetupExperiment)", inst->tolerance);
             else
                 prow_check_value(&list, &x->p, name, inst->v[x->vr + (unsigned)i]);
         }

@@ -10,49 +10,70 @@
 enum { FMU_MSG_SIZE = 1024 };
 
 static const char *const category_names[FMU_LOG_N] = {
-    "logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError",
-    "logStatusFatal", "logCalls", "logSolver"};
+    "logEvents",      "logStatusWarning", "logStatusDiscard", "logStatusError",
+    "logStatusFatal", "logCalls",         "logSolver"};
 
-const char *fmu_log_category_name(fmu_log_category cat) {
+const char *fmu_log_category_name(fmu_log_category cat)
+{
     return (cat >= 0 && cat < FMU_LOG_N) ? category_names[cat] : "logAll";
 }
 
-static const char *state_name(unsigned state) {
+static const char *state_name(unsigned state)
+{
     switch (state) {
-    case FMU_ST_INSTANTIATED: return "instantiated";
-    case FMU_ST_INIT_MODE: return "initializationMode";
-    case FMU_ST_STEP_COMPLETE: return "stepComplete";
-    case FMU_ST_STEP_FAILED: return "stepFailed";
-    case FMU_ST_TERMINATED: return "terminated";
-    case FMU_ST_ERROR: return "error";
-    case FMU_ST_FATAL: return "fatal";
-    default: return "unknown";
+    case FMU_ST_INSTANTIATED:
+        return "instantiated";
+    case FMU_ST_INIT_MODE:
+        return "initializationMode";
+    case FMU_ST_STEP_COMPLETE:
+        return "stepComplete";
+    case FMU_ST_STEP_FAILED:
+        return "stepFailed";
+    case FMU_ST_TERMINATED:
+        return "terminated";
+    case FMU_ST_ERROR:
+        return "error";
+    case FMU_ST_FATAL:
+        return "fatal";
+    default:
+        return "unknown";
     }
 }
 
-static fmu_log_category status_category(fmi2Status status) {
+static fmu_log_category status_category(fmi2Status status)
+{
     switch (status) {
-    case fmi2Warning: return FMU_LOG_WARNING;
-    case fmi2Discard: return FMU_LOG_DISCARD;
-    case fmi2Error: return FMU_LOG_ERROR;
-    case fmi2Fatal: return FMU_LOG_FATAL;
-    default: return FMU_LOG_EVENTS;
+    case fmi2Warning:
+        return FMU_LOG_WARNING;
+    case fmi2Discard:
+        return FMU_LOG_DISCARD;
+    case fmi2Error:
+        return FMU_LOG_ERROR;
+    case fmi2Fatal:
+        return FMU_LOG_FATAL;
+    default:
+        return FMU_LOG_EVENTS;
     }
 }
 
-void *fmu_alloc(const fmi2CallbackFunctions *cb, size_t n, size_t size) {
+void *fmu_alloc(const fmi2CallbackFunctions *cb, size_t n, size_t size)
+{
     if (cb != NULL && cb->allocateMemory != NULL) return cb->allocateMemory(n, size);
     return calloc(n, size);
 }
 
-void fmu_free(const fmi2CallbackFunctions *cb, void *p) {
+void fmu_free(const fmi2CallbackFunctions *cb, void *p)
+{
     if (p == NULL) return;
-    if (cb != NULL && cb->freeMemory != NULL) cb->freeMemory(p);
-    else free(p);
+    if (cb != NULL && cb->freeMemory != NULL)
+        cb->freeMemory(p);
+    else
+        free(p);
 }
 
 static void vlog_raw(const fmi2CallbackFunctions *cb, const char *name, fmi2Status status,
-                     const char *category, const char *fmt, va_list ap) {
+                     const char *category, const char *fmt, va_list ap)
+{
     char msg[FMU_MSG_SIZE];
     if (cb == NULL || cb->logger == NULL) return;
     vsnprintf(msg, sizeof msg, fmt, ap);
@@ -63,7 +84,8 @@ static void vlog_raw(const fmi2CallbackFunctions *cb, const char *name, fmi2Stat
 static void log_raw(const fmi2CallbackFunctions *cb, const char *name, fmi2Status status,
                     const char *category, const char *fmt, ...) FMU_PRINTF(5, 6);
 static void log_raw(const fmi2CallbackFunctions *cb, const char *name, fmi2Status status,
-                    const char *category, const char *fmt, ...) {
+                    const char *category, const char *fmt, ...)
+{
     va_list ap;
     va_start(ap, fmt);
     vlog_raw(cb, name, status, category, fmt, ap);
@@ -71,7 +93,8 @@ static void log_raw(const fmi2CallbackFunctions *cb, const char *name, fmi2Statu
 }
 
 static int instantiate_check(fmi2String instance_name, fmi2Type fmu_type, fmi2String guid,
-                             const char *expected_guid, const fmi2CallbackFunctions *functions) {
+                             const char *expected_guid, const fmi2CallbackFunctions *functions)
+{
     const char *cat = category_names[FMU_LOG_ERROR];
     if (functions == NULL || functions->logger == NULL) return -1;
     if (instance_name == NULL || instance_name[0] == '\0') {
@@ -85,15 +108,16 @@ static int instantiate_check(fmi2String instance_name, fmi2Type fmu_type, fmi2St
     }
     if (guid == NULL || strcmp(guid, expected_guid) != 0) {
         log_raw(functions, instance_name, fmi2Error, cat,
-                "fmi2Instantiate: GUID '%s' does not match '%s'",
-                guid != NULL ? guid : "(null)", expected_guid);
+                "fmi2Instantiate: GUID '%s' does not match '%s'", guid != NULL ? guid : "(null)",
+                expected_guid);
         return -1;
     }
     return 0;
 }
 
-static int base_init(fmu_base *b, fmi2String instance_name,
-                     const fmi2CallbackFunctions *functions, fmi2Boolean logging_on) {
+static int base_init(fmu_base *b, fmi2String instance_name, const fmi2CallbackFunctions *functions,
+                     fmi2Boolean logging_on)
+{
     size_t n = strlen(instance_name) + 1;
     b->cb = *functions;
     b->instance_name = (char *)fmu_alloc(functions, n, 1);
@@ -105,9 +129,10 @@ static int base_init(fmu_base *b, fmi2String instance_name,
     return 0;
 }
 
-void *fmu_instance_new(size_t size, fmi2String instance_name, fmi2Type fmu_type,
-                       fmi2String guid, const char *expected_guid,
-                       const fmi2CallbackFunctions *functions, fmi2Boolean logging_on) {
+void *fmu_instance_new(size_t size, fmi2String instance_name, fmi2Type fmu_type, fmi2String guid,
+                       const char *expected_guid, const fmi2CallbackFunctions *functions,
+                       fmi2Boolean logging_on)
+{
     fmu_base *b;
     if (instantiate_check(instance_name, fmu_type, guid, expected_guid, functions) != 0)
         return NULL;
@@ -121,17 +146,20 @@ void *fmu_instance_new(size_t size, fmi2String instance_name, fmi2Type fmu_type,
     return b;
 }
 
-void fmu_instance_free(fmu_base *b) {
+void fmu_instance_free(fmu_base *b)
+{
     const fmi2CallbackFunctions cb = b->cb; /* b itself is freed with it */
     fmu_free(&cb, b->instance_name);
     fmu_free(&cb, b);
 }
 
-int fmu_log_enabled(const fmu_base *b, fmu_log_category cat) {
+int fmu_log_enabled(const fmu_base *b, fmu_log_category cat)
+{
     return cat >= 0 && cat < FMU_LOG_N && (b->log_mask & (1u << cat)) != 0;
 }
 
-void fmu_log(const fmu_base *b, fmi2Status status, fmu_log_category cat, const char *fmt, ...) {
+void fmu_log(const fmu_base *b, fmi2Status status, fmu_log_category cat, const char *fmt, ...)
+{
     va_list ap;
     if (status < fmi2Discard && !fmu_log_enabled(b, cat)) return;
     va_start(ap, fmt);
@@ -139,7 +167,8 @@ void fmu_log(const fmu_base *b, fmi2Status status, fmu_log_category cat, const c
     va_end(ap);
 }
 
-void fmu_log_status(const fmu_base *b, fmi2Status status, const char *fn, const char *fmt, ...) {
+void fmu_log_status(const fmu_base *b, fmi2Status status, const char *fn, const char *fmt, ...)
+{
     char msg[FMU_MSG_SIZE];
     va_list ap;
     fmu_log_category cat = status_category(status);
@@ -150,7 +179,8 @@ void fmu_log_status(const fmu_base *b, fmi2Status status, const char *fn, const 
     fmu_log(b, status, cat, "%s: %s", fn, msg);
 }
 
-void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const char *msg) {
+void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const char *msg)
+{
     char line[512];
     const char *p = msg;
     while (*p != '\0') {
@@ -164,7 +194,8 @@ void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const 
     }
 }
 
-int fmu_check_state(fmu_base *b, const char *fn, unsigned allowed) {
+int fmu_check_state(fmu_base *b, const char *fn, unsigned allowed)
+{
     if ((b->state & allowed) != 0) return 0;
     fmu_log(b, fmi2Error, FMU_LOG_ERROR, "%s: illegal call sequence (state %s)", fn,
             state_name(b->state));
@@ -172,7 +203,8 @@ int fmu_check_state(fmu_base *b, const char *fn, unsigned allowed) {
 }
 
 int fmu_check_array_args(const fmu_base *b, const char *fn, const fmi2ValueReference vr[],
-                         size_t nvr, const void *values) {
+                         size_t nvr, const void *values)
+{
     if (nvr == 0) return 0;
     if (vr == NULL || values == NULL) {
         fmu_log(b, fmi2Error, FMU_LOG_ERROR, "%s: NULL %s with nvr = %lu", fn,
@@ -183,8 +215,8 @@ int fmu_check_array_args(const fmu_base *b, const char *fn, const fmi2ValueRefer
 }
 
 int fmu_check_vr_range(const fmu_base *b, const char *fn, const char *type_name,
-                       fmi2ValueReference vr, fmi2ValueReference first,
-                       fmi2ValueReference count) {
+                       fmi2ValueReference vr, fmi2ValueReference first, fmi2ValueReference count)
+{
     if (vr >= first && vr - first < count) return 0;
     fmu_log(b, fmi2Error, FMU_LOG_ERROR, "%s: unknown value reference %u of type %s", fn,
             (unsigned)vr, type_name);
@@ -192,27 +224,37 @@ int fmu_check_vr_range(const fmu_base *b, const char *fn, const char *type_name,
 }
 
 fmi2Status fmu_no_variables(const fmu_base *b, const char *fn, const char *type_name,
-                            const fmi2ValueReference vr[], size_t nvr, const void *values) {
+                            const fmi2ValueReference vr[], size_t nvr, const void *values)
+{
     if (fmu_check_array_args(b, fn, vr, nvr, values) != 0) return fmi2Error;
     if (nvr > 0 && fmu_check_vr_range(b, fn, type_name, vr[0], 0, 0) != 0) return fmi2Error;
     return fmi2OK;
 }
 
-fmi2Status fmu_finish(fmu_base *b, const char *fn, fmi2Status status) {
-    if (status == fmi2Fatal) b->state = FMU_ST_FATAL;
-    else if (status == fmi2Error) b->state = FMU_ST_ERROR;
+fmi2Status fmu_finish(fmu_base *b, const char *fn, fmi2Status status)
+{
+    if (status == fmi2Fatal)
+        b->state = FMU_ST_FATAL;
+    else if (status == fmi2Error)
+        b->state = FMU_ST_ERROR;
     if (fmu_log_enabled(b, FMU_LOG_CALLS))
-        log_raw(&b->cb, b->instance_name, status, category_names[FMU_LOG_CALLS],
-                "%s -> %s", fn,
-                status == fmi2OK ? "fmi2OK" : status == fmi2Warning ? "fmi2Warning"
-                : status == fmi2Discard ? "fmi2Discard" : status == fmi2Error ? "fmi2Error"
-                : status == fmi2Fatal ? "fmi2Fatal" : "fmi2Pending");
+        log_raw(&b->cb, b->instance_name, status, category_names[FMU_LOG_CALLS], "%s -> %s", fn,
+                status == fmi2OK        ? "fmi2OK"
+                : status == fmi2Warning ? "fmi2Warning"
+                : status == fmi2Discard ? "fmi2Discard"
+                : status == fmi2Error   ? "fmi2Error"
+                : status == fmi2Fatal   ? "fmi2Fatal"
+                                        : "fmi2Pending");
     return status;
 }
 
-double fmu_time_slack(double t) { return FMU_TIME_RTOL * fmax(1.0, fabs(t)); }
+double fmu_time_slack(double t)
+{
+    return FMU_TIME_RTOL * fmax(1.0, fabs(t));
+}
 
-void fmu_buf_put(fmu_buf *buf, const void *src, size_t n) {
+void fmu_buf_put(fmu_buf *buf, const void *src, size_t n)
+{
     if (!buf->ok) return;
     if (buf->data != NULL) {
         if (n > buf->size - buf->pos) {
@@ -224,7 +266,8 @@ void fmu_buf_put(fmu_buf *buf, const void *src, size_t n) {
     buf->pos += n;
 }
 
-void fmu_buf_get(fmu_buf *buf, void *dst, size_t n) {
+void fmu_buf_get(fmu_buf *buf, void *dst, size_t n)
+{
     if (!buf->ok || buf->data == NULL || n > buf->size - buf->pos) {
         buf->ok = 0;
         return;

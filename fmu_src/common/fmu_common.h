@@ -47,50 +47,49 @@ extern "C" {
 enum {
     FMU_ST_INSTANTIATED = 1u << 0,
     FMU_ST_INIT_MODE = 1u << 1,
-    FMU_ST_STEP_COMPLETE = 1u << 2,  /* slaveInitialized, stepComplete */
-    FMU_ST_STEP_FAILED = 1u << 3,    /* after fmi2Discard from fmi2DoStep */
+    FMU_ST_STEP_COMPLETE = 1u << 2, /* slaveInitialized, stepComplete */
+    FMU_ST_STEP_FAILED = 1u << 3,   /* after fmi2Discard from fmi2DoStep */
     FMU_ST_TERMINATED = 1u << 4,
     FMU_ST_ERROR = 1u << 5,
     FMU_ST_FATAL = 1u << 6
 };
 
-#define FMU_ST_ANY_NONFATAL                                                      \
-    (FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE |            \
-     FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | FMU_ST_ERROR)
+#define FMU_ST_ANY_NONFATAL                                                               \
+    (FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | \
+     FMU_ST_TERMINATED | FMU_ST_ERROR)
 
 /* ---- the states in which each function may be called ---- */
-#define FMU_MASK_FREE_INSTANCE FMU_ST_ANY_NONFATAL
+#define FMU_MASK_FREE_INSTANCE     FMU_ST_ANY_NONFATAL
 #define FMU_MASK_SET_DEBUG_LOGGING FMU_ST_ANY_NONFATAL
-#define FMU_MASK_SETUP_EXPERIMENT FMU_ST_INSTANTIATED
-#define FMU_MASK_ENTER_INIT FMU_ST_INSTANTIATED
-#define FMU_MASK_EXIT_INIT FMU_ST_INIT_MODE
-#define FMU_MASK_TERMINATE (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED)
-#define FMU_MASK_RESET FMU_ST_ANY_NONFATAL
-#define FMU_MASK_GET                                                             \
-    (FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED |             \
-     FMU_ST_TERMINATED | FMU_ST_ERROR)
-#define FMU_MASK_SET (FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE)
-#define FMU_MASK_GET_FMU_STATE FMU_ST_ANY_NONFATAL
-#define FMU_MASK_SET_FMU_STATE FMU_ST_ANY_NONFATAL
-#define FMU_MASK_SERIALIZE FMU_ST_ANY_NONFATAL
-#define FMU_MASK_DIRECTIONAL FMU_MASK_GET
+#define FMU_MASK_SETUP_EXPERIMENT  FMU_ST_INSTANTIATED
+#define FMU_MASK_ENTER_INIT        FMU_ST_INSTANTIATED
+#define FMU_MASK_EXIT_INIT         FMU_ST_INIT_MODE
+#define FMU_MASK_TERMINATE         (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED)
+#define FMU_MASK_RESET             FMU_ST_ANY_NONFATAL
+#define FMU_MASK_GET                                                                    \
+    (FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | \
+     FMU_ST_ERROR)
+#define FMU_MASK_SET                   (FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE)
+#define FMU_MASK_GET_FMU_STATE         FMU_ST_ANY_NONFATAL
+#define FMU_MASK_SET_FMU_STATE         FMU_ST_ANY_NONFATAL
+#define FMU_MASK_SERIALIZE             FMU_ST_ANY_NONFATAL
+#define FMU_MASK_DIRECTIONAL           FMU_MASK_GET
 #define FMU_MASK_SET_INPUT_DERIVATIVES FMU_MASK_SET
-#define FMU_MASK_GET_OUTPUT_DERIVATIVES                                          \
+#define FMU_MASK_GET_OUTPUT_DERIVATIVES \
     (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | FMU_ST_ERROR)
-#define FMU_MASK_DO_STEP FMU_ST_STEP_COMPLETE
+#define FMU_MASK_DO_STEP     FMU_ST_STEP_COMPLETE
 #define FMU_MASK_CANCEL_STEP 0u /* doStep is synchronous: never in progress */
-#define FMU_MASK_GET_STATUS                                                      \
-    (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED)
+#define FMU_MASK_GET_STATUS  (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED)
 
 /* ---- log categories (names as listed in modelDescription.xml) ---- */
 typedef enum {
-    FMU_LOG_EVENTS = 0,  /* "logEvents": initialisation, resets, limit events */
-    FMU_LOG_WARNING,     /* "logStatusWarning" */
-    FMU_LOG_DISCARD,     /* "logStatusDiscard" */
-    FMU_LOG_ERROR,       /* "logStatusError" */
-    FMU_LOG_FATAL,       /* "logStatusFatal" */
-    FMU_LOG_CALLS,       /* "logCalls": every FMI function call */
-    FMU_LOG_SOLVER,      /* "logSolver": integrator statistics and messages */
+    FMU_LOG_EVENTS = 0, /* "logEvents": initialisation, resets, limit events */
+    FMU_LOG_WARNING,    /* "logStatusWarning" */
+    FMU_LOG_DISCARD,    /* "logStatusDiscard" */
+    FMU_LOG_ERROR,      /* "logStatusError" */
+    FMU_LOG_FATAL,      /* "logStatusFatal" */
+    FMU_LOG_CALLS,      /* "logCalls": every FMI function call */
+    FMU_LOG_SOLVER,     /* "logSolver": integrator statistics and messages */
     FMU_LOG_N
 } fmu_log_category;
 
@@ -99,11 +98,11 @@ const char *fmu_log_category_name(fmu_log_category cat);
 
 /* ---- the instance base ---- */
 typedef struct {
-    fmi2CallbackFunctions cb;   /* the host's callbacks (copied) */
-    char *instance_name;        /* owned copy */
-    unsigned state;             /* one FMU_ST_* bit */
-    unsigned log_mask;          /* bit k: category k enabled */
-    fmi2Real time;              /* current (last successful) time */
+    fmi2CallbackFunctions cb; /* the host's callbacks (copied) */
+    char *instance_name;      /* owned copy */
+    unsigned state;           /* one FMU_ST_* bit */
+    unsigned log_mask;        /* bit k: category k enabled */
+    fmi2Real time;            /* current (last successful) time */
 } fmu_base;
 
 /* Zeroed memory from the host's allocator (calloc semantics); NULL on failure. */
@@ -118,9 +117,9 @@ void fmu_free(const fmi2CallbackFunctions *cb, void *p);
  * categories on if logging_on). NULL on any failure, nothing left allocated.
  * The FMU then sets its own start values.
  */
-void *fmu_instance_new(size_t size, fmi2String instance_name, fmi2Type fmu_type,
-                       fmi2String guid, const char *expected_guid,
-                       const fmi2CallbackFunctions *functions, fmi2Boolean logging_on);
+void *fmu_instance_new(size_t size, fmi2String instance_name, fmi2Type fmu_type, fmi2String guid,
+                       const char *expected_guid, const fmi2CallbackFunctions *functions,
+                       fmi2Boolean logging_on);
 
 /* The last step of fmi2FreeInstance: frees the base's allocations and the
    instance that starts with it (with the host's callbacks). */
@@ -134,12 +133,12 @@ void fmu_instance_free(fmu_base *b);
 #endif
 
 /* Formats and logs if the category is enabled (always for >= fmi2Discard). */
-void fmu_log(const fmu_base *b, fmi2Status status, fmu_log_category cat,
-             const char *fmt, ...) FMU_PRINTF(4, 5);
+void fmu_log(const fmu_base *b, fmi2Status status, fmu_log_category cat, const char *fmt, ...)
+    FMU_PRINTF(4, 5);
 
 /* Logs "<fn>: <message>" with the category implied by status. */
-void fmu_log_status(const fmu_base *b, fmi2Status status, const char *fn,
-                    const char *fmt, ...) FMU_PRINTF(4, 5);
+void fmu_log_status(const fmu_base *b, fmi2Status status, const char *fn, const char *fmt, ...)
+    FMU_PRINTF(4, 5);
 
 int fmu_log_enabled(const fmu_base *b, fmu_log_category cat);
 
@@ -153,13 +152,12 @@ void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const 
 int fmu_check_state(fmu_base *b, const char *fn, unsigned allowed);
 
 /* 0 if (vr, value) are non-NULL where nvr > 0, else logs, -1. */
-int fmu_check_array_args(const fmu_base *b, const char *fn,
-                         const fmi2ValueReference vr[], size_t nvr, const void *values);
+int fmu_check_array_args(const fmu_base *b, const char *fn, const fmi2ValueReference vr[],
+                         size_t nvr, const void *values);
 
 /* 0 if first <= vr < first + count, else logs "unknown value reference", -1. */
 int fmu_check_vr_range(const fmu_base *b, const char *fn, const char *type_name,
-                       fmi2ValueReference vr, fmi2ValueReference first,
-                       fmi2ValueReference count);
+                       fmi2ValueReference vr, fmi2ValueReference first, fmi2ValueReference count);
 
 /* The getter or setter of a type the FMU has no variables of: fmi2OK for
    nvr == 0, else fmi2Error ("unknown value reference <vr[0]> of type <type_name>"). */
@@ -170,41 +168,41 @@ fmi2Status fmu_no_variables(const fmu_base *b, const char *fn, const char *type_
    state), logs the call in category logCalls, returns status. */
 fmi2Status fmu_finish(fmu_base *b, const char *fn, fmi2Status status);
 
-#define FMU_ESCALATE(status, s)                                                  \
-    do {                                                                         \
-        fmi2Status fmu_s_ = (s);                                                 \
-        if (fmu_s_ > (status)) (status) = fmu_s_;                                \
+#define FMU_ESCALATE(status, s)                   \
+    do {                                          \
+        fmi2Status fmu_s_ = (s);                  \
+        if (fmu_s_ > (status)) (status) = fmu_s_; \
     } while (0)
 
-#define FMU_BEGIN(c, name, mask)                                                 \
-    fmu_base *const fmu_b_ = (fmu_base *)(c);                                    \
-    const char *const fmu_fn_ = (name);                                          \
-    fmi2Status fmu_status_ = fmi2OK;                                             \
-    if (fmu_b_ == NULL) return fmi2Error;                                        \
+#define FMU_BEGIN(c, name, mask)              \
+    fmu_base *const fmu_b_ = (fmu_base *)(c); \
+    const char *const fmu_fn_ = (name);       \
+    fmi2Status fmu_status_ = fmi2OK;          \
+    if (fmu_b_ == NULL) return fmi2Error;     \
     if (fmu_check_state(fmu_b_, fmu_fn_, (mask)) != 0) return fmi2Error
 
 /* Escalates the status with s; leaves the function if it is >= fmi2Error. */
-#define FMU_CHECK(s)                                                             \
-    do {                                                                         \
-        FMU_ESCALATE(fmu_status_, (s));                                          \
-        if (fmu_status_ > fmi2Discard) goto fmu_end_;                            \
+#define FMU_CHECK(s)                                  \
+    do {                                              \
+        FMU_ESCALATE(fmu_status_, (s));               \
+        if (fmu_status_ > fmi2Discard) goto fmu_end_; \
     } while (0)
 
 /* Logs "<fn>: <message>" with status st, escalates, leaves the function. */
-#define FMU_FAIL(st, ...)                                                        \
-    do {                                                                         \
-        fmu_log_status(fmu_b_, (st), fmu_fn_, __VA_ARGS__);                      \
-        FMU_ESCALATE(fmu_status_, (st));                                         \
-        goto fmu_end_;                                                           \
+#define FMU_FAIL(st, ...)                                   \
+    do {                                                    \
+        fmu_log_status(fmu_b_, (st), fmu_fn_, __VA_ARGS__); \
+        FMU_ESCALATE(fmu_status_, (st));                    \
+        goto fmu_end_;                                      \
     } while (0)
 
 #define FMU_STATUS fmu_status_
-#define FMU_FN fmu_fn_
-#define FMU_BASE fmu_b_
+#define FMU_FN     fmu_fn_
+#define FMU_BASE   fmu_b_
 
-#define FMU_END()                                                                \
-    goto fmu_end_; /* marks the label used */                                    \
-    fmu_end_:                                                                    \
+#define FMU_END()                             \
+    goto fmu_end_; /* marks the label used */ \
+    fmu_end_:                                 \
     return fmu_finish(fmu_b_, fmu_fn_, fmu_status_)
 
 /* ---- communication times ---- */
@@ -221,10 +219,10 @@ double fmu_time_slack(double t);
 
 /* ---- byte buffers for serialised FMU states (no pointers, size-checked) ---- */
 typedef struct {
-    unsigned char *data;  /* NULL: only count the size */
-    size_t size;          /* capacity (ignored when counting) */
-    size_t pos;           /* bytes written / read so far */
-    int ok;               /* 0 after an overflow */
+    unsigned char *data; /* NULL: only count the size */
+    size_t size;         /* capacity (ignored when counting) */
+    size_t pos;          /* bytes written / read so far */
+    int ok;              /* 0 after an overflow */
 } fmu_buf;
 
 void fmu_buf_put(fmu_buf *buf, const void *src, size_t n);

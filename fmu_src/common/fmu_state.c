@@ -11,8 +11,8 @@ typedef struct {
     uint32_t version, byte_order, size, count;
 } header;
 
-fmu_snapshot *fmu_snapshot_slot(const fmu_base *b, const char *fn, fmi2FMUstate given,
-                                size_t size) {
+fmu_snapshot *fmu_snapshot_slot(const fmu_base *b, const char *fn, fmi2FMUstate given, size_t size)
+{
     fmu_snapshot *s = (fmu_snapshot *)given;
     if (s != NULL && s->size != size) {
         fmu_log_status(b, fmi2Error, fn, "FMUstate of the wrong size");
@@ -20,15 +20,17 @@ fmu_snapshot *fmu_snapshot_slot(const fmu_base *b, const char *fn, fmi2FMUstate 
     }
     if (s == NULL) {
         s = (fmu_snapshot *)fmu_alloc(&b->cb, 1, sizeof(fmu_snapshot) + size);
-        if (s == NULL) fmu_log_status(b, fmi2Error, fn, "out of memory");
-        else s->size = size;
+        if (s == NULL)
+            fmu_log_status(b, fmi2Error, fn, "out of memory");
+        else
+            s->size = size;
     }
     return s;
 }
 
 fmi2Status fmu_snapshot_from_bytes(const fmu_base *b, const char *fn, const fmi2Byte data[],
-                                   size_t size, fmu_state_check_fn check,
-                                   fmi2FMUstate *FMUstate) {
+                                   size_t size, fmu_state_check_fn check, fmi2FMUstate *FMUstate)
+{
     char msg[512];
     fmu_snapshot *s;
     if (data == NULL || FMUstate == NULL) {
@@ -46,12 +48,16 @@ fmi2Status fmu_snapshot_from_bytes(const fmu_base *b, const char *fn, const fmi2
     return fmi2OK;
 }
 
-void fmu_state_io(fmu_buf *b, void *x, size_t n, int reading) {
-    if (reading) fmu_buf_get(b, x, n);
-    else fmu_buf_put(b, x, n);
+void fmu_state_io(fmu_buf *b, void *x, size_t n, int reading)
+{
+    if (reading)
+        fmu_buf_get(b, x, n);
+    else
+        fmu_buf_put(b, x, n);
 }
 
-static header expected_header(const fmu_state_layout *layout, size_t size) {
+static header expected_header(const fmu_state_layout *layout, size_t size)
+{
     header h;
     memcpy(h.magic, layout->magic, 4);
     h.version = layout->version;
@@ -61,7 +67,8 @@ static header expected_header(const fmu_state_layout *layout, size_t size) {
     return h;
 }
 
-static void header_io(fmu_buf *b, header *h, int reading) {
+static void header_io(fmu_buf *b, header *h, int reading)
+{
     fmu_state_io(b, h->magic, 4, reading);
     fmu_state_io(b, &h->version, sizeof h->version, reading);
     fmu_state_io(b, &h->byte_order, sizeof h->byte_order, reading);
@@ -69,7 +76,8 @@ static void header_io(fmu_buf *b, header *h, int reading) {
     fmu_state_io(b, &h->count, sizeof h->count, reading);
 }
 
-void fmu_state_open_count(fmu_buf *b, const fmu_state_layout *layout) {
+void fmu_state_open_count(fmu_buf *b, const fmu_state_layout *layout)
+{
     header h = expected_header(layout, 0);
     b->data = NULL;
     b->size = 0;
@@ -79,7 +87,8 @@ void fmu_state_open_count(fmu_buf *b, const fmu_state_layout *layout) {
 }
 
 void fmu_state_open_write(fmu_buf *b, const fmu_state_layout *layout, unsigned char *buf,
-                          size_t size) {
+                          size_t size)
+{
     header h = expected_header(layout, size);
     b->data = buf;
     b->size = size;
@@ -89,12 +98,13 @@ void fmu_state_open_write(fmu_buf *b, const fmu_state_layout *layout, unsigned c
 }
 
 int fmu_state_open_read(fmu_buf *b, const fmu_state_layout *layout, const unsigned char *buf,
-                        size_t size, size_t expected, char *msg, size_t msg_size) {
+                        size_t size, size_t expected, char *msg, size_t msg_size)
+{
     const header want = expected_header(layout, size);
     header h;
     if (buf == NULL || size != expected) {
-        snprintf(msg, msg_size, "serialised state of %lu bytes: expected %lu",
-                 (unsigned long)size, (unsigned long)expected);
+        snprintf(msg, msg_size, "serialised state of %lu bytes: expected %lu", (unsigned long)size,
+                 (unsigned long)expected);
         return -1;
     }
     b->data = (unsigned char *)(uintptr_t)buf; /* only read */
@@ -113,21 +123,23 @@ int fmu_state_open_read(fmu_buf *b, const fmu_state_layout *layout, const unsign
     if (h.version != want.version || h.size != want.size || h.count != want.count) {
         snprintf(msg, msg_size,
                  "state layout version %u (size %u, %u variables) does not match version %u "
-                 "(size %u, %u variables)", (unsigned)h.version, (unsigned)h.size,
-                 (unsigned)h.count, (unsigned)want.version, (unsigned)want.size,
-                 (unsigned)want.count);
+                 "(size %u, %u variables)",
+                 (unsigned)h.version, (unsigned)h.size, (unsigned)h.count, (unsigned)want.version,
+                 (unsigned)want.size, (unsigned)want.count);
         return -1;
     }
     return 0;
 }
 
-int fmu_state_close_read(const fmu_buf *b, char *msg, size_t msg_size) {
+int fmu_state_close_read(const fmu_buf *b, char *msg, size_t msg_size)
+{
     if (b->ok && b->pos == b->size) return 0;
     snprintf(msg, msg_size, "truncated state");
     return -1;
 }
 
-int fmu_state_check_fmi_state(uint32_t s, char *msg, size_t msg_size) {
+int fmu_state_check_fmi_state(uint32_t s, char *msg, size_t msg_size)
+{
     if ((s & FMU_ST_ANY_NONFATAL) != 0 && (s & (s - 1)) == 0) return 0;
     snprintf(msg, msg_size, "invalid FMI state %u in the saved state", (unsigned)s);
     return -1;

@@ -34,8 +34,7 @@ typedef struct {
 
 /* The snapshot to hold `size` bytes: `given` if it is not NULL (it must have
    that size), else a new one. NULL (logged) on a wrong size or no memory. */
-fmu_snapshot *fmu_snapshot_slot(const fmu_base *b, const char *fn, fmi2FMUstate given,
-                                size_t size);
+fmu_snapshot *fmu_snapshot_slot(const fmu_base *b, const char *fn, fmi2FMUstate given, size_t size);
 
 /* Checks a serialised layout: 0, or -1 with a message. */
 typedef int (*fmu_state_check_fn)(const unsigned char *buf, size_t size, char *msg,
@@ -44,8 +43,7 @@ typedef int (*fmu_state_check_fn)(const unsigned char *buf, size_t size, char *m
 /* The work of fmi2DeSerializeFMUstate: checks the bytes with `check`, then
    copies them into *FMUstate (a new snapshot if NULL). Logs what fails. */
 fmi2Status fmu_snapshot_from_bytes(const fmu_base *b, const char *fn, const fmi2Byte data[],
-                                   size_t size, fmu_state_check_fn check,
-                                   fmi2FMUstate *FMUstate);
+                                   size_t size, fmu_state_check_fn check, fmi2FMUstate *FMUstate);
 
 /* Provided by each FMU, called by fmi2DeSerializeFMUstate of
    fmu_common_fmi2.c: checks a serialised layout (magic, version, size,
@@ -54,10 +52,10 @@ int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size
 
 /* The identity of a layout: what its header must say. */
 typedef struct {
-    const char *model;  /* for messages: "not a <model> state" */
+    const char *model; /* for messages: "not a <model> state" */
     char magic[4];
     uint32_t version;
-    uint32_t count;     /* number of variables */
+    uint32_t count; /* number of variables */
 } fmu_state_layout;
 
 /* Writes (reading = 0) or reads n bytes of x. */

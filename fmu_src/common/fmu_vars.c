@@ -5,25 +5,33 @@
 #include <math.h>
 #include <stdio.h>
 
-fmu_type fmu_var_type(const fmu_var *x) {
+fmu_type fmu_var_type(const fmu_var *x)
+{
     switch (x->p.type) {
-    case PROW_REAL: return FMU_REAL;
-    case PROW_BOOL: return FMU_BOOLEAN;
-    default: return FMU_INTEGER;
+    case PROW_REAL:
+        return FMU_REAL;
+    case PROW_BOOL:
+        return FMU_BOOLEAN;
+    default:
+        return FMU_INTEGER;
     }
 }
 
-const char *fmu_type_name(fmu_type type) {
+const char *fmu_type_name(fmu_type type)
+{
     return type == FMU_REAL ? "Real" : type == FMU_INTEGER ? "Integer" : "Boolean";
 }
 
-const fmu_var *fmu_var_find(const fmu_var_table *t, fmi2ValueReference vr, int *elem) {
+const fmu_var *fmu_var_find(const fmu_var_table *t, fmi2ValueReference vr, int *elem)
+{
     int lo = 0, hi = t->n_vars - 1;
     while (lo <= hi) { /* rows are in value-reference order */
         const int mid = lo + (hi - lo) / 2;
         const fmu_var *x = &t->vars[mid];
-        if (vr < x->vr) hi = mid - 1;
-        else if (vr >= x->vr + (fmi2ValueReference)x->p.count) lo = mid + 1;
+        if (vr < x->vr)
+            hi = mid - 1;
+        else if (vr >= x->vr + (fmi2ValueReference)x->p.count)
+            lo = mid + 1;
         else {
             if (elem != NULL) *elem = (int)(vr - x->vr);
             return x;
@@ -32,32 +40,38 @@ const fmu_var *fmu_var_find(const fmu_var_table *t, fmi2ValueReference vr, int *
     return NULL;
 }
 
-void fmu_var_name(const fmu_var *x, int elem, char *buf, size_t size) {
+void fmu_var_name(const fmu_var *x, int elem, char *buf, size_t size)
+{
     prow_elem_name(&x->p, elem, buf, size);
 }
 
-const char *fmu_vars_name(const fmu_var_table *t, fmi2ValueReference vr, char *buf,
-                          size_t size) {
+const char *fmu_vars_name(const fmu_var_table *t, fmi2ValueReference vr, char *buf, size_t size)
+{
     int elem;
     const fmu_var *x = fmu_var_find(t, vr, &elem);
-    if (x != NULL) fmu_var_name(x, elem, buf, size);
-    else snprintf(buf, size, "?");
+    if (x != NULL)
+        fmu_var_name(x, elem, buf, size);
+    else
+        snprintf(buf, size, "?");
     return buf;
 }
 
-const char *fmu_var_value_problem(const fmu_var *x, double v) {
+const char *fmu_var_value_problem(const fmu_var *x, double v)
+{
     switch (fmu_var_type(x)) {
-    case FMU_REAL: return isfinite(v) ? NULL : "not a finite number";
+    case FMU_REAL:
+        return isfinite(v) ? NULL : "not a finite number";
     case FMU_INTEGER:
-        return v == floor(v) && v >= -2147483648.0 && v <= 2147483647.0 ? NULL
-                                                                          : "not an Integer";
-    case FMU_BOOLEAN: return v == 0.0 || v == 1.0 ? NULL : "not a Boolean (0 or 1)";
+        return v == floor(v) && v >= -2147483648.0 && v <= 2147483647.0 ? NULL : "not an Integer";
+    case FMU_BOOLEAN:
+        return v == 0.0 || v == 1.0 ? NULL : "not a Boolean (0 or 1)";
     }
     return "of an unknown type";
 }
 
 int fmu_vars_check_values(const fmu_base *b, const fmu_var_table *t, const double v[],
-                          const char *fn, const fmi2ValueReference vr[], size_t nvr) {
+                          const char *fn, const fmi2ValueReference vr[], size_t nvr)
+{
     size_t i;
     for (i = 0; i < nvr; i++) {
         int elem;
@@ -66,8 +80,8 @@ int fmu_vars_check_values(const fmu_base *b, const fmu_var_table *t, const doubl
         if (why != NULL) {
             char name[64];
             fmu_var_name(x, elem, name, sizeof name);
-            fmu_log_status(b, fmi2Error, fn, "%s = %g at t = %.17g: %s", name, v[vr[i]],
-                           b->time, why);
+            fmu_log_status(b, fmi2Error, fn, "%s = %g at t = %.17g: %s", name, v[vr[i]], b->time,
+                           why);
             return -1;
         }
     }
@@ -75,7 +89,8 @@ int fmu_vars_check_values(const fmu_base *b, const fmu_var_table *t, const doubl
 }
 
 int fmu_vars_check(const fmu_base *b, const fmu_var_table *t, const char *fn, fmu_type type,
-                   const fmi2ValueReference vr[], size_t nvr, const void *value) {
+                   const fmi2ValueReference vr[], size_t nvr, const void *value)
+{
     size_t i;
     if (fmu_check_array_args(b, fn, vr, nvr, value) != 0) return -1;
     for (i = 0; i < nvr; i++) {
@@ -98,7 +113,8 @@ int fmu_vars_check(const fmu_base *b, const fmu_var_table *t, const char *fn, fm
     return 0;
 }
 
-int fmu_vars_any_output(const fmu_var_table *t, const fmi2ValueReference vr[], size_t nvr) {
+int fmu_vars_any_output(const fmu_var_table *t, const fmi2ValueReference vr[], size_t nvr)
+{
     size_t i;
     for (i = 0; i < nvr; i++) {
         const fmu_var *x = fmu_var_find(t, vr[i], NULL);
@@ -107,24 +123,29 @@ int fmu_vars_any_output(const fmu_var_table *t, const fmi2ValueReference vr[], s
     return 0;
 }
 
-void fmu_vars_copy_out(const double v[], fmu_type type, const fmi2ValueReference vr[],
-                       size_t nvr, void *value) {
+void fmu_vars_copy_out(const double v[], fmu_type type, const fmi2ValueReference vr[], size_t nvr,
+                       void *value)
+{
     size_t i;
     for (i = 0; i < nvr; i++) {
         const double x = v[vr[i]];
         switch (type) {
-        case FMU_REAL: ((fmi2Real *)value)[i] = x; break;
+        case FMU_REAL:
+            ((fmi2Real *)value)[i] = x;
+            break;
         case FMU_INTEGER:
             ((fmi2Integer *)value)[i] = x > 2147483647.0 ? 2147483647 : (fmi2Integer)x;
             break;
-        case FMU_BOOLEAN: ((fmi2Boolean *)value)[i] = x != 0 ? fmi2True : fmi2False; break;
+        case FMU_BOOLEAN:
+            ((fmi2Boolean *)value)[i] = x != 0 ? fmi2True : fmi2False;
+            break;
         }
     }
 }
 
 fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], const char *fn,
-                        fmu_type type, const fmi2ValueReference vr[], size_t nvr,
-                        const void *value) {
+                        fmu_type type, const fmi2ValueReference vr[], size_t nvr, const void *value)
+{
     size_t i;
     if (fmu_vars_check(b, t, fn, type, vr, nvr, value) != 0) return fmi2Error;
     for (i = 0; i < nvr; i++) {
@@ -154,9 +175,15 @@ fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], c
     }
     for (i = 0; i < nvr; i++) {
         switch (type) {
-        case FMU_REAL: v[vr[i]] = ((const fmi2Real *)value)[i]; break;
-        case FMU_INTEGER: v[vr[i]] = (double)((const fmi2Integer *)value)[i]; break;
-        case FMU_BOOLEAN: v[vr[i]] = ((const fmi2Boolean *)value)[i] ? 1.0 : 0.0; break;
+        case FMU_REAL:
+            v[vr[i]] = ((const fmi2Real *)value)[i];
+            break;
+        case FMU_INTEGER:
+            v[vr[i]] = (double)((const fmi2Integer *)value)[i];
+            break;
+        case FMU_BOOLEAN:
+            v[vr[i]] = ((const fmi2Boolean *)value)[i] ? 1.0 : 0.0;
+            break;
         }
     }
     return fmi2OK;

@@ -41,33 +41,35 @@ typedef enum { FMU_CONTINUOUS, FMU_DISCRETE, FMU_FIXED } fmu_variability;
 typedef enum { FMU_INITIAL_NONE, FMU_INITIAL_EXACT, FMU_INITIAL_CALCULATED } fmu_initial;
 typedef enum { FMU_REAL, FMU_INTEGER, FMU_BOOLEAN } fmu_type;
 
-#define FMU_ROLE_INPUT FMU_INPUT, FMU_CONTINUOUS, FMU_INITIAL_NONE
-#define FMU_ROLE_OUTPUT FMU_OUTPUT, FMU_CONTINUOUS, FMU_INITIAL_CALCULATED
+#define FMU_ROLE_INPUT           FMU_INPUT, FMU_CONTINUOUS, FMU_INITIAL_NONE
+#define FMU_ROLE_OUTPUT          FMU_OUTPUT, FMU_CONTINUOUS, FMU_INITIAL_CALCULATED
 #define FMU_ROLE_OUTPUT_DISCRETE FMU_OUTPUT, FMU_DISCRETE, FMU_INITIAL_CALCULATED
-#define FMU_ROLE_PARAMETER FMU_PARAMETER, FMU_FIXED, FMU_INITIAL_EXACT
+#define FMU_ROLE_PARAMETER       FMU_PARAMETER, FMU_FIXED, FMU_INITIAL_EXACT
 
 /* One row: a variable of `count` elements. */
 typedef struct {
-    prow p;                  /* name, count, type, bounds, unit, ... (offset unused) */
-    fmi2ValueReference vr;   /* of the first element */
+    prow p;                /* name, count, type, bounds, unit, ... (offset unused) */
+    fmi2ValueReference vr; /* of the first element */
     fmu_causality causality;
     fmu_variability variability;
     fmu_initial initial;
 } fmu_var;
 
 /* The initialiser of a row (the columns of the X-macro, vr first). */
-#define FMU_VAR(vr, name, count, type, role, lo, hi, unit, quantity, desc)                   \
-    {{name, 0, (count), PROW_TYPE_##type, PROW_LO_##lo, PROW_HI_##hi, PROW_ITEMS_##type, unit, \
-      quantity, desc},                                                                       \
-     (vr), FMU_ROLE_##role}
+#define FMU_VAR(vr, name, count, type, role, lo, hi, unit, quantity, desc)                         \
+    {                                                                                              \
+        {name, 0,        (count), PROW_TYPE_##type, PROW_LO_##lo, PROW_HI_##hi, PROW_ITEMS_##type, \
+         unit, quantity, desc},                                                                    \
+            (vr), FMU_ROLE_##role                                                                  \
+    }
 
 /* Value-reference enumerators of a row: <prefix>ID, then a marker for its last element. */
-#define FMU_VR_ENUM(prefix, id, count) prefix##id, prefix##id##_LAST_ = prefix##id + (count) - 1,
+#define FMU_VR_ENUM(prefix, id, count) prefix##id, prefix##id##_LAST_ = prefix##id + (count)-1,
 
 typedef struct {
-    const fmu_var *vars;          /* in value-reference order */
+    const fmu_var *vars; /* in value-reference order */
     int n_vars;
-    fmi2ValueReference vr_end;    /* one past the last value reference */
+    fmi2ValueReference vr_end; /* one past the last value reference */
 } fmu_var_table;
 
 /* The FMI type of a row: Real, Integer (INT and ENUM) or Boolean. */
@@ -81,8 +83,7 @@ const fmu_var *fmu_var_find(const fmu_var_table *t, fmi2ValueReference vr, int *
 void fmu_var_name(const fmu_var *x, int elem, char *buf, size_t size);
 
 /* The name of the element with value reference vr into buf ("?" if none); buf. */
-const char *fmu_vars_name(const fmu_var_table *t, fmi2ValueReference vr, char *buf,
-                          size_t size);
+const char *fmu_vars_name(const fmu_var_table *t, fmi2ValueReference vr, char *buf, size_t size);
 
 /* Why v is not a value of the row's FMI type (NULL if it is): Reals finite,
    Integers integral within 32 bits, Booleans 0 or 1. */
@@ -102,8 +103,8 @@ int fmu_vars_check_values(const fmu_base *b, const fmu_var_table *t, const doubl
                           const char *fn, const fmi2ValueReference vr[], size_t nvr);
 
 /* The values v[vr[i]] as fmi2Real, fmi2Integer or fmi2Boolean (after fmu_vars_check). */
-void fmu_vars_copy_out(const double v[], fmu_type type, const fmi2ValueReference vr[],
-                       size_t nvr, void *value);
+void fmu_vars_copy_out(const double v[], fmu_type type, const fmi2ValueReference vr[], size_t nvr,
+                       void *value);
 
 /* fmi2Set*: checks every value first (known, of the type, not an output, a
    fixed parameter only before fmi2ExitInitializationMode, a value of its
@@ -116,10 +117,10 @@ fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], c
 /* Provided by each FMU, called by the fmi2Get* and fmi2Set* functions of
    fmu_common_fmi2.c (after FMU_BEGIN): the getter and the setter of its
    variables. fmi2Status, logged on failure. */
-fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type,
-                         const fmi2ValueReference vr[], size_t nvr, void *value);
-fmi2Status fmu_model_set(fmu_base *b, const char *fn, fmu_type type,
-                         const fmi2ValueReference vr[], size_t nvr, const void *value);
+fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
+                         size_t nvr, void *value);
+fmi2Status fmu_model_set(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
+                         size_t nvr, const void *value);
 
 #ifdef __cplusplus
 }

@@ -22,19 +22,19 @@ typedef struct fmu_md fmu_md;
    0 in <Outputs>, 1 in <InitialUnknowns>): writes space-separated
    ModelVariables indices into buf ("" for none) and returns 1, or returns 0
    for no attribute (it may depend on everything). */
-typedef int (*fmu_md_deps_fn)(const fmu_md *md, const fmu_var *x, int elem, int initial,
-                              char *buf, size_t size);
+typedef int (*fmu_md_deps_fn)(const fmu_md *md, const fmu_var *x, int elem, int initial, char *buf,
+                              size_t size);
 
 struct fmu_md {
     const char *model_name, *guid;
     const char *description;
-    const char *generated_by;      /* for the comment at the top */
+    const char *generated_by; /* for the comment at the top */
     const char *generation_tool;
     int can_interpolate_inputs;
-    double stop_time, tolerance, step_size; /* DefaultExperiment; tolerance 0: none */
+    double stop_time, tolerance, step_size;   /* DefaultExperiment; tolerance 0: none */
     const char *const *category_descriptions; /* FMU_LOG_N of them, or NULL */
     const fmu_var_table *vars;
-    const double *start;           /* start values, indexed by value reference */
+    const double *start; /* start values, indexed by value reference */
     fmu_md_deps_fn deps;
 };
 

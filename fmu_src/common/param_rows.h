@@ -43,36 +43,54 @@ typedef struct {
 } prow_bound;
 
 typedef struct {
-    const char *name;        /* the C field; element k is "name[k]" (1-based) if count > 1 */
-    size_t offset;           /* byte offset of the field in its record (0 if none) */
-    int count;               /* elements */
+    const char *name; /* the C field; element k is "name[k]" (1-based) if count > 1 */
+    size_t offset;    /* byte offset of the field in its record (0 if none) */
+    int count;        /* elements */
     prow_type type;
     prow_bound lo, hi;
-    const char *items;       /* PROW_ENUM: labels of lo, lo + 1, ... separated by '|'; else "" */
-    const char *unit;        /* "" for none */
-    const char *quantity;    /* Modelica-style quantity name, "" for none */
+    const char *items;    /* PROW_ENUM: labels of lo, lo + 1, ... separated by '|'; else "" */
+    const char *unit;     /* "" for none */
+    const char *quantity; /* Modelica-style quantity name, "" for none */
     const char *description;
 } prow;
 
 /* ---- the column tokens ---- */
-#define PROW_CTYPE_REAL double
-#define PROW_CTYPE_INT int
-#define PROW_CTYPE_BOOL int
+#define PROW_CTYPE_REAL        double
+#define PROW_CTYPE_INT         int
+#define PROW_CTYPE_BOOL        int
 #define PROW_CTYPE_ENUM(items) int
-#define PROW_TYPE_REAL PROW_REAL
-#define PROW_TYPE_INT PROW_INT
-#define PROW_TYPE_BOOL PROW_BOOL
-#define PROW_TYPE_ENUM(items) PROW_ENUM
-#define PROW_ITEMS_REAL ""
-#define PROW_ITEMS_INT ""
-#define PROW_ITEMS_BOOL ""
+#define PROW_TYPE_REAL         PROW_REAL
+#define PROW_TYPE_INT          PROW_INT
+#define PROW_TYPE_BOOL         PROW_BOOL
+#define PROW_TYPE_ENUM(items)  PROW_ENUM
+#define PROW_ITEMS_REAL        ""
+#define PROW_ITEMS_INT         ""
+#define PROW_ITEMS_BOOL        ""
 #define PROW_ITEMS_ENUM(items) items
-#define PROW_LO_UNBOUNDED {PROW_UNBOUNDED, 0.0}
-#define PROW_LO_GT(x) {PROW_EXCLUSIVE, (x)}
-#define PROW_LO_GE(x) {PROW_INCLUSIVE, (x)}
-#define PROW_HI_UNBOUNDED {PROW_UNBOUNDED, 0.0}
-#define PROW_HI_LT(x) {PROW_EXCLUSIVE, (x)}
-#define PROW_HI_LE(x) {PROW_INCLUSIVE, (x)}
+#define PROW_LO_UNBOUNDED   \
+    {                       \
+        PROW_UNBOUNDED, 0.0 \
+    }
+#define PROW_LO_GT(x)       \
+    {                       \
+        PROW_EXCLUSIVE, (x) \
+    }
+#define PROW_LO_GE(x)       \
+    {                       \
+        PROW_INCLUSIVE, (x) \
+    }
+#define PROW_HI_UNBOUNDED   \
+    {                       \
+        PROW_UNBOUNDED, 0.0 \
+    }
+#define PROW_HI_LT(x)       \
+    {                       \
+        PROW_EXCLUSIVE, (x) \
+    }
+#define PROW_HI_LE(x)       \
+    {                       \
+        PROW_INCLUSIVE, (x) \
+    }
 
 /* Elements of field (scalar: 1, array: its length) of a record type. */
 #define PROW_COUNT(rec_type, field, type) \
@@ -82,9 +100,11 @@ typedef struct {
 #define PROW_ELEM(rec, field, type, i) (((PROW_CTYPE_##type *)&(rec)->field)[i])
 
 /* The prow of a field of a record type. */
-#define PROW_ROW(rec_type, field, type, lo, hi, unit, quantity, desc)                      \
-    {#field, offsetof(rec_type, field), PROW_COUNT(rec_type, field, type), PROW_TYPE_##type, \
-     PROW_LO_##lo, PROW_HI_##hi, PROW_ITEMS_##type, unit, quantity, desc}
+#define PROW_ROW(rec_type, field, type, lo, hi, unit, quantity, desc)                           \
+    {                                                                                           \
+#field, offsetof(rec_type, field), PROW_COUNT(rec_type, field, type), PROW_TYPE_##type, \
+            PROW_LO_##lo, PROW_HI_##hi, PROW_ITEMS_##type, unit, quantity, desc                 \
+    }
 
 /* Expanders of a record's table TABLE(X, ctx), ctx as noted:
      struct { TABLE(PROW_X_FIELD, ~) } rec_type;      the fields
@@ -92,14 +112,14 @@ typedef struct {
      const prow rows[] = { TABLE(PROW_X_ROW, rec_type) };
      TABLE(PROW_X_DEFAULT, rec)                       *rec = the defaults */
 #define PROW_X_FIELD(ctx, field, dims, type, ...) PROW_CTYPE_##type field dims;
-#define PROW_X_INDEX(prefix, field, ...) prefix##field,
+#define PROW_X_INDEX(prefix, field, ...)          prefix##field,
 #define PROW_X_ROW(rec_type, field, dims, type, def, lo, hi, unit, quantity, desc) \
     PROW_ROW(rec_type, field, type, lo, hi, unit, quantity, desc),
-#define PROW_X_DEFAULT(rec, field, dims, type, def, ...)                                  \
-    {                                                                                     \
-        int i;                                                                            \
-        for (i = 0; i < (int)(sizeof((rec)->field) / sizeof(PROW_CTYPE_##type)); i++)   \
-            PROW_ELEM(rec, field, type, i) = (def);                                       \
+#define PROW_X_DEFAULT(rec, field, dims, type, def, ...)                              \
+    {                                                                                 \
+        int i;                                                                        \
+        for (i = 0; i < (int)(sizeof((rec)->field) / sizeof(PROW_CTYPE_##type)); i++) \
+            PROW_ELEM(rec, field, type, i) = (def);                                   \
     }
 
 /* ---- reading and writing a record through its rows ---- */

@@ -20,8 +20,8 @@ extern "C" {
 
 /* One tuple of rows: row k and the default of its element elem, through ctx. */
 typedef struct {
-    const char *name;     /* e.g. "ARM_PARAM_ROWS" */
-    const char *comment;  /* the comment line above it */
+    const char *name;    /* e.g. "ARM_PARAM_ROWS" */
+    const char *comment; /* the comment line above it */
     int n_rows;
     const prow *(*row)(const void *ctx, int k);
     double (*value)(const void *ctx, int k, int elem);
@@ -39,20 +39,20 @@ double fmu_py_record_value(const void *ctx, int k, int elem);
 /* ctx of some rows of an FMU's variable table, with its start values. */
 typedef struct {
     const fmu_var *vars;
-    const int *which;     /* row indices into vars */
-    const double *start;  /* indexed by value reference */
+    const int *which;    /* row indices into vars */
+    const double *start; /* indexed by value reference */
 } fmu_py_vars;
 const prow *fmu_py_vars_row(const void *ctx, int k);
 double fmu_py_vars_value(const void *ctx, int k, int elem);
 
 typedef struct {
-    const char *doc;          /* the module docstring's first line */
-    const char *generator;    /* the generator program's source */
-    const char *source;       /* the table header(s) */
-    const char *import_line;  /* imports ParamRow: "from ..param_rows import ParamRow" */
+    const char *doc;         /* the module docstring's first line */
+    const char *generator;   /* the generator program's source */
+    const char *source;      /* the table header(s) */
+    const char *import_line; /* imports ParamRow: "from ..param_rows import ParamRow" */
     const fmu_py_rows *tables;
     int n_tables;
-    const char *class_name;   /* the dataclass of tables[0] */
+    const char *class_name; /* the dataclass of tables[0] */
     const char *class_doc;
 } fmu_py_module;
 

@@ -18,9 +18,9 @@
 #include "pid_variables.h"
 
 typedef struct {
-    fmu_base base;          /* first member (see fmu_common.h) */
-    double v[PID_VR_END];   /* every variable's value by value reference (Boolean 0/1) */
-    pid_params p;           /* from v, valid from fmi2ExitInitializationMode on */
+    fmu_base base;        /* first member (see fmu_common.h) */
+    double v[PID_VR_END]; /* every variable's value by value reference (Boolean 0/1) */
+    pid_params p;         /* from v, valid from fmi2ExitInitializationMode on */
     pid_state s;
 } pid_instance;
 

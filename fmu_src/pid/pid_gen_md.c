@@ -16,7 +16,8 @@
 /* u[k] feeds through from r[k] and y[k]; at initialisation also from every
    parameter. */
 static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initial, char *buf,
-                        size_t size) {
+                        size_t size)
+{
     int k;
     (void)x;
     fmu_md_add_dep(md, buf, size, PID_VR_R + (fmi2ValueReference)elem);
@@ -28,7 +29,8 @@ static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initia
     return 1;
 }
 
-static int write_python(const char *path) {
+static int write_python(const char *path)
+{
     pid_params dp;
     const fmu_py_record law = {pid_params_rows, &dp};
     const fmu_py_rows tables[] = {
@@ -49,7 +51,8 @@ static int write_python(const char *path) {
     return fmu_py_write_file(path, &m);
 }
 
-int main(int argc, char **argv) {
+int main(int argc, char **argv)
+{
     double start[PID_VR_END];
     fmu_md md;
     int rc;

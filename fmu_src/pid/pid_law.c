@@ -6,12 +6,14 @@
 
 const prow pid_params_rows[PID_PARAMS_NROWS] = {PID_PARAMS_TABLE(PROW_X_ROW, pid_params)};
 
-void pid_params_default(pid_params *p) {
+void pid_params_default(pid_params *p)
+{
     memset(p, 0, sizeof *p);
     PID_PARAMS_TABLE(PROW_X_DEFAULT, p)
 }
 
-int pid_params_validate(const pid_params *p, char *msg, size_t size) {
+int pid_params_validate(const pid_params *p, char *msg, size_t size)
+{
     prow_problems list;
     prow_problems_init(&list, msg, size);
     prow_check_record(&list, p, pid_params_rows, PID_PARAMS_NROWS);
@@ -20,11 +22,15 @@ int pid_params_validate(const pid_params *p, char *msg, size_t size) {
     return prow_problems_finish(&list);
 }
 
-void pid_state_reset(pid_state *s) { memset(s, 0, sizeof *s); }
+void pid_state_reset(pid_state *s)
+{
+    memset(s, 0, sizeof *s);
+}
 
 /* e, v and u_raw of channel i (the same expressions, in the same order, as pid.py) */
 static double channel(const pid_params *p, const pid_state *s, const double r[PID_N],
-                      const double y[PID_N], int i, double *e_out, double *v_out) {
+                      const double y[PID_N], int i, double *e_out, double *v_out)
+{
     const double e = r[i] - y[i];
     const double v = p->derivative_on_measurement ? -y[i] : e;
     double d;
@@ -41,7 +47,8 @@ static double channel(const pid_params *p, const pid_state *s, const double r[PI
 }
 
 void pid_output(const pid_params *p, const pid_state *s, const double r[PID_N],
-                const double y[PID_N], double u[PID_N], double u_raw[PID_N]) {
+                const double y[PID_N], double u[PID_N], double u_raw[PID_N])
+{
     int i;
     for (i = 0; i < PID_N; i++) {
         double e, v;
@@ -52,13 +59,14 @@ void pid_output(const pid_params *p, const pid_state *s, const double r[PID_N],
 }
 
 void pid_step(const pid_params *p, pid_state *s, const double r[PID_N], const double y[PID_N],
-              double h) {
+              double h)
+{
     int i;
     for (i = 0; i < PID_N; i++) {
         double e, v;
         const double raw = channel(p, s, r, y, i, &e, &v);
-        const int windup = (raw > p->u_max && p->Ki * e > 0.0) ||
-                           (raw < p->u_min && p->Ki * e < 0.0);
+        const int windup =
+            (raw > p->u_max && p->Ki * e > 0.0) || (raw < p->u_min && p->Ki * e < 0.0);
         if (!windup) s->integral[i] += h * e;
         if (p->T_f > 0.0) {
             const double x0 = s->started ? s->x_filt[i] : v;

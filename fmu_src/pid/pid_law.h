@@ -34,11 +34,11 @@ enum { PID_PARAMS_TABLE(PROW_X_INDEX, PID_PARAM_) PID_PARAMS_NROWS };
 extern const prow pid_params_rows[PID_PARAMS_NROWS];
 
 typedef struct {
-    double integral[PID_N];  /* integral of e [m s] */
-    double v_prev[PID_N];    /* derivative signal at the start of the last step */
-    double x_filt[PID_N];    /* derivative filter state */
-    double h_prev;           /* last step [s] */
-    int started;             /* 0 until the first step */
+    double integral[PID_N]; /* integral of e [m s] */
+    double v_prev[PID_N];   /* derivative signal at the start of the last step */
+    double x_filt[PID_N];   /* derivative filter state */
+    double h_prev;          /* last step [s] */
+    int started;            /* 0 until the first step */
 } pid_state;
 
 /* The table's defaults: Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50], T_f 0, D on the error. */
@@ -57,7 +57,7 @@ void pid_output(const pid_params *p, const pid_state *s, const double r[PID_N],
                 const double y[PID_N], double u[PID_N], double u_raw[PID_N]);
 
 /* Advances the state over a step h > 0 with r, y held. */
-void pid_step(const pid_params *p, pid_state *s, const double r[PID_N],
-              const double y[PID_N], double h);
+void pid_step(const pid_params *p, pid_state *s, const double r[PID_N], const double y[PID_N],
+              double h);
 
 #endif /* PID_LAW_H */

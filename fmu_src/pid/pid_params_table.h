@@ -15,17 +15,17 @@
 #ifndef PID_PARAMS_TABLE_H
 #define PID_PARAMS_TABLE_H
 
-#define PID_PARAMS_TABLE(X, ctx)                                                              \
-    X(ctx, Kp, , REAL, 2e4, UNBOUNDED, UNBOUNDED, "N/m", "TranslationalSpringConstant",       \
-      "proportional gain")                                                                    \
-    X(ctx, Ki, , REAL, 4e4, UNBOUNDED, UNBOUNDED, "N/(m.s)", "", "integral gain")             \
-    X(ctx, Kd, , REAL, 1e2, UNBOUNDED, UNBOUNDED, "N.s/m", "TranslationalDampingConstant",    \
-      "derivative gain")                                                                      \
-    X(ctx, u_min, , REAL, 0.0, UNBOUNDED, UNBOUNDED, "N", "Force", "lower output bound")      \
-    X(ctx, u_max, , REAL, 50.0, UNBOUNDED, UNBOUNDED, "N", "Force", "upper output bound")     \
-    X(ctx, T_f, , REAL, 0.0, GE(0), UNBOUNDED, "s", "Time",                                   \
-      "derivative filter time constant (0 = no filter: backward difference)")                 \
-    X(ctx, derivative_on_measurement, , BOOL, 0, UNBOUNDED, UNBOUNDED, "", "",                \
+#define PID_PARAMS_TABLE(X, ctx)                                                           \
+    X(ctx, Kp, , REAL, 2e4, UNBOUNDED, UNBOUNDED, "N/m", "TranslationalSpringConstant",    \
+      "proportional gain")                                                                 \
+    X(ctx, Ki, , REAL, 4e4, UNBOUNDED, UNBOUNDED, "N/(m.s)", "", "integral gain")          \
+    X(ctx, Kd, , REAL, 1e2, UNBOUNDED, UNBOUNDED, "N.s/m", "TranslationalDampingConstant", \
+      "derivative gain")                                                                   \
+    X(ctx, u_min, , REAL, 0.0, UNBOUNDED, UNBOUNDED, "N", "Force", "lower output bound")   \
+    X(ctx, u_max, , REAL, 50.0, UNBOUNDED, UNBOUNDED, "N", "Force", "upper output bound")  \
+    X(ctx, T_f, , REAL, 0.0, GE(0), UNBOUNDED, "s", "Time",                                \
+      "derivative filter time constant (0 = no filter: backward difference)")              \
+    X(ctx, derivative_on_measurement, , BOOL, 0, UNBOUNDED, UNBOUNDED, "", "",             \
       "derivative acts on -y instead of the error")
 
 #endif /* PID_PARAMS_TABLE_H */

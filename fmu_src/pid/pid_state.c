@@ -32,7 +32,8 @@ typedef struct {
    agree by construction. */
 #define io(b, x, n) fmu_state_io(b, x, n, reading)
 
-static void transfer(fmu_buf *b, payload *p, int reading) {
+static void transfer(fmu_buf *b, payload *p, int reading)
+{
     io(b, &p->fmu_state, sizeof p->fmu_state);
     io(b, &p->time, sizeof p->time);
     io(b, p->v, sizeof p->v);
@@ -45,7 +46,8 @@ static void transfer(fmu_buf *b, payload *p, int reading) {
 
 #undef io
 
-size_t pid_fmu_state_size(void) {
+size_t pid_fmu_state_size(void)
+{
     fmu_buf b;
     payload p;
     memset(&p, 0, sizeof p);
@@ -54,7 +56,8 @@ size_t pid_fmu_state_size(void) {
     return b.pos;
 }
 
-int pid_fmu_state_write(const pid_instance *inst, unsigned char *buf, size_t size) {
+int pid_fmu_state_write(const pid_instance *inst, unsigned char *buf, size_t size)
+{
     fmu_buf b;
     payload p;
     memset(&p, 0, sizeof p);
@@ -74,7 +77,8 @@ int pid_fmu_state_write(const pid_instance *inst, unsigned char *buf, size_t siz
 
 /* Every value a value of its variable's type (as the setters take them),
    the law's state finite. */
-static int check_contents(const payload *p, char *msg, size_t msg_size) {
+static int check_contents(const payload *p, char *msg, size_t msg_size)
+{
     char name[64];
     int k, i;
     for (k = 0; k < pid_fmu_table.n_vars; k++) {
@@ -101,8 +105,8 @@ static int check_contents(const payload *p, char *msg, size_t msg_size) {
     return 0;
 }
 
-static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg,
-                    size_t msg_size) {
+static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg, size_t msg_size)
+{
     fmu_buf b;
     if (fmu_state_open_read(&b, &layout, buf, size, pid_fmu_state_size(), msg, msg_size) != 0)
         return -1;
@@ -112,12 +116,14 @@ static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg
     return check_contents(p, msg, msg_size);
 }
 
-int pid_fmu_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size) {
+int pid_fmu_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size)
+{
     payload p;
     return read_all(buf, size, &p, msg, msg_size);
 }
 
-void pid_fmu_state_read(pid_instance *inst, const unsigned char *buf, size_t size) {
+void pid_fmu_state_read(pid_instance *inst, const unsigned char *buf, size_t size)
+{
     payload p;
     char msg[256];
     if (read_all(buf, size, &p, msg, sizeof msg) != 0) return;

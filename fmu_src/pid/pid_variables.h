@@ -18,20 +18,20 @@
 #include "fmu_vars.h"
 #include "pid_law.h"
 
-#define PID_GUID "{4b7c1f0e-5a3d-4d8e-9a61-2f3c0d6e9b17}"
+#define PID_GUID       "{4b7c1f0e-5a3d-4d8e-9a61-2f3c0d6e9b17}"
 #define PID_MODEL_NAME "JointPID"
 
-#define PID_FMU_IO(X)                                                                         \
-    X(R, "r", PID_N, REAL, INPUT, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length",                   \
-      "reference length of each actuator")                                                   \
-    X(Y, "y", PID_N, REAL, INPUT, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length",                   \
-      "measured length of each actuator")                                                    \
-    X(U, "u", PID_N, REAL, OUTPUT, 0.0, UNBOUNDED, UNBOUNDED, "N", "Force",                   \
+#define PID_FMU_IO(X)                                                       \
+    X(R, "r", PID_N, REAL, INPUT, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length", \
+      "reference length of each actuator")                                  \
+    X(Y, "y", PID_N, REAL, INPUT, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length", \
+      "measured length of each actuator")                                   \
+    X(U, "u", PID_N, REAL, OUTPUT, 0.0, UNBOUNDED, UNBOUNDED, "N", "Force", \
       "force on each actuator")
 
 /* The law's parameters, one per row of PID_PARAMS_TABLE. */
-#define PID_FMU_FROM_LAW_(X, field, dims, type, def, lo, hi, unit, quantity, desc)           \
-    X(field, #field, PROW_COUNT(pid_params, field, type), type, PARAMETER,                   \
+#define PID_FMU_FROM_LAW_(X, field, dims, type, def, lo, hi, unit, quantity, desc) \
+    X(field, #field, PROW_COUNT(pid_params, field, type), type, PARAMETER,         \
       PROW_ELEM(&dp, field, type, i), lo, hi, unit, quantity, desc)
 
 #define PID_FMU_VARIABLES(X) PID_FMU_IO(X) PID_PARAMS_TABLE(PID_FMU_FROM_LAW_, X)
@@ -43,14 +43,14 @@ typedef enum {
 #define PID_FMU_VR_(id, name, count, ...) FMU_VR_ENUM(PID_VR_, id, count)
     PID_FMU_VARIABLES(PID_FMU_VR_)
 #undef PID_FMU_VR_
-    PID_VR_END
+        PID_VR_END
 } pid_fmu_vr;
 
 enum {
 #define PID_FMU_ROW_INDEX_(id, ...) PID_FMU_ROW_##id,
     PID_FMU_VARIABLES(PID_FMU_ROW_INDEX_)
 #undef PID_FMU_ROW_INDEX_
-    PID_FMU_NROWS
+        PID_FMU_NROWS
 };
 
 extern const fmu_var pid_fmu_vars[PID_FMU_NROWS];

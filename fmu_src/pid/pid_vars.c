@@ -11,7 +11,8 @@ const fmu_var pid_fmu_vars[PID_FMU_NROWS] = {
 
 const fmu_var_table pid_fmu_table = {pid_fmu_vars, PID_FMU_NROWS, PID_VR_END};
 
-void pid_fmu_start_values(double v[PID_VR_END]) {
+void pid_fmu_start_values(double v[PID_VR_END])
+{
     pid_params dp;
     int i;
     pid_params_default(&dp);
@@ -22,10 +23,11 @@ void pid_fmu_start_values(double v[PID_VR_END]) {
 #undef START
 }
 
-void pid_fmu_params(const double v[PID_VR_END], pid_params *p) {
+void pid_fmu_params(const double v[PID_VR_END], pid_params *p)
+{
     int i;
     pid_params_default(p);
-#define FROM_VALUES(ctx, field, dims, type, ...)                \
+#define FROM_VALUES(ctx, field, dims, type, ...)              \
     for (i = 0; i < PROW_COUNT(pid_params, field, type); i++) \
         PROW_ELEM(p, field, type, i) = (PROW_CTYPE_##type)v[PID_VR_##field + i];
     PID_PARAMS_TABLE(FROM_VALUES, ~)

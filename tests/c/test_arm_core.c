@@ -16,14 +16,14 @@ static const double PI = 3.14159265358979323846;
 
 static int failures = 0;
 
-#define CHECK(cond, ...)                                  \
-    do {                                                  \
-        if (!(cond)) {                                    \
-            failures++;                                   \
+#define CHECK(cond, ...)                                    \
+    do {                                                    \
+        if (!(cond)) {                                      \
+            failures++;                                     \
             fprintf(stderr, "%s:%d: ", __FILE__, __LINE__); \
-            fprintf(stderr, __VA_ARGS__);                 \
-            fputc('\n', stderr);                          \
-        }                                                 \
+            fprintf(stderr, __VA_ARGS__);                   \
+            fputc('\n', stderr);                            \
+        }                                                   \
     } while (0)
 
 /* A small deterministic generator: tests must not depend on libc's rand. */
@@ -73,7 +73,7 @@ static void check_states(const arm_params *p, unsigned long long seed)
             qdot[i] = uniform(&rng, -1.0, 1.0);
             tau[i] = uniform(&rng, 0.0, 50.0);
         }
-        if (n % 10 == 0) q[1] = q[2] = q[0];  /* exactly straight */
+        if (n % 10 == 0) q[1] = q[2] = q[0]; /* exactly straight */
         CHECK(arm_qddot(&model, q, qdot, tau, qddot) == 0, "qddot failed");
         for (int i = 0; i < 3; i++) CHECK(isfinite(qddot[i]), "qddot not finite");
 
@@ -148,7 +148,8 @@ static void check_threads(void)
     }
     for (int t = 0; t < THREADS; t++) {
         pthread_join(threads[t], NULL);
-        CHECK(memcmp(jobs[t].qddot, serial.qddot, sizeof serial.qddot) == 0, "thread %d differs", t);
+        CHECK(memcmp(jobs[t].qddot, serial.qddot, sizeof serial.qddot) == 0, "thread %d differs",
+              t);
     }
 }
 
