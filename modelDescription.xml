@@ -4,7 +4,7 @@
   fmiVersion="2.0"
   modelName="ContinuumArm"
   guid="{3f1c8a52-6b0e-4c8e-9a51-c0a7a1e5d201}"
-  description="Variable-length continuum arm section (Godage et al., ROBIO 2011, made exact in MODEL.md): actuator forces in, shape out; CVODE inside"
+  description="Variable-length continuum arm section (Godage et al., ROBIO 2011, made exact in docs/model.md of the contarm repository): actuator forces in, shape out; CVODE inside"
   generationTool="contarm gen_model_description"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">

@@ -174,7 +174,7 @@ def _vec(x: np.ndarray | list[float] | tuple[float, ...]) -> ct.Array:
 
 
 class Arm:
-    """One initialised C model: evaluations of MODEL.md's terms."""
+    """One initialised C model: evaluations of docs/model.md's terms."""
 
     def __init__(self, p: ArmParams) -> None:
         self.params = p

@@ -1,7 +1,7 @@
 /*
  * arm.h -- dynamics of one variable-length continuum arm section.
  *
- * The model is ../shared/MODEL.md (Godage et al., ROBIO 2011, made exact).
+ * The model is docs/model.md (Godage et al., ROBIO 2011, made exact).
  * Joint space q = (l1, l2, l3) [m] are the actuator extensions; the
  * equation of motion is
  *
@@ -96,7 +96,7 @@ typedef struct {
 /* Validates p and fills model. Returns 0, or the arm_params_validate count. */
 int arm_model_init(arm_model *model, const arm_params *p, char *msg, size_t msg_size);
 
-/* Curve parameters of MODEL.md section 1. theta is 0 when phi == 0. */
+/* Curve parameters of docs/model.md section 1. theta is 0 when phi == 0. */
 typedef struct {
     double s;     /* [m] neutral-axis length */
     double phi;   /* [rad] bending angle >= 0 */
@@ -110,7 +110,7 @@ void arm_pose(const arm_model *model, const double q[ARM_NQ], double xi, double 
 
 /*
  * Body Jacobian of the slice at xi, 6x3 row-major: rows (v, omega) of its
- * body twist per unit qdot (MODEL.md section 3).
+ * body twist per unit qdot (docs/model.md section 3).
  */
 void arm_body_jacobian(const arm_model *model, const double q[ARM_NQ], double xi,
                        double J[6 * ARM_NQ]);

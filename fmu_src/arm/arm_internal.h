@@ -2,7 +2,7 @@
  * arm_internal.h -- what the core's modules offer each other (not installed).
  *
  * Inside the core everything is computed in the curve coordinates
- * u = (sigma, a, b) = A q with sigma = s - L0 (MODEL.md section 1). They are
+ * u = (sigma, a, b) = A q with sigma = s - L0 (docs/model.md section 1). They are
  * linear in q, so a term computed in u maps to joint space with the constant
  * matrix A: M_q = A^T M_u A, C_q = A^T C_u A, generalised forces f_q = A^T f_u.
  */

@@ -1,6 +1,6 @@
 /*
  * dynamics.c -- the equation of motion assembled from the modules
- * (MODEL.md section 6), and the model's set-up.
+ * (docs/model.md section 6), and the model's set-up.
  *
  * One pass over the quadrature nodes computes every integral; the terms are
  * formed in u = (sigma, a, b) and mapped to joint space with the constant A.
@@ -26,7 +26,7 @@ int arm_model_init(arm_model *model, const arm_params *p, char *msg, size_t msg_
     };
     /* B in closed form, not by inverting A: its rows are exactly symmetric, so
        equal joint forces give exactly zero bending forces in u and the straight
-       arm stays exactly straight (MODEL.md section 6). */
+       arm stays exactly straight (docs/model.md section 6). */
     const double B[3][3] = {
         {1.0, -r, 0.0},
         {1.0, 0.5 * r, -0.5 * sqrt3 * r},

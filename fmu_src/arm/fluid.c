@@ -1,6 +1,6 @@
 /*
  * fluid.c -- drag and lift on the slices and drag on the top plate
- * (MODEL.md section 5, eq. 17-21), in the body frame of each slice.
+ * (docs/model.md section 5, eq. 17-21), in the body frame of each slice.
  *
  * Drag plus lift with the cross-flow coefficients C_D = C_f + C_n sin^3,
  * C_L = C_n sin^2 cos add up to the normal-drag law

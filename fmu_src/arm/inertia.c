@@ -1,6 +1,6 @@
 /*
  * inertia.c -- mass matrix, its derivatives and the Coriolis matrix
- * (MODEL.md sections 3, 5 "added mass" and 6).
+ * (docs/model.md sections 3, 5 "added mass" and 6).
  *
  * K = 1/2 qdot^T M qdot with M = int_0^1 J^T Lambda(q) J dxi, where the slice
  * inertia is m(s) diag(1,1,1, r^2/4, r^2/4, r^2/2) plus, with added mass in

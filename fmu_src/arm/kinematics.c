@@ -1,6 +1,6 @@
 /*
  * kinematics.c -- curve parameters, slice poses and body Jacobians
- * (MODEL.md sections 1-3).
+ * (docs/model.md sections 1-3).
  *
  * The pose is written once, on jets in u = (sigma, a, b), in the closed form
  * of Rodrigues' formula for w = xi (-b, a, 0):

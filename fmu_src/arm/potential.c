@@ -1,6 +1,6 @@
 /*
  * potential.c -- gravity and buoyancy, bending, and the actuators' elastic
- * law with its mechanical limits (MODEL.md section 4).
+ * law with its mechanical limits (docs/model.md section 4).
  */
 #include <math.h>
 

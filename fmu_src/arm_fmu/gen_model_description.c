@@ -88,7 +88,8 @@ int main(int argc, char **argv)
     md.model_name = ARM_FMU_MODEL_NAME;
     md.guid = ARM_FMU_GUID;
     md.description = "Variable-length continuum arm section (Godage et al., ROBIO 2011, made "
-                     "exact in MODEL.md): actuator forces in, shape out; CVODE inside";
+                     "exact in docs/model.md of the contarm repository): actuator forces in, shape "
+                     "out; CVODE inside";
     md.generated_by = "fmu_src/arm_fmu/gen_model_description.c from variables.h";
     md.generation_tool = "contarm gen_model_description";
     md.can_interpolate_inputs = 1;

@@ -60,7 +60,8 @@ int main(int argc, char **argv)
     memset(&md, 0, sizeof md);
     md.model_name = PID_MODEL_NAME;
     md.guid = PID_GUID;
-    md.description = "Three-channel sampled joint-space PID (MODEL.md sections 7 and 9)";
+    md.description = "Three-channel sampled joint-space PID (Godage et al., ROBIO 2011, eq. 23; "
+                     "docs/model.md section 7 of the contarm repository)";
     md.generated_by = "fmu_src/pid/pid_gen_md.c from pid_variables.h";
     md.generation_tool = "contarm pid_gen_md";
     md.can_interpolate_inputs = 0;

@@ -1,5 +1,5 @@
 /*
- * pid_law.h -- the sampled three-channel joint PID of MODEL.md sections 7 and 9.
+ * pid_law.h -- the sampled three-channel joint PID of docs/model.md sections 7 and 9.
  * No FMI dependency. The same law, operation for operation, as contarm/pid.py
  * (read its docstring for the definition). Per channel i, with the inputs held
  * over each communication step [t_k, t_k + h_k):
