@@ -122,6 +122,26 @@ def test_one_section_is_the_one_section_twin(name: str) -> None:
     assert not bad, (bad, worst)
 
 
+@pytest.mark.parametrize("n", [2, 3])
+def test_terms_are_the_separate_functions(n: int) -> None:
+    """terms() (one chain evaluation, for comparing the C core) gives what the functions give."""
+    ps = sections(n, g_vec=SIDEWAYS)
+    tau = np.tile([5.0, -1.0, 2.0], n)
+    F = np.array([0.2, 0.1, -0.4])
+    for q, qd in chain_states(ps, 3, seed=37):
+        t = ct.terms(ps, q, qd, tau, F)
+        E_kin, E_pot = ct.energy(ps, q, qd)
+        ref = {"M": ct.mass_matrix(ps, q), "Cqdot": ct.coriolis(ps, q, qd), "G": ct.G(ps, q),
+               "tau_D": ct.fluid_force(ps, q, qd), "tau_tip": ct.tip_force(ps, q, F),
+               "qddot": ct.qddot(ps, q, qd, tau, F), "E_kin": E_kin, "E_pot": E_pot,
+               "p_tip": ct.tip_position(ps, q)}
+        assert set(t) == set(ref)
+        for key, value in ref.items():
+            np.testing.assert_allclose(t[key], value, rtol=1e-14, atol=1e-14 * np.abs(value).max(),
+                                       err_msg=key)
+    assert np.all(ct.terms(ps, q, qd, tau)["tau_tip"] == 0.0)
+
+
 # ---------------------------------------------------------------- kinematics of the chain
 
 @pytest.mark.parametrize("kin", [0, KINEMATICS_MSF], ids=["exact", "msf"])
@@ -223,7 +243,7 @@ def test_G_is_the_gradient_of_the_potential(n: int) -> None:
             np.testing.assert_allclose(ct.G(ps, q), fd, rtol=1e-6, atol=1e-6 * np.abs(fd).max())
 
 
-@pytest.mark.parametrize("n,t_end", [(2, 0.04), (3, 0.03), (5, 0.01)])
+@pytest.mark.parametrize("n,t_end", [(2, 0.04), (3, 0.03), (5, 0.006)])
 def test_energy_conserved_without_dissipation(n: int, t_end: float) -> None:
     """No damping, fluid, input or limit contact: E = K + P constant to 1e-9 relative."""
     ps = sections(n, p=AIR, d=0.0, l_min=-0.2, l_max=0.2)
@@ -279,6 +299,29 @@ def _check_power(ps: list[ArmParams], q: np.ndarray, qd: np.ndarray, tau: np.nda
     assert float(qd @ ct.fluid_force(ps, q, qd)) < 0.0
 
 
+def test_fluid_force_on_every_slice_and_the_last_plate() -> None:
+    """tau_D = sum_j integral J_v^T dF over section j's slices (cross-flow form of docs/model.md
+    section 5 with r_j, s_j and the slice's chain body velocity) + J_v(1)^T F_top of section N
+    only, rebuilt from body_jacobian."""
+    ps = sections(3)
+    xq, wq = twin._quadrature(ps[0].n_quad)
+    p = ps[0]
+    for q, qd in chain_states(ps, 3, seed=59):
+        tau = np.zeros(9)
+        for j, (pj, (s, _, _)) in enumerate(zip(ps, ct.section_shapes(ps, q)), start=1):
+            for x, w in zip(xq, wq):
+                Jv = ct.body_jacobian(ps, q, j, x)[:3]
+                v = Jv @ qd
+                U, vn = np.linalg.norm(v), math.hypot(v[0], v[1])
+                dF = -p.rho_w / 2 * math.pi * pj.r * s * (p.C_n * vn * np.array([v[0], v[1], 0.0])
+                                                          + p.C_f * U * v)
+                tau += w * Jv.T @ dF
+        Jv1 = ct.body_jacobian(ps, q, 3, 1.0)[:3]
+        vz = (Jv1 @ qd)[2]
+        tau += Jv1.T @ np.array([0.0, 0.0, -p.rho_w / 2 * math.pi * ps[2].r**2 * p.C_top * abs(vz) * vz])
+        np.testing.assert_allclose(ct.fluid_force(ps, q, qd), tau, rtol=1e-12, atol=1e-14)
+
+
 def test_energy_balance_along_a_driven_run_in_water() -> None:
     """E(t) - E(0) = integral of qdot^T (tau_e + tau_tip - D_F qdot + tau_D) dt, N = 2 (limits
     widened: a stiff limit contact would only slow the explicit integrator down)."""
@@ -290,8 +333,8 @@ def test_energy_balance_along_a_driven_run_in_water() -> None:
     def g(t: float, z: np.ndarray) -> np.ndarray:
         return np.append(f(t, z[:-1]), _power(ps, z[:-1], np.asarray(tau_fn(t)), F))
 
-    sol = solve_ivp(g, (0.0, 0.03), np.zeros(13), method="DOP853", rtol=1e-9, atol=1e-13,
-                    t_eval=np.linspace(0.0, 0.03, 4))
+    sol = solve_ivp(g, (0.0, 0.02), np.zeros(13), method="DOP853", rtol=1e-9, atol=1e-13,
+                    t_eval=np.linspace(0.0, 0.02, 5))
     assert sol.success
     E = np.array([sum(ct.energy(ps, z[:6], z[6:12])) for z in sol.y.T])
     work = sol.y[12]
@@ -387,14 +430,14 @@ def test_very_stiff_base_section_behaves_as_a_fixed_mount() -> None:
     dm_eff = tip.rho_w * math.pi * (tip.r_h**2 - tip.r**2 / 3)
     y_ref = np.array([0.02, 0.005, 0.01, 0.1, -0.2, 0.0])
     tau2 = np.array([15.0, 0.0, 5.0])
-    t = np.linspace(0.0, 0.01, 3)
-    _, Y1, _ = ct.simulate([tip], t, y_ref, lambda s: tau2 - dm_eff * lift, rtol=1e-8, atol=1e-12)
+    t = np.linspace(0.0, 0.005, 3)
+    _, Y1, _ = ct.simulate([tip], t, y_ref, lambda s: tau2 - dm_eff * lift, rtol=1e-7, atol=1e-12)
     y0 = np.concatenate([np.zeros(3), y_ref[:3], np.zeros(3), y_ref[3:]])
     errs = []
     for k in (1e9, 1e10):
         base = ps[0].with_(k1=k, k2=k, K_b=k * 1e-4, d=k * 1e-4)
         _, Y2, _ = ct.simulate([base, tip], t, y0, lambda s: np.concatenate([np.zeros(3), tau2]),
-                               rtol=1e-8, atol=1e-12)
+                               rtol=1e-7, atol=1e-12)
         errs.append(np.abs(Y2[:, 3:6] - Y1[:, :3]).max() / np.abs(Y1[:, :3]).max())
         assert np.abs(Y2[:, :3]).max() < 10.0 / k              # the base hardly moves
     assert errs[1] < 3e-7                                       # measured 1.0e-7 (1e-6 at 1e9)

@@ -49,7 +49,8 @@ GLOBAL = ("g_vec", "in_water", "rho_w", "C_n", "C_f", "C_top", "added_mass", "C_
 __all__ = [
     "PER_SECTION", "GLOBAL", "check_arm", "section_shapes", "chain_pose", "body_jacobian", "tip_position",
     "tip_jacobian", "tip_force", "mass_matrix", "mass_matrix_derivative", "coriolis_matrix",
-    "coriolis", "G", "fluid_force", "generalized_force", "qddot", "energy", "rhs", "simulate",
+    "coriolis", "G", "fluid_force", "generalized_force", "qddot", "terms", "energy", "rhs",
+    "simulate",
 ]
 
 
@@ -320,6 +321,14 @@ def G(ps: Arm, q: ArrayLike) -> FloatArray:
     return _G(arm, qv, _chain(arm, qv, xq), wq)
 
 
+def _potential(arm: tuple[ArmParams, ...], q: FloatArray, chain: list[_Section],
+               wq: FloatArray) -> float:
+    """sum_j (P_gb,j + P_b,j + P_e,j)."""
+    P_be = sum(_bending_energy(p, q[_cols(j)]) + twin.elastic_energy(p, q[_cols(j)])
+               for j, p in enumerate(arm))
+    return _gravity(arm, q, chain, wq)[0] + P_be
+
+
 def energy(ps: Arm, q: ArrayLike, qdot: ArrayLike) -> tuple[float, float]:
     """(E_kin, E_pot), E_pot = sum_j (P_gb,j + P_b,j + P_e,j) (docs/model.md sections 9, 10).
 
@@ -331,9 +340,7 @@ def energy(ps: Arm, q: ArrayLike, qdot: ArrayLike) -> tuple[float, float]:
     xq, wq = twin._quadrature(arm[0].n_quad)
     chain = _chain(arm, qv, xq)
     E_kin = 0.5 * float(qd @ _mass_from_chain(arm, qv, chain, wq) @ qd)
-    P_be = sum(_bending_energy(p, qv[_cols(j)]) + twin.elastic_energy(p, qv[_cols(j)])
-               for j, p in enumerate(arm))
-    return E_kin, _gravity(arm, qv, chain, wq)[0] + P_be
+    return E_kin, _potential(arm, qv, chain, wq)
 
 
 # ---------------------------------------------------------------- fluid (sections 5, 10)
@@ -366,33 +373,63 @@ def _damping(arm: tuple[ArmParams, ...]) -> FloatArray:
     return np.repeat([p.d for p in arm], 3)
 
 
-def _dynamics(ps: Arm, q: ArrayLike, qdot: ArrayLike, tau_e: ArrayLike,
-              F_tip: ArrayLike | None) -> tuple[FloatArray, FloatArray]:
-    """(M, right-hand side) of M qddot = tau_e + tau_D + tau_tip - C qdot - D_F qdot - G."""
+@dataclass(frozen=True)
+class _State:
+    """The terms of the equation of motion at one state, from one (complex-step) chain."""
+    M: FloatArray
+    b: FloatArray                    # right-hand side of M qddot = b
+    parts: dict[str, FloatArray]     # Cqdot, G, tau_D, tau_tip
+    chain: list[_Section]
+    wq: FloatArray
+
+
+def _state(ps: Arm, q: ArrayLike, qdot: ArrayLike, tau_e: ArrayLike,
+           F_tip: ArrayLike | None) -> _State:
+    """M and b = tau_e + tau_D + tau_tip - C qdot - D_F qdot - G (sections 6, 10)."""
     arm = check_arm(ps)
     qv = _coords(arm, q).real
     qd = _coords(arm, qdot, "qdot").real
     tau = _coords(arm, tau_e, "tau_e").real
     M, dM, chain = _mass_and_derivative(arm, qv)
     _, wq = twin._quadrature(arm[0].n_quad)
-    b = (tau + _fluid(arm, qv, qd, chain, wq) - twin._christoffel(dM, qd) @ qd
-         - _damping(arm) * qd - _G(arm, qv, chain, wq))
-    if F_tip is not None:
-        b = b + np.asarray(F_tip, dtype=float) @ chain[-1].dpos[-1].T
-    return M, b
+    parts = {
+        "Cqdot": twin._christoffel(dM, qd) @ qd,
+        "G": _G(arm, qv, chain, wq),
+        "tau_D": _fluid(arm, qv, qd, chain, wq),
+        "tau_tip": (np.zeros(qv.size) if F_tip is None
+                    else np.asarray(F_tip, dtype=float) @ chain[-1].dpos[-1].T),
+    }
+    b = (tau + parts["tau_D"] + parts["tau_tip"] - parts["Cqdot"] - _damping(arm) * qd
+         - parts["G"])
+    return _State(M, b, parts, chain, wq)
 
 
 def generalized_force(ps: Arm, q: ArrayLike, qdot: ArrayLike, tau_e: ArrayLike,
                       F_tip: ArrayLike | None = None) -> FloatArray:
     """tau_e + tau_D + tau_tip - C qdot - D_F qdot - G, the right-hand side of M qddot."""
-    return _dynamics(ps, q, qdot, tau_e, F_tip)[1]
+    return _state(ps, q, qdot, tau_e, F_tip).b
 
 
 def qddot(ps: Arm, q: ArrayLike, qdot: ArrayLike, tau_e: ArrayLike,
           F_tip: ArrayLike | None = None) -> FloatArray:
     """Solves M qddot = tau_e + tau_D + tau_tip - C qdot - D_F qdot - G (sections 6, 10)."""
-    M, b = _dynamics(ps, q, qdot, tau_e, F_tip)
-    return np.asarray(np.linalg.solve(M, b), dtype=float)
+    st = _state(ps, q, qdot, tau_e, F_tip)
+    return np.asarray(np.linalg.solve(st.M, st.b), dtype=float)
+
+
+def terms(ps: Arm, q: ArrayLike, qdot: ArrayLike, tau_e: ArrayLike,
+          F_tip: ArrayLike | None = None) -> dict[str, Any]:
+    """Every term at one state from one chain evaluation, for comparing another
+    implementation: M, Cqdot, G, tau_D, tau_tip, qddot, E_kin, E_pot, p_tip."""
+    arm = check_arm(ps)
+    st = _state(arm, q, qdot, tau_e, F_tip)
+    qv, qd = _coords(arm, q).real, _coords(arm, qdot, "qdot").real
+    out: dict[str, Any] = {"M": st.M, **st.parts,
+                           "qddot": np.asarray(np.linalg.solve(st.M, st.b), dtype=float),
+                           "E_kin": 0.5 * float(qd @ st.M @ qd),
+                           "E_pot": _potential(arm, qv, st.chain, st.wq),
+                           "p_tip": st.chain[-1].pos[-1]}
+    return out
 
 
 # ---------------------------------------------------------------- simulation (scipy)
