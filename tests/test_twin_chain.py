@@ -177,7 +177,8 @@ def test_body_and_tip_jacobians_match_finite_differences(kin: int) -> None:
                 Rm, pm = ct.chain_pose(ps, q - e, j, xi)
                 A = R0.T @ (Rp - Rm) / (2 * h)
                 fd[:3, k] = R0.T @ (pp - pm) / (2 * h)
-                fd[3:, k] = 0.5 * np.array([A[2, 1] - A[1, 2], A[0, 2] - A[2, 0], A[1, 0] - A[0, 1]])
+                fd[3:, k] = 0.5 * np.array([A[2, 1] - A[1, 2], A[0, 2] - A[2, 0],
+                                            A[1, 0] - A[0, 1]])
             J = ct.body_jacobian(ps, q, j, xi)
             np.testing.assert_allclose(J, fd, rtol=0, atol=1e-6 * np.abs(J).max())
             assert np.all(J[:, 3 * j:] == 0.0)
@@ -221,11 +222,9 @@ def test_mass_derivative_matches_finite_differences() -> None:
     h = 1e-6
     for q, _ in chain_states(ps, 3, seed=53):
         dM = ct.mass_matrix_derivative(ps, q)
-        for k in range(6):
-            e = np.zeros(6)
-            e[k] = h
-            fd = (ct.mass_matrix(ps, q + e) - ct.mass_matrix(ps, q - e)) / (2 * h)
-            assert np.abs(fd - dM[k]).max() < 1e-7 * np.abs(dM).max()
+        fd = np.array([ct.mass_matrix(ps, q + h * e) - ct.mass_matrix(ps, q - h * e)
+                       for e in np.eye(6)]) / (2 * h)
+        assert np.abs(fd - dM).max() < 1e-7 * np.abs(dM).max()
 
 
 @pytest.mark.parametrize("n", NS)
@@ -318,7 +317,8 @@ def test_fluid_force_on_every_slice_and_the_last_plate() -> None:
                 tau += w * Jv.T @ dF
         Jv1 = ct.body_jacobian(ps, q, 3, 1.0)[:3]
         vz = (Jv1 @ qd)[2]
-        tau += Jv1.T @ np.array([0.0, 0.0, -p.rho_w / 2 * math.pi * ps[2].r**2 * p.C_top * abs(vz) * vz])
+        F_top = -p.rho_w / 2 * math.pi * ps[2].r**2 * p.C_top * abs(vz) * vz
+        tau += Jv1.T @ np.array([0.0, 0.0, F_top])
         np.testing.assert_allclose(ct.fluid_force(ps, q, qd), tau, rtol=1e-12, atol=1e-14)
 
 
@@ -354,21 +354,18 @@ def test_equal_forces_keep_every_section_straight(n: int, steps: int) -> None:
     the phi of order 1e-2 that a wrong coupling gives in one step.
     """
     ps = sections(n, l_min=-0.1, l_max=0.1)
-    q = np.repeat(np.linspace(0.01, 0.02, n), 3)
-    qd = qd0 = np.repeat(np.linspace(0.1, -0.1, n), 3)
-    tau = np.repeat(np.linspace(20.0, 5.0, n), 3)
-    f = lambda q_, v_: ct.qddot(ps, q_, v_, tau)   # noqa: E731
-    h, phi_max = 2e-4, 0.0
+    y0 = np.concatenate([np.repeat(np.linspace(0.01, 0.02, n), 3),
+                         np.repeat(np.linspace(0.1, -0.1, n), 3)])
+    f = ct.rhs(ps, lambda t: np.repeat(np.linspace(20.0, 5.0, n), 3))
+    h, y, phi_max = 2e-4, y0, 0.0
     for _ in range(steps):
-        k1q, k1v = qd, f(q, qd)
-        k2q, k2v = qd + 0.5 * h * k1v, f(q + 0.5 * h * k1q, qd + 0.5 * h * k1v)
-        k3q, k3v = qd + 0.5 * h * k2v, f(q + 0.5 * h * k2q, qd + 0.5 * h * k2v)
-        k4q, k4v = qd + h * k3v, f(q + h * k3q, qd + h * k3v)
-        q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
-        qd = qd + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        phi_max = max([phi_max] + [s[1] for s in ct.section_shapes(ps, q)])
+        k = [f(0.0, y)]
+        for c in (0.5, 0.5, 1.0):
+            k.append(f(0.0, y + c * h * k[-1]))
+        y = y + h / 6 * (k[0] + 2 * k[1] + 2 * k[2] + k[3])
+        phi_max = max([phi_max] + [s[1] for s in ct.section_shapes(ps, y[:3 * n])])
     assert phi_max <= 2e-14
-    assert np.abs(qd - qd0).max() > 0.1   # it moved
+    assert np.abs(y - y0)[3 * n:].max() > 0.1   # it moved
 
 
 @pytest.mark.parametrize("n", NS)
@@ -459,7 +456,8 @@ def test_tip_load_does_virtual_work(n: int) -> None:
         dp = ct.tip_position(ps, q + dq) - ct.tip_position(ps, q - dq)
         work = float(F @ dp) / 2
         tau_tip = ct.tip_force(ps, q, F)
-        assert abs(float(tau_tip @ dq) - work) <= 1e-7 * np.linalg.norm(tau_tip) * np.linalg.norm(dq)
+        scale = float(np.linalg.norm(tau_tip) * np.linalg.norm(dq))
+        assert abs(float(tau_tip @ dq) - work) <= 1e-7 * scale
         b0 = ct.generalized_force(ps, q, qd, tau)
         bF = ct.generalized_force(ps, q, qd, tau, F)
         np.testing.assert_allclose(bF - b0, ct.tip_force(ps, q, F), rtol=0,
@@ -478,7 +476,8 @@ def _hanging_extensions(ps: list[ArmParams], F: float) -> np.ndarray:
     g = ps[0].g_vec[2]
     e = np.zeros(len(ps))
     for _ in range(60):
-        m = np.array([p.m0 + p.rho_w * math.pi * p.r_h**2 * 3 * (p.L0 + ek) for p, ek in zip(ps, e)])
+        m = np.array([p.m0 + p.rho_w * math.pi * p.r_h**2 * 3 * (p.L0 + ek)
+                      for p, ek in zip(ps, e)])
         s = np.array([p.L0 for p in ps]) + e
         H = np.concatenate([[0.0], np.cumsum(s)[:-1]]) + s / 2
         e = np.array([(F + g * (m[k] / 2 + m[k + 1:].sum()

@@ -47,10 +47,10 @@ GLOBAL = ("g_vec", "in_water", "rho_w", "C_n", "C_f", "C_top", "added_mass", "C_
           "msf_order", "limit_law", "n_quad")
 
 __all__ = [
-    "PER_SECTION", "GLOBAL", "check_arm", "section_shapes", "chain_pose", "body_jacobian", "tip_position",
-    "tip_jacobian", "tip_force", "mass_matrix", "mass_matrix_derivative", "coriolis_matrix",
-    "coriolis", "G", "fluid_force", "generalized_force", "qddot", "terms", "energy", "rhs",
-    "simulate",
+    "PER_SECTION", "GLOBAL", "check_arm", "section_shapes", "chain_pose", "body_jacobian",
+    "tip_position", "tip_jacobian", "tip_force", "mass_matrix", "mass_matrix_derivative",
+    "coriolis_matrix", "coriolis", "G", "fluid_force", "generalized_force", "qddot", "terms",
+    "energy", "rhs", "simulate",
 ]
 
 
@@ -187,7 +187,8 @@ def _chain(arm: tuple[ArmParams, ...], q: AnyArray, xi: FloatArray) -> list[_Sec
         v = Rt @ np.swapaxes(dp, -1, -2)
         omega = np.swapaxes(twin._vee_skew(_left(Rt, dR)), -1, -2)
         out.append(_Section(R, pos, dp, np.concatenate([v, omega], axis=-2)))
-        RB, pB, dRB, dpB = R[..., -1, :, :], pos[..., -1, :], dR[..., -1, :, :, :], dp[..., -1, :, :]
+        RB, pB = R[..., -1, :, :], pos[..., -1, :]                 # the next section's base
+        dRB, dpB = dR[..., -1, :, :, :], dp[..., -1, :, :]
     return out
 
 
@@ -233,9 +234,9 @@ def _mass_from_chain(arm: tuple[ArmParams, ...], q: AnyArray, chain: list[_Secti
                      wq: FloatArray) -> AnyArray:
     """sum_j of section j's kinetic-energy matrix, with its own m_j(q_j), r_j, s_j (and added
     mass), over its slices' chain Jacobians (docs/model.md sections 3, 5 and 10)."""
-    terms = [twin._mass_from_kin(p, q[..., _cols(j)], sec.J[..., :-1, :, :], wq)
-             for j, (p, sec) in enumerate(zip(arm, chain))]
-    return np.sum(terms, axis=0)
+    per_section = [twin._mass_from_kin(p, q[..., _cols(j)], sec.J[..., :-1, :, :], wq)
+                   for j, (p, sec) in enumerate(zip(arm, chain))]
+    return np.sum(per_section, axis=0)
 
 
 def mass_matrix(ps: Arm, q: ArrayLike) -> AnyArray:
@@ -308,7 +309,8 @@ def _bending_energy(p: ArmParams, qj: FloatArray) -> float:
     return p.K_b * float(u[1] ** 2 + u[2] ** 2) / 8.0
 
 
-def _G(arm: tuple[ArmParams, ...], q: FloatArray, chain: list[_Section], wq: FloatArray) -> FloatArray:
+def _G(arm: tuple[ArmParams, ...], q: FloatArray, chain: list[_Section],
+       wq: FloatArray) -> FloatArray:
     return (_gravity(arm, q, chain, wq)[1] + _per_section(arm, q, twin.bending_force)
             + _per_section(arm, q, twin.elastic_force))
 
@@ -452,7 +454,7 @@ def simulate(ps: Arm, t_eval: ArrayLike, y0: ArrayLike, tau_e_fn: TauFn,
              ) -> tuple[FloatArray, FloatArray, dict[str, Any]]:
     """Integrates with solve_ivp (Radau by default, for reference accuracy); Y is (len(t), 6N).
 
-    info: nfev, njev, nlu, nsteps, wall [s]. RuntimeError if the solver fails.
+    info: nfev, njev, nlu, wall [s]. RuntimeError if the solver fails.
     """
     t = np.asarray(t_eval, dtype=float)
     start = time.perf_counter()
@@ -462,5 +464,5 @@ def simulate(ps: Arm, t_eval: ArrayLike, y0: ArrayLike, tau_e_fn: TauFn,
     if res.status != 0:
         raise RuntimeError(f"solve_ivp failed: {res.message}")
     info: dict[str, Any] = {"nfev": int(res.nfev), "njev": int(res.njev), "nlu": int(res.nlu),
-                            "nsteps": int(res.t.size), "wall": time.perf_counter() - start}
+                            "wall": time.perf_counter() - start}
     return res.t, res.y.T, info
