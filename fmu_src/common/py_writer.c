@@ -1,0 +1,212 @@
+/* py_writer.c -- the Python mirror of a parameter record's rows (py_writer.h). */
+#include "py_writer.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static void py_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        if (*s == '"' || *s == '\\') fputc('\\', f);
+        fputc(*s, f);
+    }
+    fputc('"', f);
+}
+
+/* A float literal as Python's repr writes it: the shortest digits, without
+   an exponent from 1e-4 to 1e16, always with a point or an exponent. */
+static void py_float(FILE *f, double x)
+{
+    char buf[64];
+    const char *e;
+    prow_format_real(x, buf, sizeof buf);
+    e = strchr(buf, 'e');
+    if (e != NULL) {
+        const int exponent = atoi(e + 1);
+        int digits = 0;
+        const char *c;
+        for (c = buf; c < e; c++)
+            if (*c >= '0' && *c <= '9') digits++;
+        if (exponent >= -4 && exponent < 16) {
+            const int decimals = digits - 1 - exponent;
+            snprintf(buf, sizeof buf, "%.*f", decimals > 0 ? decimals : 0, x);
+        }
+    }
+    fputs(buf, f);
+    if (strpbrk(buf, ".e") == NULL) fputs(".0", f);
+}
+
+static void py_scalar(FILE *f, const prow *row, double x)
+{
+    switch (row->type) {
+    case PROW_REAL:
+        py_float(f, x);
+        break;
+    case PROW_BOOL:
+        fputs(x != 0 ? "True" : "False", f);
+        break;
+    default:
+        fprintf(f, "%d", (int)x);
+        break;
+    }
+}
+
+static void py_default(FILE *f, const fmu_py_rows *t, int k)
+{
+    const prow *row = t->row(t->ctx, k);
+    int i;
+    if (row->count == 1) {
+        py_scalar(f, row, t->value(t->ctx, k, 0));
+        return;
+    }
+    fputc('(', f);
+    for (i = 0; i < row->count; i++) {
+        if (i > 0) fputs(", ", f);
+        py_scalar(f, row, t->value(t->ctx, k, i));
+    }
+    fputc(')', f);
+}
+
+static const char *kind_name(prow_type t)
+{
+    switch (t) {
+    case PROW_REAL:
+        return "real";
+    case PROW_INT:
+        return "integer";
+    case PROW_BOOL:
+        return "boolean";
+    default:
+        return "enumeration";
+    }
+}
+
+static const char *py_type(prow_type t)
+{
+    return t == PROW_REAL ? "float" : t == PROW_BOOL ? "bool" : "int";
+}
+
+static void py_bound(FILE *f, const char *name, const prow_bound *b)
+{
+    fprintf(f, "%s=", name);
+    if (b->kind == PROW_UNBOUNDED)
+        fputs("None", f);
+    else
+        py_float(f, b->value);
+    fprintf(f, ", %s_inclusive=%s", name, b->kind == PROW_INCLUSIVE ? "True" : "False");
+}
+
+static void py_items(FILE *f, const prow *row)
+{
+    const char *s = row->items;
+    const int n = prow_enum_count(row);
+    int k;
+    fputc('(', f);
+    for (k = 0; k < n; k++) {
+        const size_t len = strcspn(s, "|");
+        fprintf(f, "%s\"%.*s\"", k > 0 ? ", " : "", (int)len, s);
+        s += len + (s[len] == '|');
+    }
+    fputs(n == 1 ? ",)" : ")", f);
+}
+
+static void write_row(FILE *f, const fmu_py_rows *t, int k)
+{
+    const prow *row = t->row(t->ctx, k);
+    fputs("    ParamRow(name=", f);
+    py_str(f, row->name);
+    fprintf(f, ", ctype=\"%s\", count=%d, kind=\"%s\", default=",
+            row->type == PROW_REAL ? "double" : "int", row->count, kind_name(row->type));
+    py_default(f, t, k);
+    fputs(",\n             ", f);
+    py_bound(f, "lo", &row->lo);
+    fputs(", ", f);
+    py_bound(f, "hi", &row->hi);
+    fputs(", items=", f);
+    py_items(f, row);
+    fputs(",\n             unit=", f);
+    py_str(f, row->unit);
+    fputs(", quantity=", f);
+    py_str(f, row->quantity);
+    fputs(",\n             description=", f);
+    py_str(f, row->description);
+    fputs("),\n", f);
+}
+
+static void write_field(FILE *f, const fmu_py_rows *t, int k)
+{
+    const prow *row = t->row(t->ctx, k);
+    int i;
+    fprintf(f, "    %s: ", row->name);
+    if (row->count == 1) {
+        fputs(py_type(row->type), f);
+    } else {
+        fputs("tuple[", f);
+        for (i = 0; i < row->count; i++) fprintf(f, "%s%s", i > 0 ? ", " : "", py_type(row->type));
+        fputc(']', f);
+    }
+    fputs(" = ", f);
+    py_default(f, t, k);
+    fputs("  #", f);
+    if (row->unit[0] != '\0') fprintf(f, " [%s]", row->unit);
+    fprintf(f, " %s\n", row->description);
+}
+
+const prow *fmu_py_record_row(const void *ctx, int k)
+{
+    return &((const fmu_py_record *)ctx)->rows[k];
+}
+
+double fmu_py_record_value(const void *ctx, int k, int elem)
+{
+    const fmu_py_record *r = (const fmu_py_record *)ctx;
+    return prow_get(r->defaults, &r->rows[k], elem);
+}
+
+const prow *fmu_py_vars_row(const void *ctx, int k)
+{
+    const fmu_py_vars *v = (const fmu_py_vars *)ctx;
+    return &v->vars[v->which[k]].p;
+}
+
+double fmu_py_vars_value(const void *ctx, int k, int elem)
+{
+    const fmu_py_vars *v = (const fmu_py_vars *)ctx;
+    return v->start[v->vars[v->which[k]].vr + (fmi2ValueReference)elem];
+}
+
+void fmu_py_write(FILE *f, const fmu_py_module *m)
+{
+    int t, k;
+    fprintf(f,
+            "\"\"\"%s\n\nGenerated by %s\nfrom %s: do not edit (a test\n"
+            "regenerates this file and compares it byte for byte).\n\"\"\"\n",
+            m->doc, m->generator, m->source);
+    fprintf(f, "from __future__ import annotations\n\nfrom dataclasses import dataclass\n\n%s\n",
+            m->import_line);
+    for (t = 0; t < m->n_tables; t++) {
+        const fmu_py_rows *rows = &m->tables[t];
+        fprintf(f, "\n# %s\n%s: tuple[ParamRow, ...] = (\n", rows->comment, rows->name);
+        for (k = 0; k < rows->n_rows; k++) write_row(f, rows, k);
+        fputs(")\n", f);
+    }
+    fprintf(f, "\n\n@dataclass(frozen=True)\nclass %s:\n    \"\"\"%s\"\"\"\n\n", m->class_name,
+            m->class_doc);
+    for (k = 0; k < m->tables[0].n_rows; k++) write_field(f, &m->tables[0], k);
+}
+
+int fmu_py_write_file(const char *path, const fmu_py_module *m)
+{
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        perror(path);
+        return 1;
+    }
+    fmu_py_write(f, m);
+    if (fclose(f) != 0) {
+        perror(path);
+        return 1;
+    }
+    return 0;
+}
