@@ -13,9 +13,9 @@ relative to the parameter, backwards at an upper bound) are all submitted at onc
 cluster evaluates them in parallel.
 
 Bounds, per parameter: the ``min``/``max`` of the FMU's modelDescription.xml where it gives
-them; else the range of the parameter's row in ``contarm.model.params`` (``ARM_PARAM_ROWS``,
-when the model provides its table); else ``VALIDATION_BOUNDS``, the FMUs' own checks
-(fmu_src/arm/params.c: coefficients, stiffnesses and damping >= 0; pid_law.c: T_f >= 0);
+them; else the range of the parameter's row in the C tables, as ``contarm.model.params``
+(``ARM_PARAM_ROWS``, ``ARM_FMU_SETTING_ROWS``) and ``contarm.control.pid``
+(``PID_PARAM_ROWS``) carry them: the ranges the FMUs validate (C_n, C_f, C_top, d >= 0, ...);
 else none.
 
 Confidence intervals come from the Jacobian J at the solution: cov = s^2 (J^T J)^-1 with
@@ -37,19 +37,19 @@ from typing import Any, Callable
 
 import numpy as np
 
+from ..control.pid import PID_PARAM_ROWS
 from ..cosim.master import describe_fmu
 from ..cosim.scene import Scene
 from ..model import params as model_params
+from ..param_rows import ParamRow
 from .cluster import Executor, RunSpec
 from .runner import METRIC_FIELDS, OK, Value
 
 RANK_TOL = 1e-6
-VALIDATION_BOUNDS: dict[str, dict[str, tuple[float, float]]] = {
-    # modelIdentifier -> parameter -> (lower, upper): what the FMU rejects outside
-    "ContinuumArm": {**{n: (0.0, math.inf) for n in ("L0", "r", "m0")},   # > 0
-                     **{n: (0.0, math.inf) for n in ("r_h", "k1", "k2", "K_b", "d", "rho_w",
-                                                     "C_n", "C_f", "C_top", "C_a")}},
-    "JointPID": {"T_f": (0.0, math.inf)},
+# modelIdentifier -> the rows of its parameter table
+TABLES: dict[str, tuple[ParamRow, ...]] = {
+    "ContinuumArm": model_params.ARM_PARAM_ROWS + model_params.ARM_FMU_SETTING_ROWS,
+    "JointPID": PID_PARAM_ROWS,
 }
 
 
@@ -192,13 +192,10 @@ def parameter_bounds(scene: Scene, name: str) -> tuple[float, float, str]:
         if lo is not None or hi is not None:
             return (-math.inf if lo is None else lo, math.inf if hi is None else hi,
                     "modelDescription.xml")
-    if ident == "ContinuumArm":
-        for row in getattr(model_params, "ARM_PARAM_ROWS", ()):
-            if param in row.element_names():
-                return (-math.inf if row.lo is None else row.lo,
-                        math.inf if row.hi is None else row.hi, "parameter table")
-    if param in VALIDATION_BOUNDS.get(ident, {}):
-        return (*VALIDATION_BOUNDS[ident][param], "the FMU's validation rule")
+    for row in TABLES.get(ident, ()):
+        if param in row.element_names():
+            return (-math.inf if row.lo is None else row.lo,
+                    math.inf if row.hi is None else row.hi, f"the {ident} parameter table")
     return -math.inf, math.inf, "none"
 
 
