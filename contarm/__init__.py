@@ -10,7 +10,8 @@ The library, in layers (each imports only from the ones above it):
   ``openloop``, ``ssp``, ``libcosim``;
 - ``contarm.analysis``: ``metrics``, ``plots``, ``results`` (the measured tables);
 
-and, on top, ``contarm.studies`` (the paper's scenes, the report and its stages) and
+then ``contarm.distributed`` (sweeps and fits on Dask; imported only when used), and, on top,
+``contarm.studies`` (the paper's scenes, the report and its stages, the calibration) and
 ``contarm.bench``; ``python -m contarm --help`` lists the commands.
 
 The names below are re-exported here and imported on first use, so that ``import contarm``

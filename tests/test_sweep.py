@@ -119,6 +119,40 @@ def test_reused_instances_give_the_numbers_of_fresh_ones(reuse: str) -> None:
                 assert np.array_equal(r[f"series.{v}"], res.column(v)), (reuse, s, v)
 
 
+@needs_fmus
+def test_each_instance_keeps_its_own_messages_and_freeing_one_is_safe() -> None:
+    """A pool keeps several instances alive: a message must reach its own instance's log.
+    fmpy's logger proxy kept one global logger (the last instance's): messages went to the
+    wrong log, and after that instance was freed fmpy's own default callbacks called freed
+    memory. In a subprocess, so that a crash cannot take the test session with it."""
+    code = """
+import gc
+from contarm import paths
+from contarm.cosim.fmu import FMU, extracted
+from fmpy.fmi2 import FMU2Slave
+a, b = FMU(paths.arm_fmu(), "a"), FMU(paths.arm_fmu(), "b")
+assert a.setup({"C_n": -1.0}).failed
+assert "C_n = -1" in " ".join(a.log) and b.log == [], (a.log, b.log)
+a.close(); b.close(); del a, b; gc.collect()
+md, d = extracted(paths.arm_fmu())
+for _ in range(20):          # fmpy's default callbacks log a wrong GUID
+    bad = FMU2Slave(guid="{0}", unzipDirectory=d, modelIdentifier="ContinuumArm",
+                    instanceName="bad")
+    try:
+        bad.instantiate()
+    except Exception:
+        pass
+    bad.freeLibrary()
+    junk = [object() for _ in range(1000)]
+print("survived")
+"""
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       cwd=paths.checkout_root(), timeout=120)
+    assert r.returncode == 0 and "survived" in r.stdout, (r.returncode, r.stderr[-2000:])
+
+
 # ---- on the cluster ------------------------------------------------------------------------
 
 @needs_fmus

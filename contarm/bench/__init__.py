@@ -1,2 +1,3 @@
-"""Benchmarks: ``core`` (ns per qddot evaluation) and ``fmu`` (real-time factor, memory).
+"""Benchmarks: ``core`` (ns per qddot evaluation), ``fmu`` (real-time factor, memory) and
+``sweep`` (throughput of a sweep on 1, 2 and all workers).
 """

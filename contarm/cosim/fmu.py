@@ -115,11 +115,11 @@ class FMU:
         cb.logger = fmi2CallbackLoggerTYPE(logger)
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        try:
-            from fmpy.logging import addLoggerProxy
-            addLoggerProxy(ctypes.byref(cb))   # formats the variadic message in C
-        except Exception:  # pragma: no cover - fmpy without the proxy: raw messages
-            pass
+        # No fmpy.logging.addLoggerProxy: it keeps the Python logger in one global slot, so
+        # with two instances every message went to the later one's log, and once that
+        # instance was freed the slot pointed at freed memory (fmpy's own default callbacks
+        # log through it too: a crash). Our FMUs pass finished messages (fmu_common.c),
+        # so the logger takes them as they are.
         self._cb = cb              # the FMU keeps pointers to these: keep them alive
         self._logger = logger
         cs = md.coSimulation
