@@ -1,21 +1,24 @@
 """Benchmark of sweeps: a Fig. 5 water sweep of ``--runs`` runs (1000), Latin-hypercube
 samples of C_n, C_f and C_top, on 1, 2 and all workers.
 
-    python -m contarm bench sweep [--runs 1000] [--rewinds 300]
+    python -m contarm bench sweep [--runs 1000] [--rewinds 300] [--repeat 2]
 
 Measures
   (a) taking an FMU instance back for the next run: fmi2Reset, fmi2SetFMUstate to a state
       saved after instantiation, and a new instance (fmi2Instantiate + fmi2FreeInstance),
       each followed by the set-up of a run (setupExperiment, parameters, initialisation);
-      and whole runs in this process with each of the three (``--reuse``);
+      and whole runs in this process with each of the three (``--reuse``; 100 runs, best of
+      3);
   (b) the bare FMU run: the same scene driven by a minimal loop on the FMU wrapper (one
       instance, fmi2Reset, 1000 doStep, the recorded outputs read at every step), the floor
       of any master;
   (c) the sweep in this process (no Dask), then on LocalClusters of 1, 2 and all worker
       processes (single-threaded), with batches as the sweep makes them and, for contrast,
       one run per task; and on a threads-only cluster (one process, 2 threads). Wall time
-      from the first task to the merged Parquet file (cluster start-up reported apart),
-      runs per second, and the overhead per run: wall x workers / runs - the bare FMU run.
+      from the first task to the merged Parquet file (cluster start-up reported apart; best
+      of ``--repeat`` rounds, the configurations taking turns, since other jobs on a shared
+      machine disturb the best least), runs per second, and the overhead per run:
+      wall x workers / runs - the bare FMU run.
 """
 from __future__ import annotations
 
@@ -105,6 +108,19 @@ def in_process(scene: Any, rows: list[dict[str, Any]], reuse: str) -> float:
     return (time.perf_counter() - t0) / len(rows)
 
 
+def in_this_process(scene: Any, design: Any) -> dict[str, float]:
+    """The sweep without Dask (a fresh results file)."""
+    d = Path(tempfile.mkdtemp(prefix="contarm_bench_sweep_"))
+    try:
+        t0 = time.perf_counter()
+        with open_executor(0) as ex:
+            res = sweep(scene, design, d / "bench.parquet", ex, progress=False, plots=False)
+        assert res.counts.get("ok") == len(design.rows), res.counts
+        return {"startup": 0.0, "wall": time.perf_counter() - t0}
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+
+
 def on_cluster(scene: Any, design: Any, workers: int, threads: bool = False,
                batch: int | None = None) -> dict[str, float]:
     """Start-up and sweep wall time of one configuration (a fresh results file)."""
@@ -125,6 +141,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = command_parser("bench sweep", __doc__.splitlines()[0], measures=True)
     ap.add_argument("--runs", type=int, default=1000, help="runs of each sweep (1000)")
     ap.add_argument("--rewinds", type=int, default=300, help="repetitions of (a) (300)")
+    ap.add_argument("--repeat", type=int, default=2, help="rounds of (c); the best counts (2)")
     args = ap.parse_args(argv)
     t_start = time.perf_counter()
     load0 = os.getloadavg()[0]
@@ -135,8 +152,12 @@ def main(argv: list[str] | None = None) -> int:
 
     rew = rewind_cost(args.rewinds)
     say("(a) rewind + set-up [us]: " + ", ".join(f"{k} {v:.0f}" for k, v in rew.items()))
-    probe = list(design.rows[:min(200, args.runs)])
-    per_mode = {m: in_process(scene, probe, m) for m in REUSE}
+    probe = list(design.rows[:min(100, args.runs)])
+    rounds: dict[str, list[float]] = {m: [] for m in REUSE}
+    for _ in range(3):                                  # the modes take turns
+        for m in REUSE:
+            rounds[m].append(in_process(scene, probe, m))
+    per_mode = {m: min(v) for m, v in rounds.items()}
     say("(a) whole runs in this process [ms]: " +
         ", ".join(f"{k} {v * 1e3:.2f}" for k, v in per_mode.items()))
     bare = bare_run(min(200, args.runs))
@@ -149,25 +170,21 @@ def main(argv: list[str] | None = None) -> int:
                         None))
     configs.append(("LocalCluster, 2 worker processes, 1 run per task", 2, False, 1))
     configs.append(("LocalCluster, 1 process with 2 threads", 2, True, None))
+    best: dict[str, dict[str, float]] = {}
+    for _ in range(args.repeat):
+        for label, n, threads, batch in configs:
+            got = in_this_process(scene, design) if n == 0 else \
+                on_cluster(scene, design, n, threads, batch)
+            if label not in best or got["wall"] < best[label]["wall"]:
+                best[label] = got
+            say(f"(c) {label}: start {got['startup']:.1f} s, {got['wall']:.1f} s")
     rows = []
-    base = None
+    base = best[configs[1][0]]["wall"]                     # 1 worker process
     for label, n, threads, batch in configs:
-        if n == 0:
-            t0 = time.perf_counter()
-            with open_executor(0) as ex:
-                res = sweep(scene, design, Path(tempfile.mkdtemp()) / "b.parquet", ex,
-                            progress=False, plots=False)
-            got = {"startup": 0.0, "wall": time.perf_counter() - t0}
-            shutil.rmtree(res.path.parent, ignore_errors=True)
-        else:
-            got = on_cluster(scene, design, n, threads, batch)
-        used = max(1, n)
+        got, used = best[label], max(1, n)
         per = got["wall"] * used / args.runs
-        base = got["wall"] if n == 1 and not threads and batch is None else base
         rows.append((label, used, got["startup"], got["wall"], args.runs / got["wall"], per,
                      per - bare))
-        say(f"(c) {label}: start {got['startup']:.1f} s, {got['wall']:.1f} s, "
-            f"{args.runs / got['wall']:.1f} runs/s, overhead {1e3 * (per - bare):.2f} ms/run")
     total = time.perf_counter() - t_start
 
     body = [f"Fig. 5 water scene (1 s, communication step 1 ms, rtol 1e-6), {args.runs} runs: "
@@ -187,13 +204,13 @@ def main(argv: list[str] | None = None) -> int:
         body.append(f"| {names[m]} | {rew[m]:.0f} | {per_mode[m] * 1e3:.2f} |")
     body += ["", f"(b) Bare FMU run (the wrapper alone: fmi2Reset, set-up, 1000 doStep, the "
              f"recorded outputs read at each step): {bare * 1e3:.2f} ms.", "",
-             "(c) The sweep (wall time from the first task to the merged Parquet file; the "
-             "cluster's start-up apart):", "",
+             f"(c) The sweep (wall time from the first task to the merged Parquet file, best "
+             f"of {args.repeat} rounds; the cluster's start-up apart):", "",
              "| where | workers | start-up [s] | wall [s] | runs/s | wall x workers / run "
              "[ms] | overhead per run vs (b) [ms] | speed-up vs 1 worker |",
              "|---|---|---|---|---|---|---|---|"]
     for label, used, up, wall, rate, per, over in rows:
-        sp = f"{base / wall:.2f}" if base else "-"
+        sp = f"{base / wall:.2f}"
         body.append(f"| {label} | {used} | {up:.1f} | {wall:.1f} | {rate:.1f} | "
                     f"{per * 1e3:.2f} | {over * 1e3:.2f} | {sp} |")
     path = write_results("bench_sweep", "Throughput of parameter sweeps", "\n".join(body),

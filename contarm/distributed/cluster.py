@@ -4,7 +4,8 @@
 
 - a ``LocalCluster`` of ``workers`` single-threaded worker *processes* (the default: one per
   core). An FMU instance is not shared between threads, and the master's loop is Python
-  code that holds the GIL, so processes are what scales;
+  code that holds the GIL, so processes are what scales (and the workers' statistical
+  profiler is off: it takes the GIL every 10 ms);
 - a ``LocalCluster`` of one process with ``workers`` threads (``threads=True``: only for the
   comparison of ``bench sweep``);
 - an existing cluster, by the address of its scheduler (``scheduler="tcp://host:8786"``);
@@ -250,6 +251,7 @@ def open_executor(workers: int | None = None, scheduler: str | None = None,
         finally:
             ex.close()
         return
+    import dask
     from dask.distributed import Client, LocalCluster
 
     cluster = None
@@ -258,14 +260,17 @@ def open_executor(workers: int | None = None, scheduler: str | None = None,
         where = f"the cluster at {scheduler}"
     else:
         n = workers or os.cpu_count() or 1
-        if threads:
-            cluster = LocalCluster(n_workers=1, threads_per_worker=n, processes=False,
-                                   dashboard_address=":0", silence_logs=logging.ERROR)
-            where = f"a local cluster of 1 process with {n} threads"
-        else:
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                   dashboard_address=":0", silence_logs=logging.ERROR)
-            where = f"a local cluster of {n} single-threaded worker processes"
+        # the workers' statistical profiler samples the task thread every 10 ms and takes
+        # the GIL from the master's loop each time: 10-20 % of a short run
+        with dask.config.set({"distributed.worker.profile.enabled": False}):
+            if threads:
+                cluster = LocalCluster(n_workers=1, threads_per_worker=n, processes=False,
+                                       dashboard_address=":0", silence_logs=logging.ERROR)
+                where = f"a local cluster of 1 process with {n} threads"
+            else:
+                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                       dashboard_address=":0", silence_logs=logging.ERROR)
+                where = f"a local cluster of {n} single-threaded worker processes"
         client = Client(cluster)
     try:
         yield Executor(client, reuse, where)
