@@ -261,7 +261,7 @@ def open_executor(workers: int | None = None, scheduler: str | None = None,
     else:
         n = workers or os.cpu_count() or 1
         # the workers' statistical profiler samples the task thread every 10 ms and takes
-        # the GIL from the master's loop each time: 10-20 % of a short run
+        # the GIL from the master's loop each time (about 20 % longer sweeps with it on)
         with dask.config.set({"distributed.worker.profile.enabled": False}):
             if threads:
                 cluster = LocalCluster(n_workers=1, threads_per_worker=n, processes=False,
