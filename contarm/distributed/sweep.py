@@ -195,7 +195,7 @@ def sweep(scene: Scene, design: Design, out: Path, executor: Executor, *,
     check_names(scene, design)
     todo = [(i, row) for i, row in enumerate(design.rows) if i not in done]
     size = batch or auto_batch(len(todo), executor.workers)
-    spec = executor.spec(scene, series)
+    spec = executor.spec(scene, series) if todo else None      # ships the FMUs
     jobs: list[tuple[Any, Batch]] = [(spec, todo[k:k + size])
                                      for k in range(0, len(todo), size)]
     d = parts_dir(out)
