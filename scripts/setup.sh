@@ -3,7 +3,8 @@
 # is already done (idempotent). Run as root (or with the tools present).
 #   - apt: gcc, make, cmake, python3 with pip and venv, dpkg-dev (apt-get source),
 #     clang-format (the C style test)
-#   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy, and this repository (pip install -e .)
+#   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy hypothesis dask[distributed]
+#     pyarrow tqdm wheel, and this repository (pip install -e .)
 #   - SUNDIALS CVODE (static, PIC) into build/deps/sundials, from Debian's
 #     source package (scripts/fetch_sundials.sh), unless SUNDIALS_DIR is given
 set -euo pipefail
