@@ -32,7 +32,8 @@ set(FMU_COMMON_HEADERS "${FMU_COMMON_DIR}/fmu_common.h" "${FMU_COMMON_DIR}/fmu_v
     "${FMU_COMMON_DIR}/fmu_state.h" "${FMU_COMMON_DIR}/param_rows.h")
 # Build-time writers of modelDescription.xml, documentation and Python mirrors
 # from the variable tables (not part of any FMU).
-set(FMU_WRITER_SOURCES "${FMU_COMMON_DIR}/md_writer.c" "${FMU_COMMON_DIR}/py_writer.c"
+set(FMU_WRITER_SOURCES "${FMU_COMMON_DIR}/generator.c" "${FMU_COMMON_DIR}/md_writer.c"
+    "${FMU_COMMON_DIR}/py_writer.c"
     "${FMU_COMMON_DIR}/fmu_common.c" "${FMU_COMMON_DIR}/fmu_vars.c"
     "${FMU_COMMON_DIR}/param_rows.c")
 set(FMU_WARNINGS -Wall -Wextra -Wpedantic -Werror)

@@ -70,9 +70,10 @@ typedef struct {
 } arm_fmu_saved;
 
 /* Serialised FMU states (state.c): a versioned byte layout of arm_fmu_saved. */
-size_t arm_fmu_state_size(void);
-/* Writes `saved` into buf (size must be arm_fmu_state_size()). 0, or -1. */
-int arm_fmu_state_write(const arm_fmu_saved *saved, unsigned char *buf, size_t size);
+/* The work of fmi2GetFMUstate: `saved` serialised into *FMUstate (reused
+   if not NULL). Logs what fails. */
+fmi2Status arm_fmu_state_take(const fmu_base *b, const char *fn, const arm_fmu_saved *saved,
+                              fmi2FMUstate *FMUstate);
 /* Reads a serialised state into *saved, checking magic, version, byte order,
    size, the FMI state and the statistics. 0, or -1 with a message in msg. */
 int arm_fmu_state_read(const unsigned char *buf, size_t size, arm_fmu_saved *saved, char *msg,

@@ -1,6 +1,5 @@
 /* fmi2_arm.c -- the FMI 2.0 Co-Simulation functions of the ContinuumArm FMU
    (those not shared through fmu_common_fmi2.c). */
-#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -26,8 +25,15 @@ static void log_lines(const arm_instance *inst, const char *fn, const char *what
     fmu_log_lines(&inst->base, fn, prefix, msg);
 }
 
-static void reset_values(arm_instance *inst)
+/* ---- the instance (fmi2Instantiate, fmi2Reset, fmi2FreeInstance: fmu_common_fmi2.c) ---- */
+
+const fmu_kind fmu_model_kind = {ARM_FMU_MODEL_NAME, sizeof(arm_instance), ARM_FMU_GUID,
+                                 &arm_fmu_table, offsetof(arm_instance, v)};
+
+void fmu_model_reset(fmu_base *b)
 {
+    arm_instance *inst = (arm_instance *)b;
+    arm_integ_free(&inst->integ);
     arm_fmu_start_values(inst->v);
     memset(inst->dtau, 0, sizeof inst->dtau);
     inst->tolerance_defined = 0;
@@ -38,31 +44,9 @@ static void reset_values(arm_instance *inst)
     inst->base.time = 0.0;
 }
 
-fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
-                              fmi2String fmuResourceLocation,
-                              const fmi2CallbackFunctions *functions, fmi2Boolean visible,
-                              fmi2Boolean loggingOn)
+void fmu_model_release(fmu_base *b)
 {
-    arm_instance *inst = (arm_instance *)fmu_instance_new(
-        sizeof *inst, instanceName, fmuType, fmuGUID, ARM_FMU_GUID, functions, loggingOn);
-    (void)fmuResourceLocation;
-    (void)visible;
-    if (inst == NULL) return NULL;
-    reset_values(inst);
-    fmu_log(&inst->base, fmi2OK, FMU_LOG_EVENTS, "fmi2Instantiate: instance of %s created",
-            ARM_FMU_MODEL_NAME);
-    return inst;
-}
-
-void fmi2FreeInstance(fmi2Component c)
-{
-    arm_instance *inst = (arm_instance *)c;
-    if (inst == NULL) return;
-    if (fmu_check_state(&inst->base, "fmi2FreeInstance", FMU_MASK_FREE_INSTANCE) != 0 &&
-        inst->base.state != FMU_ST_FATAL)
-        return;
-    arm_integ_free(&inst->integ);
-    fmu_instance_free(&inst->base);
+    arm_integ_free(&((arm_instance *)b)->integ);
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
@@ -204,45 +188,24 @@ fmi2Status fmi2Terminate(fmi2Component c)
     FMU_END();
 }
 
-fmi2Status fmi2Reset(fmi2Component c)
-{
-    FMU_BEGIN(c, "fmi2Reset", FMU_MASK_RESET);
-    arm_instance *inst = (arm_instance *)c;
-    arm_integ_free(&inst->integ);
-    reset_values(inst);
-    FMU_BASE->state = FMU_ST_INSTANTIATED;
-    FMU_END();
-}
+/* ---- outputs for the getters (fmu_vars_get of fmu_src/common/fmu_vars.c) ---- */
 
-/* ---- getters and setters (rows of variables.h, through fmu_vars.c) ---- */
-
-fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
-                         size_t nvr, void *value)
+fmi2Status fmu_model_outputs(fmu_base *b, const char *fn, const fmi2ValueReference vr[], size_t nvr)
 {
     arm_instance *inst = (arm_instance *)b;
     size_t i;
     int groups = 0;
-    if (fmu_vars_check(b, &arm_fmu_table, fn, type, vr, nvr, value) != 0) return fmi2Error;
     for (i = 0; i < nvr; i++) groups |= arm_fmu_outputs_needed((arm_fmu_vr)vr[i]);
-    if (b->state == FMU_ST_INIT_MODE && fmu_vars_any_output(&arm_fmu_table, vr, nvr)) {
-        fmi2Status st = init_mode_outputs(inst, fn);
-        if (st != fmi2OK) return st;
-    } else if ((groups & inst->stale) != 0 && arm_fmu_refresh_outputs(inst, groups) != 0) {
+    if (b->state == FMU_ST_INIT_MODE && fmu_vars_any_output(&arm_fmu_table, vr, nvr))
+        return init_mode_outputs(inst, fn);
+    if ((groups & inst->stale) != 0 && arm_fmu_refresh_outputs(inst, groups) != 0) {
         fmu_log_status(b, fmi2Error, fn, "non-finite outputs at t = %.17g", b->time);
         return fmi2Error;
     }
-    if (fmu_vars_check_values(b, &arm_fmu_table, inst->v, fn, vr, nvr) != 0) return fmi2Error;
-    fmu_vars_copy_out(inst->v, type, vr, nvr, value);
     return fmi2OK;
 }
 
-fmi2Status fmu_model_set(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
-                         size_t nvr, const void *value)
-{
-    return fmu_vars_set(b, &arm_fmu_table, ((arm_instance *)b)->v, fn, type, vr, nvr, value);
-}
-
-/* ---- input and output derivatives ---- */
+/* ---- input derivatives (output derivatives: not provided, fmu_common_fmi2.c) ---- */
 
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[])
@@ -268,18 +231,6 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     FMU_END();
 }
 
-fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                        const fmi2Integer order[], fmi2Real value[])
-{
-    FMU_BEGIN(c, "fmi2GetRealOutputDerivatives", FMU_MASK_GET_OUTPUT_DERIVATIVES);
-    (void)vr;
-    (void)nvr;
-    (void)order;
-    (void)value;
-    FMU_FAIL(fmi2Error, "not provided (maxOutputDerivativeOrder is 0)");
-    FMU_END();
-}
-
 /* ---- stepping ---- */
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
@@ -292,11 +243,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     double t_end, tau[ARM_NQ];
     arm_integ_result res;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (!(fabs(t - inst->base.time) <= fmu_time_slack(inst->base.time))) /* also NaN */
-        FMU_FAIL(fmi2Error, "currentCommunicationPoint = %.17g does not match the time %.17g", t,
-                 inst->base.time);
-    if (!(h > 0) || !isfinite(h))
-        FMU_FAIL(fmi2Error, "communicationStepSize = %g: must be > 0 and finite", h);
+    FMU_CHECK(fmu_check_step(FMU_BASE, FMU_FN, t, h));
     t_end = t + h;
     if (inst->stop_time_defined && t_end > inst->stop_time + fmu_time_slack(t_end))
         FMU_FAIL(fmi2Error, "the step to %.17g passes the stop time %.17g", t_end, inst->stop_time);
@@ -350,19 +297,10 @@ static fmi2Status capture(arm_instance *inst, const char *fn, arm_fmu_saved *s)
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     FMU_BEGIN(c, "fmi2GetFMUstate", FMU_MASK_GET_FMU_STATE);
-    arm_instance *inst = (arm_instance *)c;
-    const size_t size = arm_fmu_state_size();
     arm_fmu_saved saved;
-    fmu_snapshot *s;
-    if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
-    FMU_CHECK(capture(inst, FMU_FN, &saved));
-    s = fmu_snapshot_slot(FMU_BASE, FMU_FN, *FMUstate, size);
-    if (s == NULL) FMU_CHECK(fmi2Error);
-    if (arm_fmu_state_write(&saved, s->data, size) != 0) {
-        if (*FMUstate == NULL) fmu_free(&inst->base.cb, s);
-        FMU_FAIL(fmi2Error, "state layout overflow");
-    }
-    *FMUstate = s;
+    if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate"); /* before saving restarts */
+    FMU_CHECK(capture((arm_instance *)c, FMU_FN, &saved));
+    FMU_CHECK(arm_fmu_state_take(FMU_BASE, FMU_FN, &saved, FMUstate));
     FMU_END();
 }
 

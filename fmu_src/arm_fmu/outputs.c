@@ -37,12 +37,9 @@ int arm_fmu_refresh_outputs(arm_instance *inst, int groups)
         v[VR_PHI] = shape.phi;
         v[VR_THETA] = shape.theta;
         v[VR_S] = shape.s;
-        v[VR_N_STEPS] = (double)st.steps;
-        v[VR_N_RHS] = (double)st.rhs_evals;
-        v[VR_N_JAC] = (double)st.jac_evals;
-        v[VR_N_ERR_FAILS] = (double)st.err_test_fails;
-        v[VR_N_RESTARTS] = (double)st.restarts;
-        v[VR_N_ROOTS] = (double)st.roots;
+#define STAT_OUT(st, id, name, field, desc) v[VR_##id] = (double)(st).field;
+        ARM_FMU_STATS(STAT_OUT, st)
+#undef STAT_OUT
     }
     if (groups & ARM_FMU_STALE_ENERGY) {
         arm_energy e = arm_energy_of(&inst->model, q, qdot);

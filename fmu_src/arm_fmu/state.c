@@ -10,7 +10,8 @@
  *            int32 stop_time_defined, double stop_time,
  *            then the integrator's arm_integ_snapshot: double t, double y[6]
  *            (l, ldot), double tau[3], dtau[3], t_tau (the input of the last
- *            step), int64 statistics[6] (the arm_integ_stats fields in order)
+ *            step), int64 statistics[6] (the arm_integ_stats fields in the
+ *            order of ARM_FMU_STATS)
  *
  * Version 2: t and t_tau are times since start_time (the integrator's time),
  * no longer absolute times. A state is only read by the version that wrote it.
@@ -27,23 +28,25 @@
 #include "arm_fmu.h"
 #include "fmu_state.h"
 
-/* version 2: the solver's times relative to the start time */
-static const fmu_state_layout layout = {ARM_FMU_MODEL_NAME, {'C', 'A', 'R', 'M'}, 2, VR_COUNT};
+/* Every counter of arm_integ_stats is in ARM_FMU_STATS (and so in the layout). */
+#define STAT_ONE(ctx, id, name, field, desc) +1
+typedef char arm_fmu_stats_listed[(0 ARM_FMU_STATS(STAT_ONE, ~)) == ARM_INTEG_NSTATS ? 1 : -1];
+#undef STAT_ONE
 
-/* Every field through one function, so that writing, reading and counting
-   agree by construction. */
 #define io(b, x, n) fmu_state_io(b, x, n, reading)
 
 /* The payload in the layout's fixed-width types: converted to them before
    writing, from them after reading. */
-static void transfer(fmu_buf *b, arm_fmu_saved *p, int reading)
+static void transfer(fmu_buf *b, void *payload, int reading)
 {
+    arm_fmu_saved *p = (arm_fmu_saved *)payload;
     const arm_integ_snapshot *g = &p->integ;
     uint32_t fmu_state = p->fmu_state;
     int32_t tolerance_defined = p->tolerance_defined, stop_time_defined = p->stop_time_defined;
-    int64_t stats[ARM_INTEG_NSTATS] = {g->stats.steps,     g->stats.rhs_evals,
-                                       g->stats.jac_evals, g->stats.err_test_fails,
-                                       g->stats.restarts,  g->stats.roots};
+#define STAT_GET(g, id, name, field, desc) (g)->stats.field,
+    int64_t stats[ARM_INTEG_NSTATS] = {ARM_FMU_STATS(STAT_GET, g)};
+#undef STAT_GET
+    int k = 0;
     io(b, &fmu_state, sizeof fmu_state);
     io(b, &p->time, sizeof p->time);
     io(b, p->v, sizeof p->v);
@@ -63,46 +66,29 @@ static void transfer(fmu_buf *b, arm_fmu_saved *p, int reading)
     p->fmu_state = fmu_state;
     p->tolerance_defined = tolerance_defined;
     p->stop_time_defined = stop_time_defined;
-    p->integ.stats.steps = (long)stats[0];
-    p->integ.stats.rhs_evals = (long)stats[1];
-    p->integ.stats.jac_evals = (long)stats[2];
-    p->integ.stats.err_test_fails = (long)stats[3];
-    p->integ.stats.restarts = (long)stats[4];
-    p->integ.stats.roots = (long)stats[5];
+#define STAT_SET(g, id, name, field, desc) (g)->stats.field = (long)stats[k++];
+    ARM_FMU_STATS(STAT_SET, &p->integ)
+#undef STAT_SET
 }
 
 #undef io
 
-size_t arm_fmu_state_size(void)
-{
-    fmu_buf b;
-    arm_fmu_saved p;
-    memset(&p, 0, sizeof p);
-    fmu_state_open_count(&b, &layout);
-    transfer(&b, &p, 0);
-    return b.pos;
-}
+/* version 2: the solver's times relative to the start time */
+static const fmu_state_layout layout = {ARM_FMU_MODEL_NAME, {'C', 'A', 'R', 'M'},  2,
+                                        VR_COUNT,           sizeof(arm_fmu_saved), transfer};
 
-int arm_fmu_state_write(const arm_fmu_saved *saved, unsigned char *buf, size_t size)
+fmi2Status arm_fmu_state_take(const fmu_base *b, const char *fn, const arm_fmu_saved *saved,
+                              fmi2FMUstate *FMUstate)
 {
-    fmu_buf b;
     arm_fmu_saved p = *saved; /* transfer takes a writable one (it also reads) */
-    if (size != arm_fmu_state_size()) return -1;
-    fmu_state_open_write(&b, &layout, buf, size);
-    transfer(&b, &p, 0);
-    return b.ok && b.pos == size ? 0 : -1;
+    return fmu_snapshot_take(b, fn, &layout, &p, FMUstate);
 }
 
 int arm_fmu_state_read(const unsigned char *buf, size_t size, arm_fmu_saved *p, char *msg,
                        size_t msg_size)
 {
-    fmu_buf b;
     const arm_integ_stats *st = &p->integ.stats;
-    if (fmu_state_open_read(&b, &layout, buf, size, arm_fmu_state_size(), msg, msg_size) != 0)
-        return -1;
-    memset(p, 0, sizeof *p);
-    transfer(&b, p, 1);
-    if (fmu_state_close_read(&b, msg, msg_size) != 0) return -1;
+    if (fmu_state_read(&layout, p, buf, size, msg, msg_size) != 0) return -1;
     if (fmu_state_check_fmi_state(p->fmu_state, msg, msg_size) != 0) return -1;
     if (st->steps < 0 || st->rhs_evals < 0 || st->jac_evals < 0 || st->err_test_fails < 0 ||
         st->restarts < 0 || st->roots < 0) {

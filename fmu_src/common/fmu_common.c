@@ -18,26 +18,17 @@ const char *fmu_log_category_name(fmu_log_category cat)
     return (cat >= 0 && cat < FMU_LOG_N) ? category_names[cat] : "logAll";
 }
 
+/* The names of the states, by bit (FMU_ST_*). */
+static const char *const state_names[] = {"instantiated", "initializationMode", "stepComplete",
+                                          "stepFailed",   "terminated",         "error",
+                                          "fatal"};
+
 static const char *state_name(unsigned state)
 {
-    switch (state) {
-    case FMU_ST_INSTANTIATED:
-        return "instantiated";
-    case FMU_ST_INIT_MODE:
-        return "initializationMode";
-    case FMU_ST_STEP_COMPLETE:
-        return "stepComplete";
-    case FMU_ST_STEP_FAILED:
-        return "stepFailed";
-    case FMU_ST_TERMINATED:
-        return "terminated";
-    case FMU_ST_ERROR:
-        return "error";
-    case FMU_ST_FATAL:
-        return "fatal";
-    default:
-        return "unknown";
-    }
+    unsigned k;
+    for (k = 0; k < sizeof state_names / sizeof state_names[0]; k++)
+        if (state == 1u << k) return state_names[k];
+    return "unknown";
 }
 
 static fmu_log_category status_category(fmi2Status status)
@@ -129,20 +120,21 @@ static int base_init(fmu_base *b, fmi2String instance_name, const fmi2CallbackFu
     return 0;
 }
 
-void *fmu_instance_new(size_t size, fmi2String instance_name, fmi2Type fmu_type, fmi2String guid,
-                       const char *expected_guid, const fmi2CallbackFunctions *functions,
+void *fmu_instance_new(const fmu_kind *kind, fmi2String instance_name, fmi2Type fmu_type,
+                       fmi2String guid, const fmi2CallbackFunctions *functions,
                        fmi2Boolean logging_on)
 {
     fmu_base *b;
-    if (instantiate_check(instance_name, fmu_type, guid, expected_guid, functions) != 0)
-        return NULL;
-    b = (fmu_base *)fmu_alloc(functions, 1, size);
+    if (instantiate_check(instance_name, fmu_type, guid, kind->guid, functions) != 0) return NULL;
+    b = (fmu_base *)fmu_alloc(functions, 1, kind->size);
     if (b == NULL) return NULL;
-    memset(b, 0, size);
+    memset(b, 0, kind->size);
     if (base_init(b, instance_name, functions, logging_on) != 0) {
         fmu_free(functions, b);
         return NULL;
     }
+    b->vars = kind->vars;
+    b->v_offset = kind->v_offset;
     return b;
 }
 
@@ -251,6 +243,21 @@ fmi2Status fmu_finish(fmu_base *b, const char *fn, fmi2Status status)
 double fmu_time_slack(double t)
 {
     return FMU_TIME_RTOL * fmax(1.0, fabs(t));
+}
+
+fmi2Status fmu_check_step(const fmu_base *b, const char *fn, double t, double h)
+{
+    if (!(fabs(t - b->time) <= fmu_time_slack(b->time))) { /* also NaN */
+        fmu_log_status(b, fmi2Error, fn,
+                       "currentCommunicationPoint = %.17g does not match the time %.17g", t,
+                       b->time);
+        return fmi2Error;
+    }
+    if (!(h > 0) || !isfinite(h)) {
+        fmu_log_status(b, fmi2Error, fn, "communicationStepSize = %g: must be > 0 and finite", h);
+        return fmi2Error;
+    }
+    return fmi2OK;
 }
 
 void fmu_buf_put(fmu_buf *buf, const void *src, size_t n)

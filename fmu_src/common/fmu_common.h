@@ -97,33 +97,61 @@ typedef enum {
 const char *fmu_log_category_name(fmu_log_category cat);
 
 /* ---- the instance base ---- */
+struct fmu_var_table; /* fmu_vars.h */
+
 typedef struct {
-    fmi2CallbackFunctions cb; /* the host's callbacks (copied) */
-    char *instance_name;      /* owned copy */
-    unsigned state;           /* one FMU_ST_* bit */
-    unsigned log_mask;        /* bit k: category k enabled */
-    fmi2Real time;            /* current (last successful) time */
+    fmi2CallbackFunctions cb;         /* the host's callbacks (copied) */
+    char *instance_name;              /* owned copy */
+    unsigned state;                   /* one FMU_ST_* bit */
+    unsigned log_mask;                /* bit k: category k enabled */
+    fmi2Real time;                    /* current (last successful) time */
+    const struct fmu_var_table *vars; /* the FMU's variables (fmu_vars.h) */
+    size_t v_offset;                  /* where the instance keeps their values (fmu_values) */
 } fmu_base;
+
+/* The instance's value array (double[vars->vr_end], by value reference):
+   at b->v_offset from the base, so that a copy of an instance has its own. */
+#define fmu_values(b) ((double *)(void *)((char *)(b) + (b)->v_offset))
 
 /* Zeroed memory from the host's allocator (calloc semantics); NULL on failure. */
 void *fmu_alloc(const fmi2CallbackFunctions *cb, size_t n, size_t size);
 void fmu_free(const fmi2CallbackFunctions *cb, void *p);
 
+/* What fmi2Instantiate needs to know of an FMU. */
+typedef struct {
+    const char *model_name;
+    size_t size;                      /* of its instance struct (fmu_base first) */
+    const char *guid;                 /* the GUID of its modelDescription.xml */
+    const struct fmu_var_table *vars; /* its variables */
+    size_t v_offset;                  /* offsetof(instance, value array) */
+} fmu_kind;
+
 /*
  * The shared part of fmi2Instantiate: checks the arguments (logging through
  * functions->logger where possible: missing name, not fmi2CoSimulation,
- * wrong GUID), allocates a zeroed instance of `size` bytes with the host's
- * allocator and fills the fmu_base at its start (state instantiated, all log
- * categories on if logging_on). NULL on any failure, nothing left allocated.
- * The FMU then sets its own start values.
+ * wrong GUID), allocates a zeroed instance of kind->size bytes with the
+ * host's allocator and fills the fmu_base at its start (state instantiated,
+ * all log categories on if logging_on, the variables). NULL on any failure,
+ * nothing left allocated. The FMU then sets its own start values.
  */
-void *fmu_instance_new(size_t size, fmi2String instance_name, fmi2Type fmu_type, fmi2String guid,
-                       const char *expected_guid, const fmi2CallbackFunctions *functions,
+void *fmu_instance_new(const fmu_kind *kind, fmi2String instance_name, fmi2Type fmu_type,
+                       fmi2String guid, const fmi2CallbackFunctions *functions,
                        fmi2Boolean logging_on);
 
 /* The last step of fmi2FreeInstance: frees the base's allocations and the
    instance that starts with it (with the host's callbacks). */
 void fmu_instance_free(fmu_base *b);
+
+/* Provided by each FMU, for fmi2Instantiate, fmi2Reset and fmi2FreeInstance
+   of fmu_common_fmi2.c:
+     fmu_model_kind     its fmu_kind
+     fmu_model_reset    the start values of everything (the base's time
+                        too), releasing what the instance holds (called on
+                        a zeroed instance by fmi2Instantiate, then by fmi2Reset)
+     fmu_model_release  frees what the instance holds (fmi2FreeInstance) */
+extern const fmu_kind fmu_model_kind;
+void fmu_model_reset(fmu_base *b);
+void fmu_model_release(fmu_base *b);
 
 /* ---- logging ---- */
 #if defined(__GNUC__)
@@ -217,6 +245,11 @@ fmi2Status fmu_finish(fmu_base *b, const char *fn, fmi2Status status);
 /* FMU_TIME_RTOL * max(1, |t|). */
 double fmu_time_slack(double t);
 
+/* The checks that open every fmi2DoStep: the communication point t is the
+   FMU's time (within fmu_time_slack of it; NaN never matches) and the step
+   size h is > 0 and finite. fmi2OK, or fmi2Error (logged). */
+fmi2Status fmu_check_step(const fmu_base *b, const char *fn, double t, double h);
+
 /* ---- byte buffers for serialised FMU states (no pointers, size-checked) ---- */
 typedef struct {
     unsigned char *data; /* NULL: only count the size */
@@ -231,15 +264,19 @@ void fmu_buf_get(fmu_buf *buf, void *dst, size_t n);
 /*
  * FMI functions defined once in fmu_common_fmi2.c for every FMU:
  *   fmi2GetTypesPlatform, fmi2GetVersion, fmi2SetDebugLogging,
+ *   fmi2Instantiate, fmi2FreeInstance, fmi2Reset (through the FMU's
+ *   fmu_model_kind, fmu_model_reset, fmu_model_release),
  *   fmi2EnterInitializationMode,
  *   fmi2GetString, fmi2SetString (no String variables: any vr is unknown),
- *   fmi2GetDirectionalDerivative (not provided: fmi2Error),
+ *   fmi2GetDirectionalDerivative, fmi2GetRealOutputDerivatives (not provided:
+ *   fmi2Error),
  *   fmi2CancelStep, fmi2GetStatus, fmi2GetRealStatus (fmi2LastSuccessfulTime),
  *   fmi2GetIntegerStatus, fmi2GetBooleanStatus (fmi2Terminated: never, neither
  *   model asks to stop),
  *   fmi2GetStringStatus,
  *   fmi2GetReal, fmi2GetInteger, fmi2GetBoolean, fmi2SetReal, fmi2SetInteger,
- *   fmi2SetBoolean (through the FMU's fmu_model_get, fmu_model_set: fmu_vars.h),
+ *   fmi2SetBoolean (through the FMU's variable table and values, and its
+ *   fmu_model_outputs: fmu_vars.h),
  *   fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate,
  *   fmi2DeSerializeFMUstate (the snapshots of fmu_state.h, checked by the
  *   FMU's fmu_model_state_check).

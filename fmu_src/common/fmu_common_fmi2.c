@@ -16,6 +16,43 @@ const char *fmi2GetVersion(void)
     return fmi2Version;
 }
 
+/* ---- the instance: the FMU's fmu_model_kind, fmu_model_reset, fmu_model_release ---- */
+
+fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                              fmi2String fmuResourceLocation,
+                              const fmi2CallbackFunctions *functions, fmi2Boolean visible,
+                              fmi2Boolean loggingOn)
+{
+    fmu_base *b = (fmu_base *)fmu_instance_new(&fmu_model_kind, instanceName, fmuType, fmuGUID,
+                                               functions, loggingOn);
+    (void)fmuResourceLocation;
+    (void)visible;
+    if (b == NULL) return NULL;
+    fmu_model_reset(b);
+    fmu_log(b, fmi2OK, FMU_LOG_EVENTS, "fmi2Instantiate: instance of %s created",
+            fmu_model_kind.model_name);
+    return b;
+}
+
+void fmi2FreeInstance(fmi2Component c)
+{
+    fmu_base *b = (fmu_base *)c;
+    if (b == NULL) return;
+    if (fmu_check_state(b, "fmi2FreeInstance", FMU_MASK_FREE_INSTANCE) != 0 &&
+        b->state != FMU_ST_FATAL)
+        return;
+    fmu_model_release(b);
+    fmu_instance_free(b);
+}
+
+fmi2Status fmi2Reset(fmi2Component c)
+{
+    FMU_BEGIN(c, "fmi2Reset", FMU_MASK_RESET);
+    fmu_model_reset(FMU_BASE);
+    FMU_BASE->state = FMU_ST_INSTANTIATED;
+    FMU_END();
+}
+
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[])
 {
@@ -56,54 +93,31 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c)
     FMU_END();
 }
 
-/* ---- getters and setters: the FMU's fmu_model_get and fmu_model_set ---- */
+/* ---- getters and setters: the FMU's variable table and values (fmu_vars.h) ---- */
 
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
-{
-    FMU_BEGIN(c, "fmi2GetReal", FMU_MASK_GET);
-    FMU_CHECK(fmu_model_get(FMU_BASE, FMU_FN, FMU_REAL, vr, nvr, value));
-    FMU_END();
-}
+/* fmi2Get<Name> and fmi2Set<Name> for the FMI type ctype (fmu_type tag). */
+#define FMU_GET_SET(Name, ctype, tag)                                                           \
+    fmi2Status fmi2Get##Name(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,        \
+                             ctype value[])                                                     \
+    {                                                                                           \
+        FMU_BEGIN(c, "fmi2Get" #Name, FMU_MASK_GET);                                            \
+        FMU_CHECK(fmu_vars_get(FMU_BASE, FMU_FN, tag, vr, nvr, value));                         \
+        FMU_END();                                                                              \
+    }                                                                                           \
+    fmi2Status fmi2Set##Name(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,        \
+                             const ctype value[])                                               \
+    {                                                                                           \
+        FMU_BEGIN(c, "fmi2Set" #Name, FMU_MASK_SET);                                            \
+        FMU_CHECK(fmu_vars_set(FMU_BASE, FMU_BASE->vars, fmu_values(FMU_BASE), FMU_FN, tag, vr, \
+                               nvr, value));                                                    \
+        FMU_END();                                                                              \
+    }
 
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Integer value[])
-{
-    FMU_BEGIN(c, "fmi2GetInteger", FMU_MASK_GET);
-    FMU_CHECK(fmu_model_get(FMU_BASE, FMU_FN, FMU_INTEGER, vr, nvr, value));
-    FMU_END();
-}
+FMU_GET_SET(Real, fmi2Real, FMU_REAL)
+FMU_GET_SET(Integer, fmi2Integer, FMU_INTEGER)
+FMU_GET_SET(Boolean, fmi2Boolean, FMU_BOOLEAN)
 
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Boolean value[])
-{
-    FMU_BEGIN(c, "fmi2GetBoolean", FMU_MASK_GET);
-    FMU_CHECK(fmu_model_get(FMU_BASE, FMU_FN, FMU_BOOLEAN, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                       const fmi2Real value[])
-{
-    FMU_BEGIN(c, "fmi2SetReal", FMU_MASK_SET);
-    FMU_CHECK(fmu_model_set(FMU_BASE, FMU_FN, FMU_REAL, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Integer value[])
-{
-    FMU_BEGIN(c, "fmi2SetInteger", FMU_MASK_SET);
-    FMU_CHECK(fmu_model_set(FMU_BASE, FMU_FN, FMU_INTEGER, vr, nvr, value));
-    FMU_END();
-}
-
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Boolean value[])
-{
-    FMU_BEGIN(c, "fmi2SetBoolean", FMU_MASK_SET);
-    FMU_CHECK(fmu_model_set(FMU_BASE, FMU_FN, FMU_BOOLEAN, vr, nvr, value));
-    FMU_END();
-}
+#undef FMU_GET_SET
 
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          fmi2String value[])
@@ -137,56 +151,58 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
     FMU_END();
 }
 
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[])
+{
+    FMU_BEGIN(c, "fmi2GetRealOutputDerivatives", FMU_MASK_GET_OUTPUT_DERIVATIVES);
+    (void)vr;
+    (void)nvr;
+    (void)order;
+    (void)value;
+    FMU_FAIL(fmi2Error, "not provided (maxOutputDerivativeOrder is 0)");
+    FMU_END();
+}
+
 fmi2Status fmi2CancelStep(fmi2Component c)
 {
     FMU_BEGIN(c, "fmi2CancelStep", FMU_MASK_CANCEL_STEP);
     FMU_END();
 }
 
-fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value)
-{
-    FMU_BEGIN(c, "fmi2GetStatus", FMU_MASK_GET_STATUS);
-    (void)value;
-    FMU_FAIL(fmi2Discard, "status kind %d not provided (doStep is synchronous)", (int)s);
-    FMU_END();
-}
+/* ---- status queries: only fmi2LastSuccessfulTime and fmi2Terminated ---- */
 
-fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value)
-{
-    FMU_BEGIN(c, "fmi2GetRealStatus", FMU_MASK_GET_STATUS);
-    if (value == NULL) FMU_FAIL(fmi2Error, "NULL value");
-    if (s != fmi2LastSuccessfulTime) FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);
-    *value = FMU_BASE->time;
-    FMU_END();
-}
+/* fmi2Get<Name>Status of a type with no status kind provided: fmi2Discard. */
+#define FMU_NO_STATUS(Name, ctype, why)                                                     \
+    fmi2Status fmi2Get##Name##Status(fmi2Component c, const fmi2StatusKind s, ctype *value) \
+    {                                                                                       \
+        FMU_BEGIN(c, "fmi2Get" #Name "Status", FMU_MASK_GET_STATUS);                        \
+        (void)value;                                                                        \
+        FMU_FAIL(fmi2Discard, "status kind %d not provided" why, (int)s);                   \
+        FMU_END();                                                                          \
+    }
 
-fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value)
-{
-    FMU_BEGIN(c, "fmi2GetIntegerStatus", FMU_MASK_GET_STATUS);
-    (void)value;
-    FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);
-    FMU_END();
-}
+/* fmi2Get<Name>Status answering status kind `kind` with `answer`. */
+#define FMU_ONE_STATUS(Name, ctype, kind, answer)                                           \
+    fmi2Status fmi2Get##Name##Status(fmi2Component c, const fmi2StatusKind s, ctype *value) \
+    {                                                                                       \
+        FMU_BEGIN(c, "fmi2Get" #Name "Status", FMU_MASK_GET_STATUS);                        \
+        if (value == NULL) FMU_FAIL(fmi2Error, "NULL value");                               \
+        if (s != (kind)) FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);      \
+        *value = (answer);                                                                  \
+        FMU_END();                                                                          \
+    }
 
-fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value)
-{
-    FMU_BEGIN(c, "fmi2GetBooleanStatus", FMU_MASK_GET_STATUS);
-    if (value == NULL) FMU_FAIL(fmi2Error, "NULL value");
-    if (s != fmi2Terminated) FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);
-    /* fmi2True would mean that the model wants the simulation to end; neither
-       FMU ever does (a discarded step is a solver failure, from which the
-       master may go on from a restored state with a smaller step). */
-    *value = fmi2False;
-    FMU_END();
-}
+FMU_NO_STATUS(, fmi2Status, " (doStep is synchronous)")
+FMU_NO_STATUS(Integer, fmi2Integer, "")
+FMU_NO_STATUS(String, fmi2String, "")
+FMU_ONE_STATUS(Real, fmi2Real, fmi2LastSuccessfulTime, FMU_BASE->time)
+/* fmi2True would mean that the model wants the simulation to end; neither
+   FMU ever does (a discarded step is a solver failure, from which the master
+   may go on from a restored state with a smaller step). */
+FMU_ONE_STATUS(Boolean, fmi2Boolean, fmi2Terminated, fmi2False)
 
-fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value)
-{
-    FMU_BEGIN(c, "fmi2GetStringStatus", FMU_MASK_GET_STATUS);
-    (void)value;
-    FMU_FAIL(fmi2Discard, "status kind %d not provided", (int)s);
-    FMU_END();
-}
+#undef FMU_NO_STATUS
+#undef FMU_ONE_STATUS
 
 /* ---- FMU states: the snapshot container of fmu_state.h ---- */
 

@@ -76,41 +76,40 @@ static void header_io(fmu_buf *b, header *h, int reading)
     fmu_state_io(b, &h->count, sizeof h->count, reading);
 }
 
-void fmu_state_open_count(fmu_buf *b, const fmu_state_layout *layout)
+static void open_buf(fmu_buf *b, unsigned char *data, size_t size)
 {
+    b->data = data;
+    b->size = size;
+    b->pos = 0;
+    b->ok = 1;
+}
+
+size_t fmu_state_size(const fmu_state_layout *layout, void *payload)
+{
+    fmu_buf b;
     header h = expected_header(layout, 0);
-    b->data = NULL;
-    b->size = 0;
-    b->pos = 0;
-    b->ok = 1;
-    header_io(b, &h, 0);
+    open_buf(&b, NULL, 0);
+    header_io(&b, &h, 0);
+    layout->transfer(&b, payload, 0);
+    return b.pos;
 }
 
-void fmu_state_open_write(fmu_buf *b, const fmu_state_layout *layout, unsigned char *buf,
-                          size_t size)
+int fmu_state_write(const fmu_state_layout *layout, void *payload, unsigned char *buf, size_t size)
 {
+    fmu_buf b;
     header h = expected_header(layout, size);
-    b->data = buf;
-    b->size = size;
-    b->pos = 0;
-    b->ok = 1;
-    header_io(b, &h, 0);
+    if (size != fmu_state_size(layout, payload)) return -1;
+    open_buf(&b, buf, size);
+    header_io(&b, &h, 0);
+    layout->transfer(&b, payload, 0);
+    return b.ok && b.pos == size ? 0 : -1;
 }
 
-int fmu_state_open_read(fmu_buf *b, const fmu_state_layout *layout, const unsigned char *buf,
-                        size_t size, size_t expected, char *msg, size_t msg_size)
+/* Reads and checks the header. 0, or -1 with msg. */
+static int read_header(fmu_buf *b, const fmu_state_layout *layout, char *msg, size_t msg_size)
 {
-    const header want = expected_header(layout, size);
+    const header want = expected_header(layout, b->size);
     header h;
-    if (buf == NULL || size != expected) {
-        snprintf(msg, msg_size, "serialised state of %lu bytes: expected %lu", (unsigned long)size,
-                 (unsigned long)expected);
-        return -1;
-    }
-    b->data = (unsigned char *)(uintptr_t)buf; /* only read */
-    b->size = size;
-    b->pos = 0;
-    b->ok = 1;
     header_io(b, &h, 1);
     if (memcmp(h.magic, want.magic, 4) != 0) {
         snprintf(msg, msg_size, "not a %s state (bad magic)", layout->model);
@@ -131,11 +130,44 @@ int fmu_state_open_read(fmu_buf *b, const fmu_state_layout *layout, const unsign
     return 0;
 }
 
-int fmu_state_close_read(const fmu_buf *b, char *msg, size_t msg_size)
+int fmu_state_read(const fmu_state_layout *layout, void *payload, const unsigned char *buf,
+                   size_t size, char *msg, size_t msg_size)
 {
-    if (b->ok && b->pos == b->size) return 0;
+    fmu_buf b;
+    size_t expected;
+    memset(payload, 0, layout->payload_size);
+    expected = fmu_state_size(layout, payload);
+    if (buf == NULL || size != expected) {
+        snprintf(msg, msg_size, "serialised state of %lu bytes: expected %lu", (unsigned long)size,
+                 (unsigned long)expected);
+        return -1;
+    }
+    open_buf(&b, (unsigned char *)(uintptr_t)buf, size); /* only read */
+    if (read_header(&b, layout, msg, msg_size) != 0) return -1;
+    layout->transfer(&b, payload, 1);
+    if (b.ok && b.pos == b.size) return 0;
     snprintf(msg, msg_size, "truncated state");
     return -1;
+}
+
+fmi2Status fmu_snapshot_take(const fmu_base *b, const char *fn, const fmu_state_layout *layout,
+                             void *payload, fmi2FMUstate *FMUstate)
+{
+    const size_t size = fmu_state_size(layout, payload);
+    fmu_snapshot *s;
+    if (FMUstate == NULL) {
+        fmu_log_status(b, fmi2Error, fn, "NULL FMUstate");
+        return fmi2Error;
+    }
+    s = fmu_snapshot_slot(b, fn, *FMUstate, size);
+    if (s == NULL) return fmi2Error;
+    if (fmu_state_write(layout, payload, s->data, size) != 0) {
+        if (*FMUstate == NULL) fmu_free(&b->cb, s);
+        fmu_log_status(b, fmi2Error, fn, "state layout overflow");
+        return fmi2Error;
+    }
+    *FMUstate = s;
+    return fmi2OK;
 }
 
 int fmu_state_check_fmi_state(uint32_t s, char *msg, size_t msg_size)

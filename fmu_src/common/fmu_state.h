@@ -5,8 +5,8 @@
  * itself, so that fmi2SerializeFMUstate is a copy and a deserialised state
  * is checked once. Each FMU defines its layout (arm_fmu/state.c,
  * pid/pid_state.c): a header, then its payload, every field written and
- * read through one function so that writing, reading and counting agree.
- * The header:
+ * read through one transfer function (fmu_state_layout) so that writing,
+ * reading and counting agree. The header:
  *
  *   char magic[4], uint32 version, uint32 byte-order marker 0x01020304,
  *   uint32 total size, uint32 number of variables
@@ -50,31 +50,41 @@ fmi2Status fmu_snapshot_from_bytes(const fmu_base *b, const char *fn, const fmi2
    contents). 0, or -1 with a message. */
 int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size);
 
-/* The identity of a layout: what its header must say. */
+/* Writes (reading = 0) or reads (reading = 1) every field of an FMU's
+   payload, in layout order, through fmu_state_io: one function, so that
+   writing, reading and counting agree by construction. */
+typedef void (*fmu_state_transfer_fn)(fmu_buf *b, void *payload, int reading);
+
+/* A layout: what its header must say, and its payload. */
 typedef struct {
     const char *model; /* for messages: "not a <model> state" */
     char magic[4];
     uint32_t version;
-    uint32_t count; /* number of variables */
+    uint32_t count;      /* number of variables */
+    size_t payload_size; /* sizeof the payload struct that transfer takes */
+    fmu_state_transfer_fn transfer;
 } fmu_state_layout;
 
 /* Writes (reading = 0) or reads n bytes of x. */
 void fmu_state_io(fmu_buf *b, void *x, size_t n, int reading);
 
-/* Starts counting the size of a layout (the header's bytes). */
-void fmu_state_open_count(fmu_buf *b, const fmu_state_layout *layout);
+/* The serialised size of a layout (header and payload; the payload's
+   values do not matter, it is only read). */
+size_t fmu_state_size(const fmu_state_layout *layout, void *payload);
 
-/* Starts writing a layout of `size` bytes into buf (puts the header). */
-void fmu_state_open_write(fmu_buf *b, const fmu_state_layout *layout, unsigned char *buf,
-                          size_t size);
+/* Serialises payload into buf, which must have fmu_state_size bytes: 0, or -1. */
+int fmu_state_write(const fmu_state_layout *layout, void *payload, unsigned char *buf, size_t size);
 
-/* Starts reading: size must be `expected`; reads and checks the header
-   (magic, byte order, version, size, variable count). 0, or -1 with msg. */
-int fmu_state_open_read(fmu_buf *b, const fmu_state_layout *layout, const unsigned char *buf,
-                        size_t size, size_t expected, char *msg, size_t msg_size);
+/* Deserialises buf into payload (zeroed first), checking the size, the
+   header (magic, byte order, version, size, variable count) and that the
+   payload fills the buffer exactly. 0, or -1 with msg. */
+int fmu_state_read(const fmu_state_layout *layout, void *payload, const unsigned char *buf,
+                   size_t size, char *msg, size_t msg_size);
 
-/* After the payload: 0 if it was read whole and filled the buffer exactly. */
-int fmu_state_close_read(const fmu_buf *b, char *msg, size_t msg_size);
+/* The work of fmi2GetFMUstate once the FMU has its payload: serialises it
+   into *FMUstate (reused if not NULL, else a new snapshot). Logs what fails. */
+fmi2Status fmu_snapshot_take(const fmu_base *b, const char *fn, const fmu_state_layout *layout,
+                             void *payload, fmi2FMUstate *FMUstate);
 
 /* 0 if s is one FMU_ST_* bit other than fatal, else -1 with msg. */
 int fmu_state_check_fmi_state(uint32_t s, char *msg, size_t msg_size);

@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 fmu_type fmu_var_type(const fmu_var *x)
 {
@@ -43,6 +44,19 @@ const fmu_var *fmu_var_find(const fmu_var_table *t, fmi2ValueReference vr, int *
 void fmu_var_name(const fmu_var *x, int elem, char *buf, size_t size)
 {
     prow_elem_name(&x->p, elem, buf, size);
+}
+
+void fmu_vars_to_record(const fmu_var_table *t, const double v[], const prow rows[], int n_rows,
+                        void *rec)
+{
+    int k, j, i;
+    for (k = 0; k < n_rows; k++)
+        for (j = 0; j < t->n_vars; j++) {
+            const fmu_var *x = &t->vars[j];
+            if (x->causality != FMU_PARAMETER || strcmp(x->p.name, rows[k].name) != 0) continue;
+            for (i = 0; i < rows[k].count && i < x->p.count; i++)
+                prow_set(rec, &rows[k], i, v[x->vr + (unsigned)i]);
+        }
 }
 
 const char *fmu_vars_name(const fmu_var_table *t, fmi2ValueReference vr, char *buf, size_t size)
@@ -186,5 +200,18 @@ fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], c
             break;
         }
     }
+    return fmi2OK;
+}
+
+fmi2Status fmu_vars_get(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
+                        size_t nvr, void *value)
+{
+    const double *v = fmu_values(b);
+    fmi2Status st;
+    if (fmu_vars_check(b, b->vars, fn, type, vr, nvr, value) != 0) return fmi2Error;
+    st = fmu_model_outputs(b, fn, vr, nvr);
+    if (st != fmi2OK) return st;
+    if (fmu_vars_check_values(b, b->vars, v, fn, vr, nvr) != 0) return fmi2Error;
+    fmu_vars_copy_out(v, type, vr, nvr, value);
     return fmi2OK;
 }

@@ -2,13 +2,15 @@
  * fmu_vars.h -- an FMU's variables as one table, and the getters and setters
  * made from it.
  *
- * An FMU declares its variables in an X-macro (see arm_fmu/variables.h):
+ * An FMU declares its variables in an X-macro TABLE(X, ctx) (see
+ * arm_fmu/variables.h) whose rows are
  *
- *   X(ID, name, count, type, role, start, lo, hi, unit, quantity, description)
+ *   X(ctx, ID, name, count, type, role, start, lo, hi, unit, quantity, description)
  *
- *   ID      <FMU>_VR_<ID> (the arm: VR_<ID>) is the value reference of the
- *           first element; element k (1-based, "name[k]" if count > 1) has
- *           that + k - 1. Value references are consecutive in table order.
+ *   ctx     passed through unchanged (the expanders below take a prefix)
+ *   ID      <prefix>ID is the value reference of the first element; element
+ *           k (1-based, "name[k]" if count > 1) has that + k - 1. Value
+ *           references are consecutive in table order.
  *   type    REAL, INT, BOOL, ENUM("...") as in param_rows.h (ENUM is an FMI
  *           Integer)
  *   role    INPUT, OUTPUT, OUTPUT_DISCRETE, PARAMETER (causality, variability
@@ -63,10 +65,46 @@ typedef struct {
             (vr), FMU_ROLE_##role                                                                  \
     }
 
-/* Value-reference enumerators of a row: <prefix>ID, then a marker for its last element. */
-#define FMU_VR_ENUM(prefix, id, count) prefix##id, prefix##id##_LAST_ = prefix##id + (count)-1,
+/* Expanders of a table TABLE(X, ctx), ctx as noted:
+     enum { TABLE(FMU_X_VR, PREFIX_) END };     PREFIX_ID: value reference of the
+                                                first element, PREFIX_ID_LAST_ of the last
+     enum { TABLE(FMU_X_INDEX, PREFIX_) N };    PREFIX_ID: row index
+     const fmu_var rows[] = { TABLE(FMU_X_ROW, VR_PREFIX_) };
+     TABLE(FMU_X_START, VR_PREFIX_)             v[VR_PREFIX_ID + i] = start (int i
+                                                declared, v indexed by value reference) */
+#define FMU_X_VR(prefix, id, name, count, ...) \
+    prefix##id, prefix##id##_LAST_ = prefix##id + (count)-1,
+#define FMU_X_INDEX(prefix, id, ...) prefix##id,
+#define FMU_X_ROW(prefix, id, name, count, type, role, start, lo, hi, unit, quantity, desc) \
+    FMU_VAR(prefix##id, name, count, type, role, lo, hi, unit, quantity, desc),
+#define FMU_X_START(prefix, id, name, count, type, role, start, ...) \
+    for (i = 0; i < (count); i++) v[prefix##id + i] = (double)(start);
 
-typedef struct {
+/* The row of an unbounded Real input or output (role INPUT or OUTPUT) with
+   start 0 (an output's start is not used): most inputs and outputs. */
+#define FMU_X_REAL_IO(X, ctx, role, id, name, count, unit, quantity, desc) \
+    X(ctx, id, name, count, REAL, role, 0.0, UNBOUNDED, UNBOUNDED, unit, quantity, desc)
+
+/* A table inside a table: the inner table is expanded with the outer
+   table's (X, ctx) as its ctx, and its rows call X through FMU_X_CALL. */
+#define FMU_X_UNPACK_(...)       __VA_ARGS__
+#define FMU_X_CALL_(X, ctx, ...) X(ctx, __VA_ARGS__)
+#define FMU_X_CALL__(...)        FMU_X_CALL_(__VA_ARGS__)
+#define FMU_X_CALL(X_ctx, ...)   FMU_X_CALL__(FMU_X_UNPACK_ X_ctx, __VA_ARGS__)
+
+/* A record's parameter table (param_rows.h: RECORD(X, ctx) with rows
+   X(ctx, field, dims, type, default, lo, hi, unit, quantity, description))
+   as parameter variables of an FMU table: RECORD(FMU_X_PARAM, (X, ctx,
+   record_type)) gives one row per field, named and identified by the field,
+   its default (i: the element index) as start value. */
+#define FMU_X_PARAM(X_ctx_rec, field, dims, type, def, lo, hi, unit, quantity, desc) \
+    FMU_X_PARAM__(FMU_X_UNPACK_ X_ctx_rec, field, type, def, lo, hi, unit, quantity, desc)
+#define FMU_X_PARAM__(...) FMU_X_PARAM_(__VA_ARGS__)
+#define FMU_X_PARAM_(X, ctx, rec_type, field, type, def, lo, hi, unit, quantity, desc)             \
+    X(ctx, field, #field, PROW_COUNT(rec_type, field, type), type, PARAMETER, (def), lo, hi, unit, \
+      quantity, desc)
+
+typedef struct fmu_var_table {
     const fmu_var *vars; /* in value-reference order */
     int n_vars;
     fmi2ValueReference vr_end; /* one past the last value reference */
@@ -81,6 +119,11 @@ const fmu_var *fmu_var_find(const fmu_var_table *t, fmi2ValueReference vr, int *
 
 /* "name" or "name[elem + 1]". */
 void fmu_var_name(const fmu_var *x, int elem, char *buf, size_t size);
+
+/* Fills a record from the values of its parameter variables (the rows of
+   FMU_X_PARAM: one variable per row of `rows`, of the same name). */
+void fmu_vars_to_record(const fmu_var_table *t, const double v[], const prow rows[], int n_rows,
+                        void *rec);
 
 /* The name of the element with value reference vr into buf ("?" if none); buf. */
 const char *fmu_vars_name(const fmu_var_table *t, fmi2ValueReference vr, char *buf, size_t size);
@@ -114,13 +157,18 @@ fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], c
                         fmu_type type, const fmi2ValueReference vr[], size_t nvr,
                         const void *value);
 
-/* Provided by each FMU, called by the fmi2Get* and fmi2Set* functions of
-   fmu_common_fmi2.c (after FMU_BEGIN): the getter and the setter of its
-   variables. fmi2Status, logged on failure. */
-fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
-                         size_t nvr, void *value);
-fmi2Status fmu_model_set(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
-                         size_t nvr, const void *value);
+/* fmi2Get*: checks the arguments, brings the outputs among vr[] up to date
+   (fmu_model_outputs), checks every value (fmu_vars_check_values: never a
+   non-finite Real) and copies them out; b's own variables and values. */
+fmi2Status fmu_vars_get(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
+                        size_t nvr, void *value);
+
+/* Provided by each FMU, called by fmu_vars_get (the fmi2Get* functions of
+   fmu_common_fmi2.c): computes the outputs among vr[] (checked by
+   fmu_vars_check) into the instance's values if they are not current.
+   fmi2Status, logged on failure. */
+fmi2Status fmu_model_outputs(fmu_base *b, const char *fn, const fmi2ValueReference vr[],
+                             size_t nvr);
 
 #ifdef __cplusplus
 }

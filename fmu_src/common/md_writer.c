@@ -20,25 +20,17 @@ static const unit_def units[] = {
 };
 enum { N_UNITS = sizeof units / sizeof units[0] };
 
+/* s with the XML special characters written as entities. */
 static void escaped(FILE *f, const char *s)
 {
+    static const char special[] = "&<>\"";
+    static const char *const entity[] = {"&amp;", "&lt;", "&gt;", "&quot;"};
     for (; *s; s++) {
-        switch (*s) {
-        case '&':
-            fputs("&amp;", f);
-            break;
-        case '<':
-            fputs("&lt;", f);
-            break;
-        case '>':
-            fputs("&gt;", f);
-            break;
-        case '"':
-            fputs("&quot;", f);
-            break;
-        default:
+        const char *hit = strchr(special, *s);
+        if (hit != NULL)
+            fputs(entity[hit - special], f);
+        else
             fputc(*s, f);
-        }
     }
 }
 

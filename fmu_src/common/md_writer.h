@@ -53,8 +53,8 @@ void fmu_md_write_xml(FILE *f, const fmu_md *md);
    a table of every variable element. 0, or -1 if the template is unreadable. */
 int fmu_md_write_html(FILE *out, const char *template_path, const fmu_md *md);
 
-/* The usual main of a generator: "xml OUT" or "html TEMPLATE OUT"; other
-   modes return 2 so that a generator may add its own. 0 on success, 1 on failure. */
+/* The xml and html modes of a generator program (generator.h): "xml OUT"
+   or "html TEMPLATE OUT"; 0 on success, 1 on failure, 2 for other arguments. */
 int fmu_md_main(const fmu_md *md, int argc, char **argv);
 
 #ifdef __cplusplus

@@ -1,5 +1,6 @@
 /*
- * py_writer.h -- a Python module mirroring parameter rows (param_rows.h):
+ * py_writer.h -- a Python module mirroring parameter rows (param_rows.h) of
+ * an FMU's variable table (fmu_vars.h):
  * tuples of ParamRow (name, C type, elements, type, default, bounds, items,
  * unit, quantity, description), and a frozen dataclass with a typed field
  * and default per row of the first tuple. Written at build time by a
@@ -18,32 +19,15 @@
 extern "C" {
 #endif
 
-/* One tuple of rows: row k and the default of its element elem, through ctx. */
+/* One tuple: some rows of an FMU's variable table (a parameter record's
+   rows as FMU_X_PARAM lays them out, or the FMU's own), with their start
+   values as defaults. */
 typedef struct {
     const char *name;    /* e.g. "ARM_PARAM_ROWS" */
     const char *comment; /* the comment line above it */
+    const int *rows;     /* row indices into the variable table */
     int n_rows;
-    const prow *(*row)(const void *ctx, int k);
-    double (*value)(const void *ctx, int k, int elem);
-    const void *ctx;
 } fmu_py_rows;
-
-/* ctx of the rows of a record, with a record holding the defaults. */
-typedef struct {
-    const prow *rows;
-    const void *defaults;
-} fmu_py_record;
-const prow *fmu_py_record_row(const void *ctx, int k);
-double fmu_py_record_value(const void *ctx, int k, int elem);
-
-/* ctx of some rows of an FMU's variable table, with its start values. */
-typedef struct {
-    const fmu_var *vars;
-    const int *which;    /* row indices into vars */
-    const double *start; /* indexed by value reference */
-} fmu_py_vars;
-const prow *fmu_py_vars_row(const void *ctx, int k);
-double fmu_py_vars_value(const void *ctx, int k, int elem);
 
 typedef struct {
     const char *doc;         /* the module docstring's first line */
@@ -56,10 +40,12 @@ typedef struct {
     const char *class_doc;
 } fmu_py_module;
 
-void fmu_py_write(FILE *f, const fmu_py_module *m);
+/* Writes m, its rows from vars, the defaults from start (by value reference). */
+void fmu_py_write(FILE *f, const fmu_py_module *m, const fmu_var *vars, const double start[]);
 
-/* Writes m to path; 0, or 1 (perror) on failure. */
-int fmu_py_write_file(const char *path, const fmu_py_module *m);
+/* fmu_py_write to path; 0, or 1 (perror) on failure. */
+int fmu_py_write_file(const char *path, const fmu_py_module *m, const fmu_var *vars,
+                      const double start[]);
 
 #ifdef __cplusplus
 }

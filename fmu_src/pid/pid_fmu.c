@@ -14,36 +14,23 @@
 
 enum { MSG_SIZE = 1024 };
 
-static void reset_values(pid_instance *inst)
+/* ---- the instance (fmi2Instantiate, fmi2Reset, fmi2FreeInstance: fmu_common_fmi2.c) ---- */
+
+const fmu_kind fmu_model_kind = {PID_MODEL_NAME, sizeof(pid_instance), PID_GUID, &pid_fmu_table,
+                                 offsetof(pid_instance, v)};
+
+void fmu_model_reset(fmu_base *b)
 {
+    pid_instance *inst = (pid_instance *)b;
     pid_fmu_start_values(inst->v);
     pid_params_default(&inst->p);
     pid_state_reset(&inst->s);
     inst->base.time = 0.0;
 }
 
-fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
-                              fmi2String fmuResourceLocation,
-                              const fmi2CallbackFunctions *functions, fmi2Boolean visible,
-                              fmi2Boolean loggingOn)
+void fmu_model_release(fmu_base *b)
 {
-    pid_instance *inst = (pid_instance *)fmu_instance_new(sizeof *inst, instanceName, fmuType,
-                                                          fmuGUID, PID_GUID, functions, loggingOn);
-    (void)fmuResourceLocation;
-    (void)visible;
-    if (inst == NULL) return NULL;
-    reset_values(inst);
-    return (fmi2Component)inst;
-}
-
-void fmi2FreeInstance(fmi2Component c)
-{
-    pid_instance *inst = (pid_instance *)c;
-    if (inst == NULL) return;
-    if (fmu_check_state(&inst->base, "fmi2FreeInstance", FMU_MASK_FREE_INSTANCE) != 0 &&
-        inst->base.state != FMU_ST_FATAL)
-        return;
-    fmu_instance_free(&inst->base);
+    (void)b; /* the instance holds nothing beyond itself */
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
@@ -87,21 +74,12 @@ fmi2Status fmi2Terminate(fmi2Component c)
     FMU_END();
 }
 
-fmi2Status fmi2Reset(fmi2Component c)
-{
-    FMU_BEGIN(c, "fmi2Reset", FMU_MASK_RESET);
-    reset_values((pid_instance *)c);
-    FMU_BASE->state = FMU_ST_INSTANTIATED;
-    FMU_END();
-}
+/* ---- outputs for the getters (fmu_vars_get of fmu_src/common/fmu_vars.c) ---- */
 
-/* ---- getters and setters (rows of pid_variables.h, through fmu_vars.c) ---- */
-
-fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
-                         size_t nvr, void *value)
+fmi2Status fmu_model_outputs(fmu_base *b, const char *fn, const fmi2ValueReference vr[], size_t nvr)
 {
     pid_instance *inst = (pid_instance *)b;
-    if (fmu_vars_check(b, &pid_fmu_table, fn, type, vr, nvr, value) != 0) return fmi2Error;
+    (void)fn;
     if (fmu_vars_any_output(&pid_fmu_table, vr, nvr)) {
         /* u feeds through from r and y: computed at each get. In
            initialisation mode the parameters are those set so far. */
@@ -109,18 +87,10 @@ fmi2Status fmu_model_get(fmu_base *b, const char *fn, fmu_type type, const fmi2V
         if (b->state == FMU_ST_INIT_MODE) pid_fmu_params(inst->v, &p);
         pid_output(&p, &inst->s, inst->v + PID_VR_R, inst->v + PID_VR_Y, inst->v + PID_VR_U, NULL);
     }
-    if (fmu_vars_check_values(b, &pid_fmu_table, inst->v, fn, vr, nvr) != 0) return fmi2Error;
-    fmu_vars_copy_out(inst->v, type, vr, nvr, value);
     return fmi2OK;
 }
 
-fmi2Status fmu_model_set(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],
-                         size_t nvr, const void *value)
-{
-    return fmu_vars_set(b, &pid_fmu_table, ((pid_instance *)b)->v, fn, type, vr, nvr, value);
-}
-
-/* ---- input and output derivatives ---- */
+/* ---- input derivatives (output derivatives: not provided, fmu_common_fmi2.c) ---- */
 
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[])
@@ -133,18 +103,6 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     FMU_END();
 }
 
-fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                        const fmi2Integer order[], fmi2Real value[])
-{
-    FMU_BEGIN(c, "fmi2GetRealOutputDerivatives", FMU_MASK_GET_OUTPUT_DERIVATIVES);
-    (void)vr;
-    (void)nvr;
-    (void)order;
-    (void)value;
-    FMU_FAIL(fmi2Error, "not provided (maxOutputDerivativeOrder is 0)");
-    FMU_END();
-}
-
 /* ---- stepping ---- */
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
@@ -154,11 +112,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     pid_instance *inst = (pid_instance *)c;
     const double t = currentCommunicationPoint, h = communicationStepSize;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (!isfinite(t) || fabs(t - inst->base.time) > 1e-9 * fmax(1.0, fabs(inst->base.time)))
-        FMU_FAIL(fmi2Error, "currentCommunicationPoint = %.17g does not match the time %.17g", t,
-                 inst->base.time);
-    if (!(h > 0) || !isfinite(h))
-        FMU_FAIL(fmi2Error, "communicationStepSize = %g: must be > 0 and finite", h);
+    FMU_CHECK(fmu_check_step(FMU_BASE, FMU_FN, t, h));
     pid_step(&inst->p, &inst->s, inst->v + PID_VR_R, inst->v + PID_VR_Y, h);
     inst->base.time = t + h;
     FMU_END();
@@ -169,17 +123,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     FMU_BEGIN(c, "fmi2GetFMUstate", FMU_MASK_GET_FMU_STATE);
-    pid_instance *inst = (pid_instance *)c;
-    const size_t size = pid_fmu_state_size();
-    fmu_snapshot *s;
-    if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
-    s = fmu_snapshot_slot(FMU_BASE, FMU_FN, *FMUstate, size);
-    if (s == NULL) FMU_CHECK(fmi2Error);
-    if (pid_fmu_state_write(inst, s->data, size) != 0) {
-        if (*FMUstate == NULL) fmu_free(&FMU_BASE->cb, s);
-        FMU_FAIL(fmi2Error, "state layout overflow");
-    }
-    *FMUstate = s;
+    FMU_CHECK(pid_fmu_state_take((const pid_instance *)c, FMU_FN, FMUstate));
     FMU_END();
 }
 

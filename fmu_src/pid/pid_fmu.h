@@ -25,8 +25,9 @@ typedef struct {
 } pid_instance;
 
 /* FMU state snapshots (pid_state.c). */
-size_t pid_fmu_state_size(void);
-int pid_fmu_state_write(const pid_instance *inst, unsigned char *buf, size_t size);
+/* The work of fmi2GetFMUstate: the instance serialised into *FMUstate
+   (reused if not NULL). Logs what fails. */
+fmi2Status pid_fmu_state_take(const pid_instance *inst, const char *fn, fmi2FMUstate *FMUstate);
 /* Checks magic, version, byte order, size and contents. 0, or -1 with msg. */
 int pid_fmu_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size);
 /* Fills FMI state, time, values and law state of inst (not p) from a

@@ -17,9 +17,6 @@
 #include "fmu_state.h"
 #include "pid_fmu.h"
 
-/* version 1 was the layout before the common header and the value array */
-static const fmu_state_layout layout = {PID_MODEL_NAME, {'J', 'P', 'I', 'D'}, 2, PID_VR_END};
-
 typedef struct {
     uint32_t fmu_state;
     double time;
@@ -28,12 +25,11 @@ typedef struct {
     int32_t started;
 } payload;
 
-/* Every field through one function, so that writing, reading and counting
-   agree by construction. */
 #define io(b, x, n) fmu_state_io(b, x, n, reading)
 
-static void transfer(fmu_buf *b, payload *p, int reading)
+static void transfer(fmu_buf *b, void *payload_, int reading)
 {
+    payload *p = (payload *)payload_;
     io(b, &p->fmu_state, sizeof p->fmu_state);
     io(b, &p->time, sizeof p->time);
     io(b, p->v, sizeof p->v);
@@ -46,19 +42,12 @@ static void transfer(fmu_buf *b, payload *p, int reading)
 
 #undef io
 
-size_t pid_fmu_state_size(void)
-{
-    fmu_buf b;
-    payload p;
-    memset(&p, 0, sizeof p);
-    fmu_state_open_count(&b, &layout);
-    transfer(&b, &p, 0);
-    return b.pos;
-}
+/* version 1 was the layout before the common header and the value array */
+static const fmu_state_layout layout = {PID_MODEL_NAME, {'J', 'P', 'I', 'D'}, 2,
+                                        PID_VR_END,     sizeof(payload),      transfer};
 
-int pid_fmu_state_write(const pid_instance *inst, unsigned char *buf, size_t size)
+fmi2Status pid_fmu_state_take(const pid_instance *inst, const char *fn, fmi2FMUstate *FMUstate)
 {
-    fmu_buf b;
     payload p;
     memset(&p, 0, sizeof p);
     p.fmu_state = inst->base.state;
@@ -69,10 +58,7 @@ int pid_fmu_state_write(const pid_instance *inst, unsigned char *buf, size_t siz
     memcpy(p.x_filt, inst->s.x_filt, sizeof p.x_filt);
     p.h_prev = inst->s.h_prev;
     p.started = inst->s.started;
-    if (size != pid_fmu_state_size()) return -1;
-    fmu_state_open_write(&b, &layout, buf, size);
-    transfer(&b, &p, 0);
-    return b.ok && b.pos == size ? 0 : -1;
+    return fmu_snapshot_take(&inst->base, fn, &layout, &p, FMUstate);
 }
 
 /* Every value a value of its variable's type (as the setters take them),
@@ -107,11 +93,7 @@ static int check_contents(const payload *p, char *msg, size_t msg_size)
 
 static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg, size_t msg_size)
 {
-    fmu_buf b;
-    if (fmu_state_open_read(&b, &layout, buf, size, pid_fmu_state_size(), msg, msg_size) != 0)
-        return -1;
-    transfer(&b, p, 1);
-    if (fmu_state_close_read(&b, msg, msg_size) != 0) return -1;
+    if (fmu_state_read(&layout, p, buf, size, msg, msg_size) != 0) return -1;
     if (fmu_state_check_fmi_state(p->fmu_state, msg, msg_size) != 0) return -1;
     return check_contents(p, msg, msg_size);
 }

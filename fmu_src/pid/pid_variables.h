@@ -7,10 +7,10 @@
  * PID_FMU_VARIABLES. The parameters are the law's table
  * (pid_params_table.h), not repeated here.
  *
- *   X(ID, name, count, type, role, start, lo, hi, unit, quantity, description)
+ *   X(ctx, ID, name, count, type, role, start, lo, hi, unit, quantity, description)
  *
  * PID_VR_<ID> is the value reference of the first element; in `start`, i is
- * the element index and dp the pid_params of pid_params_default().
+ * the element index.
  */
 #ifndef PID_VARIABLES_H
 #define PID_VARIABLES_H
@@ -21,37 +21,23 @@
 #define PID_GUID       "{4b7c1f0e-5a3d-4d8e-9a61-2f3c0d6e9b17}"
 #define PID_MODEL_NAME "JointPID"
 
-#define PID_FMU_IO(X)                                                       \
-    X(R, "r", PID_N, REAL, INPUT, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length", \
-      "reference length of each actuator")                                  \
-    X(Y, "y", PID_N, REAL, INPUT, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length", \
-      "measured length of each actuator")                                   \
-    X(U, "u", PID_N, REAL, OUTPUT, 0.0, UNBOUNDED, UNBOUNDED, "N", "Force", \
-      "force on each actuator")
+#define PID_FMU_IO(X, ctx)                                                                         \
+    FMU_X_REAL_IO(X, ctx, INPUT, R, "r", PID_N, "m", "Length",                                     \
+                  "reference length of each actuator")                                             \
+    FMU_X_REAL_IO(X, ctx, INPUT, Y, "y", PID_N, "m", "Length", "measured length of each actuator") \
+    FMU_X_REAL_IO(X, ctx, OUTPUT, U, "u", PID_N, "N", "Force", "force on each actuator")
 
-/* The law's parameters, one per row of PID_PARAMS_TABLE. */
-#define PID_FMU_FROM_LAW_(X, field, dims, type, def, lo, hi, unit, quantity, desc) \
-    X(field, #field, PROW_COUNT(pid_params, field, type), type, PARAMETER,         \
-      PROW_ELEM(&dp, field, type, i), lo, hi, unit, quantity, desc)
-
-#define PID_FMU_VARIABLES(X) PID_FMU_IO(X) PID_PARAMS_TABLE(PID_FMU_FROM_LAW_, X)
+/* Inputs and outputs, then the law's parameters (one per row of
+   PID_PARAMS_TABLE). */
+#define PID_FMU_VARIABLES(X, ctx) \
+    PID_FMU_IO(X, ctx) PID_PARAMS_TABLE(FMU_X_PARAM, (X, ctx, pid_params))
 
 /* Value references: PID_VR_<ID> for the first element of each row; they
    start at 1, as they always have (the Python twin of the FMU uses them). */
-typedef enum {
-    PID_VR_NONE_ = 0,
-#define PID_FMU_VR_(id, name, count, ...) FMU_VR_ENUM(PID_VR_, id, count)
-    PID_FMU_VARIABLES(PID_FMU_VR_)
-#undef PID_FMU_VR_
-        PID_VR_END
-} pid_fmu_vr;
+typedef enum { PID_VR_NONE_ = 0, PID_FMU_VARIABLES(FMU_X_VR, PID_VR_) PID_VR_END } pid_fmu_vr;
 
-enum {
-#define PID_FMU_ROW_INDEX_(id, ...) PID_FMU_ROW_##id,
-    PID_FMU_VARIABLES(PID_FMU_ROW_INDEX_)
-#undef PID_FMU_ROW_INDEX_
-        PID_FMU_NROWS
-};
+/* Row indices: PID_FMU_ROW_<ID>. */
+enum { PID_FMU_VARIABLES(FMU_X_INDEX, PID_FMU_ROW_) PID_FMU_NROWS };
 
 extern const fmu_var pid_fmu_vars[PID_FMU_NROWS];
 extern const fmu_var_table pid_fmu_table;
