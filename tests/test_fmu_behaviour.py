@@ -377,6 +377,7 @@ def test_non_finite_input_derivative_is_an_error(arm):
 def test_step_before_initialisation_is_an_error(arm):
     fails(ERROR, arm.fmu.doStep, 0.0, 1e-3)
     assert "fmi2DoStep: illegal call sequence (state instantiated)" in arm.log.text()
+    arm.fmu.reset()  # the illegal call put the instance into the error state (FMI 2.0, 2.1.3)
     arm.fmu.setupExperiment(startTime=0.0)
     arm.fmu.enterInitializationMode()
     fails(ERROR, arm.fmu.doStep, 0.0, 1e-3)

@@ -17,6 +17,7 @@
 from __future__ import annotations
 
 import math
+import re
 import struct
 from pathlib import Path
 from typing import Any
@@ -27,6 +28,7 @@ from fmpy.fmi1 import FMICallException
 from contarm.control.pid import JointPID, PIDParams
 from contarm.cosim.fmu import FMU, Status
 from test_fmu_helpers import Arm
+from test_pid_fmu import _run as _drive  # n steps of 1e-4 with varying inputs; u before each
 from test_pid_law import PIDFMU, build_pid_fmu
 
 OK, ERROR = Status.OK, Status.ERROR
@@ -56,16 +58,6 @@ def pid(pid_fmu_path: Path):
 
 def _text(f: PIDFMU) -> str:
     return " | ".join(m for _, m in f.messages)
-
-
-def _drive(f: PIDFMU, n: int, k0: int = 0) -> list[list[float]]:
-    """n steps of 1e-4 with varying inputs; u before each."""
-    out = []
-    for k in range(k0, k0 + n):
-        f.set_inputs([0.031, 0.01, 0.0], [0.03 - 1e-3 * (k % 7), 0.009 + 1e-4 * k, 0.0])
-        out.append(f.outputs())
-        f.do_step(1e-4)
-    return out
 
 
 def _everything(f: PIDFMU) -> list[float]:
@@ -103,11 +95,11 @@ BAD_STATES = [
     ("v", 80.0, "u_min", "u_min = 80: must be <= u_max = 50"),
     ("v", -1.0, "T_f", "T_f = -1: must be >= 0"),
     ("v", 1e-310, "T_f", "Kd/T_f"),
-    ("integral", math.nan, 1, "non-finite law state of channel 2"),
-    ("x_filt", math.inf, 2, "non-finite law state of channel 3"),
-    ("integral", 1e308, 0, "channel 1"),  # Ki*I overflows: the law's output is not finite
-    ("h_prev", 0.0, 0, "h_prev = 0"),
-    ("started", 2, 0, "started = 2"),
+    ("integral", math.nan, 1, "channel 2: integral = nan"),
+    ("x_filt", math.inf, 2, "x_filt = inf: not finite"),
+    ("integral", 1e308, 0, "channel 1: Ki*I = inf: not finite"),  # the law cannot get there
+    ("h_prev", 0.0, 0, "h_prev = 0: must be > 0 and finite after a step"),
+    ("started", 2, 0, "started = 2: not 0 or 1"),
 ]
 
 
@@ -141,9 +133,9 @@ def test_law_state_before_the_first_step_must_be_the_initial_one(pid_fmu_path):
     try:
         s = f.fmu.getFMUstate()  # instantiated
         blob = bytes(f.fmu.serializeFMUstate(s))
-        for field, value, index, text in [("started", 1, 0, "started = 1"),
-                                          ("integral", 1.0, 0, "initial law state"),
-                                          ("h_prev", 1e-3, 0, "initial law state")]:
+        for field, value, index, text in [("started", 1, 0, "started = 1 before initialisation"),
+                                          ("integral", 1.0, 0, "not the initial law state"),
+                                          ("h_prev", 1e-3, 0, "not the initial law state")]:
             bad = _patched(blob, f, field, value, index)
             if field != "started":
                 bad = _patched(bad, f, "started", 0)
@@ -214,7 +206,7 @@ def test_overflow_in_the_law_is_an_error_not_a_clamp_value(pid, r, y, text):
     pid.fmu.freeFMUstate(good)
     law = JointPID(PIDParams(T_f=1e-3))  # the twin refuses the same
     law.set_inputs(r, y)
-    with pytest.raises(ValueError, match=text.replace("+", "\\+")):
+    with pytest.raises(ValueError, match=re.escape(text)):
         law.outputs()
     with pytest.raises(ValueError, match="not finite"):
         law.do_step(1e-4)

@@ -22,6 +22,10 @@ steps h_k = t_{k+1} - t_k; the inputs r, y are sampled at t_k and *held* over [t
   - before the first step D is 0 (``v_{-1} = v_0``, ``x_0 = v_0``): no derivative kick at t0;
 - output with direct feedthrough: ``u_raw_k = Kp*e_k + Ki*I_k + D_k``,
   ``u_k = min(max(u_raw_k, u_min), u_max)``.
+
+Every one of these values is finite or the call raises ValueError, as the FMU answers
+fmi2Error: a NaN never becomes a clamp value and an overflowing integral never latches; the
+parameters also need a finite filter gain ``Kd/T_f``.
 """
 from __future__ import annotations
 
@@ -56,6 +60,9 @@ class PIDParams(PIDParamsFields):
                 msgs.append(f"{row.name} = {v}: {reason}")
         if math.isfinite(self.u_min) and math.isfinite(self.u_max) and not self.u_min <= self.u_max:
             msgs.append(f"u_min = {self.u_min}: must be <= u_max = {self.u_max}")
+        if math.isfinite(self.Kd) and self.T_f > 0.0 and not math.isfinite(self.Kd / self.T_f):
+            msgs.append(f"T_f = {self.T_f}: the filter gain Kd/T_f = {self.Kd / self.T_f} "
+                        "is not finite")
         return msgs
 
 
@@ -91,7 +98,8 @@ class JointPID:
         self.y = [float(v) for v in y]
 
     def _channel(self, i: int) -> tuple[float, float, float]:
-        """(e, v, u_raw) of channel i at the current inputs and state."""
+        """(e, v, u_raw) of channel i at the current inputs and state; ValueError if a term
+        is not finite (the FMU's fmi2Error: no NaN or overflow becomes a clamp value)."""
         p = self.params
         e = self.r[i] - self.y[i]
         v = -self.y[i] if p.derivative_on_measurement else e
@@ -101,7 +109,11 @@ class JointPID:
             d = p.Kd / p.T_f * (v - self.x_filt[i])
         else:
             d = p.Kd * (v - self.v_prev[i]) / self.h_prev
-        u_raw = p.Kp * e + p.Ki * self.integral[i] + d
+        kp_e, ki_i = p.Kp * e, p.Ki * self.integral[i]
+        u_raw = kp_e + ki_i + d
+        if not all(math.isfinite(x) for x in (e, kp_e, ki_i, d, u_raw)):
+            raise ValueError(f"JointPID: channel {i + 1}: e = {e:g}, Kp*e = {kp_e:g}, "
+                             f"Ki*I = {ki_i:g}, D = {d:g}, u_raw = {u_raw:g}: not finite")
         return e, v, u_raw
 
     def outputs(self) -> list[float]:
@@ -113,18 +125,26 @@ class JointPID:
         return out
 
     def do_step(self, h: float) -> None:
+        """Advances the state over h; ValueError (the state unchanged) if a term or the new
+        state is not finite, as the FMU's doStep fails."""
         if not (h > 0.0 and math.isfinite(h)):
             raise ValueError(f"JointPID: step size {h} must be positive and finite")
         p = self.params
+        integral, x_filt, v_prev = list(self.integral), list(self.x_filt), list(self.v_prev)
         for i in range(N_CHANNELS):
             e, v, u_raw = self._channel(i)
             windup = (u_raw > p.u_max and p.Ki * e > 0.0) or (u_raw < p.u_min and p.Ki * e < 0.0)
             if not windup:
-                self.integral[i] += h * e
+                integral[i] += h * e
             if p.T_f > 0.0:
                 x0 = self.x_filt[i] if self.started else v
-                self.x_filt[i] = v + (x0 - v) * math.exp(-h / p.T_f)
-            self.v_prev[i] = v
+                x_filt[i] = v + (x0 - v) * math.exp(-h / p.T_f)
+            v_prev[i] = v
+            if not all(math.isfinite(x) for x in (integral[i], x_filt[i], p.Ki * integral[i])):
+                raise ValueError(f"JointPID: channel {i + 1}: the state after the step "
+                                 f"(integral = {integral[i]:g}, x_filt = {x_filt[i]:g}) "
+                                 "is not finite")
+        self.integral, self.x_filt, self.v_prev = integral, x_filt, v_prev
         self.h_prev = h
         self.started = True
         self.time += h

@@ -191,6 +191,9 @@ int fmu_check_state(fmu_base *b, const char *fn, unsigned allowed)
     if ((b->state & allowed) != 0) return 0;
     fmu_log(b, fmi2Error, FMU_LOG_ERROR, "%s: illegal call sequence (state %s)", fn,
             state_name(b->state));
+    /* FMI 2.0, section 2.1.3: after fmi2Error the instance is in the error
+       state, whatever caused it (a fatal one stays fatal) */
+    if (b->state != FMU_ST_FATAL) b->state = FMU_ST_ERROR;
     return -1;
 }
 

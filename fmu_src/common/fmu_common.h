@@ -17,10 +17,13 @@
  *     }
  *
  * FMU_BEGIN rejects a NULL instance and a call that the current state does
- * not allow ("illegal call sequence", fmi2Error, the state is kept).
- * FMU_END returns the escalated status; on fmi2Error the instance enters the
- * error state (Reset, FreeInstance, getters and SetFMUstate remain allowed),
- * on fmi2Fatal the fatal state.
+ * not allow ("illegal call sequence", fmi2Error). FMU_END returns the
+ * escalated status. Every fmi2Error, an illegal call sequence's too, puts
+ * the instance into the error state of FMI 2.0 (section 2.1.3: "the
+ * simulation cannot be continued with this FMU instance"), where only the
+ * getters, fmi2SetDebugLogging, the FMU-state functions (a good saved state
+ * is the way back), fmi2Reset and fmi2FreeInstance are allowed (FMU_MASK_*);
+ * fmi2Fatal puts it into the fatal state, where only fmi2FreeInstance is.
  *
  * Logging: fmu_log formats the message itself and hands the host logger a
  * finished string (hosts such as fmpy cannot expand varargs). Messages of
@@ -176,7 +179,8 @@ void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const 
 
 /* ---- call checks ---- */
 
-/* 0 if the state allows the call, else logs an illegal call sequence, -1. */
+/* 0 if the state allows the call, else logs an illegal call sequence,
+   puts the instance into the error state (unless fatal) and returns -1. */
 int fmu_check_state(fmu_base *b, const char *fn, unsigned allowed);
 
 /* 0 if (vr, value) are non-NULL where nvr > 0, else logs, -1. */

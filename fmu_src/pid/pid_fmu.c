@@ -79,15 +79,17 @@ fmi2Status fmi2Terminate(fmi2Component c)
 fmi2Status fmu_model_outputs(fmu_base *b, const char *fn, const fmi2ValueReference vr[], size_t nvr)
 {
     pid_instance *inst = (pid_instance *)b;
-    (void)fn;
-    if (fmu_vars_any_output(&pid_fmu_table, vr, nvr)) {
-        /* u feeds through from r and y: computed at each get. In
-           initialisation mode the parameters are those set so far. */
-        pid_params p = inst->p;
-        if (b->state == FMU_ST_INIT_MODE) pid_fmu_params(inst->v, &p);
-        pid_output(&p, &inst->s, inst->v + PID_VR_R, inst->v + PID_VR_Y, inst->v + PID_VR_U, NULL);
-    }
-    return fmi2OK;
+    char msg[MSG_SIZE];
+    pid_params p = inst->p;
+    if (!fmu_vars_any_output(&pid_fmu_table, vr, nvr)) return fmi2OK;
+    /* u feeds through from r and y: computed at each get. In initialisation
+       mode the parameters are those set so far. */
+    if (b->state == FMU_ST_INIT_MODE) pid_fmu_params(inst->v, &p);
+    if (pid_output(&p, &inst->s, inst->v + PID_VR_R, inst->v + PID_VR_Y, inst->v + PID_VR_U, msg,
+                   sizeof msg) == 0)
+        return fmi2OK;
+    fmu_log_status(b, fmi2Error, fn, "u at t = %.17g: %s", b->time, msg);
+    return fmi2Error;
 }
 
 /* ---- input derivatives (output derivatives: not provided, fmu_common_fmi2.c) ---- */
@@ -111,9 +113,12 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     FMU_BEGIN(c, "fmi2DoStep", FMU_MASK_DO_STEP);
     pid_instance *inst = (pid_instance *)c;
     const double t = currentCommunicationPoint, h = communicationStepSize;
+    char msg[MSG_SIZE];
     (void)noSetFMUStatePriorToCurrentPoint;
     FMU_CHECK(fmu_check_step(FMU_BASE, FMU_FN, t, h));
-    pid_step(&inst->p, &inst->s, inst->v + PID_VR_R, inst->v + PID_VR_Y, h);
+    if (pid_step(&inst->p, &inst->s, inst->v + PID_VR_R, inst->v + PID_VR_Y, h, msg, sizeof msg) !=
+        0)
+        FMU_FAIL(fmi2Error, "the step from t = %.17g: %s", t, msg);
     inst->base.time = t + h;
     FMU_END();
 }
@@ -130,19 +135,17 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
     FMU_BEGIN(c, "fmi2SetFMUstate", FMU_MASK_SET_FMU_STATE);
-    pid_instance *inst = (pid_instance *)c;
     const fmu_snapshot *s = (const fmu_snapshot *)FMUstate;
     char msg[MSG_SIZE];
     if (s == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
-    if (pid_fmu_state_check(s->data, s->size, msg, sizeof msg) != 0) FMU_FAIL(fmi2Error, "%s", msg);
-    pid_fmu_state_read(inst, s->data, s->size);
-    /* after initialisation the parameters are fixed: the law's, from v */
-    if (inst->base.state &
-        (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | FMU_ST_ERROR))
-        FMU_CHECK(check_params(inst, FMU_FN));
+    if (pid_fmu_state_restore((pid_instance *)c, s->data, s->size, msg, sizeof msg) != 0) {
+        fmu_log_lines(FMU_BASE, FMU_FN, "", msg);
+        FMU_CHECK(fmi2Error);
+    }
     FMU_END();
 }
 
+/* fmi2DeSerializeFMUstate (fmu_common_fmi2.c) takes what a restore would. */
 int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size)
 {
     return pid_fmu_state_check(buf, size, msg, msg_size);

@@ -28,10 +28,17 @@ typedef struct {
 /* The work of fmi2GetFMUstate: the instance serialised into *FMUstate
    (reused if not NULL). Logs what fails. */
 fmi2Status pid_fmu_state_take(const pid_instance *inst, const char *fn, fmi2FMUstate *FMUstate);
-/* Checks magic, version, byte order, size and contents. 0, or -1 with msg. */
+/* Checks a serialised state as the setters, fmi2SetupExperiment and the
+   initialisation check what they take in: the layout (magic, version, byte
+   order, size), a JointPID FMI state, a finite time, every value of its
+   type, a law state the law can be in (pid_state_check: the initial one
+   before initialisation) and, once initialised, valid parameters. 0, or -1
+   with "invalid ...: reason" in msg (a multi-line list for parameters). */
 int pid_fmu_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size);
-/* Fills FMI state, time, values and law state of inst (not p) from a
-   buffer that pid_fmu_state_check accepted. */
-void pid_fmu_state_read(pid_instance *inst, const unsigned char *buf, size_t size);
+/* Restores FMI state, time, values, law state and parameters of inst from
+   a buffer after the checks of pid_fmu_state_check; on -1 (msg) inst is as
+   it was. */
+int pid_fmu_state_restore(pid_instance *inst, const unsigned char *buf, size_t size, char *msg,
+                          size_t msg_size);
 
 #endif /* PID_FMU_H */

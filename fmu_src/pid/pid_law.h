@@ -12,6 +12,9 @@
  *   step h: I += h*e unless saturated outward (u_raw > u_max and Ki*e > 0, or
  *           u_raw < u_min and Ki*e < 0);  x = v + (x - v)*exp(-h/T_f)
  *           (x = v first, before the first step);  v_prev = v;  h_prev = h.
+ *
+ * Every one of these values is finite, or the call fails (see pid_output):
+ * a NaN never becomes a clamp value, an overflowing integral never latches.
  */
 #ifndef PID_LAW_H
 #define PID_LAW_H
@@ -44,20 +47,30 @@ typedef struct {
 /* The table's defaults: Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50], T_f 0, D on the error. */
 void pid_params_default(pid_params *p);
 
-/* Checks the table's ranges, then u_min <= u_max. Writes one
-   "name = value: reason" line per problem into msg (up to `size` bytes, msg
-   may be NULL); returns the number of problems (0: valid). */
+/* Checks the table's ranges, then u_min <= u_max and a finite filter gain
+   Kd/T_f. Writes one "name = value: reason" line per problem into msg (up to
+   `size` bytes, msg may be NULL); returns the number of problems (0: valid). */
 int pid_params_validate(const pid_params *p, char *msg, size_t size);
 
 /* Zero state (no step taken). */
 void pid_state_reset(pid_state *s);
 
-/* u[i] for the inputs r, y and the state; also u_raw if non-NULL. */
-void pid_output(const pid_params *p, const pid_state *s, const double r[PID_N],
-                const double y[PID_N], double u[PID_N], double u_raw[PID_N]);
+/* 0 if s is a state the law can be in (under p, if not NULL): started 0 or
+   1, every value finite (with p: Ki*I too), the zero state before the first
+   step, h_prev > 0 after it. Else -1 with the reason in msg. */
+int pid_state_check(const pid_params *p, const pid_state *s, char *msg, size_t size);
 
-/* Advances the state over a step h > 0 with r, y held. */
-void pid_step(const pid_params *p, pid_state *s, const double r[PID_N], const double y[PID_N],
-              double h);
+/* The law computes in finite doubles: an error, a term or a state beyond
+   them (inputs or gains so large that a force exceeds ~1.8e308 N) is no
+   saturation but a failure, reported as "channel <i>: ...: not finite" in
+   msg with -1, the outputs or the state left as they were. */
+
+/* u[i] for the inputs r, y and the state (valid parameters). 0, or -1. */
+int pid_output(const pid_params *p, const pid_state *s, const double r[PID_N],
+               const double y[PID_N], double u[PID_N], char *msg, size_t size);
+
+/* Advances the state over a step h > 0 with r, y held. 0, or -1 (s unchanged). */
+int pid_step(const pid_params *p, pid_state *s, const double r[PID_N], const double y[PID_N],
+             double h, char *msg, size_t size);
 
 #endif /* PID_LAW_H */

@@ -61,12 +61,28 @@ fmi2Status pid_fmu_state_take(const pid_instance *inst, const char *fn, fmi2FMUs
     return fmu_snapshot_take(&inst->base, fn, &layout, &p, FMUstate);
 }
 
-/* Every value a value of its variable's type (as the setters take them),
-   the law's state finite. */
-static int check_contents(const payload *p, char *msg, size_t msg_size)
+/* The FMI states a JointPID instance can be saved in: any but fatal, and not
+   stepFailed (its doStep never discards). */
+static int check_fmi_state(uint32_t st, char *msg, size_t msg_size)
+{
+    if (fmu_state_check_fmi_state(st, msg, msg_size) != 0) return -1;
+    if (st != FMU_ST_STEP_FAILED) return 0;
+    snprintf(msg, msg_size,
+             "invalid FMI state %u in the saved state (JointPID never discards a step)",
+             (unsigned)st);
+    return -1;
+}
+
+/* Every value a value of its variable's type (as the setters take them). */
+static int check_values(const payload *p, char *msg, size_t msg_size)
 {
     char name[64];
     int k, i;
+    if (p->v[PID_VR_NONE_] != 0.0) {
+        snprintf(msg, msg_size, "value %g at the unused value reference 0 in the saved state",
+                 p->v[PID_VR_NONE_]);
+        return -1;
+    }
     for (k = 0; k < pid_fmu_table.n_vars; k++) {
         const fmu_var *x = &pid_fmu_vars[k];
         for (i = 0; i < x->p.count; i++) {
@@ -79,42 +95,79 @@ static int check_contents(const payload *p, char *msg, size_t msg_size)
             }
         }
     }
-    for (i = 0; i < PID_N; i++)
-        if (!isfinite(p->integral[i]) || !isfinite(p->v_prev[i]) || !isfinite(p->x_filt[i])) {
-            snprintf(msg, msg_size, "non-finite law state of channel %d in the saved state", i + 1);
-            return -1;
-        }
-    if (!isfinite(p->h_prev) || (p->started != 0 && p->started != 1)) {
-        snprintf(msg, msg_size, "invalid law state in the saved state");
-        return -1;
-    }
     return 0;
 }
 
-static int read_all(const unsigned char *buf, size_t size, payload *p, char *msg, size_t msg_size)
+static void law_state_of(const payload *p, pid_state *s)
 {
-    if (fmu_state_read(&layout, p, buf, size, msg, msg_size) != 0) return -1;
-    if (fmu_state_check_fmi_state(p->fmu_state, msg, msg_size) != 0) return -1;
-    return check_contents(p, msg, msg_size);
+    memcpy(s->integral, p->integral, sizeof s->integral);
+    memcpy(s->v_prev, p->v_prev, sizeof s->v_prev);
+    memcpy(s->x_filt, p->x_filt, sizeof s->x_filt);
+    s->h_prev = p->h_prev;
+    s->started = (int)p->started;
+}
+
+/* Whether the parameters were fixed and validated when the state was saved:
+   after initialisation (in the error state only if the law has stepped: an
+   error at fmi2ExitInitializationMode may have left invalid ones). */
+static int initialised(uint32_t st, const pid_state *s)
+{
+    return (st & (FMU_ST_STEP_COMPLETE | FMU_ST_TERMINATED)) != 0 ||
+           (st == FMU_ST_ERROR && s->started);
+}
+
+/* Reads and checks everything the setters, fmi2SetupExperiment and the
+   initialisation would check, and the law's state: a layout of this version,
+   a JointPID FMI state, a finite time, every value of its type, a law state
+   the law can be in (the initial one before initialisation), and once
+   initialised valid parameters (*par) under which the state holds. */
+static int read_checked(const unsigned char *buf, size_t size, payload *p, pid_state *s,
+                        pid_params *par, char *msg, size_t msg_size)
+{
+    char why[512];
+    const int n = snprintf(msg, msg_size, "invalid saved state: ");
+    char *rest = msg + (n > 0 && (size_t)n < msg_size ? n : 0);
+    const size_t rest_size = msg_size - (size_t)(rest - msg);
+    if (fmu_state_read(&layout, p, buf, size, rest, rest_size) != 0) return -1;
+    if (check_fmi_state(p->fmu_state, rest, rest_size) != 0) return -1;
+    if (!isfinite(p->time)) {
+        snprintf(rest, rest_size, "time = %g in the saved state: not a finite number", p->time);
+        return -1;
+    }
+    if (check_values(p, rest, rest_size) != 0) return -1;
+    law_state_of(p, s);
+    pid_fmu_params(p->v, par);
+    if ((p->fmu_state & (FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE)) != 0 && s->started) {
+        snprintf(rest, rest_size, "started = 1 before initialisation");
+        return -1;
+    }
+    if (!initialised(p->fmu_state, s)) return pid_state_check(NULL, s, rest, rest_size);
+    if (pid_params_validate(par, why, sizeof why) != 0) {
+        snprintf(msg, msg_size, "invalid parameter in the saved state: %s", why);
+        return -1;
+    }
+    return pid_state_check(par, s, rest, rest_size);
 }
 
 int pid_fmu_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size)
 {
     payload p;
-    return read_all(buf, size, &p, msg, msg_size);
+    pid_state s;
+    pid_params par;
+    return read_checked(buf, size, &p, &s, &par, msg, msg_size);
 }
 
-void pid_fmu_state_read(pid_instance *inst, const unsigned char *buf, size_t size)
+int pid_fmu_state_restore(pid_instance *inst, const unsigned char *buf, size_t size, char *msg,
+                          size_t msg_size)
 {
     payload p;
-    char msg[256];
-    if (read_all(buf, size, &p, msg, sizeof msg) != 0) return;
+    pid_state s;
+    pid_params par;
+    if (read_checked(buf, size, &p, &s, &par, msg, msg_size) != 0) return -1;
     inst->base.state = p.fmu_state;
     inst->base.time = p.time;
     memcpy(inst->v, p.v, sizeof p.v);
-    memcpy(inst->s.integral, p.integral, sizeof p.integral);
-    memcpy(inst->s.v_prev, p.v_prev, sizeof p.v_prev);
-    memcpy(inst->s.x_filt, p.x_filt, sizeof p.x_filt);
-    inst->s.h_prev = p.h_prev;
-    inst->s.started = p.started;
+    inst->s = s;
+    inst->p = par; /* before initialisation: those set so far, not yet validated */
+    return 0;
 }
