@@ -7,6 +7,8 @@
   fmi2Error and leaves the instance as it was;
 - D8: a large start time does not degrade the integration (CVODE integrates in the time
   since the start), and a step too small to advance the time is a Discard, not an Error.
+- F1 (found by the fuzzer): forces that crush an actuator to zero length (L0 + l <= 0) end
+  the step in a Discard at the last physical state, never in an OK step past it.
 
 This file also runs against the AddressSanitizer build (the last test starts it so).
 """
@@ -323,3 +325,37 @@ def test_hardening_tests_pass_against_the_asan_build():
     assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])
     assert "AddressSanitizer" not in r.stderr
     assert " passed" in r.stdout
+
+
+# ------------------------------------------------------------ F1: crushed through zero length
+
+@pytest.mark.parametrize("solver", [{"solver": 0}, {"solver": 1}, {"solver": 2},
+                                    {"overstep": True}],
+                         ids=["bdf", "adams", "rk4", "overstep"])
+def test_forces_that_crush_an_actuator_through_zero_length_give_a_discard(arm, solver):
+    """Found by the fuzzer (F1): 300 kN compressing every actuator drove l to -0.3 m with
+    L0 = 0.15 m, every step fmi2OK. An actuator of length L0 + l <= 0 is outside the model:
+    the step ends in fmi2Discard at the last state where every L0 + l_i > 0."""
+    arm.init(**solver)
+    arm.set(tau_e_1=-3e5, tau_e_2=-3e5, tau_e_3=-3e5)
+    t, status = 0.0, Status.OK
+    while t < 0.05 and status == Status.OK:
+        status = status_of(arm.fmu.doStep, t, 1e-3)
+        t += 1e-3
+    assert status == DISCARD
+    reached = arm.fmu.getRealStatus(fmi2LastSuccessfulTime)
+    assert reached < t
+    l = arm.reals(STATE)[:3]
+    assert all(0.15 + li > 0 for li in l), l
+    assert "zero length" in arm.log.text()
+
+
+def test_subnormal_L0_gives_a_discard_not_an_ok_step(arm):
+    """Found by the fuzzer (F1): L0 = 5e-324 passes 'L0 > 0', and gravity then pushes the
+    actuators below zero length at once; the step must not say fmi2OK."""
+    arm.init(L0=5e-324)
+    status = status_of(arm.fmu.doStep, 0.0, 1e-3)
+    assert status in (DISCARD, ERROR)
+    if status == DISCARD:
+        l = arm.reals(STATE)[:3]
+        assert all(5e-324 + li > 0 for li in l), l

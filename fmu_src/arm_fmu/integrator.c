@@ -45,11 +45,42 @@ static void input_at(const arm_integ *integ, double t, double tau[ARM_NQ])
     for (i = 0; i < ARM_NQ; i++) tau[i] = integ->tau[i] + integ->dtau[i] * (t - integ->t_tau);
 }
 
+/* The first actuator without a length (L0 + l_i <= 0), or -1. The model (and
+   the validation of every value set from outside) ends there: forces that
+   crush an actuator through zero length end the step in a Discard at the last
+   state before, never in a state past it. */
+static int unphysical_actuator(const arm_integ *integ, const double y[ARM_INTEG_NY])
+{
+    int i;
+    for (i = 0; i < ARM_NQ; i++)
+        if (!(integ->model->p.L0 + y[i] > 0)) return i;
+    return -1;
+}
+
+static int state_physical(const arm_integ *integ, const double y[ARM_INTEG_NY])
+{
+    return unphysical_actuator(integ, y) < 0;
+}
+
+/* "actuator <i> compressed to zero length ..." into integ->msg if y is not
+   physical; 1 then, else 0. */
+static int report_unphysical(arm_integ *integ, double t, const double y[ARM_INTEG_NY])
+{
+    const int i = unphysical_actuator(integ, y);
+    if (i < 0) return 0;
+    snprintf(integ->msg, sizeof integ->msg,
+             "actuator %d compressed to zero length (L0 + l[%d] = %g m) at t = %.17g: the model "
+             "ends there",
+             i + 1, i + 1, integ->model->p.L0 + y[i], integ->cfg.t_origin + t);
+    return 1;
+}
+
 int arm_integ_rhs(const arm_integ *integ, double t, const double y[ARM_INTEG_NY],
                   double ydot[ARM_INTEG_NY])
 {
     double tau[ARM_NQ];
     int i, rc;
+    if (!state_physical(integ, y)) return 1;
     input_at(integ, t, tau);
     for (i = 0; i < ARM_NQ; i++) ydot[i] = y[ARM_NQ + i];
     rc = arm_qddot(integ->model, y, y + ARM_NQ, tau, ydot + ARM_NQ);
@@ -62,8 +93,13 @@ int arm_integ_rhs(const arm_integ *integ, double t, const double y[ARM_INTEG_NY]
 static int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
 {
     /* 1: recoverable (CVODE retries with a smaller step) */
-    return arm_integ_rhs((const arm_integ *)user_data, t, N_VGetArrayPointer(y),
-                         N_VGetArrayPointer(ydot));
+    arm_integ *integ = (arm_integ *)user_data;
+    const double *yy = N_VGetArrayPointer(y);
+    if (!state_physical(integ, yy)) {
+        integ->rhs_unphysical++;
+        return 1;
+    }
+    return arm_integ_rhs(integ, t, yy, N_VGetArrayPointer(ydot));
 }
 
 /* Difference-quotient Jacobian, as CVODE's own but without its per-call
@@ -361,12 +397,19 @@ static arm_integ_result advance_rk4(arm_integ *integ, double t_end)
         integ->stats.rhs_evals += 4;
         for (i = 0; i < ARM_INTEG_NY; i++)
             tmp[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        if (bad || !state_finite(tmp)) {
-            snprintf(integ->msg, sizeof integ->msg,
-                     "RK4: non-finite right-hand side or state at t = %.17g (h = %g); "
-                     "increase rk4_substeps",
-                     integ->cfg.t_origin + t, h);
+        if (report_unphysical(integ, t + h, tmp)) {
+            const size_t used = strlen(integ->msg);
+            snprintf(integ->msg + used, sizeof integ->msg - used,
+                     " (or RK4 is unstable at h = %g: increase rk4_substeps)", h);
             return ARM_INTEG_DISCARD; /* integ->y, integ->t: still the step's start */
+        }
+        if (bad || !state_finite(tmp)) {
+            if (report_unphysical(integ, t, y) == 0)
+                snprintf(integ->msg, sizeof integ->msg,
+                         "RK4: non-finite right-hand side or state at t = %.17g (h = %g), or an "
+                         "actuator at zero length within the step; increase rk4_substeps",
+                         integ->cfg.t_origin + t, h);
+            return ARM_INTEG_DISCARD;
         }
         memcpy(y, tmp, sizeof y);
         integ->stats.steps++;
@@ -418,6 +461,16 @@ static void flag_message(arm_integ *integ, int flag)
     free(name);
 }
 
+/* CVODE's message names only its symptom (a vanishing step, repeated
+   right-hand-side failures) when the solution runs into zero actuator length. */
+static void append_rhs_hint(arm_integ *integ)
+{
+    const size_t used = strlen(integ->msg);
+    snprintf(integ->msg + used, sizeof integ->msg - used,
+             "; the forces compress an actuator to zero length (L0 + l <= 0), where the model "
+             "ends");
+}
+
 /* CVODE's FUZZ_FACTOR: its tests of "at the stop time" allow this many
    roundoffs of the time. */
 static const double CVODE_FUZZ = 100.0;
@@ -447,7 +500,8 @@ static int stopped_short(arm_integ *integ, double tret)
              integ->cfg.t_origin + tret, hu, integ->cfg.t_origin + tn, why);
     if (tn > integ->t) {
         rc = CVodeGetDky(integ->cvode, tn, 0, nv);
-        if (rc >= 0 && state_finite(N_VGetArrayPointer(nv))) {
+        if (rc >= 0 && state_finite(N_VGetArrayPointer(nv)) &&
+            state_physical(integ, N_VGetArrayPointer(nv))) {
             memcpy(integ->y, N_VGetArrayPointer(nv), sizeof integ->y);
             integ->t = tn;
         }
@@ -459,6 +513,7 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end)
 {
     N_Vector nv = (N_Vector)integ->nv_y;
     integ->msg[0] = '\0';
+    integ->rhs_unphysical = 0;
     if (integ->need_restart) {
         if (cvode_restart(integ) != 0) return ARM_INTEG_ERROR;
         integ->need_restart = 0;
@@ -471,12 +526,13 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end)
         if (flag < 0) {
             /* CVODE leaves y at the last successful internal time */
             const double *y = N_VGetArrayPointer(nv);
-            if (state_finite(y) && tret >= integ->t && tret <= t_end) {
+            if (state_finite(y) && state_physical(integ, y) && tret >= integ->t && tret <= t_end) {
                 memcpy(integ->y, y, sizeof integ->y);
                 integ->t = tret;
             }
             integ->need_restart = 1;
             if (integ->msg[0] == '\0') flag_message(integ, flag);
+            if (integ->rhs_unphysical > 0) append_rhs_hint(integ);
             switch (flag) {
             case CV_TOO_MUCH_WORK:
             case CV_TOO_MUCH_ACC:
@@ -502,6 +558,10 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end)
             return ARM_INTEG_DISCARD;
         default:
             return ARM_INTEG_ERROR;
+        }
+        if (report_unphysical(integ, tret, N_VGetArrayPointer(nv))) {
+            integ->need_restart = 1; /* integ->y, integ->t: the last physical state */
+            return ARM_INTEG_DISCARD;
         }
         memcpy(integ->y, N_VGetArrayPointer(nv), sizeof integ->y);
         integ->t = tret;

@@ -97,6 +97,7 @@ typedef struct {
     double y[ARM_INTEG_NY];
     double tau[ARM_NQ], dtau[ARM_NQ], t_tau;
     int need_restart;
+    int rhs_unphysical;        /* right-hand sides refused this step: an actuator at zero length */
     int counts_valid;          /* CVODE's counters belong to this run */
     long jac_rhs_evals;        /* RHS evaluations of the difference-quotient Jacobian */
     arm_integ_stats stats;     /* totals since creation */
