@@ -1,10 +1,23 @@
 """Shared fixtures: the C core's binding, and random states of the arm."""
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, settings
 
 from contarm.params import ArmParams
+
+# Hypothesis profiles (tests/test_fuzz_fmi.py scales its budgets from max_examples):
+# "ci", the default, about a minute of FMI fuzzing, the same examples every run;
+# "long" (--hypothesis-profile=long, scripts/fuzz.sh), random and long.
+_FUZZ = dict(deadline=None, database=None, print_blob=True,
+             suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+settings.register_profile("ci", max_examples=1000, derandomize=True, **_FUZZ)
+settings.register_profile("long", max_examples=int(os.environ.get("CONTARM_FUZZ_EXAMPLES",
+                                                                  "40000")), **_FUZZ)
+settings.load_profile("ci")
 
 
 @pytest.fixture(scope="session")

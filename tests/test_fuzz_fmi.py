@@ -1,0 +1,364 @@
+"""Property-based fuzzing of both FMUs through the FMI 2.0 Co-Simulation API (issue 13).
+
+Hypothesis generates call sequences over every fmi2 function (tests/fuzz_strategies.py):
+instantiate with good and bad arguments, setup, initialisation, Set/Get of every type with
+valid and invalid value references and extreme values, steps with good and bad
+communication points and step sizes, Get/Set/Free/Serialize/DeSerialize of FMU states
+with random corruption, Reset, Terminate, FreeInstance, SetDebugLogging, the status and
+derivative functions, and the Model Exchange functions on a Co-Simulation instance. Each
+sequence runs in a worker process (tests/fuzz_worker.py, reused, restarted when it dies),
+so that a crash or a hang is a failure that Hypothesis shrinks to a minimal sequence.
+The recorded calls must satisfy the invariants of tests/fuzz_model.py: the FMI 2.0
+state machine, no NaN/Inf with OK, every Error/Discard logged, u within its bounds and
+equal to the law's twin, L0 + l > 0, and more.
+
+Budgets: the Hypothesis profile (tests/conftest.py) sets them. "ci" (the default) takes
+about a minute for both FMUs and their AddressSanitizer builds, deterministic;
+"long" (scripts/fuzz.sh, or --hypothesis-profile=long) is random and much longer, and
+scripts/fuzz.sh writes its summary to docs/results/fuzz.md.
+
+Known defects: fuzz_model.OPEN lists the defects of issue 13 that are not fixed yet.
+The fuzz tests tolerate them (and count them); test_known_defect reproduces each one
+deterministically and is xfail(strict) while it is open. When a fix lands, remove its id
+from OPEN: its test then must pass, and the fuzzer stops tolerating it.
+"""
+from __future__ import annotations
+
+import collections
+import functools
+import json
+import math
+import os
+import shutil
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from fuzz_model import DEFECTS, OPEN, Violation, check, untolerated
+from fuzz_runner import FMU, Stats, Worker, fmu_path, load_fmu
+from fuzz_strategies import Ops
+
+PID, ARM = "JointPID", "ContinuumArm"
+HANG_BOUND = 20.0          # seconds per sequence (x4 under AddressSanitizer)
+MAX_OPS = 30
+BUDGET = settings().max_examples        # of the active profile
+WORKDIR = Path(tempfile.mkdtemp(prefix="contarm-fuzz-"))
+WORKERS: dict[tuple[str, bool], Worker] = {}
+TOLERATED: dict[str, collections.Counter[str]] = collections.defaultdict(collections.Counter)
+FAILURES: list[str] = []
+
+
+class KnownDefect(Exception):
+    """A targeted sequence showed the defect it was written for (and nothing else)."""
+
+
+def fmu(name: str, asan: bool = False) -> FMU:
+    return _fmu(name, asan)
+
+
+@functools.cache
+def _fmu(name: str, asan: bool) -> FMU:
+    path = fmu_path(name, asan)
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: run scripts/build.sh")
+    return load_fmu(path, WORKDIR)
+
+
+def worker(name: str, asan: bool = False) -> Worker:
+    if (name, asan) not in WORKERS:
+        WORKERS[(name, asan)] = Worker(fmu(name, asan), asan=asan)
+    return WORKERS[(name, asan)]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _workers() -> Any:
+    yield
+    for w in WORKERS.values():
+        w.close()
+    if os.environ.get("CONTARM_FUZZ_STATS"):
+        write_stats(Path(os.environ["CONTARM_FUZZ_STATS"]))
+    shutil.rmtree(WORKDIR, ignore_errors=True)
+
+
+def write_stats(path: Path) -> None:
+    """The counts of every worker, for scripts/fuzz.sh's summary."""
+    out: dict[str, Any] = {"profile": settings().max_examples, "failures": FAILURES, "fmus": {}}
+    for (name, asan), w in WORKERS.items():
+        s: Stats = w.stats
+        out["fmus"][name + (" (ASan)" if asan else "")] = {
+            "sequences": s.sequences, "calls": s.calls, "crashes": s.crashes,
+            "hangs": s.hangs, "seconds": round(s.seconds, 1), "restarts": w.restarts,
+            "statuses": {fn: dict(c) for fn, c in sorted(s.statuses.items())},
+            "tolerated": dict(TOLERATED[name + (" (ASan)" if asan else "")])}
+    path.write_text(json.dumps(out, indent=1))
+
+
+def describe(ops: list[list[Any]], calls: list[dict[str, Any]], bad: list[Violation]) -> str:
+    """The violations, and the calls up to the first one."""
+    upto = bad[0].call
+    lines = [str(v) for v in bad] + ["calls:"]
+    for i, c in enumerate(calls[:upto + 1]):
+        extra = {k: c[k] for k in ("t", "h", "vrs", "vals", "out", "slot") if k in c}
+        lines.append(f"  {i} {c['fn']} -> {c['st']} {extra} {c['log'][:3]}")
+    return "\n".join(lines)
+
+
+def run(name: str, ops: list[list[Any]], asan: bool = False,
+        tolerate: frozenset[str] = OPEN) -> list[Violation]:
+    """Runs ops; fails on a crash or hang; returns the untolerated violations."""
+    w = worker(name, asan)
+    out = w.run(ops, HANG_BOUND * (4 if asan else 1))
+    label = name + (" (ASan)" if asan else "")
+    if out.crashed or out.hung:
+        FAILURES.append(f"{label}: {'hang' if out.hung else 'crash'}: {json.dumps(ops)}")
+        pytest.fail(f"{'hang' if out.hung else 'crash'} of {label}: {out.detail}")
+    assert out.calls is not None
+    violations = check(w.fmu, ops, out.calls, tolerate)
+    for v in violations:
+        if v.defect in tolerate:
+            TOLERATED[label][v.defect] += 1
+    bad = untolerated(violations, tolerate)
+    if bad:
+        FAILURES.append(f"{label}: {bad[0]}: {json.dumps(ops)}")
+    assert not bad, describe(ops, out.calls, bad)
+    return violations
+
+
+def budget(fraction: float) -> settings:
+    return settings(max_examples=max(1, int(BUDGET * fraction)), deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
+                                           HealthCheck.filter_too_much])
+
+
+def sequences(name: str, asan: bool = False) -> st.SearchStrategy[list[list[Any]]]:
+    return st.deferred(lambda: Ops(fmu(name, asan)).sequences(MAX_OPS))
+
+
+# ---- the fuzzers ----
+
+@budget(1.0)
+@given(sequences(PID))
+def test_fuzz_jointpid(ops: list[list[Any]]) -> None:
+    run(PID, ops)
+
+
+@budget(1.0)
+@given(sequences(ARM))
+def test_fuzz_continuum_arm(ops: list[list[Any]]) -> None:
+    run(ARM, ops)
+
+
+@budget(0.4)
+@given(sequences(PID, asan=True))
+def test_fuzz_jointpid_asan(ops: list[list[Any]]) -> None:
+    run(PID, ops, asan=True)
+
+
+@budget(0.4)
+@given(sequences(ARM, asan=True))
+def test_fuzz_continuum_arm_asan(ops: list[list[Any]]) -> None:
+    run(ARM, ops, asan=True)
+
+
+# ---- each known defect, deterministically ----
+
+INIT = [["setup", False, 0.0, 0.0, False, 0.0], ["enter"], ["exit"]]
+STEP = ["step", "cur", 0.0, 1e-3, False]
+NAN, INF = math.nan, math.inf
+
+# Byte offsets of fields in the serialised FMU states (fmu_src/pid/pid_fmu.c serialize,
+# fmu_src/arm_fmu/state.c); test_state_layouts checks them against real states.
+LAYOUT = {PID: {"state": 204, "u_max": 44},
+          ARM: {"state": 20, "time": 24, "tau_e[1]": 32, "l[1]": 576}}
+
+
+def corrupt(name: str, field: str, value: float | int) -> list[Any]:
+    """The edit that writes value into a field of the layout (i32 or f64)."""
+    kind = "i32" if field == "state" else "f64"
+    return [kind, LAYOUT[name][field] // 4, value]
+
+
+def restored(name: str, field: str, value: float | int, *after: list[Any]) -> list[list[Any]]:
+    """Initialised, one step, the state saved, serialised, corrupted, restored; after."""
+    return [["instantiate", "cs", False], *INIT, STEP, ["getstate", 0, False],
+            ["serialize", 0, 0, 0], ["deserialize", 0, 1, [corrupt(name, field, value)], 0,
+                                     False], ["setstate", 1], *after]
+
+
+def logged(*ops: list[Any]) -> list[list[Any]]:
+    return [["instantiate", "cs", True], *ops]
+
+
+# (defect, FMU, label, ops); value references may be given by name
+CASES: list[tuple[str, str, str, list[list[Any]]]] = [
+    ("D1", PID, "state-word-0", restored(PID, "state", 0, ["reset"])),
+    ("D1", PID, "state-word-64", restored(PID, "state", 64, ["reset"])),
+    ("D1", PID, "state-word-min", restored(PID, "state", -2**31, ["reset"])),
+    ("D1", PID, "state-word-all-bits", restored(PID, "state", -1, STEP, INIT[0])),
+    ("D1", PID, "u_max-minus-inf", restored(PID, "u_max", -INF, ["get", "r", ["u[1]"]])),
+    ("D2", ARM, "tau_e-1e300", logged(*INIT, ["set", "r", ["tau_e[1]"], [1e300]], STEP, STEP)),
+    ("D2", ARM, "g_vec-1e300", logged(["set", "r", ["g_vec[2]"], [1e300]], *INIT, STEP, STEP)),
+    ("D2", ARM, "h_max-subnormal", logged(["set", "r", ["h_max"], [5e-324]], *INIT, STEP, STEP)),
+    ("D3", ARM, "l_start-1e300", [["instantiate", "cs", False],
+                                  ["set", "r", ["l_start[1]"], [1e300]], *INIT,
+                                  ["get", "r", ["l[1]", "p_tip[3]"]]]),
+    ("D4", PID, "T_f-subnormal", [["instantiate", "cs", False], ["set", "r", ["T_f"], [1e-310]],
+                                  *INIT, STEP, STEP, ["get", "r", ["u[1]"]]]),
+    ("D4", PID, "integral-latched", [["instantiate", "cs", False], *INIT,
+                                     ["set", "r", ["r[1]", "y[1]"], [1e308, -1e308]], STEP, STEP,
+                                     ["set", "r", ["r[1]", "y[1]"], [0.01, 0.0]], STEP,
+                                     ["get", "r", ["u[1]"]]]),
+    ("D5", ARM, "time-nan", restored(ARM, "time", NAN, ["status", "real", 2])),
+    ("D5", ARM, "tau_e-nan", restored(ARM, "tau_e[1]", NAN, ["get", "r", ["tau_e[1]"]])),
+    ("D5", ARM, "l-minus-1", restored(ARM, "l[1]", -1.0, ["get", "r", ["L0", "l[1]"]])),
+    ("D6", PID, "step-after-illegal-call", [["instantiate", "cs", False], *INIT, ["enter"],
+                                            STEP]),
+    ("D6", ARM, "step-after-illegal-call", [["instantiate", "cs", False], *INIT, ["enter"],
+                                            STEP]),
+    ("D6", PID, "set-after-illegal-call", [["instantiate", "cs", False], ["exit"],
+                                           ["set", "r", ["Kp"], [1.0]]]),
+    ("D7", ARM, "l_start-below-L0", [["instantiate", "cs", False],
+                                     ["set", "r", ["l_start[1]"], [-0.2]], *INIT, STEP]),
+]
+
+
+def resolve(f: FMU, ops: list[list[Any]]) -> list[list[Any]]:
+    """ops with variable names in get/set replaced by value references."""
+    def vr(x: Any) -> Any:
+        return f.var(x).vr if isinstance(x, str) else x
+    return [[op[0], op[1], [vr(x) for x in op[2]], *op[3:]] if op[0] in ("get", "set") else op
+            for op in ops]
+
+
+def case(defect: str, name: str, label: str, ops: list[list[Any]]) -> Any:
+    marks = [pytest.mark.xfail(raises=KnownDefect, strict=True,
+                               reason=f"{defect}: {DEFECTS[defect]}")] if defect in OPEN else []
+    return pytest.param(defect, name, ops, id=f"{defect}-{name}-{label}", marks=marks)
+
+
+@pytest.mark.parametrize("defect,name,ops", [case(*c) for c in CASES])
+def test_known_defect(defect: str, name: str, ops: list[list[Any]]) -> None:
+    """The sequence satisfies every invariant; while the defect is open it must violate
+    them, and only as that defect (then KnownDefect, the expected failure)."""
+    ops = resolve(fmu(name), ops)
+    out = worker(name).run(ops, HANG_BOUND)
+    assert out.calls is not None, out.detail
+    tolerate = OPEN - {defect}
+    bad = untolerated(check(fmu(name), ops, out.calls, tolerate), tolerate)
+    if defect in OPEN and bad and all(v.defect == defect for v in bad):
+        raise KnownDefect(describe(ops, out.calls, bad))
+    assert not bad, describe(ops, out.calls, bad)
+
+
+@pytest.mark.parametrize("name", [PID, ARM])
+def test_state_layouts(name: str) -> None:
+    """LAYOUT's offsets hold the fields they name (so that the D1 and D5 cases corrupt
+    what they say)."""
+    import struct
+    f = fmu(name)
+    mark = {PID: ("u_max", 49.5), ARM: ("tau_e[1]", 3.25)}[name]
+    ops = resolve(f, [["instantiate", "cs", False], *INIT, ["set", "r", [mark[0]], [mark[1]]]
+                      if name == ARM else ["get", "r", []], STEP,
+                      ["get", "r", ["l[1]"] if name == ARM else []],
+                      ["getstate", 0, False], ["serialize", 0, 0, 0], ["peek", 0]])
+    if name == PID:   # u_max is a fixed parameter: set it before initialisation
+        ops.insert(1, ["set", "r", [f.var("u_max").vr], [49.5]])
+    calls = worker(name).run(ops, HANG_BOUND).calls
+    assert calls is not None
+    blob = bytes.fromhex(calls[[c["fn"] for c in calls].index("peek")]["out"][0])
+    at = LAYOUT[name]
+
+    def f64(field: str) -> float:
+        return struct.unpack_from("<d", blob, at[field])[0]
+    assert struct.unpack_from("<i", blob, at["state"])[0] == 4     # stepComplete
+    assert f64(mark[0]) == mark[1]
+    if name == ARM:
+        assert f64("time") == 1e-3
+        got_l = next(c for c in calls if c["fn"] == "fmi2GetReal" and c["vrs"])["out"][0]
+        assert f64("l[1]") == got_l and got_l != 0.0
+
+
+# ---- the harness itself ----
+
+def test_worker_reports_crash_and_hang_and_restarts() -> None:
+    w = worker(PID)
+    crashed = w.run([["__abort__"]], HANG_BOUND)
+    assert crashed.crashed and not crashed.hung and "exit code -6" in crashed.detail
+    hung = w.run([["__sleep__", 30]], 0.5)
+    assert hung.hung and not hung.crashed
+    again = w.run([["platform"]], HANG_BOUND)
+    assert again.calls is not None and [c["out"] for c in again.calls] == [["default"], ["2.0"]]
+
+
+@pytest.mark.parametrize("name", [PID, ARM])
+def test_clean_simulation_has_no_violation(name: str) -> None:
+    """A careful host's run (inputs, steps, outputs, a state round trip) satisfies every
+    invariant, none tolerated; for the PID the twin comparison is exercised with u
+    strictly inside its bounds."""
+    f = fmu(name)
+    inputs = {PID: (["r[1]", "y[1]", "r[2]"], [0.001, 0.0002, 0.0005]),
+              ARM: (["tau_e[1]", "tau_e[2]"], [12.0, 3.0])}[name]
+    outs = [v.name for v in f.variables if v.causality == "output" and v.type == "r"]
+    ops = resolve(f, [["instantiate", "cs", True], *INIT, ["set", "r", *inputs],
+                      *[STEP] * 5, ["get", "r", outs], ["getstate", 0, False],
+                      ["serialize", 0, 0, 0], ["deserialize", 0, 1, [], 0, False],
+                      *[STEP] * 3, ["get", "r", outs], ["setstate", 1], *[STEP] * 3,
+                      ["get", "r", outs], ["status", "real", 2], ["terminate"],
+                      ["get", "r", outs], ["reset"], *INIT, STEP])
+    out = worker(name).run(ops, HANG_BOUND)
+    assert out.calls is not None
+    assert check(f, ops, out.calls, frozenset()) == []
+    assert all(c["st"] in (0, None) for c in out.calls), [c for c in out.calls if c["st"]]
+    if name == PID:
+        u = [c["out"][outs.index("u[1]")] for c in out.calls if c["fn"] == "fmi2GetReal"]
+        assert all(0.0 < x < 50.0 for x in u[:3]), u
+        # the restored run repeats the three steps after the save exactly
+        assert u[1] == u[2]
+
+
+def record(fn: str, st: int | None, log: list[Any] | None = None, **info: Any) -> dict[str, Any]:
+    return {"op": 0, "fn": fn, "st": st, "log": log or [], **info}
+
+
+INSTANCE = record("fmi2Instantiate", None, variant="cs", null=False)
+ERR_LOG = [[3, "logStatusError", "fmi2X: why"]]
+
+
+@pytest.mark.parametrize("kind,calls", [
+    ("forbidden-ok", [INSTANCE, record("fmi2DoStep", 0, t=0.0, h=1e-3)]),
+    ("unlogged", [INSTANCE, record("fmi2SetupExperiment", 3)]),
+    ("log-exceeds-status", [INSTANCE, record("fmi2SetupExperiment", 0, ERR_LOG)]),
+    ("log-category", [INSTANCE, record("fmi2SetupExperiment", 0, [[0, "logWhatever", "m"]])]),
+    ("reset-failed", [INSTANCE, record("fmi2Reset", 3, ERR_LOG)]),
+    ("instantiate-failed", [record("fmi2Instantiate", None, ERR_LOG, variant="cs", null=True)]),
+    ("bad-arg-ok", [INSTANCE, record("fmi2SetReal", 0, vrs=[10], typ="r", vals=[NAN])]),
+    ("nonfinite-ok", [INSTANCE, record("fmi2EnterInitializationMode", 0),
+                      record("fmi2GetReal", 0, vrs=[7], typ="r", out=[INF])]),
+    ("readback", [INSTANCE, record("fmi2SetReal", 0, vrs=[10], typ="r", vals=[3.0]),
+                  record("fmi2EnterInitializationMode", 0),
+                  record("fmi2GetReal", 0, vrs=[10], typ="r", out=[3.5])]),
+    ("u-bounds", [INSTANCE, record("fmi2EnterInitializationMode", 0),
+                  record("fmi2GetReal", 0, vrs=[7], typ="r", out=[51.0])]),
+    ("u-twin", [INSTANCE, record("fmi2SetReal", 0, vrs=[1], typ="r", vals=[1e-3]),
+                record("fmi2EnterInitializationMode", 0),
+                record("fmi2GetReal", 0, vrs=[7], typ="r", out=[20.5])]),
+    ("status-time", [INSTANCE, record("fmi2SetupExperiment", 0),
+                     record("fmi2EnterInitializationMode", 0),
+                     record("fmi2ExitInitializationMode", 0),
+                     record("fmi2GetRealStatus", 0, out=[1.0])]),
+])
+def test_model_reports_each_invariant(kind: str, calls: list[dict[str, Any]]) -> None:
+    """Hand-made JointPID call records that break one invariant are reported as it
+    (u-bounds: the value is not the law's either)."""
+    f = fmu(PID)
+    ops = [["setup", False, 0.0, 0.0, False, 0.0] if c["fn"] == "fmi2SetupExperiment"
+           else ["status", "real", 2] if c["fn"] == "fmi2GetRealStatus" else ["x"]
+           for c in calls]
+    for i, c in enumerate(calls):
+        c["op"] = i
+    found = check(f, ops, calls, frozenset())
+    assert [v.kind for v in found] == [kind] + (["u-twin"] if kind == "u-bounds" else []), found
