@@ -2,7 +2,7 @@
 # Installs what the project needs on a fresh Debian machine; does nothing that
 # is already done (idempotent). Run as root (or with the tools present).
 #   - apt: gcc, make, cmake, python3 with pip and venv, dpkg-dev (apt-get source)
-#   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy, and this repository (pip install -e .)
+#   - pip: fmpy numpy scipy matplotlib pytest sympy hypothesis libcosimpy, and this repository (pip install -e .)
 #   - SUNDIALS CVODE (static, PIC) into build/deps/sundials, from Debian's
 #     source package (scripts/fetch_sundials.sh), unless SUNDIALS_DIR is given
 set -euo pipefail
@@ -57,9 +57,9 @@ if ! "$PYTHON" -m pip --version >/dev/null 2>&1; then
     "$PYTHON" -m ensurepip --upgrade >/dev/null 2>&1 || {
         apt-get update -qq && apt-get install -y -qq --no-install-recommends python3-pip >&2; }
 fi
-if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy" 2>/dev/null; then
-    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy"
-    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy >&2
+if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, hypothesis, libcosimpy" 2>/dev/null; then
+    log "pip install fmpy numpy scipy matplotlib pytest sympy hypothesis libcosimpy"
+    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy hypothesis libcosimpy >&2
 fi
 here_pkg=$(cd / && "$PYTHON" -c "import contarm, os; print(os.path.dirname(os.path.dirname(os.path.abspath(contarm.__file__))))" 2>/dev/null || true)
 if [[ "$here_pkg" != "$ROOT" ]] || ! "$PYTHON" -m pip show contarm >/dev/null 2>&1; then

@@ -52,10 +52,11 @@ from typing import Any
 
 from fuzz_runner import FMU
 
-# Defects of issue 13 that are not fixed yet. Remove an id when its fix lands: the
+# Defects of issue 13 (and F<n>, found by the fuzzer) that are not fixed yet. Remove an
+# id when its fix lands: the
 # targeted test of that defect (tests/test_fuzz_fmi.py) then runs as a normal test and
 # the fuzzer stops tolerating it.
-OPEN = frozenset({"D1", "D2", "D3", "D4", "D5", "D6", "D7"})
+OPEN = frozenset({"D1", "D2", "D3", "D4", "D5", "D6", "D7", "F1"})
 
 DEFECTS = {
     "D1": "JointPID: a restored state's contents are not checked",
@@ -65,6 +66,9 @@ DEFECTS = {
     "D5": "ContinuumArm: time, inputs and state of a restored state are not checked",
     "D6": "both: an illegal call sequence error leaves the instance usable",
     "D7": "ContinuumArm: l_start with L0 + l_start <= 0 initialises",
+    # found by this fuzzer (not in issue 13)
+    "F1": "ContinuumArm: L0 + l > 0 is not enforced while integrating (states with a "
+          "negative actuator length are accepted and returned with OK)",
 }
 
 OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
@@ -317,9 +321,9 @@ class Model:
                 self.fail("readback", f"{v.name} = {x}: not fmi2True or fmi2False")
             if v.causality in ("parameter", "input"):
                 self.readback(v, x)
-        self.rules.outputs({self.fmu.by_vr[(typ, vr)].name: x
-                            for vr, x in zip(rec["vrs"], rec["out"])
-                            if (typ, vr) in self.fmu.by_vr})
+        by_vr = self.fmu.by_vr
+        self.rules.outputs({by_vr[(typ, vr)].name: x for vr, x in zip(rec["vrs"], rec["out"])
+                            if (typ, vr) in by_vr and by_vr[(typ, vr)].causality == "output"})
 
     def readback(self, v: Any, x: Any) -> None:
         key = (v.type, v.vr)
@@ -470,8 +474,8 @@ class ArmRules(Rules):
     def classify(self, kind: str, message: str) -> str | None:
         if kind == "nonfinite-ok" and self.m.states <= {ERR}:
             return "D3"
-        if kind == "arm-length" and self.bad_start():
-            return "D7"
+        if kind == "arm-length":
+            return "D7" if self.bad_start() else "F1"
         if kind == "log-exceeds-status" and "CVode" in message:
             return "D2"
         return super().classify(kind, message)

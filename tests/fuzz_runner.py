@@ -8,6 +8,7 @@ answer within the bound) are outcomes of the sequence, with the worker's stderr.
 from __future__ import annotations
 
 import collections
+import functools
 import json
 import os
 import selectors
@@ -53,7 +54,7 @@ class FMU:
     def var(self, name: str) -> Var:
         return next(v for v in self.variables if v.name == name)
 
-    @property
+    @functools.cached_property
     def by_vr(self) -> dict[tuple[str, int], Var]:
         return {(v.type, v.vr): v for v in self.variables}
 

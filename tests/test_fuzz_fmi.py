@@ -86,7 +86,7 @@ def _workers() -> Any:
 
 def write_stats(path: Path) -> None:
     """The counts of every worker, for scripts/fuzz.sh's summary."""
-    out: dict[str, Any] = {"profile": settings().max_examples, "failures": FAILURES, "fmus": {}}
+    out: dict[str, Any] = {"examples": BUDGET, "failures": FAILURES, "fmus": {}}
     for (name, asan), w in WORKERS.items():
         s: Stats = w.stats
         out["fmus"][name + (" (ASan)" if asan else "")] = {
@@ -152,13 +152,13 @@ def test_fuzz_continuum_arm(ops: list[list[Any]]) -> None:
     run(ARM, ops)
 
 
-@budget(0.4)
+@budget(0.5)
 @given(sequences(PID, asan=True))
 def test_fuzz_jointpid_asan(ops: list[list[Any]]) -> None:
     run(PID, ops, asan=True)
 
 
-@budget(0.4)
+@budget(0.5)
 @given(sequences(ARM, asan=True))
 def test_fuzz_continuum_arm_asan(ops: list[list[Any]]) -> None:
     run(ARM, ops, asan=True)
@@ -223,6 +223,12 @@ CASES: list[tuple[str, str, str, list[list[Any]]]] = [
                                            ["set", "r", ["Kp"], [1.0]]]),
     ("D7", ARM, "l_start-below-L0", [["instantiate", "cs", False],
                                      ["set", "r", ["l_start[1]"], [-0.2]], *INIT, STEP]),
+    ("F1", ARM, "L0-subnormal", [["instantiate", "cs", False], ["set", "r", ["L0"], [5e-324]],
+                                 *INIT, STEP, ["get", "r", ["l[1]"]]]),
+    ("F1", ARM, "crushed-by-tau_e", [["instantiate", "cs", False], *INIT,
+                                     ["set", "r", ["tau_e[1]", "tau_e[2]", "tau_e[3]"],
+                                      [-1e6, -1e6, -1e6]], ["step", "cur", 0.0, 0.1, False],
+                                     ["get", "r", ["l[1]"]]]),
 ]
 
 
