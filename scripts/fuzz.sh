@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The long FMI fuzzing run (issue 13): the fuzz tests of tests/test_fuzz_fmi.py with the
 # Hypothesis profile "long" (random sequences; EXAMPLES per fuzz test before the file's
-# scaling, default 20000), then its summary into docs/results/fuzz.md (date, machine,
-# commit, sequences, calls, statuses seen, known defects met, failures).
+# scaling, default 20000), then its summary into docs/results/fuzz.md (or
+# $CONTARM_RESULTS_DIR/fuzz.md): date, machine, commit, sequences, calls, statuses seen,
+# known defects met, failures.
 #   scripts/fuzz.sh [EXAMPLES]
 # Needs the FMUs and their sanitizer builds (scripts/build.sh).
 set -uo pipefail
@@ -10,7 +11,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$ROOT"
 export CONTARM_FUZZ_EXAMPLES="${1:-20000}"
 work="$ROOT/build/fuzz"
-mkdir -p "$work" "$ROOT/docs/results"
+results="${CONTARM_RESULTS_DIR:-$ROOT/docs/results}"
+mkdir -p "$work" "$results"
 export CONTARM_FUZZ_STATS="$work/stats.json"
 rm -f "$CONTARM_FUZZ_STATS"
 start=$(date +%s)
@@ -22,6 +24,6 @@ if [[ ! -f "$CONTARM_FUZZ_STATS" ]]; then
     exit 1
 fi
 (cd "$ROOT/tests" && "$PYTHON" fuzz_report.py "$CONTARM_FUZZ_STATS" "$work/pytest.log" "$rc" \
-    "$(( $(date +%s) - start ))") > "$ROOT/docs/results/fuzz.md"
-echo "fuzz.sh: summary in docs/results/fuzz.md (pytest exit code $rc)"
+    "$(( $(date +%s) - start ))") > "$results/fuzz.md"
+echo "fuzz.sh: summary in $results/fuzz.md (pytest exit code $rc)"
 exit "$rc"

@@ -28,9 +28,10 @@ Invariants (each violation names its kind):
   reset-failed        fmi2Reset returns OK in every live state (it is how a host recovers)
   instantiate-failed  fmi2Instantiate with valid arguments returns an instance
   fatal / pending     neither is ever returned
+  (the next four do not apply in the error state, where values are for debugging only)
   u-bounds            JointPID: u_min <= u <= u_max
   u-twin              JointPID: u agrees with the Python twin of the law
-                      (contarm/pid.py) while the model knows the law's state
+                      (contarm/control/pid.py) while the model knows the law's state
   law-nan             JointPID: u returned with OK while the law's raw output is NaN
   law-state           JointPID: a step returned OK and left the law's state non-finite
   arm-length          ContinuumArm: L0 + l[i] > 0 (initial values and outputs), phi >= 0,
@@ -56,7 +57,7 @@ from fuzz_runner import FMU
 # id when its fix lands: the
 # targeted test of that defect (tests/test_fuzz_fmi.py) then runs as a normal test and
 # the fuzzer stops tolerating it.
-OPEN = frozenset({"D1", "D2", "D3", "D4", "D5", "D6", "D7", "F1"})
+OPEN = frozenset({"D1", "D4", "D6", "F1"})
 
 DEFECTS = {
     "D1": "JointPID: a restored state's contents are not checked",
@@ -321,6 +322,8 @@ class Model:
                 self.fail("readback", f"{v.name} = {x}: not fmi2True or fmi2False")
             if v.causality in ("parameter", "input"):
                 self.readback(v, x)
+        if ERR in self.states:
+            return          # values for debugging only: no more than finite
         by_vr = self.fmu.by_vr
         self.rules.outputs({by_vr[(typ, vr)].name: x for vr, x in zip(rec["vrs"], rec["out"])
                             if (typ, vr) in by_vr and by_vr[(typ, vr)].causality == "output"})
@@ -491,6 +494,8 @@ class ArmRules(Rules):
 
     def outputs(self, values: dict[str, Any]) -> None:
         L0 = self.value("L0")
+        if L0 is not None and not L0 > 0:
+            L0 = None           # an invalid L0 (initialisation rejects it)
         for name, x in values.items():
             if not math.isfinite(x):
                 continue                         # a nonfinite-ok of its own
@@ -513,7 +518,7 @@ class PidRules(Rules):
         return super().classify(kind, message)
 
     def params(self) -> Any:
-        from contarm.pid import PIDParams
+        from contarm.control.pid import PIDParams
         vals = {n: self.value(n) for n in self.PARAMS}
         dom = self.value("derivative_on_measurement")
         if any(x is None for x in vals.values()) or dom is None:
@@ -523,7 +528,7 @@ class PidRules(Rules):
 
     def fresh_law(self) -> Any:
         """The law before the first step, at the known parameters and inputs."""
-        from contarm.pid import JointPID
+        from contarm.control.pid import JointPID
         p = self.params()
         if p is None or p.validate():
             return None

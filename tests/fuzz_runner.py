@@ -21,10 +21,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from fmu_host import ROOT, libasan
+from fmu_host import libasan
 
 WORKER = Path(__file__).with_name("fuzz_worker.py")
-BUILD = ROOT / "build"
 
 
 @dataclass(frozen=True)
@@ -60,7 +59,9 @@ class FMU:
 
 
 def fmu_path(name: str, asan: bool = False) -> Path:
-    return BUILD / ("asan" if asan else "") / f"{name}.fmu"
+    """build/<name>.fmu, or the sanitizer build build/asan/<name>.fmu."""
+    from contarm.paths import build_dir
+    return build_dir() / ("asan" if asan else "") / f"{name}.fmu"
 
 
 def load_fmu(path: Path, workdir: Path) -> FMU:

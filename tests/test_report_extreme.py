@@ -1,15 +1,17 @@
 """The fast subset of the stiff and extreme suite (issue 5, item 4); each case runs in its own
-process through the ContinuumArm FMU. The full suite: `python -m contarm.extreme`."""
+process through the ContinuumArm FMU. The full suite: `python -m contarm extreme`."""
 from __future__ import annotations
 
 import math
 
 import pytest
 
-from contarm import extreme
-from contarm.fmudrive import ARM_FMU
+from contarm.cosim.fmu import Status
+from contarm.cosim.openloop import TIMEOUT
+from contarm.studies import extreme
+from contarm import paths
 
-pytestmark = pytest.mark.skipif(not ARM_FMU.exists(), reason="arm FMU not built")
+pytestmark = pytest.mark.skipif(not paths.arm_fmu(check=False).exists(), reason="arm FMU not built")
 
 FAST = [c for c in extreme.cases() if c.fast]
 # Cases known to fail with the current FMU (name -> reason); empty since the FMU bounds the
@@ -32,8 +34,8 @@ def test_case(case):
         pytest.xfail(KNOWN[case.name])
     r = extreme.run_in_subprocess(case)
     assert r["ok"], r["why"]
-    assert r["status"] in (0, 1, 2, 3)
-    if r["status"] <= 1:
+    assert r["status"] in (Status.OK, Status.WARNING, Status.DISCARD, Status.ERROR)
+    if r["status"] <= Status.WARNING:
         assert math.isfinite(r["l_max"]) and math.isfinite(r["l_min"])
     if case.expect.startswith("drift<"):
         assert r["drift_ok"], r["why"]
@@ -59,4 +61,4 @@ def test_hang_is_a_fail(monkeypatch):
         raise subprocess.TimeoutExpired(a[0], k.get("timeout", 0))
     monkeypatch.setattr(subprocess, "run", fake_run)
     r = extreme.run_in_subprocess(FAST[0])
-    assert not r["ok"] and r["status"] == -1 and "hang" in r["why"][0]
+    assert not r["ok"] and r["status"] == TIMEOUT and "hang" in r["why"][0]

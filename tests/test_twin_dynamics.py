@@ -1,4 +1,4 @@
-"""Dynamics of the numpy twin (MODEL.md sections 3-6) and its scipy simulation helpers."""
+"""Dynamics of the numpy twin (docs/model.md sections 3-6) and its scipy simulation helpers."""
 from __future__ import annotations
 
 import math
@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from contarm import twin
-from contarm.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams
+from contarm.model import twin
+from contarm.model.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams
 
 AIR = ArmParams()
 WATER = ArmParams(in_water=True)

@@ -1,4 +1,4 @@
-"""Kinematics of the numpy twin (MODEL.md sections 1-3)."""
+"""Kinematics of the numpy twin (docs/model.md sections 1-3)."""
 from __future__ import annotations
 
 import math
@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from contarm import twin
-from contarm.params import KINEMATICS_MSF, ArmParams
+from contarm.model import twin
+from contarm.model.params import KINEMATICS_MSF, ArmParams
 
 P = ArmParams()
 RNG_STATES = np.random.default_rng(7).uniform(-0.01, 0.055, size=(6, 3))
@@ -160,7 +160,7 @@ def test_msf_is_taylor_polynomial() -> None:
 
 
 def test_model_md_claim_at_lmax() -> None:
-    """MODEL.md section 2: order 8 at l1 = l_max alone (reported, loosely checked)."""
+    """docs/model.md section 2: order 8 at l1 = l_max alone (reported, loosely checked)."""
     q = np.array([P.l_max, 0.0, 0.0])
     Re, pe = twin.pose(P, q, 1.0)
     Rm, pm = twin.pose(P.with_(kinematics=KINEMATICS_MSF, msf_order=8), q, 1.0)

@@ -4,7 +4,9 @@
  *   variables.h   the variable table (one source of truth)
  *   vars.c        start values, parameters -> arm_params, outputs from the core
  *   integrator.c  CVODE BDF / Adams and RK4
- *   state.c       FMU states: get, set, serialise (versioned byte layout)
+ *   checks.c      the rules for values from outside (setters, experiment,
+ *                 start values, restored states)
+ *   state.c       the serialised FMU state (versioned byte layout)
  *   fmi2_arm.c    the FMI 2.0 functions
  */
 #ifndef ARM_FMU_H
@@ -48,13 +50,51 @@ int arm_fmu_outputs_needed(arm_fmu_vr vr);
 /* Computes the stale groups among `groups`; 0, or -1 if an output is not finite. */
 int arm_fmu_refresh_outputs(arm_instance *inst, int groups);
 
-/* FMU state snapshots (state.c). */
+/* The contents of an FMU state: what fmi2GetFMUstate saves of an instance
+   and fmi2SetFMUstate gives back (not the callbacks, not the model, which
+   follows from the parameters in v). */
+typedef struct {
+    unsigned fmu_state;           /* one FMU_ST_* bit */
+    double time;
+    double v[VR_COUNT];
+    double dtau[ARM_NQ];          /* input derivatives for the next doStep */
+    int tolerance_defined;
+    double tolerance, start_time;
+    int stop_time_defined;
+    double stop_time;
+    arm_integ_snapshot integ;     /* the integrator's time, state, input, statistics */
+} arm_fmu_saved;
+
+/* Serialised FMU states (state.c): a versioned byte layout of arm_fmu_saved. */
 size_t arm_fmu_state_size(void);
-int arm_fmu_state_write(const arm_instance *inst, unsigned char *buf, size_t size);
-/* Checks magic, version, byte order, size and contents. 0, or -1 with msg. */
-int arm_fmu_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size);
-/* Fills the state of inst (time, values, integrator state and statistics,
-   not the callbacks) from a buffer that arm_fmu_state_check accepted. */
-void arm_fmu_state_read(arm_instance *inst, const unsigned char *buf, size_t size);
+/* Writes `saved` into buf (size must be arm_fmu_state_size()). 0, or -1. */
+int arm_fmu_state_write(const arm_fmu_saved *saved, unsigned char *buf, size_t size);
+/* Reads a serialised state into *saved, checking magic, version, byte order,
+   size, the FMI state and the statistics. 0, or -1 with a message in msg. */
+int arm_fmu_state_read(const unsigned char *buf, size_t size, arm_fmu_saved *saved, char *msg,
+                       size_t msg_size);
+
+/* ---- the rules for values from outside (checks.c) ----
+   Each check returns the number of problems and writes one "what = value:
+   reason" line per problem into msg (truncated at size; msg may be NULL). */
+
+/* Why x is not a valid value of variable vr (NULL if it is): Reals finite,
+   Integers integral (32 bits), Booleans 0 or 1. */
+const char *arm_fmu_value_problem(arm_fmu_vr vr, double x);
+/* fmi2SetupExperiment's arguments. */
+int arm_fmu_check_experiment(int tolerance_defined, double tolerance, double start,
+                             int stop_defined, double stop, char *msg, size_t size);
+/* A motion state y = (l, ldot), named by the variables from l_vr and ldot_vr:
+   finite, and L0 + l_i > 0. */
+int arm_fmu_check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_fmu_vr l_vr,
+                         arm_fmu_vr ldot_vr, char *msg, size_t size);
+/* Whether a saved state is one after initialisation (with an integrator). */
+int arm_fmu_saved_initialised(const arm_fmu_saved *s);
+/* Everything of a saved state that needs no model: every variable value and
+   input derivative, the experiment, the times (finite, from the start time
+   on, not past the stop time, the solver's time the same instant), the
+   input of the last step. The parameters and the motion state are checked
+   by the initialisation's own checks (fmi2_arm.c). */
+int arm_fmu_check_saved(const arm_fmu_saved *s, char *msg, size_t size);
 
 #endif /* ARM_FMU_H */

@@ -18,8 +18,9 @@ static void integ_log(void *ctx, int level, const char *msg) {
     else fmu_log(&inst->base, fmi2Warning, FMU_LOG_SOLVER, "%s", msg);
 }
 
-/* Logs each "name = value: reason" line of msg. */
-static void log_lines(const arm_instance *inst, const char *fn, const char *msg) {
+/* Logs each "name = value: reason" line of msg as "<fn>: <what>: <line>". */
+static void log_lines(const arm_instance *inst, const char *fn, const char *what,
+                      const char *msg) {
     char line[512];
     const char *p = msg;
     while (*p != '\0') {
@@ -27,7 +28,7 @@ static void log_lines(const arm_instance *inst, const char *fn, const char *msg)
         size_t k = n < sizeof line - 1 ? n : sizeof line - 1;
         memcpy(line, p, k);
         line[k] = '\0';
-        if (k > 0) fmu_log_status(&inst->base, fmi2Error, fn, "invalid parameter: %s", line);
+        if (k > 0) fmu_log_status(&inst->base, fmi2Error, fn, "%s: %s", what, line);
         p += n;
         if (*p == '\n') p++;
     }
@@ -75,11 +76,12 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
                                fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
     FMU_BEGIN(c, "fmi2SetupExperiment", FMU_MASK_SETUP_EXPERIMENT);
     arm_instance *inst = (arm_instance *)c;
-    if (!isfinite(startTime)) FMU_FAIL(fmi2Error, "startTime = %g: not finite", startTime);
-    if (toleranceDefined && !(tolerance > 0 && tolerance < 1))
-        FMU_FAIL(fmi2Error, "tolerance = %g: must be in (0, 1)", tolerance);
-    if (stopTimeDefined && !(stopTime >= startTime))
-        FMU_FAIL(fmi2Error, "stopTime = %g: must be >= startTime = %g", stopTime, startTime);
+    char msg[MSG_SIZE];
+    if (arm_fmu_check_experiment(toleranceDefined, tolerance, startTime, stopTimeDefined,
+                                 stopTime, msg, sizeof msg) != 0) {
+        log_lines(inst, FMU_FN, "invalid argument", msg);
+        FMU_CHECK(fmi2Error);
+    }
     inst->tolerance_defined = toleranceDefined ? 1 : 0;
     inst->tolerance = tolerance;
     inst->start_time = startTime;
@@ -87,21 +89,6 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
     inst->stop_time = stopTime;
     inst->base.time = startTime;
     FMU_END();
-}
-
-/* Validates all parameters and fills inst->model; logs each problem. */
-static fmi2Status check_params(arm_instance *inst, const char *fn) {
-    char msg[MSG_SIZE];
-    arm_params p;
-    int bad;
-    arm_fmu_params(inst, &p);
-    bad = arm_model_init(&inst->model, &p, msg, sizeof msg);
-    if (bad != 0) log_lines(inst, fn, msg);
-    if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, msg);
-        bad = 1;
-    }
-    return bad ? fmi2Error : fmi2OK;
 }
 
 static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]) {
@@ -112,12 +99,42 @@ static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]) {
     }
 }
 
+/* Validates all parameters, the solver settings and the start values, and
+   fills inst->model; logs each problem. */
+static fmi2Status check_params(arm_instance *inst, const char *fn) {
+    char msg[MSG_SIZE];
+    arm_params p;
+    double y0[ARM_INTEG_NY];
+    int bad;
+    arm_fmu_params(inst, &p);
+    bad = arm_model_init(&inst->model, &p, msg, sizeof msg);
+    if (bad != 0) log_lines(inst, fn, "invalid parameter", msg);
+    if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid parameter", msg);
+        bad = 1;
+    }
+    initial_state(inst, y0);
+    if (bad == 0 && arm_fmu_check_motion(&p, y0, VR_L_START_1, VR_LDOT_START_1, msg,
+                                         sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid parameter", msg);
+        bad = 1;
+    }
+    return bad ? fmi2Error : fmi2OK;
+}
+
+/* The input variables tau_e. */
+static void input_values(const arm_instance *inst, double tau[ARM_NQ]) {
+    int i;
+    for (i = 0; i < ARM_NQ; i++) tau[i] = inst->v[VR_TAU_E_1 + i];
+}
+
 /* Outputs during initialisation mode: from the start values. */
 static fmi2Status init_mode_outputs(arm_instance *inst, const char *fn) {
+    double y0[ARM_INTEG_NY];
     fmi2Status st = check_params(inst, fn);
     if (st != fmi2OK) return st;
-    inst->integ.model = &inst->model;
-    initial_state(inst, inst->integ.y);
+    initial_state(inst, y0);
+    arm_integ_set_state(&inst->integ, inst->start_time, y0); /* not created yet */
     if (arm_fmu_update_outputs(inst) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs at the start values");
         return fmi2Error;
@@ -125,33 +142,32 @@ static fmi2Status init_mode_outputs(arm_instance *inst, const char *fn) {
     return fmi2OK;
 }
 
-/* Creates the integrator from the parameters (inst->model must be valid). */
-static fmi2Status create_integrator(arm_instance *inst, const char *fn, double t0,
+/* The integrator's settings from the (validated) parameters. */
+static void integ_config(const arm_instance *inst, arm_integ_config *cfg) {
+    memset(cfg, 0, sizeof *cfg);
+    cfg->solver = (arm_solver_kind)(int)inst->v[VR_SOLVER];
+    cfg->rtol = inst->tolerance_defined ? inst->tolerance : inst->v[VR_RTOL];
+    cfg->atol = inst->v[VR_ATOL];
+    cfg->h_max = inst->v[VR_H_MAX];
+    cfg->rk4_substeps = (int)inst->v[VR_RK4_SUBSTEPS];
+    cfg->limit_events = inst->v[VR_LIMIT_EVENTS] != 0;
+    cfg->overstep = inst->v[VR_OVERSTEP] != 0;
+    cfg->t_stop_defined = inst->stop_time_defined;
+    cfg->t_stop = inst->stop_time;
+    cfg->t_origin = inst->start_time;
+}
+
+/* (Re)creates the integrator at (t0, y0) with the current input
+   (inst->model must be valid). */
+static fmi2Status create_integrator(arm_instance *inst, const char *fn,
+                                    const arm_integ_config *cfg, double t0,
                                     const double y0[ARM_INTEG_NY]) {
-    arm_integ *g = &inst->integ;
-    int i;
-    arm_integ_free(g);
-    memset(g, 0, sizeof *g);
-    g->solver = (int)inst->v[VR_SOLVER];
-    g->rtol = inst->tolerance_defined ? inst->tolerance : inst->v[VR_RTOL];
-    g->atol = inst->v[VR_ATOL];
-    g->h_max = inst->v[VR_H_MAX];
-    g->rk4_substeps = (int)inst->v[VR_RK4_SUBSTEPS];
-    g->limit_events = inst->v[VR_LIMIT_EVENTS] != 0;
-    g->overstep = inst->v[VR_OVERSTEP] != 0;
-    g->t_stop_defined = inst->stop_time_defined;
-    g->t_stop = inst->stop_time;
-    g->model = &inst->model;
-    g->log = integ_log;
-    g->log_ctx = inst;
-    for (i = 0; i < ARM_NQ; i++) {
-        g->tau[i] = inst->v[VR_TAU_E_1 + i];
-        g->dtau[i] = 0.0;
-    }
-    g->t_tau = t0;
-    if (arm_integ_create(g, t0, y0) != 0) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "solver setup failed: %s", g->msg);
-        arm_integ_free(g);
+    double tau[ARM_NQ];
+    input_values(inst, tau);
+    arm_integ_free(&inst->integ);
+    if (arm_integ_create(&inst->integ, cfg, &inst->model, integ_log, inst, t0, y0, tau) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "solver setup failed: %s", inst->integ.msg);
+        arm_integ_free(&inst->integ);
         return fmi2Error;
     }
     return fmi2OK;
@@ -161,17 +177,18 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     FMU_BEGIN(c, "fmi2ExitInitializationMode", FMU_MASK_EXIT_INIT);
     arm_instance *inst = (arm_instance *)c;
     double y0[ARM_INTEG_NY];
+    arm_integ_config cfg;
     FMU_CHECK(check_params(inst, FMU_FN));
     initial_state(inst, y0);
-    FMU_CHECK(create_integrator(inst, FMU_FN, inst->start_time, y0));
+    integ_config(inst, &cfg);
+    FMU_CHECK(create_integrator(inst, FMU_FN, &cfg, inst->start_time, y0));
     inst->base.time = inst->start_time;
     if (arm_fmu_update_outputs(inst) != 0)
         FMU_FAIL(fmi2Error, "non-finite outputs at the start values");
     FMU_BASE->state = FMU_ST_STEP_COMPLETE;
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS,
             "initialised at t = %g: solver %d, rtol %g, atol %g, in_water %d",
-            inst->start_time, inst->integ.solver, inst->integ.rtol, inst->integ.atol,
-            inst->model.p.in_water);
+            inst->start_time, (int)cfg.solver, cfg.rtol, cfg.atol, inst->model.p.in_water);
     FMU_END();
 }
 
@@ -190,7 +207,6 @@ fmi2Status fmi2Reset(fmi2Component c) {
     FMU_BEGIN(c, "fmi2Reset", FMU_MASK_RESET);
     arm_instance *inst = (arm_instance *)c;
     arm_integ_free(&inst->integ);
-    memset(&inst->integ, 0, sizeof inst->integ);
     reset_values(inst);
     FMU_BASE->state = FMU_ST_INSTANTIATED;
     FMU_END();
@@ -231,6 +247,12 @@ static fmi2Status get_values(arm_instance *inst, const char *fn, arm_fmu_type ty
                        inst->base.time);
         return fmi2Error;
     }
+    for (i = 0; i < nvr; i++)
+        if (!isfinite(inst->v[vr[i]])) {
+            fmu_log_status(&inst->base, fmi2Error, fn, "%s = %g at t = %.17g: not a finite number",
+                           arm_fmu_vars[vr[i]].name, inst->v[vr[i]], inst->base.time);
+            return fmi2Error;
+        }
     for (i = 0; i < nvr; i++) {
         double x = inst->v[vr[i]];
         switch (type) {
@@ -265,10 +287,13 @@ static fmi2Status set_values(arm_instance *inst, const char *fn, arm_fmu_type ty
                            info->name);
             return fmi2Error;
         }
-        if (type == ARM_FMU_R && !isfinite(((const fmi2Real *)value)[i])) {
-            fmu_log_status(&inst->base, fmi2Error, fn, "%s = %g: not a finite number",
-                           info->name, ((const fmi2Real *)value)[i]);
-            return fmi2Error;
+        if (type == ARM_FMU_R) {
+            const double x = ((const fmi2Real *)value)[i];
+            const char *why = arm_fmu_value_problem((arm_fmu_vr)vr[i], x);
+            if (why != NULL) {
+                fmu_log_status(&inst->base, fmi2Error, fn, "%s = %g: %s", info->name, x, why);
+                return fmi2Error;
+            }
         }
     }
     for (i = 0; i < nvr; i++) {
@@ -339,9 +364,9 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
         if (order[i] != 1)
             FMU_FAIL(fmi2Error, "order %d of %s: only order 1 is supported", (int)order[i],
                      arm_fmu_vars[vr[i]].name);
-        if (!isfinite(value[i]))
-            FMU_FAIL(fmi2Error, "der(%s) = %g: not a finite number", arm_fmu_vars[vr[i]].name,
-                     value[i]);
+        if (arm_fmu_value_problem((arm_fmu_vr)vr[i], value[i]) != NULL)
+            FMU_FAIL(fmi2Error, "der(%s) = %g: %s", arm_fmu_vars[vr[i]].name, value[i],
+                     arm_fmu_value_problem((arm_fmu_vr)vr[i], value[i]));
     }
     for (i = 0; i < nvr; i++) inst->dtau[vr[i] - VR_TAU_E_1] = value[i];
     FMU_END();
@@ -365,39 +390,32 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     arm_instance *inst = (arm_instance *)c;
     arm_integ *g = &inst->integ;
     const double t = currentCommunicationPoint, h = communicationStepSize;
-    double t_end;
+    double t_end, tau[ARM_NQ];
     arm_integ_result res;
-    int i, changed = 0;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (!isfinite(t) || fabs(t - inst->base.time) > 1e-9 * fmax(1.0, fabs(inst->base.time)))
+    if (!(fabs(t - inst->base.time) <= fmu_time_slack(inst->base.time))) /* also NaN */
         FMU_FAIL(fmi2Error, "currentCommunicationPoint = %.17g does not match the time %.17g",
                  t, inst->base.time);
     if (!(h > 0) || !isfinite(h))
         FMU_FAIL(fmi2Error, "communicationStepSize = %g: must be > 0 and finite", h);
     t_end = t + h;
-    if (inst->stop_time_defined && t_end > inst->stop_time + 1e-9 * fmax(1.0, fabs(t_end)))
+    if (inst->stop_time_defined && t_end > inst->stop_time + fmu_time_slack(t_end))
         FMU_FAIL(fmi2Error, "the step to %.17g passes the stop time %.17g", t_end,
                  inst->stop_time);
     /* the input over this step: tau_e(t') = tau_e + der(tau_e) (t' - t) */
-    for (i = 0; i < ARM_NQ; i++) {
-        const double tau = inst->v[VR_TAU_E_1 + i], dtau = inst->dtau[i];
-        if (tau != g->tau[i] || dtau != g->dtau[i] || (dtau != 0 && t != g->t_tau)) changed = 1;
-        g->tau[i] = tau;
-        g->dtau[i] = dtau;
-    }
-    if (changed) g->need_restart = 1;
-    g->t_tau = t;
-    g->t = t; /* the host's time value, to avoid drift */
-    res = arm_integ_advance(g, t_end);
+    input_values(inst, tau);
+    arm_integ_set_input(g, tau, inst->dtau);
+    res = arm_integ_advance(g, t, h);
     memset(inst->dtau, 0, sizeof inst->dtau); /* derivatives hold for one step */
-    if (res == ARM_INTEG_ERROR) FMU_FAIL(fmi2Error, "at t = %.17g: %s", g->t, g->msg);
-    inst->base.time = res == ARM_INTEG_OK ? t_end : g->t;
+    if (res == ARM_INTEG_ERROR)
+        FMU_FAIL(fmi2Error, "at t = %.17g: %s", arm_integ_time(g), g->msg);
+    inst->base.time = res == ARM_INTEG_OK ? t_end : arm_integ_time(g);
     arm_fmu_update_state_outputs(inst); /* the rest on demand (the state is finite) */
     if (res == ARM_INTEG_DISCARD) {
         FMU_BASE->state = FMU_ST_STEP_FAILED;
         FMU_FAIL(fmi2Discard,
                  "the solver stopped at t = %.17g before %.17g: %s (fmi2LastSuccessfulTime "
-                 "gives the time reached)", g->t, t_end, g->msg);
+                 "gives the time reached)", inst->base.time, t_end, g->msg);
     }
     FMU_END();
 }
@@ -407,79 +425,139 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
 typedef struct {
     size_t size;
     unsigned char data[1]; /* size bytes: the serialised layout of state.c */
-} arm_snapshot;
+} arm_state_blob;
 
 /* The snapshot to hold `size` bytes: `given` if it is not NULL (it must have
    that size), else a new one. NULL (logged) on a wrong size or no memory. */
-static arm_snapshot *snapshot_slot(const arm_instance *inst, const char *fn,
+static arm_state_blob *snapshot_slot(const arm_instance *inst, const char *fn,
                                    fmi2FMUstate given, size_t size) {
-    arm_snapshot *s = (arm_snapshot *)given;
+    arm_state_blob *s = (arm_state_blob *)given;
     if (s != NULL && s->size != size) {
         fmu_log_status(&inst->base, fmi2Error, fn, "FMUstate of the wrong size");
         return NULL;
     }
     if (s == NULL) {
-        s = (arm_snapshot *)fmu_alloc(&inst->base.cb, 1, sizeof(arm_snapshot) + size);
+        s = (arm_state_blob *)fmu_alloc(&inst->base.cb, 1, sizeof(arm_state_blob) + size);
         if (s == NULL) fmu_log_status(&inst->base, fmi2Error, fn, "out of memory");
         else s->size = size;
     }
     return s;
 }
 
+/* The fields that an instance and a saved state share by name. */
+#define SHARED_FIELDS(X) \
+    X(v) X(dtau) X(tolerance_defined) X(tolerance) X(start_time) X(stop_time_defined) X(stop_time)
+#define COPY(dst, src, f)                                                      \
+    do {                                                                       \
+        (void)sizeof(char[sizeof(dst)->f == sizeof(src)->f ? 1 : -1]);         \
+        memcpy(&(dst)->f, &(src)->f, sizeof(dst)->f);                          \
+    } while (0);
+
+/* The instance's FMU state. Saving restarts the live integrator at this
+   point (see arm_integ_save). */
+static fmi2Status capture(arm_instance *inst, const char *fn, arm_fmu_saved *s) {
+    memset(s, 0, sizeof *s);
+    s->fmu_state = inst->base.state;
+    s->time = inst->base.time;
+#define SAVE(f) COPY(s, inst, f)
+    SHARED_FIELDS(SAVE)
+#undef SAVE
+    if (arm_integ_save(&inst->integ, &s->integ) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "saving the solver state failed: %s",
+                       inst->integ.msg);
+        return fmi2Error;
+    }
+    return fmi2OK;
+}
+
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     FMU_BEGIN(c, "fmi2GetFMUstate", FMU_MASK_GET_FMU_STATE);
     arm_instance *inst = (arm_instance *)c;
     const size_t size = arm_fmu_state_size();
-    arm_snapshot *s;
+    arm_fmu_saved saved;
+    arm_state_blob *s;
     if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
+    FMU_CHECK(capture(inst, FMU_FN, &saved));
     s = snapshot_slot(inst, FMU_FN, *FMUstate, size);
     if (s == NULL) FMU_CHECK(fmi2Error);
-    if (arm_fmu_state_write(inst, s->data, size) != 0) {
+    if (arm_fmu_state_write(&saved, s->data, size) != 0) {
         if (*FMUstate == NULL) fmu_free(&inst->base.cb, s);
         FMU_FAIL(fmi2Error, "state layout overflow");
     }
     *FMUstate = s;
-    /* CVODE's history cannot be saved: the live run restarts here too, so that
-       it and any run restored from this state continue bit-identically. */
-    inst->integ.need_restart = 1;
     FMU_END();
 }
 
-/* Rebuilds model and integrator around a state read from a snapshot. */
+/* The values of a saved state into an instance (not the integrator). */
+static void load(arm_instance *inst, const arm_fmu_saved *s) {
+    inst->base.state = s->fmu_state;
+    inst->base.time = s->time;
+#define LOAD(f) COPY(inst, s, f)
+    SHARED_FIELDS(LOAD)
+#undef LOAD
+}
+
+/* Checks a saved state as the setters, fmi2SetupExperiment and the
+   initialisation check what they take in, plus the state (the motion at the
+   saved time and its outputs) by the start values' rules. Leaves inst as it
+   is; fills *model for an initialised state. Logs each problem. */
+static fmi2Status check_saved(const arm_instance *inst, const char *fn, const arm_fmu_saved *s,
+                              arm_model *model) {
+    char msg[MSG_SIZE];
+    arm_instance tmp = *inst; /* only for the checks that read an instance */
+    if (arm_fmu_check_saved(s, msg, sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid saved state", msg);
+        return fmi2Error;
+    }
+    if (!arm_fmu_saved_initialised(s)) return fmi2OK;
+    load(&tmp, s);
+    memset(&tmp.integ, 0, sizeof tmp.integ); /* never run: holds the state for the outputs */
+    if (check_params(&tmp, fn) != fmi2OK) return fmi2Error;
+    if (arm_fmu_check_motion(&tmp.model.p, s->integ.y, VR_L_1, VR_LDOT_1, msg, sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid saved state", msg);
+        return fmi2Error;
+    }
+    arm_integ_set_state(&tmp.integ, s->time, s->integ.y);
+    if (arm_fmu_update_outputs(&tmp) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "invalid saved state: non-finite outputs");
+        return fmi2Error;
+    }
+    *model = tmp.model;
+    return fmi2OK;
+}
+
+/* Restores a serialised state after checking all of it: on any problem the
+   instance stays as it was. Only a failed allocation while the integrator is
+   rebuilt leaves it changed (then without an integrator, in the error state). */
 static fmi2Status restore(arm_instance *inst, const char *fn, const unsigned char *data,
                           size_t size) {
     char msg[MSG_SIZE];
-    if (arm_fmu_state_check(data, size, msg, sizeof msg) != 0) {
+    arm_fmu_saved s;
+    arm_model model;
+    arm_integ_config cfg;
+    fmi2Status st;
+    if (arm_fmu_state_read(data, size, &s, msg, sizeof msg) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "%s", msg);
         return fmi2Error;
     }
-    arm_integ_free(&inst->integ);
-    memset(&inst->integ, 0, sizeof inst->integ);
-    arm_fmu_state_read(inst, data, size);
-    if (inst->base.state & (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED |
-                            FMU_ST_ERROR)) {
-        arm_integ saved = inst->integ; /* filled by arm_fmu_state_read */
-        fmi2Status st = check_params(inst, fn);
-        if (st != fmi2OK) return st;
-        st = create_integrator(inst, fn, saved.t, saved.y);
-        if (st != fmi2OK) return st;
-        memcpy(inst->integ.tau, saved.tau, sizeof saved.tau);
-        memcpy(inst->integ.dtau, saved.dtau, sizeof saved.dtau);
-        inst->integ.t_tau = saved.t_tau;
-        arm_integ_restore(&inst->integ, saved.t, saved.y, &saved.stats);
-        if (arm_fmu_update_outputs(inst) != 0) {
-            fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs in the state");
-            return fmi2Error;
-        }
-    } else {
-        memset(&inst->integ, 0, sizeof inst->integ);
+    if (check_saved(inst, fn, &s, &model) != fmi2OK) return fmi2Error;
+    load(inst, &s);
+    if (!arm_fmu_saved_initialised(&s)) {
+        arm_integ_free(&inst->integ);
+        return fmi2OK;
     }
+    inst->model = model;
+    integ_config(inst, &cfg);
+    st = create_integrator(inst, fn, &cfg, inst->start_time + s.integ.t, s.integ.y);
+    if (st != fmi2OK) return st;
+    arm_integ_restore(&inst->integ, &s.integ);
+    arm_fmu_update_outputs(inst); /* finite: checked above */
     return fmi2OK;
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     FMU_BEGIN(c, "fmi2SetFMUstate", FMU_MASK_SET_FMU_STATE);
-    const arm_snapshot *s = (const arm_snapshot *)FMUstate;
+    const arm_state_blob *s = (const arm_state_blob *)FMUstate;
     if (s == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
     FMU_CHECK(restore((arm_instance *)c, FMU_FN, s->data, s->size));
     FMU_END();
@@ -495,7 +573,7 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
     FMU_BEGIN(c, "fmi2SerializedFMUstateSize", FMU_MASK_SERIALIZE);
-    const arm_snapshot *s = (const arm_snapshot *)FMUstate;
+    const arm_state_blob *s = (const arm_state_blob *)FMUstate;
     if (s == NULL || size == NULL) FMU_FAIL(fmi2Error, "NULL argument");
     *size = s->size;
     FMU_END();
@@ -504,7 +582,7 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, si
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
                                  fmi2Byte serializedState[], size_t size) {
     FMU_BEGIN(c, "fmi2SerializeFMUstate", FMU_MASK_SERIALIZE);
-    const arm_snapshot *s = (const arm_snapshot *)FMUstate;
+    const arm_state_blob *s = (const arm_state_blob *)FMUstate;
     if (s == NULL || serializedState == NULL) FMU_FAIL(fmi2Error, "NULL argument");
     if (size != s->size)
         FMU_FAIL(fmi2Error, "size = %lu: the serialised state has %lu bytes",
@@ -517,13 +595,15 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
                                    size_t size, fmi2FMUstate *FMUstate) {
     FMU_BEGIN(c, "fmi2DeSerializeFMUstate", FMU_MASK_SERIALIZE);
     arm_instance *inst = (arm_instance *)c;
-    arm_snapshot *s;
+    arm_state_blob *s;
+    arm_fmu_saved saved;
     char msg[MSG_SIZE];
     if (serializedState == NULL || FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL argument");
     if (size != arm_fmu_state_size())
         FMU_FAIL(fmi2Error, "size = %lu: a ContinuumArm state has %lu bytes",
                  (unsigned long)size, (unsigned long)arm_fmu_state_size());
-    if (arm_fmu_state_check((const unsigned char *)serializedState, size, msg, sizeof msg))
+    if (arm_fmu_state_read((const unsigned char *)serializedState, size, &saved, msg,
+                           sizeof msg) != 0)
         FMU_FAIL(fmi2Error, "%s", msg);
     s = snapshot_slot(inst, FMU_FN, *FMUstate, size);
     if (s == NULL) FMU_CHECK(fmi2Error);

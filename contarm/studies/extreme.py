@@ -1,7 +1,8 @@
 """The stiff and extreme suite (issue 5, item 4): every case through the ContinuumArm FMU.
 
-Each case runs in its own Python subprocess (``python -m contarm.extreme --case NAME``), so a
-crash of the FMU (a signal) is caught and reported as FAIL, and a hang is cut by a timeout.
+Each case runs in its own Python subprocess (``python -m contarm.studies.extreme --case
+NAME``), so a crash of the FMU (a signal) is caught and reported as FAIL, and a hang is cut by
+a timeout.
 
 PASS means: the run finished with finite outputs inside the case's physical bounds on l, or it
 stopped with a clean fmi2Discard / fmi2Error that the FMU documented in its log (a message);
@@ -12,7 +13,7 @@ The energy of the conservative case (no damping, in air, no fluid, a constant in
 ``H = E_kin + E_pot - tau . l`` (the constant input is a potential force); its drift is
 ``max |H(t) - H(0)|`` relative to ``max E_kin`` (the energy that is exchanged).
 
-``python -m contarm.extreme`` runs the full suite and writes out/report/extreme.md and
+``python -m contarm extreme`` runs the full suite and writes out/report/extreme.md and
 extreme.json; ``--fast`` runs the subset used by tests/test_report_extreme.py.
 """
 from __future__ import annotations
@@ -23,18 +24,21 @@ import math
 import subprocess
 import sys
 import time
-from dataclasses import asdict, dataclass, field
-from pathlib import Path
+from dataclasses import asdict, dataclass
 from typing import Any, Sequence
 
 import numpy as np
 
-from .fmudrive import ARM_FMU, run_open_loop
+from .. import paths
+from ..analysis.results import command_parser
+from ..cosim.fmu import Status
+from ..cosim.openloop import TIMEOUT, run_open_loop
 
-ROOT = Path(__file__).resolve().parent.parent
-OUT = ROOT / "out" / "report"
+OUT = paths.report_dir()
 
 L_MAX, L_MIN, K1, K2 = 0.044, 0.0, 700.0, 1e6
+CRASH = -2            # status of a case whose process died (TIMEOUT: it hung)
+STATUS_LABELS = {TIMEOUT: "hang", CRASH: "crash"}
 WATER: dict[str, Any] = {"in_water": True, "d": 15.0}
 
 
@@ -190,20 +194,18 @@ def _judge_run(case: Case, params: dict[str, Any], sw: Sequence[float],
         out["phi_max"] = float(np.nanmax(Y[:, 6])) if finite else math.nan
     ok = True
     why = []
-    if run.status == -1:
+    if run.status == TIMEOUT:
         ok = False
         why.append("hang (timeout)")
-    elif run.status in (2, 3):
+    elif run.status in (Status.DISCARD, Status.ERROR):
         if not run.log:
             ok = False
-            why.append(f"fmi2{['OK','Warning','Discard','Error'][run.status]} without a "
-                       "log message")
+            why.append(f"{Status(run.status).fmi_name} without a log message")
         else:
-            why.append(f"clean fmi2{['OK','Warning','Discard','Error'][run.status]}: "
-                       f"{run.log[-1][:160]}")
-    elif run.status > 3:
+            why.append(f"clean {Status(run.status).fmi_name}: {run.log[-1][:160]}")
+    elif run.status > Status.ERROR:
         ok = False
-        why.append(f"status {run.status}")
+        why.append(f"status {Status(run.status).fmi_name}")
     if not finite:
         ok = False
         why.append("non-finite output with fmi2OK")
@@ -211,8 +213,8 @@ def _judge_run(case: Case, params: dict[str, Any], sw: Sequence[float],
         # every recorded row was returned with fmi2OK (a failed step is not recorded)
         ok = False
         why.append(f"l outside [{lo:.4g}, {hi:.4g}] m with fmi2OK"
-                   + (" before the failure" if run.status > 1 else ""))
-    if case.conservative and finite and Y.size and run.status <= 1:
+                   + (" before the failure" if run.failed else ""))
+    if case.conservative and finite and Y.size and not run.failed:
         # after the last input switch the input is constant: a potential force
         t_sw = max(sw) if len(sw) else 0.0
         sel = run.t >= t_sw - 1e-12
@@ -226,9 +228,13 @@ def _judge_run(case: Case, params: dict[str, Any], sw: Sequence[float],
     return {"ok": ok, "why": why, **out}
 
 
-def _status_label(labels: dict[int, str], status: Any) -> Any:
-    """The name of an FMI status code, or the value itself if it is none."""
-    return labels.get(status, status) if isinstance(status, int) else status
+def _status_label(status: Any) -> Any:
+    """The label of a case's status (an fmi2Status, or hang / crash), or the value itself."""
+    if not isinstance(status, int):
+        return status
+    if status in STATUS_LABELS:
+        return STATUS_LABELS[status]
+    return Status(status).label if Status.OK <= status <= Status.ERROR else status
 
 
 def run_seed(case: Case, seed: int) -> dict[str, Any]:
@@ -246,7 +252,8 @@ def run_case(case: Case) -> dict[str, Any]:
         if case.expect == "phi0" and r.get("phi_max", 0.0) > 1e-9:
             r["ok"] = False
             r["why"].append(f"phi reached {r['phi_max']:.3g} rad in pure elongation")
-        if case.expect == "phi_gt_pi" and r["status"] <= 1 and not r.get("phi_max", 0) > math.pi:
+        if case.expect == "phi_gt_pi" and r["status"] <= Status.WARNING \
+                and not r.get("phi_max", 0) > math.pi:
             r["ok"] = False
             r["why"].append(f"phi_max = {r.get('phi_max')} does not pass pi")
     if case.expect.startswith("drift<") and "drift_rel" in r:
@@ -277,7 +284,7 @@ def _random_in_subprocesses(case: Case) -> dict[str, Any]:
             v = r.get(k)
             if isinstance(v, float) and math.isfinite(v):
                 agg[k] = fn(agg[k], v)
-    n_clean = sum(1 for s in statuses if s in (2, 3))
+    n_clean = sum(1 for s in statuses if s in (Status.DISCARD, Status.ERROR))
     n_fail = sum(1 for o in oks if not o)
     why = [f"{case.seeds} seeds: {case.seeds - n_clean - n_fail} finished, {n_clean} clean "
            f"fmi2Discard/fmi2Error, {n_fail} FAIL"] + whys[:4]
@@ -292,16 +299,16 @@ def per_seed_timeout(case: Case) -> float:
 def _child(case: Case, extra: list[str], timeout: float) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
-        cp = subprocess.run([sys.executable, "-m", "contarm.extreme", "--case", case.name,
+        cp = subprocess.run([sys.executable, "-m", "contarm.studies.extreme", "--case", case.name,
                              *extra, "--json"], capture_output=True, text=True,
-                            timeout=timeout, cwd=str(ROOT))
+                            timeout=timeout, cwd=str(paths.PACKAGE_DIR.parent))
     except subprocess.TimeoutExpired:
         return {"ok": False, "why": [f"hang: no result within {timeout} s"],
-                "status": -1, "wall": time.perf_counter() - t0}
+                "status": TIMEOUT, "wall": time.perf_counter() - t0}
     if cp.returncode != 0:
         return {"ok": False, "why": [f"crash: exit code {cp.returncode}; "
                                      f"{cp.stderr.strip()[-300:]}"],
-                "status": -2, "wall": time.perf_counter() - t0}
+                "status": CRASH, "wall": time.perf_counter() - t0}
     line = [ln for ln in cp.stdout.splitlines() if ln.startswith("{")][-1]
     return json.loads(line)
 
@@ -325,12 +332,11 @@ def table(rows: list[tuple[Case, dict[str, Any]]]) -> str:
     head = ("| case | what | result | status | max l [m] | min l [m] | max phi [rad] | "
             "energy drift (rel.) | steps | RHS evals | wall [s] | note |\n"
             "|---|---|---|---|---|---|---|---|---|---|---|---|\n")
-    st = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", -1: "hang", -2: "crash"}
     lines = []
     for c, r in rows:
         lines.append(
             f"| {c.name} | {c.what} | {'PASS' if r['ok'] else 'FAIL'} | "
-            f"{_status_label(st, r.get('status'))} | {_fmt(r.get('l_max'), '.5g')} | "
+            f"{_status_label(r.get('status'))} | {_fmt(r.get('l_max'), '.5g')} | "
             f"{_fmt(r.get('l_min'), '.4g')} | {_fmt(r.get('phi_max'), '.4g')} | "
             f"{_fmt(r.get('drift_rel'), '.2e')} | {_fmt(r.get('steps'), '.0f')} | "
             f"{_fmt(r.get('rhs'), '.0f')} | {_fmt(r.get('wall'), '.2f')} | "
@@ -368,9 +374,8 @@ def run_suite(fast: bool = False, names: Sequence[str] | None = None,
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m contarm.extreme",
-                                 description="Stiff and extreme suite of the arm FMU; writes "
-                                             "out/report/extreme.md (or extreme_fast.md).")
+    ap = command_parser("extreme", "Stiff and extreme suite of the arm FMU; writes "
+                        "out/report/extreme.md (or extreme_fast.md).")
     ap.add_argument("--fast", action="store_true", help="only the fast subset (< 60 s)")
     ap.add_argument("--only", nargs="*", help="case names")
     ap.add_argument("--case", help=argparse.SUPPRESS)
@@ -387,13 +392,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         r = run_seed(c, a.seed) if a.seed is not None else run_case(c)
         print(json.dumps(r, default=float))
         return 0
-    if not ARM_FMU.exists():
-        print(f"{ARM_FMU} missing: build it with `bash scripts/build.sh`", file=sys.stderr)
+    try:
+        paths.arm_fmu()
+    except paths.MissingFileError as exc:
+        print(f"error: {exc}", file=sys.stderr)
         return 2
     rows = run_suite(a.fast, a.only)
     print(table(rows))
     return 0 if all(r["ok"] for _, r in rows) else 1
 
 
-if __name__ == "__main__":
+if __name__ == "__main__":      # the child process of run_in_subprocess
     raise SystemExit(main())

@@ -21,12 +21,11 @@
    filter ``T_f``; its cost in accuracy is measured against the continuous-time loop of the
    paper's (unfiltered) law and against the continuous loop with the same filter.
 
-``python -m contarm.stability`` writes out/report/stability.md, stability.json and
+``python -m contarm stability`` writes out/report/stability.md, stability.json and
 stability.png.
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 import math
@@ -38,7 +37,9 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import reference as R
-from .fmudrive import ARM_FMU, FMU
+from ..analysis.results import command_parser
+from ..control.pid import PIDParams
+from ..cosim.fmu import FMU, Status
 
 OUT = R.OUT
 SWING = 5.0          # [N]
@@ -61,7 +62,7 @@ VARIANTS: dict[str, dict[str, Any]] = {
 def probe(h: float, variant: dict[str, Any], pid: dict[str, Any] | None = None,
           arm_rtol: float = 1e-8) -> dict[str, Any]:
     """One Fig. 7 co-simulation at step h; 'diverged' by the swing criterion."""
-    from .master import MasterError, run_scene
+    from ..cosim.master import MasterError, run_scene
 
     kw = dict(variant)
     arm_first = kw.pop("arm_first", False)
@@ -134,7 +135,7 @@ def equilibrium(l1: float = R.R_STEP[0], p: Any = R.WATER) -> tuple[np.ndarray, 
     """(q_eq, u_eq) of Fig. 7's final state: l1 = r1, u2 = u3 = 0, G(q) = u."""
     from scipy.optimize import fsolve
 
-    from . import core
+    from ..model import core
 
     arm = core.Arm(p)
 
@@ -148,7 +149,7 @@ def equilibrium(l1: float = R.R_STEP[0], p: Any = R.WATER) -> tuple[np.ndarray, 
 
 def equilibrium_elongation(l: float = 0.022, p: Any = R.WATER) -> tuple[np.ndarray, np.ndarray]:
     """A pure-elongation equilibrium (all three at l, Fig. 8-like): u = G(q)."""
-    from . import core
+    from ..model import core
 
     arm = core.Arm(p)
     q = np.full(3, l)
@@ -166,14 +167,19 @@ def _fmu_params(q: np.ndarray, qd: np.ndarray, rtol: float) -> dict[str, Any]:
 _OUTS = ["l[1]", "l[2]", "l[3]", "ldot[1]", "ldot[2]", "ldot[3]"]
 
 
+def _ok(status: Status, f: FMU) -> None:
+    """A failing FMU call in the linearisation stops it (its result would be garbage)."""
+    if status.failed:
+        raise RuntimeError(f"{status.fmi_name} in the linearisation: {f.log[-1:]}")
+
+
 def _step_from(q: np.ndarray, qd: np.ndarray, u: np.ndarray, h: float, rtol: float
                ) -> np.ndarray:
-    f = FMU(ARM_FMU)
+    f = FMU()
     try:
-        f.setup(_fmu_params(q, qd, rtol), 0.0, None)
-        f.set_real(f.vrs(["tau_e[1]", "tau_e[2]", "tau_e[3]"]), u)
-        if f.do_step(h) > 1:
-            raise RuntimeError("doStep failed in the linearisation")
+        _ok(f.setup(_fmu_params(q, qd, rtol), 0.0, None), f)
+        _ok(f.set_real(f.vrs(["tau_e[1]", "tau_e[2]", "tau_e[3]"]), u), f)
+        _ok(f.do_step(h), f)
         return np.array(f.get_real(f.vrs(_OUTS)))
     finally:
         f.close()
@@ -197,34 +203,34 @@ def arm_linearisation(q: np.ndarray, u: np.ndarray, h: float, rtol: float = 1e-1
         A[:, j] = (xp - xm) / (2 * e[j])
     B = np.zeros((6, 3))
     B2 = np.zeros((6, 3))
-    f = FMU(ARM_FMU)
+    f = FMU()
     try:
-        f.setup(_fmu_params(q, qd0, rtol), 0.0, None)
+        _ok(f.setup(_fmu_params(q, qd0, rtol), 0.0, None), f)
         vin = f.vrs(["tau_e[1]", "tau_e[2]", "tau_e[3]"])
         vout = f.vrs(_OUTS)
-        f.set_real(vin, u)
-        f.save()
+        _ok(f.set_real(vin, u), f)
+        _ok(f.save(), f)
         for j in range(3):
             cols = []
             for sgn in (1, -1):
                 uu = u.copy()
                 uu[j] += sgn * du
-                f.restore()
-                f.set_real(vin, uu)
-                f.do_step(h)
+                _ok(f.restore(), f)
+                _ok(f.set_real(vin, uu), f)
+                _ok(f.do_step(h), f)
                 cols.append(np.array(f.get_real(vout)))
             B[:, j] = (cols[0] - cols[1]) / (2 * du)
             cols = []
             for sgn in (1, -1):
-                f.restore()
-                f.set_real(vin, u)
+                _ok(f.restore(), f)
+                _ok(f.set_real(vin, u), f)
                 dd = np.zeros(3)
                 dd[j] = sgn * du / h
-                f.set_input_derivatives(vin, dd)
-                f.do_step(h)
+                _ok(f.set_input_derivatives(vin, dd), f)
+                _ok(f.do_step(h), f)
                 cols.append(np.array(f.get_real(vout)))
             B2[:, j] = (cols[0] - cols[1]) / (2 * du / h)
-        f.restore()
+        _ok(f.restore(), f)
     finally:
         f.close()
     return A, B, B2
@@ -298,7 +304,7 @@ LIN_VARIANTS = {
 def spectral_radius_curve(hs: Sequence[float], q: np.ndarray, u: np.ndarray,
                           active: Sequence[int], pid: dict[str, Any] | None = None,
                           log: Any = None) -> dict[str, list[float]]:
-    pid = {**R.PID_DEFAULT, **(pid or {})}
+    pid = PIDParams(**(pid or {})).as_dict()
     out: dict[str, list[float]] = {k: [] for k in LIN_VARIANTS}
     for h in hs:
         A, B, B2 = arm_linearisation(q, u, h)
@@ -315,7 +321,7 @@ def linear_boundary(q: np.ndarray, u: np.ndarray, active: Sequence[int], variant
                     iters: int = 30) -> float:
     """The smallest h at which the spectral radius reaches 1, by bisection on log h
     (assumes rho < 1 at ``lo``; nan when rho < 1 also at ``hi``)."""
-    pid = {**R.PID_DEFAULT, **(pid or {})}
+    pid = PIDParams(**(pid or {})).as_dict()
 
     def rho(h: float) -> float:
         A, B, B2 = arm_linearisation(q, u, h)
@@ -394,7 +400,7 @@ def plot(lin: dict[str, Any], bis: dict[str, Any], path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plots import save_figure
+    from ..analysis.plots import save_figure
 
     fig, ax = plt.subplots(figsize=(8.5, 5))
     hs = lin["hs"]
@@ -508,9 +514,8 @@ def markdown(res: dict[str, Any]) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m contarm.stability",
-                                 description="Stability study of the coupled loop; writes "
-                                             "out/report/stability.{md,json,png}.")
+    ap = command_parser("stability", "Stability study of the coupled loop; writes "
+                        "out/report/stability.{md,json,png}.")
     ap.add_argument("--fast", action="store_true", help="one variant, coarse h grid")
     ap.add_argument("--replot", action="store_true", help="only redraw from stability.json")
     a = ap.parse_args(argv)
@@ -525,6 +530,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"stability study in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())
