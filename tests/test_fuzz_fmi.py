@@ -46,7 +46,7 @@ PID, ARM = "JointPID", "ContinuumArm"
 HANG_BOUND = 20.0          # seconds per sequence (x4 under AddressSanitizer)
 MAX_OPS = 30
 BUDGET = settings().max_examples        # of the active profile
-WORKDIR = Path(tempfile.mkdtemp(prefix="contarm-fuzz-"))
+WORKDIR = Path(tempfile.gettempdir()) / f"contarm-fuzz-{os.getpid()}"   # the extracted binaries
 WORKERS: dict[tuple[str, bool], Worker] = {}
 TOLERATED: dict[str, collections.Counter[str]] = collections.defaultdict(collections.Counter)
 FAILURES: list[str] = []
@@ -225,9 +225,10 @@ CASES: list[tuple[str, str, str, list[list[Any]]]] = [
                                      ["set", "r", ["l_start[1]"], [-0.2]], *INIT, STEP]),
     ("F1", ARM, "L0-subnormal", [["instantiate", "cs", False], ["set", "r", ["L0"], [5e-324]],
                                  *INIT, STEP, ["get", "r", ["l[1]"]]]),
+    # 300 kN compressing each actuator: the steps return OK at l = -0.3 m, L0 = 0.15 m
     ("F1", ARM, "crushed-by-tau_e", [["instantiate", "cs", False], *INIT,
                                      ["set", "r", ["tau_e[1]", "tau_e[2]", "tau_e[3]"],
-                                      [-1e6, -1e6, -1e6]], ["step", "cur", 0.0, 0.1, False],
+                                      [-3e5, -3e5, -3e5]], ["step", "cur", 0.0, 0.01, False],
                                      ["get", "r", ["l[1]"]]]),
 ]
 
