@@ -24,6 +24,6 @@ if [[ ! -f "$CONTARM_FUZZ_STATS" ]]; then
     exit 1
 fi
 (cd "$ROOT/tests" && "$PYTHON" fuzz_report.py "$CONTARM_FUZZ_STATS" "$work/pytest.log" "$rc" \
-    "$(( $(date +%s) - start ))") > "$results/fuzz.md"
+    "$(( $(date +%s) - start ))") > "$work/fuzz.md" && mv "$work/fuzz.md" "$results/fuzz.md"
 echo "fuzz.sh: summary in $results/fuzz.md (pytest exit code $rc)"
 exit "$rc"

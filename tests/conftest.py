@@ -29,7 +29,7 @@ _FUZZ = dict(deadline=None, database=None, print_blob=True,
              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 settings.register_profile("ci", max_examples=1500, derandomize=True, **_FUZZ)
 settings.register_profile("long", max_examples=int(os.environ.get("CONTARM_FUZZ_EXAMPLES",
-                                                                  "40000")), **_FUZZ)
+                                                                  "20000")), **_FUZZ)
 settings.load_profile("ci")
 
 

@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from fuzz_model import DEFECTS
+from fuzz_model import DEFECTS, OPEN
 
 ROOT = Path(__file__).resolve().parents[1]
 COLUMNS = ("OK", "Warning", "Discard", "Error", "instance", "null", "-")
@@ -36,8 +36,10 @@ def machine() -> str:
     return f"{platform.node()}, {cpu}, {os.cpu_count()} cores, {platform.platform()}"
 
 
-def render(stats: dict, log: str, rc: int, seconds: int) -> str:
-    dirty = " (with uncommitted changes)" if git("status", "--porcelain", "--untracked-files=no") else ""
+def render(stats: dict, log: str, rc: int, seconds: int, when: float) -> str:
+    changed = git("status", "--porcelain", "--untracked-files=no", "--", ".",
+                  ":!docs/results/fuzz.md")
+    dirty = " (with uncommitted changes)" if changed else ""
     summary = log.strip().splitlines()[-1].strip("= ") if log.strip() else "(no output)"
     out = [
         "# FMI fuzzing: long run",
@@ -47,7 +49,7 @@ def render(stats: dict, log: str, rc: int, seconds: int) -> str:
         "FMU states, random parameters, each sequence in a worker process; invariants in",
         "tests/fuzz_model.py).",
         "",
-        f"- date: {time.strftime('%Y-%m-%d %H:%M %Z')}",
+        f"- date: {time.strftime('%Y-%m-%d %H:%M %Z', time.localtime(when))}",
         f"- machine: {machine()}",
         f"- commit: {git('rev-parse', '--short', 'HEAD')} ({git('log', '-1', '--format=%s')[:70]}){dirty}",
         f"- budget: {stats['examples']} examples per fuzz test before scaling; wall time {seconds} s",
@@ -62,11 +64,15 @@ def render(stats: dict, log: str, rc: int, seconds: int) -> str:
                    f"| {s['restarts']} | {s['seconds']} |")
     out += ["", "## Failures", ""]
     out += [f"- `{f}`" for f in stats["failures"]] or ["none"]
-    out += ["", "## Known defects met (tolerated: listed in fuzz_model.OPEN)", ""]
+    out += ["", "## Known defects met", "",
+            "Violations of the invariants that are instances of a defect still open",
+            "(`fuzz_model.OPEN`), tolerated and counted; D6 is tolerated by modelling it (the",
+            "state is kept after an illegal call), so it is not counted.", ""]
     for name, s in fmus.items():
         met = ", ".join(f"{d} x{n}" for d, n in sorted(s["tolerated"].items())) or "none"
         out.append(f"- {name}: {met}")
-    out += [""] + [f"- {d}: {text}" for d, text in DEFECTS.items()]
+    out += [""] + [f"- {d} ({'open' if d in OPEN else 'fixed'}): {text}"
+                   for d, text in DEFECTS.items()]
     for name, s in fmus.items():
         out += ["", f"## Statuses seen: {name}", "",
                 "| function | " + " | ".join(COLUMNS) + " |",
@@ -80,7 +86,8 @@ def main() -> int:
     stats_path, log_path, rc, seconds = sys.argv[1:5]
     stats = json.loads(Path(stats_path).read_text())
     log = Path(log_path).read_text() if Path(log_path).is_file() else ""
-    sys.stdout.write(render(stats, log, int(rc), int(seconds)))
+    when = Path(stats_path).stat().st_mtime      # the end of the run
+    sys.stdout.write(render(stats, log, int(rc), int(seconds), when))
     return 0
 
 

@@ -31,9 +31,9 @@ import time
 from typing import Any
 
 VR = C.c_uint
-STATUS_KINDS = {"status": C.c_int, "real": C.c_double, "integer": C.c_int,
+STATUS_KINDS: dict[str, Any] = {"status": C.c_int, "real": C.c_double, "integer": C.c_int,
                 "boolean": C.c_int, "string": C.c_char_p}
-ARRAY_TYPES = {"r": C.c_double, "i": C.c_int, "b": C.c_int, "s": C.c_char_p}
+ARRAY_TYPES: dict[str, Any] = {"r": C.c_double, "i": C.c_int, "b": C.c_int, "s": C.c_char_p}
 TYPE_NAMES = {"r": "Real", "i": "Integer", "b": "Boolean", "s": "String"}
 ME_FUNCTIONS = ("fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode",
                 "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates",

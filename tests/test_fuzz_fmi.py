@@ -166,8 +166,8 @@ def test_fuzz_continuum_arm_asan(ops: list[list[Any]]) -> None:
 
 # ---- each known defect, deterministically ----
 
-INIT = [["setup", False, 0.0, 0.0, False, 0.0], ["enter"], ["exit"]]
-STEP = ["step", "cur", 0.0, 1e-3, False]
+INIT: list[list[Any]] = [["setup", False, 0.0, 0.0, False, 0.0], ["enter"], ["exit"]]
+STEP: list[Any] = ["step", "cur", 0.0, 1e-3, False]
 NAN, INF = math.nan, math.inf
 
 # Byte offsets of fields in the serialised FMU states (fmu_src/pid/pid_fmu.c serialize,
