@@ -51,7 +51,10 @@ class FMU:
     binary: Path = Path()
 
     def var(self, name: str) -> Var:
-        return next(v for v in self.variables if v.name == name)
+        for v in self.variables:
+            if v.name == name:
+                return v
+        raise KeyError(f"{self.name} has no variable {name!r} (the fuzzer's rules name it)")
 
     @functools.cached_property
     def by_vr(self) -> dict[tuple[str, int], Var]:
