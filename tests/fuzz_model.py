@@ -157,7 +157,8 @@ class Model:
     # ---- reporting ----
     def fail(self, kind: str, message: str) -> None:
         v = Violation(kind, self.index, self.rec.get("fn", "?"), message)
-        v.defect = self.taint or self.rules.classify(kind, message)
+        illegal = kind == "forbidden-ok" and self.error_illegal
+        v.defect = "D6" if illegal else self.taint or self.rules.classify(kind, message)
         self.violations.append(v)
         if kind == "forbidden-ok" and v.defect == "D6":
             self.taint = "D6"             # the instance is not where the model thinks
@@ -453,8 +454,6 @@ class Rules:
         self.m = model
 
     def classify(self, kind: str, message: str) -> str | None:
-        if kind == "forbidden-ok" and self.m.error_illegal:
-            return "D6"
         return None
 
     def initialised(self) -> None: ...

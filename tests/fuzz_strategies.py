@@ -36,8 +36,9 @@ def plausible_reals(v: Var | None = None) -> st.SearchStrategy[float]:
     core: st.SearchStrategy[float]
     if v is not None and isinstance(v.start, float) and v.start != 0.0:
         s = v.start
-        core = st.sampled_from((1.0, 1.0, 0.5, 2.0, 1.1, 0.9, 0.0, -1.0, 10.0)).map(
-            lambda k: s * k)
+        near = st.sampled_from((1.0, 0.5, 2.0, 1.1, 0.9)).map(lambda k: s * k)
+        far = st.sampled_from((0.0, -1.0, 10.0)).map(lambda k: s * k)
+        core = st.one_of(near, near, near, far)
     else:
         core = st.floats(-0.05, 0.05) | st.floats(-100.0, 100.0)
     return st.one_of(core, core, core, core, core, st.sampled_from(FINITE_EXTREMES))
@@ -50,6 +51,14 @@ def real_values(v: Var | None = None) -> st.SearchStrategy[float]:
 
 def int_values() -> st.SearchStrategy[int]:
     return st.sampled_from(EXTREME_INTS) | st.integers(-3, 20)
+
+
+def plausible_values(typ: str, v: Var) -> st.SearchStrategy[Any]:
+    """Real: plausible_reals; Integer and Boolean: mostly the start value, else 0, 1, 2."""
+    if typ == "r":
+        return plausible_reals(v)
+    start = v.start if isinstance(v.start, (bool, int)) else 0
+    return st.one_of(st.just(int(start)), st.just(int(start)), st.sampled_from((0, 1, 2)))
 
 
 def values_for(typ: str, v: Var | None) -> st.SearchStrategy[Any]:
@@ -79,8 +88,8 @@ class Ops:
         """(vr, value): with plausible, a known variable and a plausible value; else any
         variable or a bad value reference, any value."""
         good = self.vars_of(typ, settable)
-        value = (lambda v: plausible_reals(v) if typ == "r" else values_for(typ, v)) \
-            if plausible else (lambda v: values_for(typ, v))
+        value = (lambda v: plausible_values(typ, v)) if plausible else (
+            lambda v: values_for(typ, v))
         choices: list[st.SearchStrategy[tuple[int, Any]]] = [
             st.tuples(st.just(v.vr), value(v)) for v in good]
         if plausible and choices:
@@ -95,7 +104,13 @@ class Ops:
             return pairs.map(lambda ps: ["get", typ, [vr for vr, _ in ps]])
         if plausible:
             return st.one_of(*(one(t) for t in ("r", "r", "r", "i", "b") if self.vars_of(t)))
-        return st.one_of(one("r"), one("r"), one("i"), one("b"), one("s"))
+        return st.one_of(*self.weighted(one, settable=False))
+
+    def weighted(self, one: Any, settable: bool) -> list[st.SearchStrategy[list[Any]]]:
+        """one(t) for each type: three times for a type with (settable) variables, Real
+        three times more, once for a type without (all its value references are bad)."""
+        return [one(t) for t in "ribs"
+                for _ in range((3 if self.vars_of(t, settable) else 1) * (3 if t == "r" else 1))]
 
     def set(self, plausible: bool = False,
             inputs: bool = False) -> st.SearchStrategy[list[Any]]:
@@ -110,7 +125,7 @@ class Ops:
             return pairs.map(lambda ps: ["set", "r", [vr for vr, _ in ps], [x for _, x in ps]])
         if plausible:
             return st.one_of(*(one(t) for t in ("r", "r", "r", "i", "b") if self.vars_of(t, True)))
-        return st.one_of(one("r"), one("r"), one("r"), one("i"), one("b"), one("s"))
+        return st.one_of(*self.weighted(one, settable=True))
 
     def setup(self, valid: bool) -> st.SearchStrategy[list[Any]]:
         if valid:
@@ -190,7 +205,7 @@ class Ops:
         restoring states, re-initialising after a failure."""
         step = st.tuples(st.just("step"), st.just("cur"), st.just(0.0),
                          st.sampled_from(GOOD_STEPS), st.booleans()).map(list)
-        slot, blob = st.integers(0, 2), st.integers(0, 1)
+        slot, blob = st.sampled_from((0, 0, 0, 1, 2)), st.integers(0, 1)
         roundtrip = st.tuples(slot, blob, slot, st.booleans()).map(lambda a: [
             ["getstate", a[0], False], ["serialize", a[0], a[1], 0],
             ["deserialize", a[1], a[2], [], 0, a[3]], ["setstate", a[2]]])
@@ -226,12 +241,16 @@ class Ops:
                          self.lifecycle(), self.rare())
 
     def chunk(self) -> st.SearchStrategy[list[list[Any]]]:
+        """Mostly good chunks; a bad op is followed half the time by a re-initialisation
+        (a host that recovers), so that sequences go on past their first error."""
         good = self.good_chunk()
-        return st.one_of(good, good, good, self.bad_op().map(lambda o: [o]))
+        bad = st.one_of(self.bad_op().map(lambda o: [o]),
+                        st.tuples(self.bad_op(), self.reinit()).map(lambda a: [a[0], *a[1]]))
+        return st.one_of(good, good, good, bad)
 
     def prefix(self) -> st.SearchStrategy[list[list[Any]]]:
         inst = st.tuples(st.just("instantiate"), st.just("cs"), st.booleans()).map(list)
-        params = st.lists(self.set(plausible=True), max_size=3)
+        params = st.lists(self.set(plausible=True), max_size=2)
         any_params = st.lists(self.set(), max_size=2)
         happy = st.tuples(inst, params, self.setup(True), params).map(
             lambda a: [a[0], *a[1], a[2], ["enter"], *a[3], ["exit"]])
@@ -242,5 +261,5 @@ class Ops:
 
     def sequences(self, max_ops: int) -> st.SearchStrategy[list[list[Any]]]:
         """A prefix, then chunks of ops: max_ops ops in all at most."""
-        return st.tuples(self.prefix(), st.lists(self.chunk(), min_size=2, max_size=max_ops)).map(
+        return st.tuples(self.prefix(), st.lists(self.chunk(), min_size=4, max_size=max_ops)).map(
             lambda a: (a[0] + [op for chunk in a[1] for op in chunk])[:max_ops])
