@@ -57,7 +57,7 @@ from fuzz_runner import FMU
 # id when its fix lands: the
 # targeted test of that defect (tests/test_fuzz_fmi.py) then runs as a normal test and
 # the fuzzer stops tolerating it.
-OPEN = frozenset({"D1", "D4", "D6", "F1"})
+OPEN = frozenset({"D4", "D6", "F1"})
 
 DEFECTS = {
     "D1": "JointPID: a restored state's contents are not checked",

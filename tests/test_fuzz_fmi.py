@@ -170,23 +170,30 @@ INIT: list[list[Any]] = [["setup", False, 0.0, 0.0, False, 0.0], ["enter"], ["ex
 STEP: list[Any] = ["step", "cur", 0.0, 1e-3, False]
 NAN, INF = math.nan, math.inf
 
-# Byte offsets of fields in the serialised FMU states (fmu_src/pid/pid_fmu.c serialize,
-# fmu_src/arm_fmu/state.c); test_state_layouts checks them against real states.
-LAYOUT = {PID: {"state": 204, "u_max": 44},
-          ARM: {"state": 20, "time": 24, "tau_e[1]": 32, "l[1]": 576}}
+# Byte offsets of fields in the serialised FMU states (fmu_src/common/fmu_state.h's header
+# of 20 bytes, then the FMI state word, the time and the value of every variable indexed by
+# value reference; fmu_src/pid/pid_state.c, fmu_src/arm_fmu/state.c). test_state_layouts
+# checks them against real states.
+HEADER = 20
+INTEGRATOR_L1 = {ARM: 576}     # ContinuumArm: l[1] of the integrator's saved state
 
 
-def corrupt(name: str, field: str, value: float | int) -> list[Any]:
-    """The edit that writes value into a field of the layout (i32 or f64)."""
-    kind = "i32" if field == "state" else "f64"
-    return [kind, LAYOUT[name][field] // 4, value]
+def offset(name: str, field: str) -> int:
+    if field == "state":
+        return HEADER
+    if field == "time":
+        return HEADER + 4
+    if field == "integrator l[1]":
+        return INTEGRATOR_L1[name]
+    return HEADER + 12 + 8 * fmu(name).var(field).vr
 
 
-def restored(name: str, field: str, value: float | int, *after: list[Any]) -> list[list[Any]]:
-    """Initialised, one step, the state saved, serialised, corrupted, restored; after."""
+def restored(field: str, value: float | int, *after: list[Any]) -> list[list[Any]]:
+    """Initialised, one step, the state saved, serialised, corrupted (field = value),
+    restored; then after."""
     return [["instantiate", "cs", False], *INIT, STEP, ["getstate", 0, False],
-            ["serialize", 0, 0, 0], ["deserialize", 0, 1, [corrupt(name, field, value)], 0,
-                                     False], ["setstate", 1], *after]
+            ["serialize", 0, 0, 0], ["deserialize", 0, 1, [["field", field, value]], 0, False],
+            ["setstate", 1], *after]
 
 
 def logged(*ops: list[Any]) -> list[list[Any]]:
@@ -195,11 +202,11 @@ def logged(*ops: list[Any]) -> list[list[Any]]:
 
 # (defect, FMU, label, ops); value references may be given by name
 CASES: list[tuple[str, str, str, list[list[Any]]]] = [
-    ("D1", PID, "state-word-0", restored(PID, "state", 0, ["reset"])),
-    ("D1", PID, "state-word-64", restored(PID, "state", 64, ["reset"])),
-    ("D1", PID, "state-word-min", restored(PID, "state", -2**31, ["reset"])),
-    ("D1", PID, "state-word-all-bits", restored(PID, "state", -1, STEP, INIT[0])),
-    ("D1", PID, "u_max-minus-inf", restored(PID, "u_max", -INF, ["get", "r", ["u[1]"]])),
+    ("D1", PID, "state-word-0", restored("state", 0, ["reset"])),
+    ("D1", PID, "state-word-64", restored("state", 64, ["reset"])),
+    ("D1", PID, "state-word-min", restored("state", -2**31, ["reset"])),
+    ("D1", PID, "state-word-all-bits", restored("state", -1, STEP, INIT[0])),
+    ("D1", PID, "u_max-minus-inf", restored("u_max", -INF, ["get", "r", ["u[1]"]])),
     ("D2", ARM, "tau_e-1e300", logged(*INIT, ["set", "r", ["tau_e[1]"], [1e300]], STEP, STEP)),
     ("D2", ARM, "g_vec-1e300", logged(["set", "r", ["g_vec[2]"], [1e300]], *INIT, STEP, STEP)),
     ("D2", ARM, "h_max-subnormal", logged(["set", "r", ["h_max"], [5e-324]], *INIT, STEP, STEP)),
@@ -212,9 +219,9 @@ CASES: list[tuple[str, str, str, list[list[Any]]]] = [
                                      ["set", "r", ["r[1]", "y[1]"], [1e308, -1e308]], STEP, STEP,
                                      ["set", "r", ["r[1]", "y[1]"], [0.01, 0.0]], STEP,
                                      ["get", "r", ["u[1]"]]]),
-    ("D5", ARM, "time-nan", restored(ARM, "time", NAN, ["status", "real", 2])),
-    ("D5", ARM, "tau_e-nan", restored(ARM, "tau_e[1]", NAN, ["get", "r", ["tau_e[1]"]])),
-    ("D5", ARM, "l-minus-1", restored(ARM, "l[1]", -1.0, ["get", "r", ["L0", "l[1]"]])),
+    ("D5", ARM, "time-nan", restored("time", NAN, ["status", "real", 2])),
+    ("D5", ARM, "tau_e-nan", restored("tau_e[1]", NAN, ["get", "r", ["tau_e[1]"]])),
+    ("D5", ARM, "l-minus-1", restored("integrator l[1]", -1.0, ["get", "r", ["L0", "l[1]"]])),
     ("D6", PID, "step-after-illegal-call", [["instantiate", "cs", False], *INIT, ["enter"],
                                             STEP]),
     ("D6", ARM, "step-after-illegal-call", [["instantiate", "cs", False], *INIT, ["enter"],
@@ -234,11 +241,23 @@ CASES: list[tuple[str, str, str, list[list[Any]]]] = [
 
 
 def resolve(f: FMU, ops: list[list[Any]]) -> list[list[Any]]:
-    """ops with variable names in get/set replaced by value references."""
+    """ops with variable names in get/set replaced by value references, and field edits
+    of deserialize by the i32 or f64 edit at the field's offset."""
     def vr(x: Any) -> Any:
         return f.var(x).vr if isinstance(x, str) else x
-    return [[op[0], op[1], [vr(x) for x in op[2]], *op[3:]] if op[0] in ("get", "set") else op
-            for op in ops]
+
+    def edit(e: list[Any]) -> list[Any]:
+        if e[0] != "field":
+            return e
+        return ["i32" if e[1] == "state" else "f64", offset(f.name, e[1]) // 4, e[2]]
+    out = []
+    for op in ops:
+        if op[0] in ("get", "set"):
+            op = [op[0], op[1], [vr(x) for x in op[2]], *op[3:]]
+        elif op[0] == "deserialize":
+            op = [*op[:3], [edit(e) for e in op[3]], *op[4:]]
+        out.append(op)
+    return out
 
 
 def case(defect: str, name: str, label: str, ops: list[list[Any]]) -> Any:
@@ -263,30 +282,27 @@ def test_known_defect(defect: str, name: str, ops: list[list[Any]]) -> None:
 
 @pytest.mark.parametrize("name", [PID, ARM])
 def test_state_layouts(name: str) -> None:
-    """LAYOUT's offsets hold the fields they name (so that the D1 and D5 cases corrupt
-    what they say)."""
+    """offset() finds the fields it names in a real state (so that the D1 and D5 cases
+    corrupt what they say)."""
     import struct
     f = fmu(name)
-    mark = {PID: ("u_max", 49.5), ARM: ("tau_e[1]", 3.25)}[name]
-    ops = resolve(f, [["instantiate", "cs", False], *INIT, ["set", "r", [mark[0]], [mark[1]]]
-                      if name == ARM else ["get", "r", []], STEP,
+    mark = {PID: "u_max", ARM: "l_start[2]"}[name]      # a fixed parameter, set to 0.0123
+    ops = resolve(f, [["instantiate", "cs", False], ["set", "r", [mark], [0.0123]],
+                      ["setup", False, 0.0, 0.25, False, 0.0], ["enter"], ["exit"], STEP,
                       ["get", "r", ["l[1]"] if name == ARM else []],
                       ["getstate", 0, False], ["serialize", 0, 0, 0], ["peek", 0]])
-    if name == PID:   # u_max is a fixed parameter: set it before initialisation
-        ops.insert(1, ["set", "r", [f.var("u_max").vr], [49.5]])
     calls = worker(name).run(ops, HANG_BOUND).calls
     assert calls is not None
     blob = bytes.fromhex(calls[[c["fn"] for c in calls].index("peek")]["out"][0])
-    at = LAYOUT[name]
 
     def f64(field: str) -> float:
-        return struct.unpack_from("<d", blob, at[field])[0]
-    assert struct.unpack_from("<i", blob, at["state"])[0] == 4     # stepComplete
-    assert f64(mark[0]) == mark[1]
+        return struct.unpack_from("<d", blob, offset(name, field))[0]
+    assert struct.unpack_from("<i", blob, offset(name, "state"))[0] == 4     # stepComplete
+    assert f64("time") == 0.25 + 1e-3
+    assert f64(mark) == 0.0123
     if name == ARM:
-        assert f64("time") == 1e-3
         got_l = next(c for c in calls if c["fn"] == "fmi2GetReal" and c["vrs"])["out"][0]
-        assert f64("l[1]") == got_l and got_l != 0.0
+        assert f64("integrator l[1]") == got_l and got_l != 0.0
 
 
 # ---- the harness itself ----
