@@ -52,55 +52,61 @@ def vee(X: sp.Matrix) -> sp.Matrix:
     return sp.Matrix([X[2, 1] - X[1, 2], X[0, 2] - X[2, 0], X[1, 0] - X[0, 1]]) / 2
 
 
-def derive() -> tuple[list[sp.Symbol], dict[str, sp.Expr]]:
-    xi, L0, sigma, a, b = sp.symbols("xi L0 sigma a b", real=True)
-    ud = sp.symbols("ud0 ud1 ud2", real=True)
-    u = (sigma, a, b)
-    y = xi**2 * (a**2 + b**2)
-    funcs = {name: sp.Function(name) for name in SF}
-    F = {name: f(y) for name, f in funcs.items()}
+class Slice:
+    """The slice at xi symbolically, in u = (sigma, a, b) with udot = (ud0, ud1, ud2): its pose
+    R, p; the body Jacobian J; D, whose column k is Jdot_k - d(J udot)/du_k; and A = Jdot udot
+    (the acceleration for uddot = 0). ``planar(expr)`` puts an expression in the plane b = 0
+    with the shape functions and their derivatives as symbols (f1_rot_0, f1_rot_1, ...)."""
 
-    F1 = xi * F["f1_rot"]
-    F2 = xi**2 * F["f2_rot"]
-    R = sp.Matrix([
-        [1 - F2 * a * a, -F2 * a * b, F1 * a],
-        [-F2 * a * b, 1 - F2 * b * b, F1 * b],
-        [-F1 * a, -F1 * b, 1 - F2 * (a * a + b * b)],
-    ])
-    g1 = L0 * F["f1_pos_l0"] + sigma * F["f1_pos_ext"]
-    g2 = xi**2 * (L0 * F["f2_pos_l0"] + sigma * F["f2_pos_ext"])
-    p = sp.Matrix([a * g2, b * g2, xi * g1])
+    def __init__(self) -> None:
+        xi, L0, sigma, a, b = sp.symbols("xi L0 sigma a b", real=True)
+        ud = sp.symbols("ud0 ud1 ud2", real=True)
+        u = (sigma, a, b)
+        y = xi**2 * (a**2 + b**2)
+        funcs = {name: sp.Function(name) for name in SF}
+        F = {name: f(y) for name, f in funcs.items()}
 
-    def d(expr, k):
-        return sp.diff(expr, u[k])
+        F1 = xi * F["f1_rot"]
+        F2 = xi**2 * F["f2_rot"]
+        R = sp.Matrix([
+            [1 - F2 * a * a, -F2 * a * b, F1 * a],
+            [-F2 * a * b, 1 - F2 * b * b, F1 * b],
+            [-F1 * a, -F1 * b, 1 - F2 * (a * a + b * b)],
+        ])
+        g1 = L0 * F["f1_pos_l0"] + sigma * F["f1_pos_ext"]
+        g2 = xi**2 * (L0 * F["f2_pos_l0"] + sigma * F["f2_pos_ext"])
+        p = sp.Matrix([a * g2, b * g2, xi * g1])
 
-    def ddir(expr):  # derivative along udot
-        return sum(ud[k] * d(expr, k) for k in range(3))
+        def d(expr, k):
+            return sp.diff(expr, u[k])
 
-    dR = [R.applyfunc(lambda e, k=k: d(e, k)) for k in range(3)]
-    dp = [p.applyfunc(lambda e, k=k: d(e, k)) for k in range(3)]
-    Rd = R.applyfunc(ddir)
-    Rdd = Rd.applyfunc(ddir)
-    pd = p.applyfunc(ddir)
-    pdd = pd.applyfunc(ddir)
+        def ddir(expr):  # derivative along udot
+            return sum(ud[k] * d(expr, k) for k in range(3))
 
-    J = sp.zeros(6, 3)
-    D = sp.zeros(6, 3)
-    for k in range(3):
-        J[0:3, k] = R.T * dp[k]
-        J[3:6, k] = vee(R.T * dR[k])
-        D[0:3, k] = Rd.T * dp[k] - dR[k].T * pd
-        D[3:6, k] = 2 * vee(Rd.T * dR[k])
-    A = sp.zeros(6, 1)
-    A[0:3, 0] = Rd.T * pd + R.T * pdd
-    A[3:6, 0] = vee(R.T * Rdd)
+        dR = [R.applyfunc(lambda e, k=k: d(e, k)) for k in range(3)]
+        dp = [p.applyfunc(lambda e, k=k: d(e, k)) for k in range(3)]
+        Rd = R.applyfunc(ddir)
+        Rdd = Rd.applyfunc(ddir)
+        pd = p.applyfunc(ddir)
+        pdd = pd.applyfunc(ddir)
 
-    # the plane: b = 0, shape functions and their derivatives as symbols
-    fsym = {}
-    for name in SF:
-        fsym[name] = sp.symbols(f"{name}_0 {name}_1 {name}_2", real=True)
+        J = sp.zeros(6, 3)
+        D = sp.zeros(6, 3)
+        for k in range(3):
+            J[0:3, k] = R.T * dp[k]
+            J[3:6, k] = vee(R.T * dR[k])
+            D[0:3, k] = Rd.T * dp[k] - dR[k].T * pd
+            D[3:6, k] = 2 * vee(Rd.T * dR[k])
+        A = sp.zeros(6, 1)
+        A[0:3, 0] = Rd.T * pd + R.T * pdd
+        A[3:6, 0] = vee(R.T * Rdd)
 
-    def planar(expr):
+        self.ud, self.R, self.p, self.dp, self.J, self.D, self.A = ud, R, p, dp, J, D, A
+        self._b, self._y, self._funcs = b, y, funcs
+        # the plane: b = 0, shape functions and their derivatives as symbols
+        self._fsym = {name: sp.symbols(f"{name}_0 {name}_1 {name}_2", real=True) for name in SF}
+
+    def planar(self, expr):
         expr = sp.sympify(expr)
         # derivatives of f(y(u)) appear as Subs(Derivative(f(_x), _x), _x, y)
         repl = {}
@@ -108,10 +114,24 @@ def derive() -> tuple[list[sp.Symbol], dict[str, sp.Expr]]:
             der = sub.args[0]
             fname = der.expr.func.__name__
             order = sum(c for _, c in der.variable_count)
-            repl[sub] = fsym[fname][order]
+            repl[sub] = self._fsym[fname][order]
         expr = expr.xreplace(repl)
-        expr = expr.xreplace({f(y): fsym[name][0] for name, f in funcs.items()})
-        return expr.subs(b, 0)
+        expr = expr.xreplace({f(self._y): self._fsym[name][0] for name, f in self._funcs.items()})
+        return expr.subs(self._b, 0)
+
+
+def exact_mode(outputs: dict[str, sp.Expr]) -> dict[str, sp.Expr]:
+    """Exact mode: one f1 and one f2 serve the rotation and both parts of p."""
+    fs = {sp.Symbol(f"{src}_{o}", real=True): sp.Symbol(f"{dst}_{o}", real=True)
+          for o in range(3)
+          for src, dst in (("f1_pos_l0", "f1_rot"), ("f1_pos_ext", "f1_rot"),
+                           ("f2_pos_l0", "f2_rot"), ("f2_pos_ext", "f2_rot"))}
+    return {k: v.xreplace(fs) for k, v in outputs.items()}
+
+
+def derive() -> tuple[list[sp.Symbol], dict[str, sp.Expr]]:
+    sl = Slice()
+    ud, J, D, A, p, dp, planar = sl.ud, sl.J, sl.D, sl.A, sl.p, sl.dp, sl.planar
 
     outputs: dict[str, sp.Expr] = {}
     Lsym = sp.symbols("L0_ L1_ L2_ L3_ L4_ L5_", real=True)
@@ -158,12 +178,8 @@ HEADER = """/*
 
 def kernel(name: str, exact: bool) -> str:
     Jsyms, outputs = derive()
-    if exact:  # one f1 and one f2 serve the rotation and both parts of p
-        fs = {sp.Symbol(f"{src}_{o}", real=True): sp.Symbol(f"{dst}_{o}", real=True)
-              for o in range(3)
-              for src, dst in (("f1_pos_l0", "f1_rot"), ("f1_pos_ext", "f1_rot"),
-                               ("f2_pos_l0", "f2_rot"), ("f2_pos_ext", "f2_rot"))}
-        outputs = {k: v.xreplace(fs) for k, v in outputs.items()}
+    if exact:
+        outputs = exact_mode(outputs)
     used = sorted({str(sym) for e in outputs.values() for sym in e.free_symbols})
     lines = [f"\nARM_VECTOR_CLONES\nvoid {name}(const arm_planar_in *restrict in, arm_planar_out *restrict out)\n{{\n"]
     lines.append("    const double L0 = in->L0, sigma = in->sigma, a = in->a;\n")

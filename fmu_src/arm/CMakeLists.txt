@@ -1,7 +1,8 @@
 # The dynamics core: plain C99, no FMI, no SUNDIALS.
 set(ARM_CORE_SOURCES
     params.c quadrature.c shape_functions.c kinematics.c
-    inertia.c velocity_terms.c planar_slice.c potential.c fluid.c linalg.c dynamics.c)
+    inertia.c velocity_terms.c planar_slice.c potential.c fluid.c linalg.c dynamics.c
+    chain.c chain_general.c chain_recursive.c chain_slice.c)
 list(TRANSFORM ARM_CORE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
 set(ARM_CORE_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes)

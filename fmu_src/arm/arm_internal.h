@@ -9,6 +9,8 @@
 #ifndef ARM_INTERNAL_H
 #define ARM_INTERNAL_H
 
+#include <math.h>
+
 #include "arm.h"
 #include "jet.h"
 
@@ -63,6 +65,9 @@ typedef struct {
 
 void arm_body_jacobian_of(const arm_pose_jet *pose, arm_jacobian_jet *bj);
 
+/* vee(X^T Y) for row-major 3x3 X, Y: the skew part of X^T Y as a vector (section 3). */
+void arm_vee_transpose_product(const double X[9], const double Y[9], double out[3]);
+
 /* --- inertia.c --------------------------------------------------------- */
 
 /* Integrals over xi of J^T Lambda J (and of its u-derivatives). */
@@ -85,6 +90,9 @@ void arm_coriolis_matrix(double dM[3][3][3], const double qdot[3], double C[3][3
 /* Mass of the section and of the water in it [kg], affine in s. */
 double arm_section_mass(const arm_params *p, double s);
 double arm_section_mass_ds(const arm_params *p);
+/* Diagonal of the slice inertia per unit xi, L = m Lambda_disc + mu_a Pi
+   (sections 3 and 5, added mass), and dL = dL/ds. */
+void arm_slice_inertia(const arm_params *p, double s, double L[6], double dL[6]);
 /* Coefficient of the added-mass quadratic form, 0 when not active. */
 double arm_added_mass_coefficient(const arm_params *p, double s);
 double arm_added_mass_coefficient_ds(const arm_params *p);
@@ -171,6 +179,23 @@ double arm_elastic_potential(const arm_params *p, double l);
 
 /* --- fluid.c ----------------------------------------------------------- */
 
+/* Force per unit xi on a slice of body velocity v, with c = weight * (-rho/2 dA/dxi)
+   (arm_fluid_slice_coefficient): the normal-drag law. Inline, for the vectorised loops. */
+static inline void arm_fluid_slice_force(const arm_params *p, double c, const double v[3],
+                                         double f[3])
+{
+    const double U = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const double vn = sqrt(v[0] * v[0] + v[1] * v[1]);
+    const double lateral = c * (p->C_n * vn + p->C_f * U), axial = c * p->C_f * U;
+    f[0] = lateral * v[0];
+    f[1] = lateral * v[1];
+    f[2] = axial * v[2];
+}
+/* -rho/2 dA/dxi = -rho/2 pi r s. */
+double arm_fluid_slice_coefficient(const arm_params *p, double s);
+/* Axial drag F_z of the top plate moving at body velocity v_z. */
+double arm_fluid_top_force(const arm_params *p, double v_z);
+
 /* Adds weight * J_v^T dF/dxi of drag + lift at one slice (u-coordinates). */
 /* J is the body Jacobian, 6x3 row-major (arm_body_jacobian.J). */
 void arm_fluid_slice_accumulate(const arm_params *p, double s, const double *J,
@@ -195,5 +220,8 @@ void arm_mat3_congruence(const double *A, const double *X, double *B);
 void arm_mat3_congruence_symmetric(const double *A, const double *X, double *B);
 /* Solves S x = b for symmetric positive definite S; returns -1 if not SPD. */
 int arm_mat3_solve_spd(const double *S, const double b[3], double x[3]);
+/* The same for n x n S with row stride ld; L is n*n doubles of workspace. x may
+   not alias b. */
+int arm_matn_solve_spd(int n, const double *S, int ld, const double b[], double x[], double *L);
 
 #endif /* ARM_INTERNAL_H */

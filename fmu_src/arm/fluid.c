@@ -19,18 +19,7 @@ static void body_velocity(const double *J, const double udot[3], double v[3])
     for (int i = 0; i < 3; i++) v[i] = J[3 * i] * udot[0] + J[3 * i + 1] * udot[1] + J[3 * i + 2] * udot[2];
 }
 
-/* Force per unit xi on a slice of body velocity v, c = -rho/2 dA/dxi. */
-static inline void slice_force(const arm_params *p, double c, const double v[3], double f[3])
-{
-    const double U = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    const double vn = sqrt(v[0] * v[0] + v[1] * v[1]);
-    const double lateral = c * (p->C_n * vn + p->C_f * U), axial = c * p->C_f * U;
-    f[0] = lateral * v[0];
-    f[1] = lateral * v[1];
-    f[2] = axial * v[2];
-}
-
-static double slice_force_coefficient(const arm_params *p, double s)
+double arm_fluid_slice_coefficient(const arm_params *p, double s)
 {
     return -0.5 * p->rho_w * PI * p->r * s;  /* dA = pi r s dxi */
 }
@@ -40,7 +29,7 @@ void arm_fluid_slice_accumulate(const arm_params *p, double s, const double *J,
 {
     double v[3], f[3];
     body_velocity(J, udot, v);
-    slice_force(p, weight * slice_force_coefficient(p, s), v, f);
+    arm_fluid_slice_force(p, weight * arm_fluid_slice_coefficient(p, s), v, f);
     for (int k = 0; k < 3; k++) tau_u[k] += J[k] * f[0] + J[3 + k] * f[1] + J[6 + k] * f[2];
 }
 
@@ -51,14 +40,14 @@ void arm_fluid_planar_accumulate(const arm_params *p, double s, const arm_planar
     /* In the plane sigma and a move the slice in x-z, b along y: of J's linear
        rows only J00, J01, J12, J20, J21 are nonzero (and the kernels write only
        those; scripts/gen_planar_slice.py checks the pattern). */
-    const double c = slice_force_coefficient(p, s);
+    const double c = arm_fluid_slice_coefficient(p, s);
     const double (*J)[3][ARM_PLANAR_MAX] = out->J;
     double t[3][ARM_PLANAR_MAX];
     for (int j = 0; j < n; j++) {
         const double v[3] = {J[0][0][j] * udot[0] + J[0][1][j] * udot[1], J[1][2][j] * udot[2],
                              J[2][0][j] * udot[0] + J[2][1][j] * udot[1]};
         double f[3];
-        slice_force(p, w[j] * c, v, f);
+        arm_fluid_slice_force(p, w[j] * c, v, f);
         t[0][j] = J[0][0][j] * f[0] + J[2][0][j] * f[2];
         t[1][j] = J[0][1][j] * f[0] + J[2][1][j] * f[2];
         t[2][j] = J[1][2][j] * f[1];
@@ -73,7 +62,12 @@ void arm_fluid_top_accumulate(const arm_params *p, const double *J,
 {
     double v[3];
     body_velocity(J, udot, v);
-    /* a disc in axial flow: drag along its normal only */
-    const double Fz = -0.5 * p->rho_w * PI * p->r * p->r * p->C_top * fabs(v[2]) * v[2];
+    const double Fz = arm_fluid_top_force(p, v[2]);
     for (int k = 0; k < 3; k++) tau_u[k] += J[6 + k] * Fz;
+}
+
+double arm_fluid_top_force(const arm_params *p, double v_z)
+{
+    /* a disc in axial flow: drag along its normal only */
+    return -0.5 * p->rho_w * PI * p->r * p->r * p->C_top * fabs(v_z) * v_z;
 }

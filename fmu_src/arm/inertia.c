@@ -39,6 +39,22 @@ double arm_added_mass_coefficient_ds(const arm_params *p)
     return added_mass_active(p) ? p->rho_w * PI * p->r * p->r * p->C_a : 0.0;
 }
 
+/* L = m Lambda_disc + mu_a Pi for the coefficients m, mu_a. */
+static void slice_inertia_of(double r, double m, double mu_a, double L[6])
+{
+    const double r2 = r * r;
+    L[0] = L[1] = m + mu_a;
+    L[2] = m;
+    L[3] = L[4] = 0.25 * r2 * m;
+    L[5] = 0.5 * r2 * m;
+}
+
+void arm_slice_inertia(const arm_params *p, double s, double L[6], double dL[6])
+{
+    slice_inertia_of(p->r, arm_section_mass(p, s), arm_added_mass_coefficient(p, s), L);
+    slice_inertia_of(p->r, arm_section_mass_ds(p), arm_added_mass_coefficient_ds(p), dL);
+}
+
 void arm_inertia_accumulate(const arm_model *model, const arm_jacobian_jet *bj,
                             double weight, arm_inertia_integrals *acc)
 {

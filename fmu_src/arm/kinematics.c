@@ -110,7 +110,7 @@ void arm_pose(const arm_model *model, const double q[ARM_NQ], double xi, double 
  * du_k; in msf mode R is not orthogonal and vee keeps the skew part, as the
  * paper uses eq. (6).
  */
-static void vee_of_transpose_product(const double X[9], const double Y[9], double out[3])
+void arm_vee_transpose_product(const double X[9], const double Y[9], double out[3])
 {
     double x21 = 0, x12 = 0, x02 = 0, x20 = 0, x10 = 0, x01 = 0;
     for (int m = 0; m < 3; m++) {
@@ -146,7 +146,7 @@ void arm_body_jacobian_of(const arm_pose_jet *pose, arm_jacobian_jet *bj)
             bj->J[i][k] = R[i] * dp[k][0] + R[3 + i] * dp[k][1] + R[6 + i] * dp[k][2];
         }
         double w[3];
-        vee_of_transpose_product(R, dR[k], w);
+        arm_vee_transpose_product(R, dR[k], w);
         for (int i = 0; i < 3; i++) bj->J[3 + i][k] = w[i];
     }
 
@@ -163,8 +163,8 @@ void arm_body_jacobian_of(const arm_pose_jet *pose, arm_jacobian_jet *bj)
             }
             /* d/du_j vee(R^T dR_k) = vee(dR_j^T dR_k) + vee(R^T ddR_jk) */
             double w1[3], w2[3];
-            vee_of_transpose_product(dR[j], dR[k], w1);
-            vee_of_transpose_product(R, ddR[h], w2);
+            arm_vee_transpose_product(dR[j], dR[k], w1);
+            arm_vee_transpose_product(R, ddR[h], w2);
             for (int i = 0; i < 3; i++) bj->dJ[j][3 + i][k] = w1[i] + w2[i];
         }
     }

@@ -20,16 +20,6 @@
 
 #include "arm_internal.h"
 
-/* Slice inertia diagonal L = m Lambda_disc + mu_a Pi, for coefficients m, mu_a. */
-static void slice_inertia(double r, double m, double mu_a, double L[6])
-{
-    const double r2 = r * r;
-    L[0] = L[1] = m + mu_a;
-    L[2] = m;
-    L[3] = L[4] = 0.25 * r2 * m;
-    L[5] = 0.5 * r2 * m;
-}
-
 /* v = T x for T = diag(1, [[c, -sn], [sn, c]]), and its transpose. */
 static void turn(double c, double sn, const double x[3], double v[3])
 {
@@ -58,8 +48,7 @@ void arm_velocity_integrals_eval(const arm_model *model, const double u[3],
     in.sigma = u[0];
     in.a = phi;
     turn_back(c, sn, udot, in.udot);
-    slice_inertia(p->r, arm_section_mass(p, s), arm_added_mass_coefficient(p, s), in.L);
-    slice_inertia(p->r, arm_section_mass_ds(p), arm_added_mass_coefficient_ds(p), in.dL);
+    arm_slice_inertia(p, s, in.L, in.dL);
     const int n_functions = p->kinematics == ARM_KINEMATICS_EXACT ? 2 : ARM_SF_COUNT;
     for (int j = 0; j < in.n; j++) {
         const double xi = model->xi[j];
