@@ -8,7 +8,9 @@ list(TRANSFORM ARM_CORE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(ARM_CORE_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes)
 # -O3 whatever the build type: the integrand loops gain ~30 % fewer instructions
 # from it (bench/bench_core.c); IEEE semantics are kept (no -ffast-math).
-set(ARM_CORE_OPT -O3)
+# -fno-math-errno: sqrt need not set errno, so loops that call it (the fluid
+# forces) can be vectorised; no result changes (IEEE sqrt is exact either way).
+set(ARM_CORE_OPT -O3 -fno-math-errno)
 
 # Linked into the FMU: static, position independent, hidden.
 add_library(arm_core STATIC ${ARM_CORE_SOURCES})

@@ -40,6 +40,11 @@ void arm_shape_functions_init(arm_model *model);
    ARM_SF_F2_ROT are written. */
 void arm_shape_functions_eval(const arm_model *model, double y,
                               double f[ARM_SF_COUNT][3]);
+/* Exact mode at n points y[k] at once: f[(3 m + o) * stride + k] is derivative
+   o of f1 (m = 0) or f2 (m = 1). Equal to arm_shape_functions_eval to round-off
+   (the series always has its 12 terms). */
+void arm_shape_functions_exact_at(const arm_model *model, int n, const double *restrict y,
+                                  double *restrict f, int stride);
 
 /* --- kinematics.c ------------------------------------------------------ */
 
@@ -220,8 +225,9 @@ void arm_mat3_congruence(const double *A, const double *X, double *B);
 void arm_mat3_congruence_symmetric(const double *A, const double *X, double *B);
 /* Solves S x = b for symmetric positive definite S; returns -1 if not SPD. */
 int arm_mat3_solve_spd(const double *S, const double b[3], double x[3]);
-/* The same for n x n S with row stride ld; L is n*n doubles of workspace. x may
-   not alias b. */
+/* The same for n x n S (n <= ARM_MATN_MAX) with row stride ld; L is n*n doubles
+   of workspace. x may not alias b. */
+enum { ARM_MATN_MAX = 24 };
 int arm_matn_solve_spd(int n, const double *S, int ld, const double b[], double x[], double *L);
 
 #endif /* ARM_INTERNAL_H */

@@ -12,6 +12,9 @@
 #include "arm_internal.h"
 #include "chain.h"
 
+/* the 3n x 3n solver's bound covers every chain */
+typedef char arm_chain_fits_the_solver[(int)ARM_CHAIN_MAX_NQ <= (int)ARM_MATN_MAX ? 1 : -1];
+
 /* --- chain.c ----------------------------------------------------------- */
 
 /* u = A q and udot = A qdot, section by section (3n entries). */

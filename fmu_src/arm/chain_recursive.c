@@ -133,25 +133,37 @@ static const int coupling_entries[9][2] = {
 };
 
 ARM_VECTOR_CLONES
-static void section_slices(const section_in *in, const arm_chain_slices *sl,
-                           double out[OUT_COUNT][ARM_CHAIN_NODES])
+static void section_slices(const section_in *restrict in, const arm_chain_slices *restrict sl,
+                           double (*restrict out)[ARM_CHAIN_NODES])
 {
+    /* the invariants in locals, so that the loop reads nothing that its stores might change */
     const double ud0 = in->udot[0], ud1 = in->udot[1], ud2 = in->udot[2];
-    for (int n = 0; n < in->n; n++) {
+    const double *restrict weights = in->w;
+    const arm_params fluid = *in->p;
+    double L[6], dL[6], Vbase[6], Abase[6];
+    for (int r = 0; r < 6; r++) {
+        L[r] = in->L[r];
+        dL[r] = in->dL[r];
+        Vbase[r] = in->V[r];
+        Abase[r] = in->A[r];
+    }
+    const double g0 = in->g[0], g1 = in->g[1], g2 = in->g[2], mu = in->mu, c_fluid = in->c_fluid;
+    const int nodes = in->n;
+    for (int n = 0; n < nodes; n++) {
         const double c = sl->R00[n], s = sl->R02[n], px = sl->px[n], pz = sl->pz[n];
         const double J00 = sl->J[0][0][n], J01 = sl->J[0][1][n], J12 = sl->J[1][2][n];
         const double J20 = sl->J[2][0][n], J21 = sl->J[2][1][n], J32 = sl->J[3][2][n];
         const double J41 = sl->J[4][1][n], J52 = sl->J[5][2][n];
-        const double w = in->w[n];
+        const double w = weights[n];
         double lam[6], dlam[6];
         for (int r = 0; r < 6; r++) {
-            lam[r] = w * in->L[r];
-            dlam[r] = w * in->dL[r];
+            lam[r] = w * L[r];
+            dlam[r] = w * dL[r];
         }
         /* twist and bias acceleration of the slice */
         double Vb[6], Ab[6], Vl[6], V[6], Acc[6], br[6];
-        twist_in_slice(c, s, px, pz, in->V, Vb);
-        twist_in_slice(c, s, px, pz, in->A, Ab);
+        twist_in_slice(c, s, px, pz, Vbase, Vb);
+        twist_in_slice(c, s, px, pz, Abase, Ab);
         Vl[0] = J00 * ud0 + J01 * ud1;
         Vl[1] = J12 * ud2;
         Vl[2] = J20 * ud0 + J21 * ud1;
@@ -168,14 +180,14 @@ static void section_slices(const section_in *in, const arm_chain_slices *sl,
         for (int r = 0; r < 6; r++) P[r] = lam[r] * V[r];
         coadjoint(V, P, co);
         for (int r = 0; r < 6; r++) F[r] = lam[r] * Acc[r] + ud0 * dlam[r] * V[r] - co[r];
-        const double wmu = w * in->mu;
-        F[0] -= wmu * (c * in->g[0] - s * in->g[2]);   /* R^T g */
-        F[1] -= wmu * in->g[1];
-        F[2] -= wmu * (s * in->g[0] + c * in->g[2]);
-        if (in->c_fluid != 0.0) {
-            arm_fluid_slice_force(in->p, w * in->c_fluid, V, f);
-            for (int i = 0; i < 3; i++) F[i] -= f[i];
-        }
+        const double wmu = w * mu;
+        F[0] -= wmu * (c * g0 - s * g2);   /* R^T g */
+        F[1] -= wmu * g1;
+        F[2] -= wmu * (s * g0 + c * g2);
+        /* in air c_fluid = 0 and f = 0: computed anyway, a branch would keep
+           the loop from being vectorised */
+        arm_fluid_slice_force(&fluid, w * c_fluid, V, f);
+        for (int i = 0; i < 3; i++) F[i] -= f[i];
 
         out[OUT_Q + 0][n] = J00 * F[0] + J20 * F[2];
         out[OUT_Q + 1][n] = J01 * F[0] + J21 * F[2] + J41 * F[4];
@@ -212,29 +224,26 @@ static void section_slices(const section_in *in, const arm_chain_slices *sl,
         out[OUT_I + 10][n] = oxz + pz * Kyz;
         out[OUT_I + 11][n] = ozz - px * Kyz;
 
-        /* coupling: the wrenches Lambda J_k seen at the base */
-        const double LJ[3][6] = {
-            {lam[0] * J00, 0.0, lam[2] * J20, 0.0, 0.0, 0.0},
-            {lam[0] * J01, 0.0, lam[2] * J21, 0.0, lam[4] * J41, 0.0},
-            {0.0, lam[1] * J12, 0.0, lam[3] * J32, 0.0, lam[5] * J52},
-        };
-        for (int k = 0; k < 3; k++) {
-            double H[6];
-            wrench_at_base(c, s, px, pz, LJ[k], H);
-            if (k < 2) {
-                out[OUT_H + 3 * k + 0][n] = H[0];
-                out[OUT_H + 3 * k + 1][n] = H[2];
-                out[OUT_H + 3 * k + 2][n] = H[4];
-            } else {
-                out[OUT_H + 6][n] = H[1];
-                out[OUT_H + 7][n] = H[3];
-                out[OUT_H + 8][n] = H[5];
-            }
-        }
-        out[OUT_L + 0][n] = LJ[0][0] * J00 + LJ[0][2] * J20;
-        out[OUT_L + 1][n] = LJ[0][0] * J01 + LJ[0][2] * J21;
-        out[OUT_L + 2][n] = LJ[1][0] * J01 + LJ[1][2] * J21 + LJ[1][4] * J41;
-        out[OUT_L + 3][n] = LJ[2][1] * J12 + LJ[2][3] * J32 + LJ[2][5] * J52;
+        /* coupling: the wrenches Lambda J_k seen at the base; sigma and a are
+           in-plane wrenches (vx, vz, wy), b out of plane (vy, wx, wz) */
+        const double l00 = lam[0] * J00, l20 = lam[2] * J20, l01 = lam[0] * J01;
+        const double l21 = lam[2] * J21, l41 = lam[4] * J41;
+        const double l12 = lam[1] * J12, l32 = lam[3] * J32, l52 = lam[5] * J52;
+        const double h0x = c * l00 + s * l20, h0z = -s * l00 + c * l20;
+        const double h1x = c * l01 + s * l21, h1z = -s * l01 + c * l21;
+        out[OUT_H + 0][n] = h0x;
+        out[OUT_H + 1][n] = h0z;
+        out[OUT_H + 2][n] = pz * h0x - px * h0z;
+        out[OUT_H + 3][n] = h1x;
+        out[OUT_H + 4][n] = h1z;
+        out[OUT_H + 5][n] = l41 + pz * h1x - px * h1z;
+        out[OUT_H + 6][n] = l12;
+        out[OUT_H + 7][n] = c * l32 + s * l52 - pz * l12;
+        out[OUT_H + 8][n] = -s * l32 + c * l52 + px * l12;
+        out[OUT_L + 0][n] = l00 * J00 + l20 * J20;
+        out[OUT_L + 1][n] = l00 * J01 + l20 * J21;
+        out[OUT_L + 2][n] = l01 * J01 + l21 * J21 + l41 * J41;
+        out[OUT_L + 3][n] = l12 * J12 + l32 * J32 + l52 * J52;
         out[OUT_P + 0][n] = w * px;
         out[OUT_P + 1][n] = w * pz;
     }
@@ -277,6 +286,19 @@ static void rotate_in(const planar_pose *T, const double x[3], double y[3])
     y[2] = T->s * x0 + T->c * x2;
 }
 
+/* x[0] + ... + x[n-1] in four interleaved partial sums: a fixed order (the
+   same in every build) whose additions overlap instead of waiting on each other. */
+static double node_sum(const double *x, int n)
+{
+    double a[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+        for (int l = 0; l < 4; l++) a[l] += x[i + l];
+    }
+    for (int l = 0; i < n; i++, l++) a[l] += x[i];
+    return (a[0] + a[1]) + (a[2] + a[3]);
+}
+
 /* The slices of section j from the base's twist, acceleration, gravity. Fills
    the section's sums and the tip's twist and acceleration (tip coordinates). */
 static void forward_section(const arm_model *model, const double u[3], const double udot_plane[3],
@@ -291,26 +313,18 @@ static void forward_section(const arm_model *model, const double u[3], const dou
     in.sigma = u[0];
     in.a = phi;
     memcpy(in.udot, udot_plane, sizeof in.udot);
+    double y[ARM_CHAIN_NODES];
     for (int n = 0; n <= nq; n++) {
-        const double xi = n < nq ? model->xi[n] : 1.0;
-        double f[ARM_SF_COUNT][3];
-        arm_shape_functions_eval(model, xi * xi * phi * phi, f);
-        in.xi[n] = xi;
-        for (int o = 0; o < 3; o++) {
-            in.f[0][o][n] = f[ARM_SF_F1_ROT][o];
-            in.f[1][o][n] = f[ARM_SF_F2_ROT][o];
-        }
+        in.xi[n] = n < nq ? model->xi[n] : 1.0;
+        y[n] = in.xi[n] * in.xi[n] * phi * phi;
     }
+    arm_shape_functions_exact_at(model, nq + 1, y, &in.f[0][0][0], ARM_CHAIN_NODES);
     arm_chain_slices sl;
     arm_chain_slices_exact(&in, &sl);
 
     double out[OUT_COUNT][ARM_CHAIN_NODES];
     section_slices(base, &sl, out);
-    for (int k = 0; k < OUT_COUNT; k++) {
-        double acc = 0.0;
-        for (int n = 0; n < nq; n++) acc += out[k][n];
-        ss->sum[k] = acc;
-    }
+    for (int k = 0; k < OUT_COUNT; k++) ss->sum[k] = node_sum(out[k], nq);
 
     /* the tip, xi = 1 (column nq) */
     planar_pose *T = &ss->tip;

@@ -62,27 +62,30 @@ int arm_mat3_solve_spd(const double *S, const double b[3], double x[3])
 
 int arm_matn_solve_spd(int n, const double *S, int ld, const double b[], double x[], double *L)
 {
-    /* Cholesky S = L L^T into L (n x n, row stride n); the same scheme as the 3x3 solver. */
+    /* Cholesky S = L L^T into L (n x n, row stride n), with the reciprocals of
+       the diagonal: one division per column instead of one per entry. */
+    double inv[ARM_MATN_MAX];
     for (int j = 0; j < n; j++) {
         double diag = S[ld * j + j];
         for (int k = 0; k < j; k++) diag -= L[n * j + k] * L[n * j + k];
         if (!(diag > 0.0)) return -1;
         L[n * j + j] = sqrt(diag);
+        inv[j] = 1.0 / L[n * j + j];
         for (int i = j + 1; i < n; i++) {
             double v = S[ld * i + j];
             for (int k = 0; k < j; k++) v -= L[n * i + k] * L[n * j + k];
-            L[n * i + j] = v / L[n * j + j];
+            L[n * i + j] = v * inv[j];
         }
     }
     for (int i = 0; i < n; i++) {
         double v = b[i];
         for (int k = 0; k < i; k++) v -= L[n * i + k] * x[k];
-        x[i] = v / L[n * i + i];
+        x[i] = v * inv[i];
     }
     for (int i = n - 1; i >= 0; i--) {
         double v = x[i];
         for (int k = i + 1; k < n; k++) v -= L[n * k + i] * x[k];
-        x[i] = v / L[n * i + i];
+        x[i] = v * inv[i];
     }
     return 0;
 }

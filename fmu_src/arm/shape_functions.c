@@ -117,3 +117,47 @@ void arm_shape_functions_eval(const arm_model *model, double y, double f[ARM_SF_
         f[ARM_SF_F2_POS_EXT][i] = f[ARM_SF_F2_ROT][i];
     }
 }
+
+/* One Horner step of both series with their derivatives at n points (restrict
+   parameters: the compiler may vectorise without checking for overlap). */
+static inline void horner_step(int n, const double *restrict y, double a1, double a2,
+                               double *restrict v1, double *restrict d1, double *restrict e1,
+                               double *restrict v2, double *restrict d2, double *restrict e2)
+{
+    for (int k = 0; k < n; k++) {
+        const double yk = y[k];
+        e1[k] = e1[k] * yk + 2.0 * d1[k];
+        d1[k] = d1[k] * yk + v1[k];
+        v1[k] = v1[k] * yk + a1;
+        e2[k] = e2[k] * yk + 2.0 * d2[k];
+        d2[k] = d2[k] * yk + v2[k];
+        v2[k] = v2[k] * yk + a2;
+    }
+}
+
+ARM_VECTOR_CLONES
+void arm_shape_functions_exact_at(const arm_model *model, int n, const double *restrict y,
+                                  double *restrict f, int stride)
+{
+    /* The series at every point (12 terms, as below Y_SWITCH in exact_eval),
+       Horner's steps taken for all points together so that each step is one
+       vectorised loop; then the closed form where it applies. */
+    double *v1 = f, *d1 = f + stride, *e1 = f + 2 * stride;
+    double *v2 = f + 3 * stride, *d2 = f + 4 * stride, *e2 = f + 5 * stride;
+    for (int k = 0; k < n; k++) v1[k] = d1[k] = e1[k] = v2[k] = d2[k] = e2[k] = 0.0;
+    for (int c = SERIES_TERMS - 1; c >= 0; c--) {
+        horner_step(n, y, model->coef[ARM_SF_F1_ROT][c], model->coef[ARM_SF_F2_ROT][c],
+                    v1, d1, e1, v2, d2, e2);
+    }
+    for (int k = 0; k < n; k++) {
+        if (y[k] < Y_SWITCH) continue;
+        double g1[3], g2[3];
+        exact_eval(model, y[k], g1, g2);
+        v1[k] = g1[0];
+        d1[k] = g1[1];
+        e1[k] = g1[2];
+        v2[k] = g2[0];
+        d2[k] = g2[1];
+        e2[k] = g2[2];
+    }
+}
