@@ -33,16 +33,23 @@ static void say(message *m, const char *fmt, ...)
 /* The parameters that the whole arm shares: equal in every section. */
 static void check_shared(message *m, int j, const arm_params *p, const arm_params *base)
 {
-    const struct { const char *name; int same; } shared[] = {
+    const struct {
+        const char *name;
+        int same;
+    } shared[] = {
         {"rho_w", p->rho_w == base->rho_w},
-        {"g_vec", p->g_vec[0] == base->g_vec[0] && p->g_vec[1] == base->g_vec[1]
-                  && p->g_vec[2] == base->g_vec[2]},
-        {"in_water", p->in_water == base->in_water}, {"C_n", p->C_n == base->C_n},
-        {"C_f", p->C_f == base->C_f}, {"C_top", p->C_top == base->C_top},
-        {"added_mass", p->added_mass == base->added_mass}, {"C_a", p->C_a == base->C_a},
+        {"g_vec", p->g_vec[0] == base->g_vec[0] && p->g_vec[1] == base->g_vec[1] &&
+                      p->g_vec[2] == base->g_vec[2]},
+        {"in_water", p->in_water == base->in_water},
+        {"C_n", p->C_n == base->C_n},
+        {"C_f", p->C_f == base->C_f},
+        {"C_top", p->C_top == base->C_top},
+        {"added_mass", p->added_mass == base->added_mass},
+        {"C_a", p->C_a == base->C_a},
         {"kinematics", p->kinematics == base->kinematics},
         {"msf_order", p->msf_order == base->msf_order},
-        {"limit_law", p->limit_law == base->limit_law}, {"n_quad", p->n_quad == base->n_quad},
+        {"limit_law", p->limit_law == base->limit_law},
+        {"n_quad", p->n_quad == base->n_quad},
     };
     for (size_t k = 0; k < sizeof shared / sizeof shared[0]; k++) {
         if (!shared[k].same) {
@@ -102,7 +109,7 @@ static void forces_to_q(const arm_chain *chain, const double f_u[], double f_q[]
 static void block_congruence(const arm_chain *chain, const double *X, int ld, int j, int k,
                              double out[3][3])
 {
-    const double (*Aj)[3] = chain->section[j].A, (*Ak)[3] = chain->section[k].A;
+    const double(*Aj)[3] = chain->section[j].A, (*Ak)[3] = chain->section[k].A;
     double XA[3][3];
     for (int a = 0; a < 3; a++) {
         for (int b = 0; b < 3; b++) {
@@ -111,7 +118,8 @@ static void block_congruence(const arm_chain *chain, const double *X, int ld, in
         }
     }
     for (int a = 0; a < 3; a++) {
-        for (int b = 0; b < 3; b++) out[a][b] = Aj[0][a] * XA[0][b] + Aj[1][a] * XA[1][b] + Aj[2][a] * XA[2][b];
+        for (int b = 0; b < 3; b++)
+            out[a][b] = Aj[0][a] * XA[0][b] + Aj[1][a] * XA[1][b] + Aj[2][a] * XA[2][b];
     }
 }
 
@@ -132,7 +140,7 @@ static void matrix_to_q(const arm_chain *chain, const double X[][ARM_CHAIN_MAX_N
         }
     }
     if (!symmetric) return;
-    for (int j = 0; j < chain->n; j++) {  /* the diagonal blocks themselves */
+    for (int j = 0; j < chain->n; j++) { /* the diagonal blocks themselves */
         for (int a = 0; a < 3; a++) {
             for (int c = a + 1; c < 3; c++) Y[3 * j + c][3 * j + a] = Y[3 * j + a][3 * j + c];
         }
@@ -165,9 +173,10 @@ static int solve_u(const arm_chain *chain, const double *M_u, int ld, const doub
         return -1;
     }
     for (int j = 0; j < chain->n; j++) {
-        const double (*B)[3] = chain->section[j].B;
+        const double(*B)[3] = chain->section[j].B;
         const double *ud = uddot + 3 * j;
-        for (int i = 0; i < 3; i++) qddot[3 * j + i] = B[i][0] * ud[0] + B[i][1] * ud[1] + B[i][2] * ud[2];
+        for (int i = 0; i < 3; i++)
+            qddot[3 * j + i] = B[i][0] * ud[0] + B[i][1] * ud[1] + B[i][2] * ud[2];
     }
     return 0;
 }
@@ -179,7 +188,8 @@ arm_shape arm_chain_shape(const arm_chain *chain, const double q[], int j)
     return arm_shape_of(&chain->section[j], q + 3 * j);
 }
 
-void arm_chain_pose(const arm_chain *chain, const double q[], int j, double xi, double R[9], double p[3])
+void arm_chain_pose(const arm_chain *chain, const double q[], int j, double xi, double R[9],
+                    double p[3])
 {
     double u[ARM_CHAIN_MAX_NQ];
     arm_chain_u_of_q(chain, q, u);
@@ -197,9 +207,10 @@ static void jacobian_to_q(const arm_chain *chain, int rows, const double *J_u, d
     const int nq = 3 * chain->n;
     for (int r = 0; r < rows; r++) {
         for (int j = 0; j < chain->n; j++) {
-            const double (*A)[3] = chain->section[j].A;
+            const double(*A)[3] = chain->section[j].A;
             const double *ju = J_u + nq * r + 3 * j;
-            for (int i = 0; i < 3; i++) J_q[nq * r + 3 * j + i] = ju[0] * A[0][i] + ju[1] * A[1][i] + ju[2] * A[2][i];
+            for (int i = 0; i < 3; i++)
+                J_q[nq * r + 3 * j + i] = ju[0] * A[0][i] + ju[1] * A[1][i] + ju[2] * A[2][i];
         }
     }
 }
@@ -221,21 +232,24 @@ void arm_chain_tip_jacobian(const arm_chain *chain, const double q[], double Jp[
     arm_chain_general_pose(chain, u, chain->n - 1, 1.0, R, p, J_u);
     for (int e = 0; e < 3; e++) {
         for (int c = 0; c < nq; c++) {
-            Jp_u[nq * e + c] = R[3 * e] * J_u[c] + R[3 * e + 1] * J_u[nq + c] + R[3 * e + 2] * J_u[2 * nq + c];
+            Jp_u[nq * e + c] =
+                R[3 * e] * J_u[c] + R[3 * e + 1] * J_u[nq + c] + R[3 * e + 2] * J_u[2 * nq + c];
         }
     }
     jacobian_to_q(chain, 3, Jp_u, Jp);
 }
 
 /* tau_tip = (dp_tip/dq)^T F_tip in joint space; zero for F_tip NULL or zero. */
-static int tip_force_q(const arm_chain *chain, const double q[], const double F_tip[3], double tau[])
+static int tip_force_q(const arm_chain *chain, const double q[], const double F_tip[3],
+                       double tau[])
 {
     const int nq = 3 * chain->n;
     for (int k = 0; k < nq; k++) tau[k] = 0.0;
     if (!F_tip || (F_tip[0] == 0.0 && F_tip[1] == 0.0 && F_tip[2] == 0.0)) return 0;
     double Jp[3 * ARM_CHAIN_MAX_NQ];
     arm_chain_tip_jacobian(chain, q, Jp);
-    for (int k = 0; k < nq; k++) tau[k] = Jp[k] * F_tip[0] + Jp[nq + k] * F_tip[1] + Jp[2 * nq + k] * F_tip[2];
+    for (int k = 0; k < nq; k++)
+        tau[k] = Jp[k] * F_tip[0] + Jp[nq + k] * F_tip[1] + Jp[2 * nq + k] * F_tip[2];
     return 1;
 }
 
@@ -246,7 +260,7 @@ static arm_chain_method method_for(const arm_chain *chain, arm_chain_method meth
     if (method != ARM_CHAIN_AUTO) return method;
     if (chain->n == 1) return ARM_CHAIN_ONE_SECTION;
     return chain->section[0].p.kinematics == ARM_KINEMATICS_EXACT ? ARM_CHAIN_RECURSIVE
-                                                                    : ARM_CHAIN_GENERAL;
+                                                                  : ARM_CHAIN_GENERAL;
 }
 
 int arm_chain_qddot_by(const arm_chain *chain, arm_chain_method method, const double q[],
@@ -327,7 +341,7 @@ static void mass_derivatives(const arm_chain *chain, const double u[], double dM
         double e[ARM_CHAIN_MAX_NQ] = {0.0};
         e[l] = 1.0;
         arm_chain_general_terms(chain, u, e, NULL, 1, &t);
-        matrix_to_q(chain, (const double (*)[ARM_CHAIN_MAX_NQ])t.Mdot, dM_q, 1);
+        matrix_to_q(chain, (const double(*)[ARM_CHAIN_MAX_NQ])t.Mdot, dM_q, 1);
         /* du_l/dq_k = A_j[l'][k'] within section j */
         const int j = l / 3;
         const double *A_row = chain->section[j].A[l % 3];
@@ -345,7 +359,8 @@ int arm_chain_eval_terms_by(const arm_chain *chain, arm_chain_method method, con
                             double dM[])
 {
     const int nq = 3 * chain->n;
-    if (method == ARM_CHAIN_AUTO) method = chain->n == 1 ? ARM_CHAIN_ONE_SECTION : ARM_CHAIN_GENERAL;
+    if (method == ARM_CHAIN_AUTO)
+        method = chain->n == 1 ? ARM_CHAIN_ONE_SECTION : ARM_CHAIN_GENERAL;
     clear_terms(terms, nq);
     if (method == ARM_CHAIN_ONE_SECTION) {
         if (chain->n != 1) return -2;
@@ -358,7 +373,7 @@ int arm_chain_eval_terms_by(const arm_chain *chain, arm_chain_method method, con
     arm_chain_u_of_q(chain, qdot, udot);
     arm_chain_u_terms t;
     arm_chain_general_terms(chain, u, udot, F_tip, 0, &t);
-    matrix_to_q(chain, (const double (*)[ARM_CHAIN_MAX_NQ])t.M, terms->M, 1);
+    matrix_to_q(chain, (const double(*)[ARM_CHAIN_MAX_NQ])t.M, terms->M, 1);
     forces_to_q(chain, t.Cu, terms->Cqdot);
     forces_to_q(chain, t.G, terms->G);
     forces_to_q(chain, t.tau_D, terms->tau_D);
@@ -379,8 +394,10 @@ int arm_chain_eval_terms_by(const arm_chain *chain, arm_chain_method method, con
         for (int b = 0; b < nq; b++) {
             double c = 0.0;
             for (int k = 0; k < nq; k++) {
-                c += 0.5 * (dM[(k * nq + a) * nq + b] + dM[(b * nq + a) * nq + k]
-                            - dM[(a * nq + b) * nq + k]) * qdot[k];
+                c += 0.5 *
+                     (dM[(k * nq + a) * nq + b] + dM[(b * nq + a) * nq + k] -
+                      dM[(a * nq + b) * nq + k]) *
+                     qdot[k];
             }
             terms->C[a][b] = c;
         }

@@ -35,14 +35,11 @@
 extern "C" {
 #endif
 
-enum {
-    ARM_MAX_SECTIONS = 8,
-    ARM_CHAIN_MAX_NQ = 3 * ARM_MAX_SECTIONS
-};
+enum { ARM_MAX_SECTIONS = 8, ARM_CHAIN_MAX_NQ = 3 * ARM_MAX_SECTIONS };
 
 typedef struct {
-    int n;                                 /* number of sections, 1..ARM_MAX_SECTIONS */
-    arm_model section[ARM_MAX_SECTIONS];   /* section[0] at the base */
+    int n;                               /* number of sections, 1..ARM_MAX_SECTIONS */
+    arm_model section[ARM_MAX_SECTIONS]; /* section[0] at the base */
 } arm_chain;
 
 /*
@@ -53,15 +50,14 @@ typedef struct {
  * limit_law, n_quad. The per-section ones are L0, r, l_min, l_max, m0, r_h,
  * k1, k2, K_b, d. Returns the number of problems (0: chain filled).
  */
-int arm_chain_init(arm_chain *chain, int n, const arm_params params[],
-                   char *msg, size_t msg_size);
+int arm_chain_init(arm_chain *chain, int n, const arm_params params[], char *msg, size_t msg_size);
 
 /* Curve parameters of section j (docs/model.md section 1), in its own base frame. */
 arm_shape arm_chain_shape(const arm_chain *chain, const double q[], int j);
 
 /* Pose of the slice at xi of section j in the base frame OXYZ: R row-major, p [m]. */
-void arm_chain_pose(const arm_chain *chain, const double q[], int j, double xi,
-                    double R[9], double p[3]);
+void arm_chain_pose(const arm_chain *chain, const double q[], int j, double xi, double R[9],
+                    double p[3]);
 
 /* The tip frame of the last section (p is p_tip). */
 void arm_chain_tip_pose(const arm_chain *chain, const double q[], double R[9], double p[3]);
@@ -79,15 +75,15 @@ void arm_chain_tip_jacobian(const arm_chain *chain, const double q[], double Jp[
 
 /* The terms of the equation of motion at one state; entries [0, 3n) are used. */
 typedef struct {
-    int nq;                                              /* 3n */
-    double M[ARM_CHAIN_MAX_NQ][ARM_CHAIN_MAX_NQ];        /* [kg] */
-    double C[ARM_CHAIN_MAX_NQ][ARM_CHAIN_MAX_NQ];        /* [kg/s] Christoffel form; see below */
-    double Cqdot[ARM_CHAIN_MAX_NQ];                      /* [N] C(q, qdot) qdot */
-    double G[ARM_CHAIN_MAX_NQ];                          /* [N] gravity, buoyancy, bending, elastic */
-    double F_elastic[ARM_CHAIN_MAX_NQ];                  /* [N] the actuators' elastic force, in G */
-    double D_qdot[ARM_CHAIN_MAX_NQ];                     /* [N] D_F qdot */
-    double tau_D[ARM_CHAIN_MAX_NQ];                      /* [N] fluid drag and lift */
-    double tau_tip[ARM_CHAIN_MAX_NQ];                    /* [N] (d p_tip/dq)^T F_tip */
+    int nq;                                       /* 3n */
+    double M[ARM_CHAIN_MAX_NQ][ARM_CHAIN_MAX_NQ]; /* [kg] */
+    double C[ARM_CHAIN_MAX_NQ][ARM_CHAIN_MAX_NQ]; /* [kg/s] Christoffel form; see below */
+    double Cqdot[ARM_CHAIN_MAX_NQ];               /* [N] C(q, qdot) qdot */
+    double G[ARM_CHAIN_MAX_NQ];                   /* [N] gravity, buoyancy, bending, elastic */
+    double F_elastic[ARM_CHAIN_MAX_NQ];           /* [N] the actuators' elastic force, in G */
+    double D_qdot[ARM_CHAIN_MAX_NQ];              /* [N] D_F qdot */
+    double tau_D[ARM_CHAIN_MAX_NQ];               /* [N] fluid drag and lift */
+    double tau_tip[ARM_CHAIN_MAX_NQ];             /* [N] (d p_tip/dq)^T F_tip */
 } arm_chain_terms;
 
 /*

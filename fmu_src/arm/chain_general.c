@@ -65,8 +65,8 @@ static double *entry(frame *f, int e)
     return e < 9 ? &f->R[e] : &f->p[e - 9];
 }
 
-static void local_jet_at(const arm_model *model, const double u[3], const double udot[3],
-                         double xi, local_jet *L)
+static void local_jet_at(const arm_model *model, const double u[3], const double udot[3], double xi,
+                         local_jet *L)
 {
     arm_pose_jet pose;
     arm_pose_jet_at(model, u, xi, &pose);
@@ -135,10 +135,10 @@ static void twist_of(const double X[9], const double y[3], const double Y[9], do
 /* The body quantities of one slice, per column c < ncol. */
 typedef struct {
     int ncol;
-    double V[6], A[6];                       /* twist; Jdot udot */
-    double J[ARM_CHAIN_MAX_NQ][6];           /* body Jacobian in u */
-    double D[ARM_CHAIN_MAX_NQ][6];           /* Jdot_c - d(J udot)/du_c */
-    double Jd[ARM_CHAIN_MAX_NQ][6];          /* Jdot_c (with_mixed) */
+    double V[6], A[6];              /* twist; Jdot udot */
+    double J[ARM_CHAIN_MAX_NQ][6];  /* body Jacobian in u */
+    double D[ARM_CHAIN_MAX_NQ][6];  /* Jdot_c - d(J udot)/du_c */
+    double Jd[ARM_CHAIN_MAX_NQ][6]; /* Jdot_c (with_mixed) */
 } slice_body;
 
 static void body_of(const frame_jet *S, int with_velocity, int with_mixed, slice_body *b)
@@ -207,8 +207,8 @@ static void accumulate_slice(const arm_params *p, int j, double s, double w, con
             if (with_Mdot) {
                 double md = 0.0;
                 for (int r = 0; r < 6; r++) {
-                    md += lam[r] * (b->Jd[c][r] * b->J[d][r] + b->J[c][r] * b->Jd[d][r])
-                        + sigma_dot * dlam[r] * b->J[c][r] * b->J[d][r];
+                    md += lam[r] * (b->Jd[c][r] * b->J[d][r] + b->J[c][r] * b->Jd[d][r]) +
+                          sigma_dot * dlam[r] * b->J[c][r] * b->J[d][r];
                 }
                 t->Mdot[c][d] += md;
             }
@@ -224,7 +224,8 @@ static void accumulate_slice(const arm_params *p, int j, double s, double w, con
     if (p->in_water) {
         double f[3];
         arm_fluid_slice_force(p, w * arm_fluid_slice_coefficient(p, s), b->V, f);
-        for (int c = 0; c < ncol; c++) t->tau_D[c] += b->J[c][0] * f[0] + b->J[c][1] * f[1] + b->J[c][2] * f[2];
+        for (int c = 0; c < ncol; c++)
+            t->tau_D[c] += b->J[c][0] * f[0] + b->J[c][1] * f[1] + b->J[c][2] * f[2];
     }
 }
 
@@ -286,8 +287,8 @@ void arm_chain_general_terms(const arm_chain *chain, const double u[], const dou
     if (with_Mdot) mirror(t->Mdot, nq);
 }
 
-void arm_chain_general_pose(const arm_chain *chain, const double u[], int j, double xi,
-                            double R[9], double p[3], double *J)
+void arm_chain_general_pose(const arm_chain *chain, const double u[], int j, double xi, double R[9],
+                            double p[3], double *J)
 {
     static const double no_velocity[3] = {0.0, 0.0, 0.0};
     const int nq = 3 * chain->n;

@@ -20,18 +20,17 @@ typedef char arm_chain_fits_the_solver[(int)ARM_CHAIN_MAX_NQ <= (int)ARM_MATN_MA
 /* u = A q and udot = A qdot, section by section (3n entries). */
 void arm_chain_u_of_q(const arm_chain *chain, const double q[], double u[]);
 
-
 /* --- chain_general.c --------------------------------------------------- */
 
 /* The terms in u of the whole chain, from every slice's world pose and its
    derivatives (the GENERAL method). */
 typedef struct {
-    double M[ARM_CHAIN_MAX_NQ][ARM_CHAIN_MAX_NQ];     /* M_u */
-    double Mdot[ARM_CHAIN_MAX_NQ][ARM_CHAIN_MAX_NQ];  /* d/dt M_u along udot (with_Mdot) */
-    double Cu[ARM_CHAIN_MAX_NQ];                      /* C_u udot */
-    double G[ARM_CHAIN_MAX_NQ];                       /* dP_gb/du + dP_b/du */
-    double tau_D[ARM_CHAIN_MAX_NQ];                   /* fluid forces in u */
-    double tau_tip[ARM_CHAIN_MAX_NQ];                 /* (d p_tip/du)^T F_tip */
+    double M[ARM_CHAIN_MAX_NQ][ARM_CHAIN_MAX_NQ];    /* M_u */
+    double Mdot[ARM_CHAIN_MAX_NQ][ARM_CHAIN_MAX_NQ]; /* d/dt M_u along udot (with_Mdot) */
+    double Cu[ARM_CHAIN_MAX_NQ];                     /* C_u udot */
+    double G[ARM_CHAIN_MAX_NQ];                      /* dP_gb/du + dP_b/du */
+    double tau_D[ARM_CHAIN_MAX_NQ];                  /* fluid forces in u */
+    double tau_tip[ARM_CHAIN_MAX_NQ];                /* (d p_tip/du)^T F_tip */
     double E_kin, P_gb, P_b;
 } arm_chain_u_terms;
 
@@ -40,8 +39,8 @@ void arm_chain_general_terms(const arm_chain *chain, const double u[], const dou
 
 /* World pose of the slice at xi of section j, and if J is not NULL its body
    Jacobian in u (6 x 3n row-major, zero above section j). */
-void arm_chain_general_pose(const arm_chain *chain, const double u[], int j, double xi,
-                            double R[9], double p[3], double *J);
+void arm_chain_general_pose(const arm_chain *chain, const double u[], int j, double xi, double R[9],
+                            double p[3], double *J);
 
 /* --- chain_recursive.c ------------------------------------------------- */
 
@@ -63,14 +62,14 @@ enum { ARM_CHAIN_NODES = ARM_MAX_QUAD + 1 };
 typedef struct {
     int n;
     double L0, sigma, a;
-    double udot[3];                        /* velocity in u, turned into the plane */
+    double udot[3]; /* velocity in u, turned into the plane */
     double xi[ARM_CHAIN_NODES];
-    double f[2][3][ARM_CHAIN_NODES];       /* f1, f2 at y = (xi a)^2 with 2 derivatives */
+    double f[2][3][ARM_CHAIN_NODES]; /* f1, f2 at y = (xi a)^2 with 2 derivatives */
 } arm_chain_slice_in;
 
 typedef struct {
-    double J[6][3][ARM_CHAIN_NODES];       /* body Jacobian in u; the planar zeros unwritten */
-    double A[6][ARM_CHAIN_NODES];          /* Jdot udot */
+    double J[6][3][ARM_CHAIN_NODES]; /* body Jacobian in u; the planar zeros unwritten */
+    double A[6][ARM_CHAIN_NODES];    /* Jdot udot */
     double px[ARM_CHAIN_NODES], pz[ARM_CHAIN_NODES];
     double R00[ARM_CHAIN_NODES], R02[ARM_CHAIN_NODES];
 } arm_chain_slices;

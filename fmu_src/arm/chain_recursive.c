@@ -39,7 +39,8 @@ typedef struct {
 
 /* Y = Ad(T^-1) X: a twist of the section's base seen in the slice frame,
    (R^T (v + omega x p), R^T omega). */
-static inline void twist_in_slice(double c, double s, double px, double pz, const double X[6], double Y[6])
+static inline void twist_in_slice(double c, double s, double px, double pz, const double X[6],
+                                  double Y[6])
 {
     const double t0 = X[0] + X[4] * pz, t1 = X[1] + X[5] * px - X[3] * pz, t2 = X[2] - X[4] * px;
     Y[0] = c * t0 - s * t2;
@@ -51,7 +52,8 @@ static inline void twist_in_slice(double c, double s, double px, double pz, cons
 }
 
 /* W = Ad(T^-1)^T F: a wrench of the slice frame seen at the base, (R f, p x R f + R tau). */
-static inline void wrench_at_base(double c, double s, double px, double pz, const double F[6], double W[6])
+static inline void wrench_at_base(double c, double s, double px, double pz, const double F[6],
+                                  double W[6])
 {
     const double f0 = c * F[0] + s * F[2], f2 = -s * F[0] + c * F[2];
     const double t0 = c * F[3] + s * F[5], t2 = -s * F[3] + c * F[5];
@@ -92,28 +94,28 @@ static inline void coadjoint(const double V[6], const double P[6], double out[6]
 
 /* What one section's slices need besides their kernel outputs. */
 typedef struct {
-    int n;                      /* quadrature nodes */
-    const double *w;            /* their weights */
-    double V[6], A[6];          /* base twist and bias acceleration (plane coordinates) */
-    double udot[3];             /* u velocity in the plane */
-    double L[6], dL[6];         /* slice inertia per unit xi and d/ds */
-    double g[3];                /* gravity in the plane coordinates of the base */
-    double mu;                  /* effective mass for gravity and buoyancy */
-    double c_fluid;             /* -rho/2 dA/dxi, 0 in air */
-    const arm_params *p;        /* the fluid coefficients */
+    int n;               /* quadrature nodes */
+    const double *w;     /* their weights */
+    double V[6], A[6];   /* base twist and bias acceleration (plane coordinates) */
+    double udot[3];      /* u velocity in the plane */
+    double L[6], dL[6];  /* slice inertia per unit xi and d/ds */
+    double g[3];         /* gravity in the plane coordinates of the base */
+    double mu;           /* effective mass for gravity and buoyancy */
+    double c_fluid;      /* -rho/2 dA/dxi, 0 in air */
+    const arm_params *p; /* the fluid coefficients */
 } section_in;
 
 /* Per node: the slice's generalised force on its section, its wrench at the
    base, kinetic energy, and the composite-inertia contributions. */
 enum {
-    OUT_Q = 0,          /* 3: J^T F (plane coordinates) */
-    OUT_QS = 3,         /* -1/2 V^T dLambda V, on sigma */
-    OUT_W = 4,          /* 6: Ad^T F */
-    OUT_K = 10,         /* V^T Lambda V / 2 */
-    OUT_I = 11,         /* 12: Ad^T Lambda Ad, see inertia_entries */
-    OUT_H = 23,         /* 9: Ad^T Lambda J, see coupling_entries */
-    OUT_L = 32,         /* 4: J^T Lambda J at 00 01 11 22 (02 and 12 vanish in the plane) */
-    OUT_P = 36,         /* 2: w px, w pz */
+    OUT_Q = 0,  /* 3: J^T F (plane coordinates) */
+    OUT_QS = 3, /* -1/2 V^T dLambda V, on sigma */
+    OUT_W = 4,  /* 6: Ad^T F */
+    OUT_K = 10, /* V^T Lambda V / 2 */
+    OUT_I = 11, /* 12: Ad^T Lambda Ad, see inertia_entries */
+    OUT_H = 23, /* 9: Ad^T Lambda J, see coupling_entries */
+    OUT_L = 32, /* 4: J^T Lambda J at 00 01 11 22 (02 and 12 vanish in the plane) */
+    OUT_P = 36, /* 2: w px, w pz */
     OUT_COUNT = 38
 };
 
@@ -123,8 +125,7 @@ enum {
  * at these (row, column) of the 6x6 matrix (and their mirrors).
  */
 static const int inertia_entries[12][2] = {
-    {0, 0}, {0, 2}, {2, 2}, {0, 4}, {2, 4}, {4, 4},
-    {1, 1}, {1, 3}, {1, 5}, {3, 3}, {3, 5}, {5, 5},
+    {0, 0}, {0, 2}, {2, 2}, {0, 4}, {2, 4}, {4, 4}, {1, 1}, {1, 3}, {1, 5}, {3, 3}, {3, 5}, {5, 5},
 };
 /* Ad^T Lambda J: columns sigma and a are in-plane wrenches (rows 0, 2, 4),
    column b out of plane (rows 1, 3, 5). */
@@ -181,7 +182,7 @@ static void section_slices(const section_in *restrict in, const arm_chain_slices
         coadjoint(V, P, co);
         for (int r = 0; r < 6; r++) F[r] = lam[r] * Acc[r] + ud0 * dlam[r] * V[r] - co[r];
         const double wmu = w * mu;
-        F[0] -= wmu * (c * g0 - s * g2);   /* R^T g */
+        F[0] -= wmu * (c * g0 - s * g2); /* R^T g */
         F[1] -= wmu * g1;
         F[2] -= wmu * (s * g0 + c * g2);
         /* in air c_fluid = 0 and f = 0: computed anyway, a branch would keep
@@ -203,13 +204,14 @@ static void section_slices(const section_in *restrict in, const arm_chain_slices
         wrench_at_base(c, s, px, pz, F, Wb);
         for (int r = 0; r < 6; r++) out[OUT_W + r][n] = Wb[r];
 
-        /* composite inertia: N = R diag(lam) R^T, blocks [[Nv, -Nv [p]x], [[p]x Nv, Nw - [p]x Nv [p]x]] */
+        /* composite inertia: N = R diag(lam) R^T, blocks [[Nv, -Nv [p]x], [[p]x Nv, Nw - [p]x Nv
+         * [p]x]] */
         const double cc = c * c, ss = s * s, cs = c * s;
         const double nxx = lam[0] * cc + lam[2] * ss, nxz = (lam[2] - lam[0]) * cs;
         const double nzz = lam[0] * ss + lam[2] * cc, nyy = lam[1];
         const double oxx = lam[3] * cc + lam[5] * ss, oxz = (lam[5] - lam[3]) * cs;
         const double ozz = lam[3] * ss + lam[5] * cc, oyy = lam[4];
-        const double Kxy = -nxx * pz + nxz * px, Kzy = -nxz * pz + nzz * px;  /* Nv [p]x */
+        const double Kxy = -nxx * pz + nxz * px, Kzy = -nxz * pz + nzz * px; /* Nv [p]x */
         const double Kyx = nyy * pz, Kyz = -nyy * px;
         out[OUT_I + 0][n] = nxx;
         out[OUT_I + 1][n] = nxz;
@@ -251,14 +253,14 @@ static void section_slices(const section_in *restrict in, const arm_chain_slices
 
 /* A section's sums and what its neighbours need of it. */
 typedef struct {
-    double c, sn;               /* the plane: cos, sin theta */
-    double cd, sd;              /* cos, sin (theta_{j+1} - theta_j) */
-    double sum[OUT_COUNT];      /* the node outputs summed */
-    planar_pose tip;            /* pose of the tip in the plane coordinates of the base */
-    double J_tip[6][3];         /* body Jacobian at the tip (plane coordinates) */
-    double V_tip[6];            /* twist of the tip frame */
-    double g[3], f_tip[3];      /* gravity and F_tip in the plane coordinates of the base */
-    double height;              /* -g . (base position) */
+    double c, sn;          /* the plane: cos, sin theta */
+    double cd, sd;         /* cos, sin (theta_{j+1} - theta_j) */
+    double sum[OUT_COUNT]; /* the node outputs summed */
+    planar_pose tip;       /* pose of the tip in the plane coordinates of the base */
+    double J_tip[6][3];    /* body Jacobian at the tip (plane coordinates) */
+    double V_tip[6];       /* twist of the tip frame */
+    double g[3], f_tip[3]; /* gravity and F_tip in the plane coordinates of the base */
+    double height;         /* -g . (base position) */
 } section_sums;
 
 /* x' = Rz(angle)^T x on both halves of a 6-vector, (c, s) = cos, sin angle. */
@@ -339,8 +341,8 @@ static void forward_section(const arm_model *model, const double u[3], const dou
     twist_in_slice(T->c, T->s, T->px, T->pz, base->V, Vb);
     twist_in_slice(T->c, T->s, T->px, T->pz, base->A, Ab);
     for (int r = 0; r < 6; r++) {
-        Vl[r] = ss->J_tip[r][0] * udot_plane[0] + ss->J_tip[r][1] * udot_plane[1]
-              + ss->J_tip[r][2] * udot_plane[2];
+        Vl[r] = ss->J_tip[r][0] * udot_plane[0] + ss->J_tip[r][1] * udot_plane[1] +
+                ss->J_tip[r][2] * udot_plane[2];
     }
     bracket(Vb, Vl, br);
     for (int r = 0; r < 6; r++) {
@@ -403,7 +405,7 @@ static void mass_matrix(int n, const section_sums ss[], double M_u[])
 {
     const int nq = 3 * n;
     mat6 Ic, X;
-    double S[6][3], F[ARM_MAX_SECTIONS][6][3];  /* F[k]: coupling of section k carried down */
+    double S[6][3], F[ARM_MAX_SECTIONS][6][3]; /* F[k]: coupling of section k carried down */
     for (int j = n - 1; j >= 0; j--) {
         const double *sum = ss[j].sum;
         mat6 I = {{0}};
@@ -412,7 +414,8 @@ static void mass_matrix(int n, const section_sums ss[], double M_u[])
             I[r][c] = I[c][r] = sum[OUT_I + e];
         }
         double H[6][3] = {{0}}, Mjj[3][3] = {{0}};
-        for (int e = 0; e < 9; e++) H[coupling_entries[e][0]][coupling_entries[e][1]] = sum[OUT_H + e];
+        for (int e = 0; e < 9; e++)
+            H[coupling_entries[e][0]][coupling_entries[e][1]] = sum[OUT_H + e];
         Mjj[0][0] = sum[OUT_L + 0];
         Mjj[0][1] = Mjj[1][0] = sum[OUT_L + 1];
         Mjj[1][1] = sum[OUT_L + 2];
@@ -421,8 +424,8 @@ static void mass_matrix(int n, const section_sums ss[], double M_u[])
             /* the sections above, seen from this base: Ic <- I + X^T Ic X */
             tip_maps(&ss[j], X, S);
             double IcX[6][6], IcS[6][3], XtIcX[6][6], XtIcS[6][3], StIcS[3][3];
-            times((const double (*)[6])Ic, &X[0][0], 6, &IcX[0][0]);
-            times((const double (*)[6])Ic, &S[0][0], 3, &IcS[0][0]);
+            times((const double(*)[6])Ic, &X[0][0], 6, &IcX[0][0]);
+            times((const double(*)[6])Ic, &S[0][0], 3, &IcS[0][0]);
             transpose_times(&X[0][0], 6, &IcX[0][0], 6, &XtIcX[0][0]);
             transpose_times(&X[0][0], 6, &IcS[0][0], 3, &XtIcS[0][0]);
             transpose_times(&S[0][0], 3, &IcS[0][0], 3, &StIcS[0][0]);

@@ -1,8 +1,10 @@
 /*
  * arm_fmu.h -- the ContinuumArm FMU's instance and its internal functions.
  *
- *   variables.h   the variable table (one source of truth)
- *   vars.c        start values, parameters -> arm_params, outputs from the core
+ *   variables.h   the variable table (one source of truth, with the core's
+ *                 parameter table inside)
+ *   vars.c        rows, start values, parameters -> arm_params, own checks
+ *   outputs.c     outputs from the integrator state and the core
  *   integrator.c  CVODE BDF / Adams and RK4
  *   checks.c      the rules for values from outside (setters, experiment,
  *                 start values, restored states)
@@ -14,21 +16,22 @@
 
 #include "arm.h"
 #include "fmu_common.h"
+#include "fmu_vars.h"
 #include "integrator.h"
 #include "variables.h"
 
 typedef struct {
-    fmu_base base;               /* first member (see fmu_common.h) */
-    double v[VR_COUNT];          /* every variable's value, Integer and Boolean as 0/1.. */
-    double dtau[ARM_NQ];         /* input derivatives for the next doStep */
-    int tolerance_defined;       /* from fmi2SetupExperiment */
+    fmu_base base;         /* first member (see fmu_common.h) */
+    double v[VR_COUNT];    /* every variable's value, Integer and Boolean as 0/1.. */
+    double dtau[ARM_NQ];   /* input derivatives for the next doStep */
+    int tolerance_defined; /* from fmi2SetupExperiment */
     double tolerance;
     double start_time;
     int stop_time_defined;
     double stop_time;
-    arm_model model;             /* valid from fmi2ExitInitializationMode on */
-    arm_integ integ;             /* created in fmi2ExitInitializationMode */
-    int stale;                   /* ARM_FMU_STALE_* groups of outputs not yet computed */
+    arm_model model; /* valid from fmi2ExitInitializationMode on */
+    arm_integ integ; /* created in fmi2ExitInitializationMode */
+    int stale;       /* ARM_FMU_STALE_* groups of outputs not yet computed */
 } arm_instance;
 
 /* Output groups computed on demand (a doStep only copies l and ldot). */
@@ -37,7 +40,8 @@ enum { ARM_FMU_STALE_SHAPE = 1, ARM_FMU_STALE_ENERGY = 2 };
 /* Parameters from the variable values. */
 void arm_fmu_params(const arm_instance *inst, arm_params *p);
 
-/* Validates the solver parameters; returns the number of problems, writes
+/* Validates the FMU's own parameters (ARM_FMU_SETTINGS: start state and
+   solver) by their rows; returns the number of problems, writes
    "name = value: reason" lines into msg. */
 int arm_fmu_check_solver(const arm_instance *inst, char *msg, size_t size);
 
@@ -54,15 +58,15 @@ int arm_fmu_refresh_outputs(arm_instance *inst, int groups);
    and fmi2SetFMUstate gives back (not the callbacks, not the model, which
    follows from the parameters in v). */
 typedef struct {
-    unsigned fmu_state;           /* one FMU_ST_* bit */
+    unsigned fmu_state; /* one FMU_ST_* bit */
     double time;
     double v[VR_COUNT];
-    double dtau[ARM_NQ];          /* input derivatives for the next doStep */
+    double dtau[ARM_NQ]; /* input derivatives for the next doStep */
     int tolerance_defined;
     double tolerance, start_time;
     int stop_time_defined;
     double stop_time;
-    arm_integ_snapshot integ;     /* the integrator's time, state, input, statistics */
+    arm_integ_snapshot integ; /* the integrator's time, state, input, statistics */
 } arm_fmu_saved;
 
 /* Serialised FMU states (state.c): a versioned byte layout of arm_fmu_saved. */
