@@ -1,4 +1,4 @@
-"""ctypes binding of the C dynamics core (fmu_src/arm/arm.h).
+"""ctypes binding of the C dynamics core (fmu_src/arm/arm.h, and chain.h for N sections).
 
 Thin on purpose: it mirrors the header's structs and calls, so that tests and
 benchmarks exercise exactly the code inside the FMU. The parameter struct is made
@@ -88,6 +88,7 @@ def _load(path: Path | None = None) -> ct.CDLL:
     lib.arm_elastic_force.restype = ct.c_double
     lib.arm_params_layout.argtypes = [ct.c_int, ct.POINTER(ct.c_size_t), ct.POINTER(ct.c_size_t)]
     lib.arm_params_layout.restype = ct.c_char_p
+    _declare_chain(lib)
     return lib
 
 
@@ -220,3 +221,156 @@ class Arm:
 
     def elastic_force(self, l: float) -> float:
         return lib().arm_elastic_force(ct.byref(self._model.p), l)
+
+
+# ---------------------------------------------------------------- the N-section arm (chain.h)
+
+MAX_SECTIONS = 8
+_NQ = 3 * MAX_SECTIONS
+_DN = ct.c_double * _NQ
+_DNN = _DN * _NQ
+
+#: the evaluations of chain.h (arm_chain_method): "auto" picks one-section for N = 1, else
+#: recursive in exact and general in msf kinematics
+CHAIN_METHODS = {"auto": 0, "one_section": 1, "recursive": 2, "general": 3}
+
+
+class _Chain(ct.Structure):
+    _fields_ = [("n", ct.c_int), ("section", _Model * MAX_SECTIONS)]
+
+
+class _ChainTerms(ct.Structure):
+    _fields_ = [("nq", ct.c_int), ("M", _DNN), ("C", _DNN), ("Cqdot", _DN), ("G", _DN),
+                ("F_elastic", _DN), ("D_qdot", _DN), ("tau_D", _DN), ("tau_tip", _DN)]
+
+
+def _declare_chain(lib: ct.CDLL) -> None:
+    dp = ct.POINTER(ct.c_double)
+    chain = ct.POINTER(_Chain)
+    sizes = [ct.POINTER(ct.c_size_t)] * 3
+    lib.arm_chain_layout.argtypes = sizes
+    lib.arm_chain_init.argtypes = [chain, ct.c_int, ct.POINTER(_Params), ct.c_char_p, ct.c_size_t]
+    lib.arm_chain_init.restype = ct.c_int
+    lib.arm_chain_shape.argtypes = [chain, dp, ct.c_int]
+    lib.arm_chain_shape.restype = _Shape
+    lib.arm_chain_pose.argtypes = [chain, dp, ct.c_int, ct.c_double, dp, dp]
+    lib.arm_chain_tip_pose.argtypes = [chain, dp, dp, dp]
+    lib.arm_chain_body_jacobian.argtypes = [chain, dp, ct.c_int, ct.c_double, dp]
+    lib.arm_chain_tip_jacobian.argtypes = [chain, dp, dp]
+    lib.arm_chain_qddot_by.argtypes = [chain, ct.c_int, dp, dp, dp, dp, dp]
+    lib.arm_chain_qddot_by.restype = ct.c_int
+    lib.arm_chain_eval_terms_by.argtypes = [chain, ct.c_int, dp, dp, dp, ct.POINTER(_ChainTerms), dp]
+    lib.arm_chain_eval_terms_by.restype = ct.c_int
+    lib.arm_chain_energy_by.argtypes = [chain, ct.c_int, dp, dp, ct.POINTER(_Energy)]
+    lib.arm_chain_energy_by.restype = ct.c_int
+
+
+def chain_layout_mismatches() -> list[str]:
+    """How the ctypes mirrors of arm_chain, arm_model, arm_chain_terms differ in size from C."""
+    c_sizes = [ct.c_size_t() for _ in range(3)]
+    lib().arm_chain_layout(*(ct.byref(s) for s in c_sizes))
+    ours = [ct.sizeof(_Chain), ct.sizeof(_Model), ct.sizeof(_ChainTerms)]
+    names = ["arm_chain", "arm_model", "arm_chain_terms"]
+    return [f"sizeof({n}): ctypes {o}, C {c.value}" for n, o, c in zip(names, ours, c_sizes)
+            if o != c.value]
+
+
+class Chain:
+    """An initialised C chain of N sections (docs/model.md section 10); sections are numbered
+    j = 1..N here, as in the spec (chain.h counts from 0). ``method`` names one of
+    CHAIN_METHODS."""
+
+    def __init__(self, sections: list[ArmParams] | tuple[ArmParams, ...]) -> None:
+        self.sections = tuple(sections)
+        self.n = len(self.sections)
+        self.nq = 3 * self.n
+        self._chain = _Chain()
+        params = (_Params * max(self.n, 1))(*[_to_c_params(p) for p in self.sections])
+        buf = ct.create_string_buffer(8192)
+        if lib().arm_chain_init(ct.byref(self._chain), self.n, params, buf, len(buf)):
+            raise ParameterError(buf.value.decode())
+
+    def _vec(self, x: Any, name: str = "q") -> ct.Array:
+        a = np.asarray(x, dtype=float)
+        if a.shape != (self.nq,):
+            raise ValueError(f"{name} has shape {a.shape}: expected ({self.nq},)")
+        return (ct.c_double * self.nq)(*a)
+
+    @staticmethod
+    def _force(F_tip: Any) -> ct.Array | None:
+        return None if F_tip is None else _vec(F_tip)
+
+    def _section(self, j: int) -> int:
+        if not 1 <= j <= self.n:
+            raise ValueError(f"section j = {j}: must be in 1..{self.n}")
+        return j - 1
+
+    @staticmethod
+    def _method(method: str) -> int:
+        if method not in CHAIN_METHODS:
+            raise ValueError(f"method {method!r}: one of {', '.join(CHAIN_METHODS)}")
+        return CHAIN_METHODS[method]
+
+    def shape(self, q: Any, j: int) -> tuple[float, float, float]:
+        """(s, phi, theta) of section j in its own base frame."""
+        s = lib().arm_chain_shape(ct.byref(self._chain), self._vec(q), self._section(j))
+        return s.s, s.phi, s.theta
+
+    def pose(self, q: Any, j: int, xi: float) -> tuple[np.ndarray, np.ndarray]:
+        """World (R, p) of the slice at xi of section j."""
+        R, p = (ct.c_double * 9)(), _D3()
+        lib().arm_chain_pose(ct.byref(self._chain), self._vec(q), self._section(j), xi, R, p)
+        return np.array(R[:]).reshape(3, 3), np.array(p[:])
+
+    def tip_pose(self, q: Any) -> tuple[np.ndarray, np.ndarray]:
+        R, p = (ct.c_double * 9)(), _D3()
+        lib().arm_chain_tip_pose(ct.byref(self._chain), self._vec(q), R, p)
+        return np.array(R[:]).reshape(3, 3), np.array(p[:])
+
+    def body_jacobian(self, q: Any, j: int, xi: float) -> np.ndarray:
+        """6 x 3N: the body twist (v, omega) of the slice at xi of section j per unit qdot."""
+        J = (ct.c_double * (6 * self.nq))()
+        lib().arm_chain_body_jacobian(ct.byref(self._chain), self._vec(q), self._section(j), xi, J)
+        return np.array(J[:]).reshape(6, self.nq)
+
+    def tip_jacobian(self, q: Any) -> np.ndarray:
+        """d p_tip / d q, 3 x 3N."""
+        J = (ct.c_double * (3 * self.nq))()
+        lib().arm_chain_tip_jacobian(ct.byref(self._chain), self._vec(q), J)
+        return np.array(J[:]).reshape(3, self.nq)
+
+    def terms(self, q: Any, qdot: Any, F_tip: Any = None, with_dM: bool = False,
+              method: str = "auto") -> dict[str, np.ndarray]:
+        """M, C (with dM only), Cqdot, G, F_elastic, D_qdot, tau_D, tau_tip and, on request,
+        dM[k] = dM/dq_k."""
+        t = _ChainTerms()
+        nq = self.nq
+        dM = (ct.c_double * nq**3)() if with_dM else None
+        status = lib().arm_chain_eval_terms_by(
+            ct.byref(self._chain), self._method(method), self._vec(q), self._vec(qdot, "qdot"),
+            self._force(F_tip), ct.byref(t), ct.cast(dM, ct.POINTER(ct.c_double)) if dM else None)
+        if status:
+            raise ValueError(f"method {method!r} does not evaluate the terms of this chain")
+        out = {name: np.array(getattr(t, name))[:nq] for name, *_ in _ChainTerms._fields_[3:]}
+        out["M"] = np.array(t.M)[:nq, :nq]
+        out["C"] = np.array(t.C)[:nq, :nq]
+        if dM is not None:
+            out["dM"] = np.array(dM[:]).reshape(nq, nq, nq)
+        return out
+
+    def qddot(self, q: Any, qdot: Any, tau_e: Any, F_tip: Any = None,
+              method: str = "auto") -> np.ndarray:
+        out = (ct.c_double * self.nq)()
+        status = lib().arm_chain_qddot_by(ct.byref(self._chain), self._method(method),
+                                          self._vec(q), self._vec(qdot, "qdot"),
+                                          self._vec(tau_e, "tau_e"), self._force(F_tip), out)
+        if status == -2:
+            raise ValueError(f"method {method!r} does not apply to this chain")
+        return np.array(out[:])
+
+    def energy(self, q: Any, qdot: Any, method: str = "auto") -> dict[str, float]:
+        e = _Energy()
+        if lib().arm_chain_energy_by(ct.byref(self._chain), self._method(method), self._vec(q),
+                                     self._vec(qdot, "qdot"), ct.byref(e)):
+            raise ValueError(f"method {method!r} does not apply to this chain")
+        return {name: getattr(e, name) for name, *_ in _Energy._fields_}

@@ -90,6 +90,13 @@ int arm_chain_init(arm_chain *chain, int n, const arm_params params[], char *msg
     return 0;
 }
 
+void arm_chain_layout(size_t *chain, size_t *model, size_t *terms)
+{
+    *chain = sizeof(arm_chain);
+    *model = sizeof(arm_model);
+    *terms = sizeof(arm_chain_terms);
+}
+
 /* --- joint space and u --------------------------------------------------- */
 
 void arm_chain_u_of_q(const arm_chain *chain, const double q[], double u[])

@@ -52,6 +52,10 @@ typedef struct {
  */
 int arm_chain_init(arm_chain *chain, int n, const arm_params params[], char *msg, size_t msg_size);
 
+/* sizeof(arm_chain), sizeof(arm_model), sizeof(arm_chain_terms): for bindings that mirror
+   the structs (the Python one checks its layout against these). */
+void arm_chain_layout(size_t *chain, size_t *model, size_t *terms);
+
 /* Curve parameters of section j (docs/model.md section 1), in its own base frame. */
 arm_shape arm_chain_shape(const arm_chain *chain, const double q[], int j);
 
