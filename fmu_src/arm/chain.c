@@ -200,7 +200,7 @@ void arm_chain_pose(const arm_chain *chain, const double q[], int j, double xi, 
 {
     double u[ARM_CHAIN_MAX_NQ];
     arm_chain_u_of_q(chain, q, u);
-    arm_chain_general_pose(chain, u, j, xi, R, p, NULL);
+    arm_chain_general_pose(chain, u, j, xi, R, p, NULL, NULL);
 }
 
 void arm_chain_tip_pose(const arm_chain *chain, const double q[], double R[9], double p[3])
@@ -226,23 +226,17 @@ void arm_chain_body_jacobian(const arm_chain *chain, const double q[], int j, do
 {
     double u[ARM_CHAIN_MAX_NQ], R[9], p[3], J_u[6 * ARM_CHAIN_MAX_NQ];
     arm_chain_u_of_q(chain, q, u);
-    arm_chain_general_pose(chain, u, j, xi, R, p, J_u);
+    arm_chain_general_pose(chain, u, j, xi, R, p, J_u, NULL);
     jacobian_to_q(chain, 6, J_u, J);
 }
 
 void arm_chain_tip_jacobian(const arm_chain *chain, const double q[], double Jp[])
 {
-    /* dp_tip/dq = R_tip J_v(tip): the body velocity turned into OXYZ */
-    const int nq = 3 * chain->n;
-    double u[ARM_CHAIN_MAX_NQ], R[9], p[3], J_u[6 * ARM_CHAIN_MAX_NQ], Jp_u[3 * ARM_CHAIN_MAX_NQ];
+    /* d p_tip / du from the world pose's derivatives (not R_tip J_v: in msf R is not
+       orthogonal, and the body velocity is R^T dp/dt) */
+    double u[ARM_CHAIN_MAX_NQ], R[9], p[3], Jp_u[3 * ARM_CHAIN_MAX_NQ];
     arm_chain_u_of_q(chain, q, u);
-    arm_chain_general_pose(chain, u, chain->n - 1, 1.0, R, p, J_u);
-    for (int e = 0; e < 3; e++) {
-        for (int c = 0; c < nq; c++) {
-            Jp_u[nq * e + c] =
-                R[3 * e] * J_u[c] + R[3 * e + 1] * J_u[nq + c] + R[3 * e + 2] * J_u[2 * nq + c];
-        }
-    }
+    arm_chain_general_pose(chain, u, chain->n - 1, 1.0, R, p, NULL, Jp_u);
     jacobian_to_q(chain, 3, Jp_u, Jp);
 }
 

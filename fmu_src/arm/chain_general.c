@@ -288,7 +288,7 @@ void arm_chain_general_terms(const arm_chain *chain, const double u[], const dou
 }
 
 void arm_chain_general_pose(const arm_chain *chain, const double u[], int j, double xi, double R[9],
-                            double p[3], double *J)
+                            double p[3], double *J, double *dp)
 {
     static const double no_velocity[3] = {0.0, 0.0, 0.0};
     const int nq = 3 * chain->n;
@@ -302,6 +302,11 @@ void arm_chain_general_pose(const arm_chain *chain, const double u[], int j, dou
     }
     memcpy(R, E.X.R, sizeof E.X.R);
     memcpy(p, E.X.p, sizeof E.X.p);
+    if (dp) {
+        for (int e = 0; e < 3; e++) {
+            for (int c = 0; c < nq; c++) dp[nq * e + c] = c < E.ncol ? E.dX[c].p[e] : 0.0;
+        }
+    }
     if (!J) return;
     slice_body b;
     body_of(&E, 0, 0, &b);

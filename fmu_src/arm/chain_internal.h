@@ -37,10 +37,10 @@ typedef struct {
 void arm_chain_general_terms(const arm_chain *chain, const double u[], const double udot[],
                              const double F_tip[3], int with_Mdot, arm_chain_u_terms *t);
 
-/* World pose of the slice at xi of section j, and if J is not NULL its body
-   Jacobian in u (6 x 3n row-major, zero above section j). */
+/* World pose of the slice at xi of section j; if J is not NULL its body Jacobian in u
+   (6 x 3n row-major, zero above section j); if dp is not NULL d p / du (3 x 3n). */
 void arm_chain_general_pose(const arm_chain *chain, const double u[], int j, double xi, double R[9],
-                            double p[3], double *J);
+                            double p[3], double *J, double *dp);
 
 /* --- chain_recursive.c ------------------------------------------------- */
 
