@@ -34,3 +34,29 @@ def test_avx2_and_baseline_builds_agree_bit_for_bit():
         a, b = qddots(clones, p, states), qddots(baseline, p, states)
         assert np.all(np.isfinite(a))
         assert np.array_equal(a, b)
+
+
+def chain_qddots(lib: ct.CDLL, ps: list[ArmParams], states) -> np.ndarray:
+    chain = core._Chain()
+    params = (core._Params * len(ps))(*[core._to_c_params(p) for p in ps])
+    assert lib.arm_chain_init(ct.byref(chain), len(ps), params, None, 0) == 0
+    nq = 3 * len(ps)
+    vec = ct.c_double * nq
+    out = []
+    for q, qdot in states:
+        a = vec()
+        lib.arm_chain_qddot_by(ct.byref(chain), core.CHAIN_METHODS["recursive"], vec(*q), vec(*qdot),
+                               vec(*np.full(nq, 10.0)), core._D3(1.0, 0.0, -2.0), a)
+        out.append(a[:])
+    return np.array(out)
+
+
+def test_avx2_and_baseline_chains_agree_bit_for_bit():
+    """The chain's cloned loops (slice kernel, slice forces, shape functions at all nodes)."""
+    clones, baseline = core._load(), core._load(BASELINE)
+    ps = [ArmParams(in_water=True, L0=0.15 - 0.02 * j) for j in range(3)]
+    rng = np.random.default_rng(4)
+    states = [(rng.uniform(-0.01, 0.05, 9), rng.normal(scale=0.3, size=9)) for _ in range(200)]
+    a, b = chain_qddots(clones, ps, states), chain_qddots(baseline, ps, states)
+    assert np.all(np.isfinite(a))
+    assert np.array_equal(a, b)

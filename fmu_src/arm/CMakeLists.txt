@@ -41,16 +41,18 @@ set_target_properties(arm_core_baseline PROPERTIES C_STANDARD 99 C_STANDARD_REQU
 target_compile_options(arm_core_baseline PRIVATE ${ARM_CORE_WARNINGS} ${ARM_CORE_OPT})
 target_link_libraries(arm_core_baseline PUBLIC m)
 
-# C-level test of the core under AddressSanitizer and UBSan.
-add_executable(arm_core_ctest ${CMAKE_SOURCE_DIR}/tests/c/test_arm_core.c ${ARM_CORE_SOURCES})
-target_include_directories(arm_core_ctest PRIVATE ${ARM_CORE_INCLUDES})
-set_target_properties(arm_core_ctest PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/bin)
-target_compile_options(arm_core_ctest PRIVATE ${ARM_CORE_WARNINGS}
-    -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
-target_link_options(arm_core_ctest PRIVATE -fsanitize=address,undefined)
+# C-level tests of the core under AddressSanitizer and UBSan: one section, and the chain.
 find_package(Threads REQUIRED)
-target_link_libraries(arm_core_ctest PRIVATE m Threads::Threads)
+foreach(_test arm_core arm_chain)
+  add_executable(${_test}_ctest ${CMAKE_SOURCE_DIR}/tests/c/test_${_test}.c ${ARM_CORE_SOURCES})
+  target_include_directories(${_test}_ctest PRIVATE ${ARM_CORE_INCLUDES})
+  set_target_properties(${_test}_ctest PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/bin)
+  target_compile_options(${_test}_ctest PRIVATE ${ARM_CORE_WARNINGS}
+      -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  target_link_options(${_test}_ctest PRIVATE -fsanitize=address,undefined)
+  target_link_libraries(${_test}_ctest PRIVATE m Threads::Threads)
+endforeach()
 
 # ns per qddot evaluation; run through `python -m contarm.bench_core`.
 add_executable(arm_core_bench ${CMAKE_SOURCE_DIR}/bench/bench_core.c)
