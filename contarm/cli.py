@@ -8,7 +8,7 @@ Verbs:
 - ``ssp SCENE``: the scene as an SSP package, run by fmpy's SSP simulator, against the master;
 - ``report``: the accuracy and stability report (all stages, or ``--only ...``);
 - ``reference``, ``extreme``, ``workprecision``, ``stability``, ``msf``: one stage of it;
-- ``bench core``, ``bench fmu``: the benchmarks (docs/results/bench_*.md).
+- ``bench core``, ``bench chain``, ``bench fmu``: the benchmarks (docs/results/bench_*.md).
 
 Every verb has ``--help``. The built FMUs and programs are found through contarm.paths
 (``CONTARM_BUILD_DIR``); a missing one is a one-line error naming it and how to build it.
@@ -39,6 +39,7 @@ DELEGATED: dict[str, tuple[str, str]] = {
 }
 BENCHES: dict[str, tuple[str, str]] = {
     "core": ("contarm.bench.core", "ns per qddot evaluation, C core against the numpy twin"),
+    "chain": ("contarm.bench.chain", "ns per qddot evaluation of the N-section C core, N = 1..8"),
     "fmu": ("contarm.bench.fmu", "real-time factor, memory and solver work of the arm FMU"),
 }
 
@@ -154,7 +155,7 @@ def parser() -> argparse.ArgumentParser:
     for verb, (module, text) in DELEGATED.items():
         d = sub.add_parser(verb, help=text, add_help=False)
         d.set_defaults(func=_delegate(module), delegated=True)
-    b = sub.add_parser("bench", help="benchmarks: bench core, bench fmu")
+    b = sub.add_parser("bench", help="benchmarks: bench core, bench chain, bench fmu")
     bsub = b.add_subparsers(dest="bench", required=True, metavar="BENCH")
     for name, (module, text) in BENCHES.items():
         d = bsub.add_parser(name, help=text, add_help=False)

@@ -142,3 +142,8 @@ def report_dir(explicit: str | Path | None = None) -> Path:
 def results_dir(explicit: str | Path | None = None) -> Path:
     """docs/results/: the measured tables that the documentation shows."""
     return _writable(explicit, "CONTARM_RESULTS_DIR", "docs/results")
+
+
+def figures_dir(explicit: str | Path | None = None) -> Path:
+    """docs/figures/: the figures that the documentation shows."""
+    return _writable(explicit, "CONTARM_FIGURES_DIR", "docs/figures")

@@ -11,10 +11,11 @@ import pytest
 from contarm.model.params import ArmParams
 from contarm.model.twin import bend_offsets as _bend
 
-# the measured tables that commands write go to a scratch directory, never docs/results/
+# the measured tables (and figures) that commands write go to a scratch directory, never docs/
 # (the environment reaches the subprocesses of the command-line tests too)
 RESULTS_SCRATCH = tempfile.mkdtemp(prefix="contarm_results_")
 os.environ["CONTARM_RESULTS_DIR"] = RESULTS_SCRATCH
+os.environ["CONTARM_FIGURES_DIR"] = RESULTS_SCRATCH
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:

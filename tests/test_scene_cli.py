@@ -25,7 +25,7 @@ def test_help() -> None:
               if ln.startswith("    ") and ln[4] != " "]
     assert listed == VERBS
     assert set(DELEGATED) >= {"report", "reference", "extreme", "workprecision", "stability",
-                              "msf"} and set(BENCHES) == {"core", "fmu"}
+                              "msf"} and set(BENCHES) == {"core", "chain", "fmu"}
 
 
 @pytest.mark.parametrize("verb", VERBS[:-1] + [f"bench {b}" for b in BENCHES])

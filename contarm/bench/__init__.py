@@ -1,2 +1,3 @@
-"""Benchmarks: ``core`` (ns per qddot evaluation) and ``fmu`` (real-time factor, memory).
+"""Benchmarks: ``core`` (ns per qddot evaluation), ``chain`` (the same for N sections) and
+``fmu`` (real-time factor, memory).
 """
