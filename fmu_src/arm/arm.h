@@ -21,9 +21,9 @@
  * function takes it as const and uses only stack memory, so evaluations are
  * thread-safe and allocate nothing.
  *
- * Multi-section arms: the pose functions give a section's slice frames in the
- * section's own base frame, so a chain composes them base-to-tip; the
- * dynamics terms are per section and additive.
+ * Multi-section arms are chain.h: the pose functions here give a section's
+ * slice frames in the section's own base frame, which the chain composes base
+ * to tip; its mass matrix couples every section with those below it.
  */
 #ifndef ARM_H
 #define ARM_H
