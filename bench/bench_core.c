@@ -8,7 +8,8 @@
  *
  *   arm_core_bench [evals]          one section
  *   arm_core_bench [evals] chain    N = 1..8 sections in water (chain.h): lines
- *                                   chain-<exact|msf|exact-general>-<N> <ns>
+ *                                   chain-<exact|msf|exact-general>-<N> <ns>, in
+ *                                   thread CPU time (clock.h)
  */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
@@ -18,6 +19,7 @@
 #include <string.h>
 
 #include "chain.h"
+#include "clock.h"
 
 enum { N_STATES = 64, REPS = 25 };
 
@@ -47,7 +49,7 @@ static void fill_states(int nq, double q[][ARM_CHAIN_MAX_NQ], double qdot[][ARM_
     }
 }
 
-/* ns per arm_chain_qddot_by, best of reps. */
+/* ns per arm_chain_qddot_by, best of reps in thread CPU time (clock.h). */
 static double ns_per_chain_qddot(const arm_chain *chain, arm_chain_method method, long evals,
                                  int reps)
 {
@@ -56,14 +58,14 @@ static double ns_per_chain_qddot(const arm_chain *chain, arm_chain_method method
     fill_states(nq, q, qdot);
     double tau[ARM_CHAIN_MAX_NQ] = {25.0}, best = 1e300, sink = 0.0;
     for (int rep = 0; rep < reps; rep++) {
-        double t0 = now();
+        double t0 = cpu_seconds();
         for (long k = 0; k < evals; k++) {
             double qddot[ARM_CHAIN_MAX_NQ];
             arm_chain_qddot_by(chain, method, q[k % N_STATES], qdot[k % N_STATES], tau, NULL,
                                qddot);
             sink += qddot[0];
         }
-        const double t = (now() - t0) / evals * 1e9;
+        const double t = (cpu_seconds() - t0) / evals * 1e9;
         if (t < best) best = t;
     }
     if (sink == 12345.678) puts("");

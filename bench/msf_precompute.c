@@ -15,15 +15,16 @@
  *
  * prints the largest relative difference of the two ways over 64 states, and
  * for air and water the ns per evaluation of arm_velocity_integrals_eval
- * (quadrature) and of the same integrals from the polynomials (best of runs).
+ * (quadrature) and of the same integrals from the polynomials (best of runs, in
+ * thread CPU time: bench/clock.h).
  */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "arm_internal.h"
+#include "clock.h"
 
 /* generated: o = M[0] M[1] M[3] M[5] Cu[0] Cu[1] Cu[2] pos[0] dpos[0] dpos[3] dpos[7]
    pos[2] dpos[2] dpos[5] in the plane */
@@ -33,21 +34,6 @@ void msf_poly_integrals(double sigma, double a, const double ud[3], const double
 void msf_poly_jacobians(const arm_planar_in *restrict in, arm_planar_out *restrict out);
 
 enum { STATES = 64, REPS = 15 };
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-/* x -> T x with T = diag(1, rot(theta)) on (a, b) */
-static void turn(double c, double s, const double x[3], double y[3])
-{
-    y[0] = x[0];
-    y[1] = c * x[1] - s * x[2];
-    y[2] = s * x[1] + c * x[2];
-}
 
 /* The fluid part of velocity_terms.c: slices at the nodes, and the top plate. */
 static void fluid_at_nodes(const arm_model *m, const arm_planar_in *in, double s, double phi,
@@ -75,26 +61,18 @@ static void poly_integrals(const arm_model *m, const double u[3], const double u
     in.L0 = p->L0;
     in.sigma = u[0];
     in.a = phi;
-    turn(c, -sn, udot, in.udot);
+    in.udot[0] = udot[0]; /* Q^T udot */
+    in.udot[1] = c * udot[1] + sn * udot[2];
+    in.udot[2] = -sn * udot[1] + c * udot[2];
     arm_slice_inertia(p, s, in.L, in.dL);
     double o[14];
     msf_poly_integrals(u[0], phi, in.udot, in.L, in.dL, o);
     const double g[3] = {c * p->g_vec[0] + sn * p->g_vec[1], -sn * p->g_vec[0] + c * p->g_vec[1],
                          p->g_vec[2]};
-    const double Mp[3][3] = {{o[0], o[1], 0}, {o[1], o[2], 0}, {0, 0, o[3]}};
-    double TM[3][3];
-    for (int k = 0; k < 3; k++) {
-        const double col[3] = {Mp[0][k], Mp[1][k], Mp[2][k]};
-        double t[3];
-        turn(c, sn, col, t);
-        for (int i = 0; i < 3; i++) TM[i][k] = t[i];
-    }
-    for (int i = 0; i < 3; i++) turn(c, sn, TM[i], acc->M_u[i]);
+    const double M[6] = {o[0], o[1], 0.0, o[2], 0.0, o[3]};
     const double dIg[3] = {-(g[0] * o[8] + g[2] * o[12]), -(g[0] * o[9] + g[2] * o[13]),
                            -g[1] * o[10]};
-    turn(c, sn, o + 4, acc->Cu);
-    turn(c, sn, dIg, acc->dIg);
-    acc->Ig = -(g[0] * o[7] + g[2] * o[11]);
+    const double Ig = -(g[0] * o[7] + g[2] * o[11]);
     double tau[3] = {0.0, 0.0, 0.0};
     if (p->in_water) {
         for (int j = 0; j < in.n; j++) {
@@ -107,7 +85,7 @@ static void poly_integrals(const arm_model *m, const double u[3], const double u
         }
         fluid_at_nodes(m, &in, s, phi, tau);
     }
-    turn(c, sn, tau, acc->tau_u);
+    arm_velocity_integrals_from_plane(c, sn, M, o + 4, Ig, dIg, tau, acc);
 }
 
 static double relative(const double *x, const double *y, int n)
@@ -161,7 +139,7 @@ int main(int argc, char **argv)
         double best[2] = {1e300, 1e300}, sink = 0.0;
         for (int rep = 0; rep < REPS; rep++) {
             for (int way = 0; way < 2; way++) {
-                const double t0 = now();
+                const double t0 = cpu_seconds();
                 for (long k = 0; k < evals; k++) {
                     arm_velocity_integrals x;
                     if (way) {
@@ -171,7 +149,7 @@ int main(int argc, char **argv)
                     }
                     sink += x.Cu[0];
                 }
-                const double t = (now() - t0) / evals * 1e9;
+                const double t = (cpu_seconds() - t0) / evals * 1e9;
                 if (t < best[way]) best[way] = t;
             }
         }

@@ -12,13 +12,12 @@ tests check that this file is what the script generates (tests/test_core_generat
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 import sympy as sp
 
-from gen_planar_slice import SF, ZERO_J, Slice, ccode, exact_mode
+from gen_planar_slice import SF, ZERO_J, Slice, ccode, cli, exact_mode
 
 OUT = Path(__file__).resolve().parent.parent / "fmu_src" / "arm" / "chain_slice.c"
 
@@ -87,18 +86,7 @@ def generate() -> str:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--check", action="store_true", help="exit 1 if the file is not up to date")
-    args = parser.parse_args()
-    text = generate()
-    if args.check:
-        if not OUT.exists() or OUT.read_text() != text:
-            print(f"{OUT} is not what {Path(__file__).name} generates: regenerate it", file=sys.stderr)
-            return 1
-        return 0
-    OUT.write_text(text)
-    print(f"wrote {OUT}")
-    return 0
+    return cli(__doc__, generate, OUT)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Callable
 
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
@@ -258,19 +259,24 @@ def generate() -> str:
             + kernel("arm_planar_slices_msf", False) + tip_kernel("arm_planar_axial_jacobian"))
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def cli(doc: str, generate: Callable[[], str], out: Path) -> int:
+    """The command line of a generator: write ``out``, or with --check exit 1 if it differs."""
+    parser = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--check", action="store_true", help="exit 1 if the file is not up to date")
     args = parser.parse_args()
     text = generate()
     if args.check:
-        if not OUT.exists() or OUT.read_text() != text:
-            print(f"{OUT} is not what {Path(__file__).name} generates: regenerate it", file=sys.stderr)
+        if not out.exists() or out.read_text() != text:
+            print(f"{out} is not what {Path(sys.argv[0]).name} generates: regenerate it", file=sys.stderr)
             return 1
         return 0
-    OUT.write_text(text)
-    print(f"wrote {OUT}")
+    out.write_text(text)
+    print(f"wrote {out}")
     return 0
+
+
+def main() -> int:
+    return cli(__doc__, generate, OUT)
 
 
 if __name__ == "__main__":

@@ -55,3 +55,18 @@ def random_states(n: int, seed: int = 1, p: ArmParams = ArmParams()) -> list[tup
             q = np.full(3, 0.015) + _bend(p, rng.uniform(3.2, 3.5), rng.uniform(-np.pi, np.pi))
         states.append((q, qdot))
     return states
+
+
+def rk4(f, q, qdot, h, steps, each):
+    """Integrates qddot = f(q, qdot) with an elementwise RK4, calling each(q) after every step
+    (scipy's solvers combine stages through BLAS, whose kernels may round
+    the components differently and break a symmetry by an ulp on their own)."""
+    for _ in range(steps):
+        k1q, k1v = qdot, f(q, qdot)
+        k2q, k2v = qdot + 0.5 * h * k1v, f(q + 0.5 * h * k1q, qdot + 0.5 * h * k1v)
+        k3q, k3v = qdot + 0.5 * h * k2v, f(q + 0.5 * h * k2q, qdot + 0.5 * h * k2v)
+        k4q, k4v = qdot + h * k3v, f(q + h * k3q, qdot + h * k3v)
+        q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+        qdot = qdot + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        each(q)
+    return q, qdot

@@ -11,7 +11,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contarm.model.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams
-from conftest import _bend, random_states
+from conftest import _bend, random_states, rk4
 
 WATER = ArmParams(in_water=True)
 SIDEWAYS = (3.0, -1.5, -9.0)   # gravity with a component across the base axis
@@ -260,34 +260,21 @@ def test_energy_balance_in_water(core, n, t_end):
     assert np.abs(E - E[0] - work).max() <= 1e-8 * np.abs(work).max()
 
 
-def rk4(f, q, qdot, h, steps, each):
-    """Elementwise RK4 (scipy's solvers combine stages through BLAS, whose kernels may round
-    the components differently and break a symmetry by an ulp on their own)."""
-    for _ in range(steps):
-        k1q, k1v = qdot, f(q, qdot)
-        k2q, k2v = qdot + 0.5 * h * k1v, f(q + 0.5 * h * k1q, qdot + 0.5 * h * k1v)
-        k3q, k3v = qdot + 0.5 * h * k2v, f(q + 0.5 * h * k2q, qdot + 0.5 * h * k2v)
-        k4q, k4v = qdot + h * k3v, f(q + h * k3q, qdot + h * k3v)
-        q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
-        qdot = qdot + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        each(q)
-    return q, qdot
-
-
 @pytest.mark.parametrize("n", [2, 3, 5])
 def test_equal_forces_keep_every_section_straight(core, n):
     """Equal forces within each section (different between sections), gravity along z:
     every phi_j stays exactly 0."""
     ch = core.Chain(sections(n, WATER))
     tau = np.repeat(np.linspace(20.0, 8.0, n), 3)
-    phi_max, l_max = [0.0], [0.0]
+    phi_max, l_max = 0.0, 0.0
 
     def each(q):
-        phi_max[0] = max(phi_max[0], max(ch.shape(q, j)[1] for j in range(1, n + 1)))
-        l_max[0] = max(l_max[0], float(q.max()))
+        nonlocal phi_max, l_max
+        phi_max = max(phi_max, max(ch.shape(q, j)[1] for j in range(1, n + 1)))
+        l_max = max(l_max, float(q.max()))
     rk4(lambda q, v: ch.qddot(q, v, tau), np.zeros(3 * n), np.zeros(3 * n), 5e-5, 600, each)
-    assert l_max[0] > 1e-3
-    assert phi_max[0] == 0.0
+    assert l_max > 1e-3
+    assert phi_max == 0.0
 
 
 @pytest.mark.parametrize("n", [2, 3, 5])

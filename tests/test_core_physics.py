@@ -9,7 +9,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contarm.model.params import KINEMATICS_EXACT, KINEMATICS_MSF, ArmParams
-from conftest import _bend, random_states
+from conftest import _bend, random_states, rk4
 
 WATER = ArmParams(in_water=True)
 MODES = [ArmParams(), ArmParams(kinematics=KINEMATICS_MSF), WATER.with_(added_mass=True)]
@@ -203,18 +203,13 @@ def test_equal_forces_keep_the_arm_straight(core):
     differently and so break the symmetry by an ulp on their own."""
     arm = core.Arm(WATER)
     tau = np.array([20.0, 20.0, 20.0])
-    q, qdot, h = np.zeros(3), np.zeros(3), 5e-5
-    f = lambda q_, v_: arm.qddot(q_, v_, tau)
     phi_max, l_max = 0.0, 0.0
-    for _ in range(4000):
-        k1q, k1v = qdot, f(q, qdot)
-        k2q, k2v = qdot + 0.5 * h * k1v, f(q + 0.5 * h * k1q, qdot + 0.5 * h * k1v)
-        k3q, k3v = qdot + 0.5 * h * k2v, f(q + 0.5 * h * k2q, qdot + 0.5 * h * k2v)
-        k4q, k4v = qdot + h * k3v, f(q + h * k3q, qdot + h * k3v)
-        q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
-        qdot = qdot + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+
+    def each(q):
+        nonlocal phi_max, l_max
         phi_max = max(phi_max, arm.shape(q)[1])
         l_max = max(l_max, q[0])
+    rk4(lambda q_, v_: arm.qddot(q_, v_, tau), np.zeros(3), np.zeros(3), 5e-5, 4000, each)
     assert l_max > 0.02
     assert phi_max == 0.0
 

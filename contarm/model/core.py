@@ -88,7 +88,8 @@ def _load(path: Path | None = None) -> ct.CDLL:
     lib.arm_elastic_force.restype = ct.c_double
     lib.arm_params_layout.argtypes = [ct.c_int, ct.POINTER(ct.c_size_t), ct.POINTER(ct.c_size_t)]
     lib.arm_params_layout.restype = ct.c_char_p
-    _declare_chain(lib)
+    if hasattr(lib, "arm_chain_init"):  # a core built before chain.h has none
+        _declare_chain(lib)
     return lib
 
 

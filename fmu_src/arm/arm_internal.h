@@ -166,6 +166,11 @@ typedef struct {
 
 void arm_velocity_integrals_eval(const arm_model *model, const double u[3], const double udot[3],
                                  arm_velocity_integrals *acc);
+/* The same integrals from their values in the bending plane (M upper triangle 00 01 02 11 12
+   22), turned out by theta (c, sn = cos, sin theta). */
+void arm_velocity_integrals_from_plane(double c, double sn, const double M[6], const double Cu[3],
+                                       double Ig, const double dIg[3], const double tau[3],
+                                       arm_velocity_integrals *acc);
 
 /* --- potential.c ------------------------------------------------------- */
 

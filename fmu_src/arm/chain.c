@@ -4,34 +4,15 @@
  * the choice of evaluation (chain_recursive.c, chain_general.c, or for one
  * section the functions of arm.h).
  */
-#include <stdarg.h>
-#include <stdio.h>
 #include <string.h>
 
 #include "chain_internal.h"
+#include "param_rows.h"
 
 /* --- set-up -------------------------------------------------------------- */
 
-typedef struct {
-    char *buf;
-    size_t size, used;
-    int count;
-} message;
-
-/* Appends one line (truncated to the buffer, which is always terminated). */
-static void say(message *m, const char *fmt, ...)
-{
-    if (!m->buf || m->used + 1 >= m->size) return;
-    va_list args;
-    va_start(args, fmt);
-    int k = vsnprintf(m->buf + m->used, m->size - m->used, fmt, args);
-    va_end(args);
-    if (k > 0) m->used += (size_t)k;
-    if (m->used >= m->size) m->used = m->size - 1;
-}
-
 /* The parameters that the whole arm shares: equal in every section. */
-static void check_shared(message *m, int j, const arm_params *p, const arm_params *base)
+static void check_shared(prow_problems *m, int j, const arm_params *p, const arm_params *base)
 {
     const struct {
         const char *name;
@@ -53,8 +34,8 @@ static void check_shared(message *m, int j, const arm_params *p, const arm_param
     };
     for (size_t k = 0; k < sizeof shared / sizeof shared[0]; k++) {
         if (!shared[k].same) {
-            m->count++;
-            say(m, "section %d: %s differs from section 1: one value holds for the whole arm\n",
+            prow_problem(
+                m, "section %d: %s differs from section 1: one value holds for the whole arm\n",
                 j + 1, shared[k].name);
         }
     }
@@ -62,28 +43,30 @@ static void check_shared(message *m, int j, const arm_params *p, const arm_param
 
 int arm_chain_init(arm_chain *chain, int n, const arm_params params[], char *msg, size_t msg_size)
 {
-    message m = {msg, msg_size, 0, 0};
-    if (msg && msg_size) msg[0] = '\0';
+    prow_problems list;
+    prow_problems_init(&list, msg, msg_size);
     if (n < 1 || n > ARM_MAX_SECTIONS) {
-        m.count++;
-        say(&m, "n = %d: the number of sections must be in 1..%d\n", n, ARM_MAX_SECTIONS);
+        prow_problem(&list, "n = %d: the number of sections must be in 1..%d\n", n,
+                     ARM_MAX_SECTIONS);
     } else {
         for (int j = 0; j < n; j++) {
             char one[1024];
-            int problems = arm_params_validate(&params[j], one, sizeof one);
-            /* each of the section's lines, prefixed with its number */
+            const int problems = arm_params_validate(&params[j], one, sizeof one);
+            /* each of the section's lines, prefixed with its number; the count is the
+               validation's even if its message was truncated */
+            const int before = list.count;
             for (char *line = one; problems && *line;) {
                 char *end = strchr(line, '\n');
                 if (end) *end = '\0';
-                say(&m, "section %d: %s\n", j + 1, line);
+                prow_problem(&list, "section %d: %s\n", j + 1, line);
                 line = end ? end + 1 : line + strlen(line);
             }
-            m.count += problems;
-            if (j > 0) check_shared(&m, j, &params[j], &params[0]);
+            list.count = before + problems;
+            if (j > 0) check_shared(&list, j, &params[j], &params[0]);
         }
     }
-    if (m.buf && m.used > 0 && m.buf[m.used - 1] == '\n') m.buf[m.used - 1] = '\0';
-    if (m.count) return m.count;
+    const int count = prow_problems_finish(&list);
+    if (count) return count;
     memset(chain, 0, sizeof *chain);
     chain->n = n;
     for (int j = 0; j < n; j++) arm_model_init(&chain->section[j], &params[j], NULL, 0);

@@ -99,6 +99,13 @@ void arm_velocity_integrals_eval(const arm_model *model, const double u[3], cons
         arm_fluid_top_accumulate(p, &J_tip[0][0], in.udot, tau);
     }
 
+    arm_velocity_integrals_from_plane(c, sn, M, Cu, Ig, dIg, tau, acc);
+}
+
+void arm_velocity_integrals_from_plane(double c, double sn, const double M[6], const double Cu[3],
+                                       double Ig, const double dIg[3], const double tau[3],
+                                       arm_velocity_integrals *acc)
+{
     /* turn back: M_u = T M T^T */
     const double Mp[3][3] = {{M[0], M[1], M[2]}, {M[1], M[3], M[4]}, {M[2], M[4], M[5]}};
     double TM[3][3];

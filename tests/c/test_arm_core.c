@@ -16,22 +16,7 @@ static const double PI = 3.14159265358979323846;
 
 static int failures = 0;
 
-#define CHECK(cond, ...)                                    \
-    do {                                                    \
-        if (!(cond)) {                                      \
-            failures++;                                     \
-            fprintf(stderr, "%s:%d: ", __FILE__, __LINE__); \
-            fprintf(stderr, __VA_ARGS__);                   \
-            fputc('\n', stderr);                            \
-        }                                                   \
-    } while (0)
-
-/* A small deterministic generator: tests must not depend on libc's rand. */
-static double uniform(unsigned long long *state, double lo, double hi)
-{
-    *state = *state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return lo + (hi - lo) * (double)(*state >> 11) / 9007199254740992.0;
-}
+#include "check.h"
 
 static void check_validation(void)
 {
