@@ -57,6 +57,18 @@ def random_states(n: int, seed: int = 1, p: ArmParams = ArmParams()) -> list[tup
     return states
 
 
+@pytest.fixture(scope="session")
+def dask_executor():
+    """A real LocalCluster of 2 single-threaded worker processes, shared by
+    tests/test_sweep.py and tests/test_fit.py (started once: about 3 s)."""
+    from contarm import paths
+    if not paths.have_fmus():
+        pytest.skip("build the FMUs first: bash scripts/build.sh")
+    from contarm.distributed.cluster import open_executor
+    with open_executor(workers=2) as ex:
+        yield ex
+
+
 def rk4(f, q, qdot, h, steps, each):
     """Integrates qddot = f(q, qdot) with an elementwise RK4, calling each(q) after every step
     (scipy's solvers combine stages through BLAS, whose kernels may round

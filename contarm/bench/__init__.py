@@ -1,3 +1,3 @@
-"""Benchmarks: ``core`` (ns per qddot evaluation), ``chain`` (the same for N sections) and
-``fmu`` (real-time factor, memory).
+"""Benchmarks: ``core`` (ns per qddot evaluation), ``chain`` (the same for N sections),
+``fmu`` (real-time factor, memory) and ``sweep`` (throughput of a sweep on 1, 2 and all workers).
 """
