@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""Generates fmu_src/arm/chain_slice.c: what the recursive evaluation of a multi-section arm
-(fmu_src/arm/chain_recursive.c, docs/model.md section 10) needs of each slice of a section
-bent in the x-z plane, in exact kinematics: the pose (R is a rotation about y, p lies in the
-plane), the body Jacobian in u = (sigma, a, b), and the body acceleration A = Jdot udot at
-uddot = 0.
+"""Generates fmu_src/arm/chain_slice.c: what the evaluations of a multi-section arm
+(docs/model.md section 10) need of each slice of a section bent in the x-z plane:
+
+- for the recursive one (fmu_src/arm/chain_recursive.c), in exact kinematics: the pose (R is
+  a rotation about y, p lies in the plane), the body Jacobian in u = (sigma, a, b), and the
+  body acceleration A = Jdot udot at uddot = 0;
+- for the general one (fmu_src/arm/chain_general.c), in both kinematics: the local pose, its
+  derivatives in u and its second derivative along udot.
 
 The symbolic slice is the one of scripts/gen_planar_slice.py (docs/model.md sections 2-3);
 tests check that this file is what the script generates (tests/test_core_generated.py).
@@ -28,8 +31,11 @@ HEADER = """/*
  * kinematics: R = [[R00, 0, R02], [0, 1, 0], [-R02, 0, R00]], p = (px, 0, pz),
  * the body Jacobian in u = (sigma, a, b) (the nonzero entries; the zeros are
  * those of planar_slice.c) and the body acceleration A = Jdot udot for
- * uddot = 0, one node per loop iteration (straight-line code that the
- * compiler vectorises). chain_recursive.c turns each section into its plane.
+ * uddot = 0 (arm_chain_slices_exact, for chain_recursive.c); and, in both
+ * kinematics, the local pose with its u-derivatives and its second derivative
+ * along udot (arm_chain_local_*, for chain_general.c). One node per loop
+ * iteration (straight-line code that the compiler vectorises); the callers
+ * turn each section into its plane and the results back.
  */
 #include "chain_internal.h"
 """
@@ -81,8 +87,54 @@ def kernel(name: str) -> str:
     return "".join(lines)
 
 
+def local_outputs(exact: bool) -> dict[str, sp.Expr]:
+    """The local pose in the plane and its derivatives, 3x4 blocks [R | p] flattened as
+    entries 0..8 (R row-major) and 9..11 (p): T, dT/du_k, and the second derivative along
+    udot (uddot = 0)."""
+    sl = Slice()
+    frames = {"T": (sl.R, sl.p), "Tdd": (sl.Rdd, sl.pdd)}
+    for k in range(3):
+        frames[f"dT{k}"] = (sl.dR[k], sl.dp[k])
+    out: dict[str, sp.Expr] = {}
+    for name, (R, p) in frames.items():
+        for e in range(12):
+            out[f"{name}[{e}]"] = sl.planar(R[e // 3, e % 3] if e < 9 else p[e - 9])
+    return exact_mode(out) if exact else out
+
+
+def local_kernel(name: str, exact: bool) -> str:
+    outs = local_outputs(exact)
+    used = {str(sym) for e in outs.values() for sym in e.free_symbols}
+    lines = [f"\nARM_VECTOR_CLONES\nvoid {name}(const arm_chain_local_in *restrict in, "
+             "arm_chain_local_out *restrict out)\n{\n"]
+    for var in ("L0", "sigma", "a"):
+        if var in used:
+            lines.append(f"    const double {var} = in->{var};\n")
+    for k in range(3):
+        if f"ud{k}" in used:
+            lines.append(f"    const double ud{k} = in->udot[{k}];\n")
+    lines.append("    for (int j = 0; j < in->n; j++) {\n")
+    if "xi" in used:
+        lines.append("        const double xi = in->xi[j];\n")
+    for k, fname in enumerate(SF):
+        for order in range(3):
+            if f"{fname}_{order}" in used:
+                lines.append(f"        const double {fname}_{order} = in->f[{k}][{order}][j];\n")
+    names = list(outs)
+    subs, reduced = sp.cse([outs[n] for n in names], symbols=sp.numbered_symbols("t"),
+                           optimizations="basic")
+    for sym, expr in subs:
+        lines.append(f"        const double {sym} = {ccode(expr)};\n")
+    for out_name, expr in zip(names, reduced):
+        frame, entry = out_name.split("[")
+        lines.append(f"        out->{frame}[{entry}[j] = {ccode(expr)};\n")
+    lines.append("    }\n}\n")
+    return "".join(lines)
+
+
 def generate() -> str:
-    return HEADER + kernel("arm_chain_slices_exact")
+    return (HEADER + kernel("arm_chain_slices_exact") + local_kernel("arm_chain_local_exact", True)
+            + local_kernel("arm_chain_local_msf", False))
 
 
 def main() -> int:

@@ -103,6 +103,7 @@ class Slice:
         A[3:6, 0] = vee(R.T * Rdd)
 
         self.ud, self.R, self.p, self.dp, self.J, self.D, self.A = ud, R, p, dp, J, D, A
+        self.dR, self.Rdd, self.pdd = dR, Rdd, pdd
         self._b, self._y, self._funcs = b, y, funcs
         # the plane: b = 0, shape functions and their derivatives as symbols
         self._fsym = {name: sp.symbols(f"{name}_0 {name}_1 {name}_2", real=True) for name in SF}

@@ -12,7 +12,11 @@
  * here assumes R orthogonal, so msf kinematics, whose chain multiplies
  * non-orthogonal rotation blocks, is computed exactly as the definitions say.
  *
- * The cost is O(n) per slice for the Jacobians and O(n^2) per slice for M:
+ * Each section's local poses come from a generated kernel in its bending plane
+ * (chain_slice.c), turned out by theta (the model is symmetric about the base
+ * z axis); for dM, which needs mixed second derivatives, from the jets of
+ * kinematics.c. The cost is O(n) per slice for the Jacobians and O(n^2) per
+ * slice for M:
  * this is the reference and the msf path; exact kinematics has the faster
  * chain_recursive.c, and a test holds the two together.
  */
@@ -83,6 +87,98 @@ static void local_jet_at(const arm_model *model, const double u[3], const double
                 *entry(&L->Tdd, e) += h * udot[k] * udot[l];
             }
         }
+    }
+}
+
+/* A section's slices in its bending plane (generated kernel), and the turning by theta. */
+typedef struct {
+    double c, sn; /* cos, sin theta */
+    arm_chain_local_out out;
+} section_plane;
+
+/* The nodes of section j and, as column n_quad, its tip (xi = 1), in the plane. */
+static void plane_of_section(const arm_model *model, const double u[3], const double udot[3],
+                             arm_chain_local_in *in, section_plane *sp)
+{
+    const int nq = model->n_quad;
+    const double phi = sqrt(u[1] * u[1] + u[2] * u[2]);
+    sp->c = phi > 0.0 ? u[1] / phi : 1.0;
+    sp->sn = phi > 0.0 ? u[2] / phi : 0.0;
+    in->n = nq + 1;
+    in->L0 = model->p.L0;
+    in->sigma = u[0];
+    in->a = phi;
+    in->udot[0] = udot[0]; /* Q^T udot */
+    in->udot[1] = sp->c * udot[1] + sp->sn * udot[2];
+    in->udot[2] = -sp->sn * udot[1] + sp->c * udot[2];
+    const int exact = model->p.kinematics == ARM_KINEMATICS_EXACT;
+    for (int n = 0; n <= nq; n++) {
+        const double xi = n < nq ? model->xi[n] : 1.0;
+        double f[ARM_SF_COUNT][3];
+        arm_shape_functions_eval(model, xi * xi * phi * phi, f);
+        in->xi[n] = xi;
+        for (int k = 0; k < (exact ? 2 : ARM_SF_COUNT); k++) {
+            for (int o = 0; o < 3; o++) in->f[k][o][n] = f[k][o];
+        }
+    }
+    if (exact) {
+        arm_chain_local_exact(in, &sp->out);
+    } else {
+        arm_chain_local_msf(in, &sp->out);
+    }
+}
+
+/* F -> Z F Z^T for Z the rotation by theta about z: the plane's frames turned out. */
+static void turn_frame(double c, double sn, const frame *F, frame *out)
+{
+    double RZ[9]; /* F.R Z^T */
+    for (int i = 0; i < 3; i++) {
+        const double *r = F->R + 3 * i;
+        RZ[3 * i] = c * r[0] - sn * r[1];
+        RZ[3 * i + 1] = sn * r[0] + c * r[1];
+        RZ[3 * i + 2] = r[2];
+    }
+    for (int k = 0; k < 3; k++) {
+        out->R[k] = c * RZ[k] - sn * RZ[3 + k];
+        out->R[3 + k] = sn * RZ[k] + c * RZ[3 + k];
+        out->R[6 + k] = RZ[6 + k];
+    }
+    out->p[0] = c * F->p[0] - sn * F->p[1];
+    out->p[1] = sn * F->p[0] + c * F->p[1];
+    out->p[2] = F->p[2];
+}
+
+static void frame_at(const double (*F)[ARM_CHAIN_NODES], int n, frame *out)
+{
+    for (int e = 0; e < 12; e++) *entry(out, e) = F[e][n];
+}
+
+/* Node n's local jet from the plane: T(u) = Z T(Q^T u) Z^T, so dT/du_k = Z (sum_m dT_m
+   (Q^T)_mk) Z^T and Tdd = Z Tdd(udot_plane) Z^T. The mixed derivatives are not formed (the
+   general terms need them for Mdot only, and take them from the jets). */
+static void local_from_plane(const section_plane *sp, int n, const double udot[3], local_jet *L)
+{
+    const arm_chain_local_out *o = &sp->out;
+    const double c = sp->c, s = sp->sn;
+    frame T, d0, d1, d2, dd, d1u, d2u;
+    frame_at(o->T, n, &T);
+    frame_at(o->dT0, n, &d0);
+    frame_at(o->dT1, n, &d1);
+    frame_at(o->dT2, n, &d2);
+    frame_at(o->Tdd, n, &dd);
+    for (int e = 0; e < 12; e++) {
+        *entry(&d1u, e) = c * *entry(&d1, e) - s * *entry(&d2, e);
+        *entry(&d2u, e) = s * *entry(&d1, e) + c * *entry(&d2, e);
+    }
+    memset(L, 0, sizeof *L);
+    turn_frame(c, s, &T, &L->T);
+    turn_frame(c, s, &d0, &L->dT[0]);
+    turn_frame(c, s, &d1u, &L->dT[1]);
+    turn_frame(c, s, &d2u, &L->dT[2]);
+    turn_frame(c, s, &dd, &L->Tdd);
+    for (int e = 0; e < 12; e++) {
+        *entry(&L->Td, e) = *entry(&L->dT[0], e) * udot[0] + *entry(&L->dT[1], e) * udot[1] +
+                            *entry(&L->dT[2], e) * udot[2];
     }
 }
 
@@ -246,6 +342,8 @@ void arm_chain_general_terms(const arm_chain *chain, const double u[], const dou
     ground(&E);
     local_jet L;
     slice_body b;
+    arm_chain_local_in in;
+    section_plane plane;
     for (int j = 0; j < chain->n; j++) {
         const arm_model *model = &chain->section[j];
         const arm_params *p = &model->p;
@@ -253,8 +351,13 @@ void arm_chain_general_terms(const arm_chain *chain, const double u[], const dou
         const double s = p->L0 + uj[0];
         double Ls[6], dLs[6], Ig = 0.0;
         arm_slice_inertia(p, s, Ls, dLs);
+        if (!with_Mdot) plane_of_section(model, uj, udj, &in, &plane);
         for (int n = 0; n < model->n_quad; n++) {
-            local_jet_at(model, uj, udj, model->xi[n], &L);
+            if (with_Mdot) {
+                local_jet_at(model, uj, udj, model->xi[n], &L);
+            } else {
+                local_from_plane(&plane, n, udj, &L);
+            }
             compose(&E, &L, 1, with_Mdot, &S);
             body_of(&S, 1, with_Mdot, &b);
             accumulate_slice(p, j, s, model->w[n], Ls, dLs, udj[0], &S, &b, with_Mdot, t, &Ig);
@@ -266,7 +369,11 @@ void arm_chain_general_terms(const arm_chain *chain, const double u[], const dou
         for (int k = 0; k < 3; k++) t->G[3 * j + k] += grad[k];
 
         /* the tip: the next section's base, or the arm's end */
-        local_jet_at(model, uj, udj, 1.0, &L);
+        if (with_Mdot) {
+            local_jet_at(model, uj, udj, 1.0, &L);
+        } else {
+            local_from_plane(&plane, model->n_quad, udj, &L);
+        }
         compose(&E, &L, 1, with_Mdot, &S);
         if (j == chain->n - 1) {
             body_of(&S, 1, 0, &b);

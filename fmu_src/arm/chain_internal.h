@@ -76,4 +76,24 @@ typedef struct {
 
 void arm_chain_slices_exact(const arm_chain_slice_in *restrict in, arm_chain_slices *restrict out);
 
+/* For the general evaluation, both kinematics: each node's local pose T, its u-derivatives
+   dT0..dT2 and its second derivative along udot Tdd, as 3x4 blocks [R | p] (entries 0..8 R
+   row-major, 9..11 p), in the plane. The exact kernel reads f[0] and f[1] only. */
+typedef struct {
+    int n;
+    double L0, sigma, a;
+    double udot[3]; /* velocity in u, turned into the plane */
+    double xi[ARM_CHAIN_NODES];
+    double f[ARM_SF_COUNT][3][ARM_CHAIN_NODES];
+} arm_chain_local_in;
+
+typedef struct {
+    double T[12][ARM_CHAIN_NODES], dT0[12][ARM_CHAIN_NODES], dT1[12][ARM_CHAIN_NODES];
+    double dT2[12][ARM_CHAIN_NODES], Tdd[12][ARM_CHAIN_NODES];
+} arm_chain_local_out;
+
+void arm_chain_local_exact(const arm_chain_local_in *restrict in,
+                           arm_chain_local_out *restrict out);
+void arm_chain_local_msf(const arm_chain_local_in *restrict in, arm_chain_local_out *restrict out);
+
 #endif /* ARM_CHAIN_INTERNAL_H */
