@@ -181,7 +181,7 @@ arm_shape arm_chain_shape(const arm_chain *chain, const double q[], int j)
 void arm_chain_pose(const arm_chain *chain, const double q[], int j, double xi, double R[9],
                     double p[3])
 {
-    double u[ARM_CHAIN_MAX_NQ];
+    double u[ARM_CHAIN_MAX_NQ] = {0};
     arm_chain_u_of_q(chain, q, u);
     arm_chain_general_pose(chain, u, j, xi, R, p, NULL, NULL);
 }
@@ -207,7 +207,7 @@ static void jacobian_to_q(const arm_chain *chain, int rows, const double *J_u, d
 
 void arm_chain_body_jacobian(const arm_chain *chain, const double q[], int j, double xi, double J[])
 {
-    double u[ARM_CHAIN_MAX_NQ], R[9], p[3], J_u[6 * ARM_CHAIN_MAX_NQ];
+    double u[ARM_CHAIN_MAX_NQ] = {0}, R[9], p[3], J_u[6 * ARM_CHAIN_MAX_NQ];
     arm_chain_u_of_q(chain, q, u);
     arm_chain_general_pose(chain, u, j, xi, R, p, J_u, NULL);
     jacobian_to_q(chain, 6, J_u, J);
@@ -217,7 +217,7 @@ void arm_chain_tip_jacobian(const arm_chain *chain, const double q[], double Jp[
 {
     /* d p_tip / du from the world pose's derivatives (not R_tip J_v: in msf R is not
        orthogonal, and the body velocity is R^T dp/dt) */
-    double u[ARM_CHAIN_MAX_NQ], R[9], p[3], Jp_u[3 * ARM_CHAIN_MAX_NQ];
+    double u[ARM_CHAIN_MAX_NQ] = {0}, R[9], p[3], Jp_u[3 * ARM_CHAIN_MAX_NQ];
     arm_chain_u_of_q(chain, q, u);
     arm_chain_general_pose(chain, u, chain->n - 1, 1.0, R, p, NULL, Jp_u);
     jacobian_to_q(chain, 3, Jp_u, Jp);
@@ -262,7 +262,7 @@ int arm_chain_qddot_by(const arm_chain *chain, arm_chain_method method, const do
         }
         return arm_qddot(&chain->section[0], q, qdot, tau_e, qddot);
     }
-    double u[ARM_CHAIN_MAX_NQ], udot[ARM_CHAIN_MAX_NQ], joint_u[ARM_CHAIN_MAX_NQ];
+    double u[ARM_CHAIN_MAX_NQ] = {0}, udot[ARM_CHAIN_MAX_NQ] = {0}, joint_u[ARM_CHAIN_MAX_NQ] = {0};
     arm_chain_u_of_q(chain, q, u);
     arm_chain_u_of_q(chain, qdot, udot);
     joint_forces_u(chain, q, qdot, tau_e, joint_u);
@@ -352,7 +352,7 @@ int arm_chain_eval_terms_by(const arm_chain *chain, arm_chain_method method, con
         return 0;
     }
     if (method != ARM_CHAIN_GENERAL) return -2;
-    double u[ARM_CHAIN_MAX_NQ], udot[ARM_CHAIN_MAX_NQ];
+    double u[ARM_CHAIN_MAX_NQ] = {0}, udot[ARM_CHAIN_MAX_NQ] = {0};
     arm_chain_u_of_q(chain, q, u);
     arm_chain_u_of_q(chain, qdot, udot);
     arm_chain_u_terms t;
@@ -404,7 +404,7 @@ int arm_chain_energy_by(const arm_chain *chain, arm_chain_method method, const d
         *e = arm_energy_of(&chain->section[0], q, qdot);
         return 0;
     }
-    double u[ARM_CHAIN_MAX_NQ], udot[ARM_CHAIN_MAX_NQ];
+    double u[ARM_CHAIN_MAX_NQ] = {0}, udot[ARM_CHAIN_MAX_NQ] = {0};
     arm_chain_u_of_q(chain, q, u);
     arm_chain_u_of_q(chain, qdot, udot);
     if (method == ARM_CHAIN_RECURSIVE) {
