@@ -63,16 +63,22 @@ def outputs() -> dict[str, sp.Expr]:
     return exact_mode(out)
 
 
-def kernel(name: str) -> str:
-    outs = outputs()
+def node_kernel(name: str, types: tuple[str, str], outs: dict[str, sp.Expr]) -> str:
+    """A loop over the nodes that writes out->NAME[j] for every output, reading from in only
+    what the expressions use (types: the input and output struct)."""
     used = {str(sym) for e in outs.values() for sym in e.free_symbols}
-    lines = [f"\nARM_VECTOR_CLONES\nvoid {name}(const arm_chain_slice_in *restrict in, "
-             "arm_chain_slices *restrict out)\n{\n"]
-    lines.append("    const double L0 = in->L0, sigma = in->sigma, a = in->a;\n")
-    lines.append("    const double ud0 = in->udot[0], ud1 = in->udot[1], ud2 = in->udot[2];\n")
+    lines = [f"\nARM_VECTOR_CLONES\nvoid {name}(const {types[0]} *restrict in, "
+             f"{types[1]} *restrict out)\n{{\n"]
+    for var in ("L0", "sigma", "a"):
+        if var in used:
+            lines.append(f"    const double {var} = in->{var};\n")
+    for k in range(3):
+        if f"ud{k}" in used:
+            lines.append(f"    const double ud{k} = in->udot[{k}];\n")
     lines.append("    for (int j = 0; j < in->n; j++) {\n")
-    lines.append("        const double xi = in->xi[j];\n")
-    for k, fname in enumerate(SF[:2]):
+    if "xi" in used:
+        lines.append("        const double xi = in->xi[j];\n")
+    for k, fname in enumerate(SF):
         for order in range(3):
             if f"{fname}_{order}" in used:
                 lines.append(f"        const double {fname}_{order} = in->f[{k}][{order}][j];\n")
@@ -102,39 +108,12 @@ def local_outputs(exact: bool) -> dict[str, sp.Expr]:
     return exact_mode(out) if exact else out
 
 
-def local_kernel(name: str, exact: bool) -> str:
-    outs = local_outputs(exact)
-    used = {str(sym) for e in outs.values() for sym in e.free_symbols}
-    lines = [f"\nARM_VECTOR_CLONES\nvoid {name}(const arm_chain_local_in *restrict in, "
-             "arm_chain_local_out *restrict out)\n{\n"]
-    for var in ("L0", "sigma", "a"):
-        if var in used:
-            lines.append(f"    const double {var} = in->{var};\n")
-    for k in range(3):
-        if f"ud{k}" in used:
-            lines.append(f"    const double ud{k} = in->udot[{k}];\n")
-    lines.append("    for (int j = 0; j < in->n; j++) {\n")
-    if "xi" in used:
-        lines.append("        const double xi = in->xi[j];\n")
-    for k, fname in enumerate(SF):
-        for order in range(3):
-            if f"{fname}_{order}" in used:
-                lines.append(f"        const double {fname}_{order} = in->f[{k}][{order}][j];\n")
-    names = list(outs)
-    subs, reduced = sp.cse([outs[n] for n in names], symbols=sp.numbered_symbols("t"),
-                           optimizations="basic")
-    for sym, expr in subs:
-        lines.append(f"        const double {sym} = {ccode(expr)};\n")
-    for out_name, expr in zip(names, reduced):
-        frame, entry = out_name.split("[")
-        lines.append(f"        out->{frame}[{entry}[j] = {ccode(expr)};\n")
-    lines.append("    }\n}\n")
-    return "".join(lines)
-
-
 def generate() -> str:
-    return (HEADER + kernel("arm_chain_slices_exact") + local_kernel("arm_chain_local_exact", True)
-            + local_kernel("arm_chain_local_msf", False))
+    local = ("arm_chain_local_in", "arm_chain_local_out")
+    return (HEADER + node_kernel("arm_chain_slices_exact", ("arm_chain_slice_in", "arm_chain_slices"),
+                                 outputs())
+            + node_kernel("arm_chain_local_exact", local, local_outputs(True))
+            + node_kernel("arm_chain_local_msf", local, local_outputs(False)))
 
 
 def main() -> int:

@@ -16,8 +16,12 @@
 ARM_VECTOR_CLONES
 void arm_chain_slices_exact(const arm_chain_slice_in *restrict in, arm_chain_slices *restrict out)
 {
-    const double L0 = in->L0, sigma = in->sigma, a = in->a;
-    const double ud0 = in->udot[0], ud1 = in->udot[1], ud2 = in->udot[2];
+    const double L0 = in->L0;
+    const double sigma = in->sigma;
+    const double a = in->a;
+    const double ud0 = in->udot[0];
+    const double ud1 = in->udot[1];
+    const double ud2 = in->udot[2];
     for (int j = 0; j < in->n; j++) {
         const double xi = in->xi[j];
         const double f1_rot_0 = in->f[0][0][j];
