@@ -7,6 +7,7 @@ import tempfile
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, settings
 
 from contarm.model.params import ArmParams
 from contarm.model.twin import bend_offsets as _bend
@@ -20,6 +21,17 @@ os.environ["CONTARM_FIGURES_DIR"] = RESULTS_SCRATCH
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
     shutil.rmtree(RESULTS_SCRATCH, ignore_errors=True)
+
+
+# Hypothesis profiles (tests/test_fuzz_fmi.py scales its budgets from max_examples):
+# "ci", the default, about a minute of FMI fuzzing, the same examples every run;
+# "long" (--hypothesis-profile=long, scripts/fuzz.sh), random and long.
+_FUZZ = dict(deadline=None, database=None, print_blob=True,
+             suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+settings.register_profile("ci", max_examples=1500, derandomize=True, **_FUZZ)
+settings.register_profile("long", max_examples=int(os.environ.get("CONTARM_FUZZ_EXAMPLES",
+                                                                  "20000")), **_FUZZ)
+settings.load_profile("ci")
 
 
 @pytest.fixture(scope="session")
