@@ -12,10 +12,11 @@ from hypothesis import HealthCheck, settings
 from contarm.model.params import ArmParams
 from contarm.model.twin import bend_offsets as _bend
 
-# the measured tables that commands write go to a scratch directory, never docs/results/
+# the measured tables (and figures) that commands write go to a scratch directory, never docs/
 # (the environment reaches the subprocesses of the command-line tests too)
 RESULTS_SCRATCH = tempfile.mkdtemp(prefix="contarm_results_")
 os.environ["CONTARM_RESULTS_DIR"] = RESULTS_SCRATCH
+os.environ["CONTARM_FIGURES_DIR"] = RESULTS_SCRATCH
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
@@ -78,3 +79,18 @@ def dask_executor():
     from contarm.distributed.cluster import open_executor
     with open_executor(workers=2) as ex:
         yield ex
+
+
+def rk4(f, q, qdot, h, steps, each):
+    """Integrates qddot = f(q, qdot) with an elementwise RK4, calling each(q) after every step
+    (scipy's solvers combine stages through BLAS, whose kernels may round
+    the components differently and break a symmetry by an ulp on their own)."""
+    for _ in range(steps):
+        k1q, k1v = qdot, f(q, qdot)
+        k2q, k2v = qdot + 0.5 * h * k1v, f(q + 0.5 * h * k1q, qdot + 0.5 * h * k1v)
+        k3q, k3v = qdot + 0.5 * h * k2v, f(q + 0.5 * h * k2q, qdot + 0.5 * h * k2v)
+        k4q, k4v = qdot + h * k3v, f(q + h * k3q, qdot + h * k3v)
+        q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+        qdot = qdot + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        each(q)
+    return q, qdot

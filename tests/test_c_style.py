@@ -1,7 +1,7 @@
 """Every hand-written C file follows .clang-format (one C style for the whole tree).
 
-The generated fmu_src/arm/planar_slice.c is exempt: its bytes are what
-scripts/gen_planar_slice.py writes (tests/test_core_generated.py). clang-format is
+The generated fmu_src/arm/planar_slice.c and chain_slice.c are exempt: their bytes are what
+scripts/gen_planar_slice.py and gen_chain_slice.py write (tests/test_core_generated.py). clang-format is
 installed by scripts/setup.sh; a missing one is a failure, not a skip, so CI cannot
 pass without checking.
 """
@@ -12,7 +12,7 @@ import subprocess
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-GENERATED = {"fmu_src/arm/planar_slice.c"}
+GENERATED = {"fmu_src/arm/planar_slice.c", "fmu_src/arm/chain_slice.c"}
 
 
 def c_sources() -> list[str]:

@@ -25,7 +25,7 @@ def test_help() -> None:
               if ln.startswith("    ") and ln[4] != " "]
     assert listed == VERBS
     assert set(DELEGATED) >= {"report", "reference", "extreme", "workprecision", "stability",
-                              "msf", "calibration"} and set(BENCHES) == {"core", "fmu", "sweep"}
+                              "msf", "calibration"} and set(BENCHES) == {"core", "chain", "fmu", "sweep"}
 
 
 @pytest.mark.parametrize("verb", VERBS[:-1] + [f"bench {b}" for b in BENCHES])

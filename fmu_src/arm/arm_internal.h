@@ -9,6 +9,8 @@
 #ifndef ARM_INTERNAL_H
 #define ARM_INTERNAL_H
 
+#include <math.h>
+
 #include "arm.h"
 #include "jet.h"
 
@@ -37,6 +39,11 @@ void arm_shape_functions_init(arm_model *model);
    mode all f1 are one function and all f2 another: only ARM_SF_F1_ROT and
    ARM_SF_F2_ROT are written. */
 void arm_shape_functions_eval(const arm_model *model, double y, double f[ARM_SF_COUNT][3]);
+/* Exact mode at n points y[k] at once: f[(3 m + o) * stride + k] is derivative
+   o of f1 (m = 0) or f2 (m = 1). Equal to arm_shape_functions_eval to round-off
+   (the series always has its 12 terms). */
+void arm_shape_functions_exact_at(const arm_model *model, int n, const double *restrict y,
+                                  double *restrict f, int stride);
 
 /* --- kinematics.c ------------------------------------------------------ */
 
@@ -61,6 +68,9 @@ typedef struct {
 
 void arm_body_jacobian_of(const arm_pose_jet *pose, arm_jacobian_jet *bj);
 
+/* vee(X^T Y) for row-major 3x3 X, Y: the skew part of X^T Y as a vector (section 3). */
+void arm_vee_transpose_product(const double X[9], const double Y[9], double out[3]);
+
 /* --- inertia.c --------------------------------------------------------- */
 
 /* Integrals over xi of J^T Lambda J (and of its u-derivatives). */
@@ -83,6 +93,9 @@ void arm_coriolis_matrix(double dM[3][3][3], const double qdot[3], double C[3][3
 /* Mass of the section and of the water in it [kg], affine in s. */
 double arm_section_mass(const arm_params *p, double s);
 double arm_section_mass_ds(const arm_params *p);
+/* Diagonal of the slice inertia per unit xi, L = m Lambda_disc + mu_a Pi
+   (sections 3 and 5, added mass), and dL = dL/ds. */
+void arm_slice_inertia(const arm_params *p, double s, double L[6], double dL[6]);
 /* Coefficient of the added-mass quadratic form, 0 when not active. */
 double arm_added_mass_coefficient(const arm_params *p, double s);
 double arm_added_mass_coefficient_ds(const arm_params *p);
@@ -153,6 +166,11 @@ typedef struct {
 
 void arm_velocity_integrals_eval(const arm_model *model, const double u[3], const double udot[3],
                                  arm_velocity_integrals *acc);
+/* The same integrals from their values in the bending plane (M upper triangle 00 01 02 11 12
+   22), turned out by theta (c, sn = cos, sin theta). */
+void arm_velocity_integrals_from_plane(double c, double sn, const double M[6], const double Cu[3],
+                                       double Ig, const double dIg[3], const double tau[3],
+                                       arm_velocity_integrals *acc);
 
 /* --- potential.c ------------------------------------------------------- */
 
@@ -168,6 +186,23 @@ double arm_bending_potential(const arm_params *p, const double u[3], double grad
 double arm_elastic_potential(const arm_params *p, double l);
 
 /* --- fluid.c ----------------------------------------------------------- */
+
+/* Force per unit xi on a slice of body velocity v, with c = weight * (-rho/2 dA/dxi)
+   (arm_fluid_slice_coefficient): the normal-drag law. Inline, for the vectorised loops. */
+static inline void arm_fluid_slice_force(const arm_params *p, double c, const double v[3],
+                                         double f[3])
+{
+    const double U = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const double vn = sqrt(v[0] * v[0] + v[1] * v[1]);
+    const double lateral = c * (p->C_n * vn + p->C_f * U), axial = c * p->C_f * U;
+    f[0] = lateral * v[0];
+    f[1] = lateral * v[1];
+    f[2] = axial * v[2];
+}
+/* -rho/2 dA/dxi = -rho/2 pi r s. */
+double arm_fluid_slice_coefficient(const arm_params *p, double s);
+/* Axial drag F_z of the top plate moving at body velocity v_z. */
+double arm_fluid_top_force(const arm_params *p, double v_z);
 
 /* Adds weight * J_v^T dF/dxi of drag + lift at one slice (u-coordinates). */
 /* J is the body Jacobian, 6x3 row-major (arm_body_jacobian.J). */
@@ -193,5 +228,9 @@ void arm_mat3_congruence(const double *A, const double *X, double *B);
 void arm_mat3_congruence_symmetric(const double *A, const double *X, double *B);
 /* Solves S x = b for symmetric positive definite S; returns -1 if not SPD. */
 int arm_mat3_solve_spd(const double *S, const double b[3], double x[3]);
+/* The same for n x n S (n <= ARM_MATN_MAX) with row stride ld; L is n*n doubles
+   of workspace. x may not alias b. */
+enum { ARM_MATN_MAX = 24 };
+int arm_matn_solve_spd(int n, const double *S, int ld, const double b[], double x[], double *L);
 
 #endif /* ARM_INTERNAL_H */
