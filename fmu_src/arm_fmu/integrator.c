@@ -75,12 +75,12 @@ static int report_unphysical(arm_integ *integ, double t, const double y[ARM_INTE
     return 1;
 }
 
-int arm_integ_rhs(const arm_integ *integ, double t, const double y[ARM_INTEG_NY],
-                  double ydot[ARM_INTEG_NY])
+/* The right-hand side at a physical state (the callers check that first). */
+static int rhs_at_physical(const arm_integ *integ, double t, const double y[ARM_INTEG_NY],
+                           double ydot[ARM_INTEG_NY])
 {
     double tau[ARM_NQ];
     int i, rc;
-    if (!state_physical(integ, y)) return 1;
     input_at(integ, t, tau);
     for (i = 0; i < ARM_NQ; i++) ydot[i] = y[ARM_NQ + i];
     rc = arm_qddot(integ->model, y, y + ARM_NQ, tau, ydot + ARM_NQ);
@@ -88,6 +88,13 @@ int arm_integ_rhs(const arm_integ *integ, double t, const double y[ARM_INTEG_NY]
     for (i = 0; i < ARM_INTEG_NY; i++)
         if (!isfinite(ydot[i])) return 1;
     return 0;
+}
+
+int arm_integ_rhs(const arm_integ *integ, double t, const double y[ARM_INTEG_NY],
+                  double ydot[ARM_INTEG_NY])
+{
+    if (!state_physical(integ, y)) return 1;
+    return rhs_at_physical(integ, t, y, ydot);
 }
 
 static int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
@@ -99,7 +106,7 @@ static int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
         integ->rhs_unphysical++;
         return 1;
     }
-    return arm_integ_rhs(integ, t, yy, N_VGetArrayPointer(ydot));
+    return rhs_at_physical(integ, t, yy, N_VGetArrayPointer(ydot));
 }
 
 /* Difference-quotient Jacobian, as CVODE's own but without its per-call

@@ -159,7 +159,8 @@ void arm_integ_restore(arm_integ *integ, const arm_integ_snapshot *snap);
    counters not be readable, it logs a warning and leaves the current run out. */
 arm_integ_stats arm_integ_get_stats(const arm_integ *integ);
 
-/* The right-hand side dy/dt at (t, y). Returns 0, or nonzero if not finite. */
+/* The right-hand side dy/dt at (t, y). Returns 0, or nonzero if it is not finite or an
+   actuator has no length (L0 + l_i <= 0: outside the model). */
 int arm_integ_rhs(const arm_integ *integ, double t, const double y[ARM_INTEG_NY],
                   double ydot[ARM_INTEG_NY]);
 
