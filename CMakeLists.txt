@@ -54,6 +54,10 @@ endif()
 if(EXISTS "${CMAKE_SOURCE_DIR}/fmu_src/pid/CMakeLists.txt")
   add_subdirectory(fmu_src/pid)
 endif()
+# the Modelica library's C entry points, its Resources/Library and generated files
+if(TARGET arm_core)
+  add_subdirectory(fmu_src/modelica)
+endif()
 
 # cmake --build build/cmake --target update_generated: copies the generated
 # files that are committed (tests compare them with fresh output) over their
@@ -67,3 +71,6 @@ add_custom_target(update_generated
   COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/JointPID/pid_params_table.py"
           "${CMAKE_SOURCE_DIR}/contarm/control/pid_params_table.py"
   DEPENDS ContinuumArm_generated JointPID_generated VERBATIM)
+if(TARGET update_generated_modelica)
+  add_dependencies(update_generated update_generated_modelica)
+endif()

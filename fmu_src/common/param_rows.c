@@ -51,6 +51,25 @@ void prow_format_real(double x, char *buf, size_t size)
     }
 }
 
+void prow_format_decimal(double x, char *buf, size_t size)
+{
+    const char *e;
+    prow_format_real(x, buf, size);
+    e = strchr(buf, 'e');
+    if (e != NULL) {
+        const int exponent = atoi(e + 1);
+        int digits = 0;
+        const char *c;
+        for (c = buf; c < e; c++)
+            if (*c >= '0' && *c <= '9') digits++;
+        if (exponent >= -4 && exponent < 16) {
+            const int decimals = digits - 1 - exponent;
+            snprintf(buf, size, "%.*f", decimals > 0 ? decimals : 0, x);
+        }
+    }
+    if (strpbrk(buf, ".e") == NULL && strlen(buf) + 2 < size) strcat(buf, ".0");
+}
+
 /* "0 (exact), 1 (msf) or 2 (x)" from the labels of an enumeration row. */
 static void enum_text(const prow *row, char *buf, size_t size)
 {

@@ -135,6 +135,11 @@ int prow_enum_count(const prow *row);
 /* Shortest decimal that reads back as x ("%.*g"). */
 void prow_format_real(double x, char *buf, size_t size);
 
+/* The same digits as Python's repr writes them: no exponent from 1e-4 to
+   1e16, always a point or an exponent ("700.0", "1e-05", "0.15"): a float
+   literal in Python and a Real literal in Modelica. */
+void prow_format_decimal(double x, char *buf, size_t size);
+
 /* What the row allows, for documentation: "> 0", "in 1..16", "in (0, 1)",
    "0 or 1", "0 (exact) or 1 (msf)"; "" if any (finite) value. */
 void prow_range_text(const prow *row, char *buf, size_t size);

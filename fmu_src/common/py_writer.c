@@ -1,7 +1,6 @@
 /* py_writer.c -- the Python mirror of a parameter record's rows (py_writer.h). */
 #include "py_writer.h"
 
-#include <stdlib.h>
 #include <string.h>
 
 static void py_str(FILE *f, const char *s)
@@ -14,27 +13,12 @@ static void py_str(FILE *f, const char *s)
     fputc('"', f);
 }
 
-/* A float literal as Python's repr writes it: the shortest digits, without
-   an exponent from 1e-4 to 1e16, always with a point or an exponent. */
+/* A float literal as Python's repr writes it. */
 static void py_float(FILE *f, double x)
 {
     char buf[64];
-    const char *e;
-    prow_format_real(x, buf, sizeof buf);
-    e = strchr(buf, 'e');
-    if (e != NULL) {
-        const int exponent = atoi(e + 1);
-        int digits = 0;
-        const char *c;
-        for (c = buf; c < e; c++)
-            if (*c >= '0' && *c <= '9') digits++;
-        if (exponent >= -4 && exponent < 16) {
-            const int decimals = digits - 1 - exponent;
-            snprintf(buf, sizeof buf, "%.*f", decimals > 0 ? decimals : 0, x);
-        }
-    }
+    prow_format_decimal(x, buf, sizeof buf);
     fputs(buf, f);
-    if (strpbrk(buf, ".e") == NULL) fputs(".0", f);
 }
 
 static void py_scalar(FILE *f, const prow *row, double x)
