@@ -88,7 +88,12 @@ static void write_types(FILE *f)
         }
         fputs(")\n    \"", f);
         put_text(f, row->description, 0);
-        fputs("\";\n", f);
+        fprintf(f, "\"\n    annotation(Documentation(info=\"<html><p>The parameter <code>%s</code>"
+                   " of <a href=\\\"modelica://ContinuumArm.Components.BaseClasses.ArmParameters"
+                   "\\\">ArmParameters</a>: ",
+                row->name);
+        put_text(f, row->description, 1);
+        fputs(".</p></html>\"));\n", f);
     }
     fputs("  annotation(Documentation(info=\"<html><p>The selector parameters of the C core as "
           "enumerations; the C value of each literal is <code>lo + Integer(literal) - 1</code>, "

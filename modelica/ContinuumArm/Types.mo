@@ -3,8 +3,10 @@
 within ContinuumArm;
 package Types "Enumerations of the core's selector parameters"
   type Kinematics = enumeration(exact "C value 0", msf "C value 1")
-    "kinematics: 0 exact, 1 msf (modal Taylor form)";
+    "kinematics: 0 exact, 1 msf (modal Taylor form)"
+    annotation(Documentation(info="<html><p>The parameter <code>kinematics</code> of <a href=\"modelica://ContinuumArm.Components.BaseClasses.ArmParameters\">ArmParameters</a>: kinematics: 0 exact, 1 msf (modal Taylor form).</p></html>"));
   type LimitLaw = enumeration(continuous "C value 0", paper "C value 1")
-    "elastic law at the limits: 0 continuous, 1 paper";
+    "elastic law at the limits: 0 continuous, 1 paper"
+    annotation(Documentation(info="<html><p>The parameter <code>limit_law</code> of <a href=\"modelica://ContinuumArm.Components.BaseClasses.ArmParameters\">ArmParameters</a>: elastic law at the limits: 0 continuous, 1 paper.</p></html>"));
   annotation(Documentation(info="<html><p>The selector parameters of the C core as enumerations; the C value of each literal is <code>lo + Integer(literal) - 1</code>, what <a href=\"modelica://ContinuumArm.Components.BaseClasses.ArmParameters\">ArmParameters</a> packs.</p></html>"));
 end Types;
