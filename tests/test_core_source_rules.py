@@ -7,7 +7,9 @@ import re
 from pathlib import Path
 
 CORE = Path(__file__).resolve().parent.parent / "fmu_src" / "arm"
-SOURCES = sorted(CORE.glob("*.c")) + sorted(CORE.glob("*.h"))
+# with the Modelica entry points around the core: the same rules hold for them
+MODELICA = CORE.parent / "modelica"
+SOURCES = sorted(CORE.glob("*.c")) + sorted(CORE.glob("*.h")) + sorted(MODELICA.glob("contarm_*.c"))
 
 
 def code_of(path: Path) -> str:

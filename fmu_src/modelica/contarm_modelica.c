@@ -120,8 +120,7 @@ int contarm_mo_tip(const double *p, int np, const double *q, double *p_tip)
     return finish(rc, p_tip, 3);
 }
 
-int contarm_mo_energy(const double *p, int np, const double *q, const double *qdot,
-                      double *energy)
+int contarm_mo_energy(const double *p, int np, const double *q, const double *qdot, double *energy)
 {
     arm_model model;
     int rc = model_of(p, np, &model);

@@ -74,8 +74,9 @@ static void write_types(FILE *f)
 {
     int k, i;
     fputs(GENERATED_BY, f);
-    fputs("within ContinuumArm;\npackage Types \"Enumerations of the core's selector parameters\"\n",
-          f);
+    fputs(
+        "within ContinuumArm;\npackage Types \"Enumerations of the core's selector parameters\"\n",
+        f);
     for (k = 0; k < ARM_PARAMS_NROWS; k++) {
         const prow *row = &arm_params_rows[k];
         char name[64], label[64];
@@ -88,9 +89,10 @@ static void write_types(FILE *f)
         }
         fputs(")\n    \"", f);
         put_text(f, row->description, 0);
-        fprintf(f, "\"\n    annotation(Documentation(info=\"<html><p>The parameter <code>%s</code>"
-                   " of <a href=\\\"modelica://ContinuumArm.Components.BaseClasses.ArmParameters"
-                   "\\\">ArmParameters</a>: ",
+        fprintf(f,
+                "\"\n    annotation(Documentation(info=\"<html><p>The parameter <code>%s</code>"
+                " of <a href=\\\"modelica://ContinuumArm.Components.BaseClasses.ArmParameters"
+                "\\\">ArmParameters</a>: ",
                 row->name);
         put_text(f, row->description, 1);
         fputs(".</p></html>\"));\n", f);
@@ -139,8 +141,7 @@ static void put_modifiers(FILE *f, const prow *row)
     const char *each = row->count > 1 ? "each " : "";
     int n = 0;
     if (row->type == PROW_BOOL || row->type == PROW_ENUM) return;
-    if (row->unit[0] != '\0')
-        fprintf(f, "%s%sunit=\"%s\"", n++ ? ", " : "(", each, row->unit);
+    if (row->unit[0] != '\0') fprintf(f, "%s%sunit=\"%s\"", n++ ? ", " : "(", each, row->unit);
     if (row->quantity[0] != '\0')
         fprintf(f, "%s%squantity=\"%s\"", n++ ? ", " : "(", each, row->quantity);
     if (row->lo.kind != PROW_UNBOUNDED) {

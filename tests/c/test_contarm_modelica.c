@@ -159,11 +159,16 @@ static void check_failures(void)
         double value;
         const char *what;
     } bad[] = {
-        {0, -1.0, "L0 < 0"},           {1, NAN, "r NaN"},
-        {9, -15.0, "d < 0"},           {14, 0.5, "in_water 0.5"},
-        {20, 2.0, "kinematics 2"},     {21, 8.5, "msf_order 8.5"},
-        {21, 1e300, "msf_order 1e300"}, {23, 3.0, "n_quad 3"},
-        {23, -1e300, "n_quad -1e300"}, {2, 0.05, "l_min > l_max"},
+        {0, -1.0, "L0 < 0"},
+        {1, NAN, "r NaN"},
+        {9, -15.0, "d < 0"},
+        {14, 0.5, "in_water 0.5"},
+        {20, 2.0, "kinematics 2"},
+        {21, 8.5, "msf_order 8.5"},
+        {21, 1e300, "msf_order 1e300"},
+        {23, 3.0, "n_quad 3"},
+        {23, -1e300, "n_quad -1e300"},
+        {2, 0.05, "l_min > l_max"},
         {2, -0.2, "L0 + l_min < 0"},
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
@@ -181,8 +186,8 @@ static void check_failures(void)
     /* states where the model ends, and a force that is not a number */
     const double crushed[3] = {-0.15, 0.0, 0.0}, nan_q[3] = {NAN, 0.0, 0.0};
     const double inf_qdot[3] = {0.0, INFINITY, 0.0}, nan_tau[3] = {NAN, 0.0, 0.0};
-    check_failure(p, CONTARM_MO_NP, crushed, qdot, tau, CONTARM_MO_UNPHYSICAL, QDDOT | ENERGY | SHAPE,
-                  "L0 + l = 0");
+    check_failure(p, CONTARM_MO_NP, crushed, qdot, tau, CONTARM_MO_UNPHYSICAL,
+                  QDDOT | ENERGY | SHAPE, "L0 + l = 0");
     check_failure(p, CONTARM_MO_NP, nan_q, qdot, tau, CONTARM_MO_UNPHYSICAL, QDDOT | ENERGY | SHAPE,
                   "q NaN");
     check_failure(p, CONTARM_MO_NP, q, inf_qdot, tau, CONTARM_MO_UNPHYSICAL, QDDOT | ENERGY,

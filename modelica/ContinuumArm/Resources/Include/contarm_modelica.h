@@ -60,8 +60,7 @@ int contarm_mo_shape(const double *p, int np, const double *q, double *shape);
 int contarm_mo_tip(const double *p, int np, const double *q, double *p_tip);
 
 /* energy[2] = (E_kin, E_pot) [J] (arm_energy_of). */
-int contarm_mo_energy(const double *p, int np, const double *q, const double *qdot,
-                      double *energy);
+int contarm_mo_energy(const double *p, int np, const double *q, const double *qdot, double *energy);
 
 #ifdef __cplusplus
 }
