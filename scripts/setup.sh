@@ -4,7 +4,7 @@
 #   - apt: gcc, make, cmake, python3 with pip and venv, dpkg-dev (apt-get source),
 #     clang-format (the C style test)
 #   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy hypothesis dask[distributed]
-#     pyarrow tqdm wheel, and this repository (pip install -e .)
+#     pyarrow tqdm wheel rumoca (the Modelica checks), and this repository (pip install -e .)
 #   - SUNDIALS CVODE (static, PIC) into build/deps/sundials, from Debian's
 #     source package (scripts/fetch_sundials.sh), unless SUNDIALS_DIR is given
 set -euo pipefail
@@ -60,9 +60,9 @@ if ! "$PYTHON" -m pip --version >/dev/null 2>&1; then
     "$PYTHON" -m ensurepip --upgrade >/dev/null 2>&1 || {
         apt-get update -qq && apt-get install -y -qq --no-install-recommends python3-pip >&2; }
 fi
-if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy, wheel, hypothesis, dask.distributed, pyarrow, tqdm" 2>/dev/null; then
-    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy wheel hypothesis dask[distributed] pyarrow tqdm"
-    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy wheel hypothesis "dask[distributed]" pyarrow tqdm >&2
+if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy, wheel, hypothesis, dask.distributed, pyarrow, tqdm, rumoca" 2>/dev/null; then
+    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy wheel hypothesis dask[distributed] pyarrow tqdm rumoca"
+    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy wheel hypothesis "dask[distributed]" pyarrow tqdm "rumoca>=0.10.2,<0.11" >&2
 fi
 here_pkg=$(cd / && "$PYTHON" -c "import contarm, os; print(os.path.dirname(os.path.dirname(os.path.abspath(contarm.__file__))))" 2>/dev/null || true)
 if [[ "$here_pkg" != "$ROOT" ]] || ! "$PYTHON" -m pip show contarm >/dev/null 2>&1; then

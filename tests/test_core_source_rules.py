@@ -9,7 +9,8 @@ from pathlib import Path
 CORE = Path(__file__).resolve().parent.parent / "fmu_src" / "arm"
 # with the Modelica entry points around the core: the same rules hold for them
 MODELICA = CORE.parent / "modelica"
-SOURCES = sorted(CORE.glob("*.c")) + sorted(CORE.glob("*.h")) + sorted(MODELICA.glob("contarm_*.c"))
+SOURCES = (sorted(CORE.glob("*.c")) + sorted(CORE.glob("*.h"))
+           + sorted(MODELICA.glob("contarm_*.c")))
 
 
 def code_of(path: Path) -> str:

@@ -20,13 +20,12 @@ from typing import Any
 
 import numpy as np
 import pytest
+import rumoca  # scripts/setup.sh installs it: a missing checker fails here, it is not skipped
 from scipy.integrate import solve_ivp
 
 from contarm.control.pid import PID_PARAM_ROWS, JointPID, PIDParams
 from contarm.model import core
 from contarm.model.params import ARM_PARAM_ROWS, ArmParams
-
-rumoca = pytest.importorskip("rumoca", reason="pip install rumoca (scripts/setup.sh does)")
 
 ROOT = Path(__file__).resolve().parents[1]
 LIB = ROOT / "modelica" / "ContinuumArm"
@@ -108,10 +107,9 @@ def test_every_class_is_documented() -> None:
     for f in mo_files():
         text = f.read_text()
         assert len(CLASS_RE.findall(text)) == text.count("Documentation(info="), f
-        within = re.search(r"^within\s*([\w.]*);", text, re.M)
-        assert within is not None, f"{f}: no within clause"
-        assert ".".join(x for x in (within.group(1), CLASS_RE.search(text).group(2)) if x) == \
-            class_name(f), f
+        within, first = re.search(r"^within\s*([\w.]*);", text, re.M), CLASS_RE.search(text)
+        assert within is not None and first is not None, f"{f}: no within clause or class"
+        assert ".".join(x for x in (within.group(1), first.group(2)) if x) == class_name(f), f
 
 
 def test_version_is_the_project_version() -> None:
@@ -278,7 +276,7 @@ def test_rumoca_cannot_run_the_c_core(session: Any) -> None:
 # ---- Controllers.JointPID on driven inputs ----------------------------------------------------
 
 # Examples.JointPIDDriven: its parameters and inputs, written again here (an independent reading)
-PID = dict(Kp=2e4, Ki=4e4, Kd=1e2, u_min=0.0, u_max=50.0, T_f=2e-3)
+PID: dict[str, float] = dict(Kp=2e4, Ki=4e4, Kd=1e2, u_min=0.0, u_max=50.0, T_f=2e-3)
 T0, R1, A, W, T_END = 0.05, 0.031, 12.0, 40.0, 0.5
 
 
@@ -324,7 +322,7 @@ def sampled_outputs(times: np.ndarray, h: float) -> np.ndarray:
     steps = np.rint(times / h).astype(int)
     assert np.allclose(steps * h, times, atol=h / 2 + 1e-12)
     need, got = set(steps.tolist()), {}
-    pid = JointPID(PIDParams(**PID))
+    pid = JointPID(PIDParams(**PID))  # type: ignore[arg-type]  # the float fields only
     for k in range(int(round(T_END / h)) + 1):
         pid.set_inputs(*driven_inputs(k * h))
         if k in need:
