@@ -11,6 +11,7 @@ the sanitizers) and through the library's binary linked as a tool links it
 """
 from __future__ import annotations
 
+import dataclasses
 import re
 import subprocess
 import sys
@@ -376,3 +377,100 @@ def test_joint_pid_is_the_limit_of_the_sampled_law(rumoca_pid: dict[str, np.ndar
     fine = np.abs(sampled_outputs(t, 2e-5) - u).max()
     assert 1.6 < coarse / fine < 2.6, (coarse, fine)
     assert fine < 0.01 * PID["u_max"]
+
+
+# ---- the examples are the scenes -------------------------------------------------------------
+
+@pytest.mark.parametrize("model,scene", [("Fig5Water", "fig5_water"), ("Fig7", "fig7")])
+def test_examples_are_the_scenes(session: Any, model: str, scene: str) -> None:
+    """The scene's parameters (rumoca's values of the example), stop time and step input."""
+    spec = tomllib.loads((ROOT / "scenarios" / f"{scene}.toml").read_text())
+    params = load(session, f"ContinuumArm.Examples.{model}").parameters
+    for unit, table in spec["units"].items():
+        for name, value in table.get("parameters", {}).items():
+            assert params[f"{unit}.{name}"].value == float(value), (unit, name)
+    text = (LIB / "Examples" / f"{model}.mo").read_text()
+    assert f"StopTime={float(spec['stop_time'])}" in text
+    steps = {k: v for k, v in spec["inputs"].items() if isinstance(v, dict)}
+    assert len(steps) == 1
+    (target, step), = steps.items()
+    unit, var = target.split(".")
+    name, index = var.rstrip("]").split("[")
+    values = ["0.0"] * 3
+    values[int(index) - 1] = f"if time >= {step['t0']} then {float(step['after'])} else " \
+                             f"{float(step['before'])}"
+    assert f"{unit}.{name} = {{{', '.join(values)}}};" in text
+    assert all(v == 0.0 for k, v in spec["inputs"].items() if k != target)
+
+
+def example_arm(session: Any, model: str) -> ArmParams:
+    """The ArmParams of the example's section, as rumoca reads its parameters."""
+    params = load(session, f"ContinuumArm.Examples.{model}").parameters
+    changes: dict[str, Any] = {}
+    for row in ARM_PARAM_ROWS:
+        value = params[f"arm.{row.name}"].value
+        if row.count > 1 or value is None:  # rumoca gives no array values: left at the default
+            continue
+        kind = {"boolean": bool, "integer": int, "enumeration": lambda v: int(v) - 1}
+        changes[row.name] = kind.get(row.kind, float)(value)
+    return ArmParams().with_(**changes)
+
+
+def scene_result(name: str, stop: float) -> Any:
+    from contarm import paths
+    from contarm.cosim.master import run_scene
+    from contarm.cosim.scene import load_scene
+    if not paths.have_fmus():
+        pytest.fail("build the FMUs first: bash scripts/build.sh")
+    return run_scene(dataclasses.replace(load_scene(paths.scene_file(name)), stop_time=stop))
+
+
+def integrate(rhs: Any, z0: np.ndarray, t_step: float, times: np.ndarray) -> np.ndarray:
+    """Radau in two pieces (before and from the step input, so that no step straddles it)."""
+    before = solve_ivp(rhs, (0.0, t_step), z0, args=(False,), method="Radau", rtol=1e-9,
+                       atol=1e-12, dense_output=True)
+    after = solve_ivp(rhs, (t_step, times[-1]), before.y[:, -1], args=(True,), method="Radau",
+                      rtol=1e-9, atol=1e-12, dense_output=True)
+    return np.array([(before if t < t_step else after).sol(t) for t in times])
+
+
+def test_fig5_section_equations_give_the_fmu_scene(session: Any) -> None:
+    """Section's equations (der(l) = ldot, der(ldot) = qddot, the C core) with Fig5Water's
+    parameters, integrated by Radau at rtol 1e-9: what a Modelica tool computes with a tight
+    tolerance. The FMU's CVODE runs at rtol 1e-6: 1.1e-8 m apart where measured."""
+    arm = core.Arm(example_arm(session, "Fig5Water"))
+    res = scene_result("fig5_water", 0.5)
+    tau = np.array([25.0, 0.0, 0.0])
+
+    def rhs(t: float, z: np.ndarray, stepped: bool) -> np.ndarray:
+        return np.concatenate([z[3:], arm.qddot(z[:3], z[3:], tau * stepped)])
+    z = integrate(rhs, np.zeros(6), 0.2, res.time)
+    for i in range(3):
+        assert np.abs(z[:, i] - res.column(f"arm.l[{i + 1}]")).max() < 1e-7
+    assert res.column("arm.l[1]")[-1] > 0.02  # the step moved the arm
+
+
+def test_fig7_continuous_loop_gives_the_sampled_scene(session: Any) -> None:
+    """Fig7's continuous loop (JointPID with Fig7's T_f = 1e-5 s on the section) against the
+    scene's sampled loop (communication step 1e-5 s): 1.9e-6 m apart where measured (with
+    T_f = 1e-4 s 1.7e-5 m); 5e-6 m is 0.016 % of the 0.031 m step."""
+    arm = core.Arm(example_arm(session, "Fig7"))
+    pid = load(session, "ContinuumArm.Examples.Fig7").parameters
+    kp, ki, kd, u_min, u_max, t_f = (pid[f"pid.{n}"].value for n in
+                                     ("Kp", "Ki", "Kd", "u_min", "u_max", "T_f"))
+    assert t_f == 1e-5
+    res = scene_result("fig7", 0.3)
+    r1 = np.array([0.031, 0.0, 0.0])
+
+    def rhs(t: float, z: np.ndarray, stepped: bool) -> np.ndarray:
+        l, ldot, x, integral = z[:3], z[3:6], z[6:9], z[9:]
+        e = r1 * stepped - l
+        u_raw = kp * e + ki * integral + kd / t_f * (e - x)
+        windup = ((u_raw > u_max) & (ki * e > 0)) | ((u_raw < u_min) & (ki * e < 0))
+        u = np.clip(u_raw, u_min, u_max)
+        return np.concatenate([ldot, arm.qddot(l, ldot, u), (e - x) / t_f,
+                               np.where(windup, 0.0, e)])
+    z = integrate(rhs, np.zeros(12), 0.2, res.time)
+    for i in range(3):
+        assert np.abs(z[:, i] - res.column(f"arm.l[{i + 1}]")).max() < 5e-6
+    assert res.column("pid.u[1]").max() == 50.0  # the loop saturated
