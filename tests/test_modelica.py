@@ -17,14 +17,17 @@ import subprocess
 import sys
 import tomllib
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 import pytest
 import rumoca  # scripts/setup.sh installs it: a missing checker fails here, it is not skipped
 from scipy.integrate import solve_ivp
 
+from contarm import paths
 from contarm.control.pid import PID_PARAM_ROWS, JointPID, PIDParams
+from contarm.cosim.master import run_scene
+from contarm.cosim.scene import load_scene
 from contarm.model import core
 from contarm.model.params import ARM_PARAM_ROWS, ArmParams
 
@@ -411,15 +414,13 @@ def example_arm(session: Any, model: str) -> ArmParams:
         value = params[f"arm.{row.name}"].value
         if row.count > 1 or value is None:  # rumoca gives no array values: left at the default
             continue
-        kind = {"boolean": bool, "integer": int, "enumeration": lambda v: int(v) - 1}
-        changes[row.name] = kind.get(row.kind, float)(value)
+        convert: dict[str, Callable[[float], Any]] = {
+            "boolean": bool, "integer": int, "enumeration": lambda v: int(v) - 1}
+        changes[row.name] = convert.get(row.kind, float)(value)
     return ArmParams().with_(**changes)
 
 
 def scene_result(name: str, stop: float) -> Any:
-    from contarm import paths
-    from contarm.cosim.master import run_scene
-    from contarm.cosim.scene import load_scene
     if not paths.have_fmus():
         pytest.fail("build the FMUs first: bash scripts/build.sh")
     return run_scene(dataclasses.replace(load_scene(paths.scene_file(name)), stop_time=stop))
