@@ -345,6 +345,21 @@
       causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
+    <!-- 61 -->
+    <ScalarVariable name="F_tip[1]" valueReference="60" description="external force on the tip point of the last section (base frame: x, y, z; generalised force (d p_tip/d l)^T F_tip)"
+      causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="F_tip[2]" valueReference="61" description="external force on the tip point of the last section (base frame: x, y, z; generalised force (d p_tip/d l)^T F_tip)"
+      causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="F_tip[3]" valueReference="62" description="external force on the tip point of the last section (base frame: x, y, z; generalised force (d p_tip/d l)^T F_tip)"
+      causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

@@ -1,9 +1,10 @@
-"""The ContinuumArm FMU under AddressSanitizer (build/asan/ContinuumArm.fmu).
+"""The arm FMUs under AddressSanitizer (build/asan/ContinuumArm.fmu, ContinuumArm3.fmu).
 
 - 1000 instantiate / initialise / step / get-set-state / free cycles from a small C
-  host built with -fsanitize=address, with LeakSanitizer on: no error, no leak;
-- the whole behaviour test file (tests/test_fmu_behaviour.py) in a subprocess
-  with libasan preloaded into Python, against the sanitizer build.
+  host built with -fsanitize=address, with LeakSanitizer on: no error, no leak (both FMUs);
+- the whole behaviour test file (tests/test_fmu_behaviour.py) and the three-section one
+  (tests/test_fmu_arm3.py) in a subprocess with libasan preloaded into Python, against the
+  sanitizer builds.
 """
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ import pytest
 from fmu_host import ROOT, run_asan_host, run_pytest_under_asan
 
 ASAN_FMU = ROOT / "build" / "asan" / "ContinuumArm.fmu"
+ASAN_FMU3 = ROOT / "build" / "asan" / "ContinuumArm3.fmu"
 
 HOST_MAIN = r"""
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
@@ -35,7 +37,7 @@ int main(int argc, char **argv) {
     LOAD(fmi2DeSerializeFMUstate) LOAD(fmi2Reset) LOAD(fmi2Terminate) LOAD(fmi2SetInteger)
     for (i = 0; i < cycles; i++) {
         fmi2Component c = fmi2Instantiate("cycle", fmi2CoSimulation, guid, "", &cb, 0, 0);
-        fmi2ValueReference tau = 0, l1 = 3, solver = 0;
+        fmi2ValueReference tau = 0, l1 = (fmi2ValueReference)atoi(argv[5]), solver = 0;
         fmi2Real f = 25.0, l = 0.0;
         fmi2FMUstate s = NULL, s2 = NULL;
         size_t n = 0;
@@ -80,18 +82,19 @@ int main(int argc, char **argv) {
 """
 
 
-@pytest.fixture(scope="module")
-def asan_fmu() -> Path:
-    if not ASAN_FMU.exists():
-        pytest.fail(f"{ASAN_FMU} is missing: run scripts/build.sh (FMU_ASAN_VARIANTS=ON)")
-    return ASAN_FMU
+@pytest.fixture(scope="module", params=[ASAN_FMU, ASAN_FMU3], ids=lambda p: p.stem)
+def asan_fmu(request) -> Path:
+    path: Path = request.param
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run scripts/build.sh (FMU_ASAN_VARIANTS=ON)")
+    return path
 
 
 def test_1000_instantiate_free_cycles_under_asan(asan_fmu, tmp_path):
     from fmpy import read_model_description
     md = read_model_description(str(asan_fmu))
-    solver_vr = next(v.valueReference for v in md.modelVariables if v.name == "solver")
-    r = run_asan_host(asan_fmu, HOST_MAIN, tmp_path, "1000", str(solver_vr))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    r = run_asan_host(asan_fmu, HOST_MAIN, tmp_path, "1000", str(vr["solver"]), str(vr["l[1]"]))
     assert r.returncode == 0, r.stderr[-4000:]
     assert "cycles done" in r.stdout
     assert "AddressSanitizer" not in r.stderr and "LeakSanitizer" not in r.stderr
@@ -101,6 +104,15 @@ def test_1000_instantiate_free_cycles_under_asan(asan_fmu, tmp_path):
 def test_behaviour_tests_pass_against_the_asan_build():
     r = run_pytest_under_asan({"CONTARM_FMU": str(ASAN_FMU), "CONTARM_ASAN": "1"},
                               str(ROOT / "tests" / "test_fmu_behaviour.py"))
+    assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])
+    assert "AddressSanitizer" not in r.stderr
+    assert " passed" in r.stdout
+
+
+@pytest.mark.slow
+def test_three_section_tests_pass_against_the_asan_builds():
+    r = run_pytest_under_asan({"CONTARM_FMU": str(ASAN_FMU), "CONTARM_FMU3": str(ASAN_FMU3),
+                               "CONTARM_ASAN": "1"}, str(ROOT / "tests" / "test_fmu_arm3.py"))
     assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])
     assert "AddressSanitizer" not in r.stderr
     assert " passed" in r.stdout

@@ -95,14 +95,16 @@ def test_failed_initialisation_leaves_no_non_finite_value_behind_ok(arm):
 
 # ------------------------------------------------------------ D5: restored states
 
-def _layout(count: int) -> dict[str, tuple[int, str]]:
+def _layout(count: int, nq: int = 3) -> dict[str, tuple[int, str]]:
     """Offset and struct format of each field of a serialised state (the byte layout of
-    fmu_src/arm_fmu/state.c, native little-endian), for `count` variables."""
+    fmu_src/arm_fmu/state.c, native little-endian), for `count` variables and nq actuators:
+    the inputs are tau_e[1..nq] and F_tip[1..3]."""
+    nu = nq + 3
     fields = [("magic", "4s"), ("version", "I"), ("bom", "I"), ("size", "I"), ("count", "I"),
-              ("fmu_state", "I"), ("time", "d"), ("v", f"{count}d"), ("dtau_next", "3d"),
+              ("fmu_state", "I"), ("time", "d"), ("v", f"{count}d"), ("dtau_next", f"{nu}d"),
               ("tolerance_defined", "i"), ("tolerance", "d"), ("start_time", "d"),
-              ("stop_time_defined", "i"), ("stop_time", "d"), ("t", "d"), ("y", "6d"),
-              ("tau", "3d"), ("dtau", "3d"), ("t_tau", "d"), ("stats", "6q")]
+              ("stop_time_defined", "i"), ("stop_time", "d"), ("t", "d"), ("y", f"{2 * nq}d"),
+              ("tau", f"{nu}d"), ("dtau", f"{nu}d"), ("t_tau", "d"), ("stats", "6q")]
     out, pos = {}, 0
     for name, fmt in fields:
         out[name] = (pos, fmt)

@@ -20,19 +20,22 @@ from fmpy import calloc, free
 
 ROOT = Path(__file__).resolve().parents[1]
 FMU_PATH = Path(os.environ.get("CONTARM_FMU", ROOT / "build" / "ContinuumArm.fmu"))
+# the three-section FMU (tests/test_fmu_arm3.py; its sanitizer run points it at build/asan/)
+FMU3_PATH = Path(os.environ.get("CONTARM_FMU3", ROOT / "build" / "ContinuumArm3.fmu"))
 UNDER_ASAN = os.environ.get("CONTARM_ASAN", "") == "1"
 
 _unzipped: dict[str, tuple[Any, str]] = {}
 
 
-def model() -> tuple[Any, str]:
-    """(model description, unzip directory) of FMU_PATH, extracted once per process."""
-    key = str(FMU_PATH)
+def model(path: Path | None = None) -> tuple[Any, str]:
+    """(model description, unzip directory) of an FMU (FMU_PATH), extracted once per process."""
+    path = FMU_PATH if path is None else path
+    key = str(path)
     if key not in _unzipped:
-        if not FMU_PATH.exists():
-            raise FileNotFoundError(f"{FMU_PATH} is missing: run scripts/build.sh")
+        if not path.exists():
+            raise FileNotFoundError(f"{path} is missing: run scripts/build.sh")
         tmp = tempfile.mkdtemp(prefix="contarm_fmu_")
-        _unzipped[key] = (read_model_description(str(FMU_PATH)), extract(str(FMU_PATH), tmp))
+        _unzipped[key] = (read_model_description(str(path)), extract(str(path), tmp))
     return _unzipped[key]
 
 
@@ -46,10 +49,11 @@ class Log:
 
 
 class Arm:
-    """One ContinuumArm instance, addressed by variable names."""
+    """One instance of an arm FMU (FMU_PATH: ContinuumArm), addressed by variable names."""
 
-    def __init__(self, name: str = "arm", logging_on: bool = False) -> None:
-        md, unzip_dir = model()
+    def __init__(self, name: str = "arm", logging_on: bool = False,
+                 path: Path | None = None) -> None:
+        md, unzip_dir = model(path)
         self.md = md
         self.vars = {v.name: v for v in md.modelVariables}
         self.log = Log()

@@ -142,7 +142,9 @@ def _check_parameters(svs: list[ET.Element], rows: list[ParamRow]) -> None:
 def test_arm_model_description_is_the_rows() -> None:
     svs = _model_variables(ARM_FMU)
     _check_parameters(svs, list(ARM_PARAM_ROWS) + list(ARM_FMU_SETTING_ROWS))
-    assert svs[-1].get("name") == ARM_FMU_SETTING_ROWS[-1].element_names()[-1]
+    # the settings close the parameters; the external load F_tip (inputs) follows them
+    assert [sv.get("name") for sv in svs[-4:]] == [
+        ARM_FMU_SETTING_ROWS[-1].element_names()[-1], "F_tip[1]", "F_tip[2]", "F_tip[3]"]
 
 
 def test_pid_model_description_is_the_rows() -> None:

@@ -40,6 +40,9 @@ from .fmu import FMU, Status
 from .scene import Scene
 
 MAX_HALVINGS = 10
+#: inputs that may stay unconnected: they keep their start value (the arm FMUs' external tip
+#: load F_tip[1..3], zero unless a scene drives it)
+OPTIONAL_INPUTS = ("F_tip",)
 
 
 class MasterError(RuntimeError):
@@ -316,7 +319,8 @@ def check_scene(scene: Scene, tables: dict[str, dict[str, VarInfo]]) -> None:
         for name, info in tables[spec.name].items():
             full = f"{spec.name}.{name}"
             if info.causality == "input" and full not in scene.inputs \
-                    and full not in scene.connections:
+                    and full not in scene.connections \
+                    and name.partition("[")[0] not in OPTIONAL_INPUTS:
                 raise MasterError(f"{where}: unconnected input '{full}': give it a signal in "
                                   "[inputs] or a source in [connections]")
     for var in scene.record:

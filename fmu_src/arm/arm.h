@@ -56,6 +56,11 @@ typedef struct {
 /* The rows of the table in order: ARM_PARAM_<field> is the index of field. */
 enum { ARM_PARAMS_TABLE(PROW_X_INDEX, ARM_PARAM_) ARM_PARAMS_NROWS };
 
+/* The rows of ARM_PARAMS_SECTION_TABLE (each section's own): rows 0..ARM_PARAMS_NSECTION-1. */
+#define ARM_PARAMS_ONE_(...) +1
+enum { ARM_PARAMS_NSECTION = 0 ARM_PARAMS_SECTION_TABLE(ARM_PARAMS_ONE_, ~) };
+#undef ARM_PARAMS_ONE_
+
 /* Name, offset, elements, type, bounds, unit, quantity and description of
    each field of arm_params, in table order. */
 extern const prow arm_params_rows[ARM_PARAMS_NROWS];
@@ -77,6 +82,17 @@ void arm_params_default(arm_params *p);
  * NULL).
  */
 int arm_params_validate(const arm_params *p, char *msg, size_t msg_size);
+
+/*
+ * The same checks for section `section` (1-based) of an arm of several
+ * sections whose per-section parameters (ARM_PARAMS_SECTION_TABLE) are
+ * arrays: the lines name those "field[section]" ("l_max[2] = ...", "l_min[3]
+ * = 0.05: must be < l_max[3] = 0.04"), the shared ones "field"; the shared
+ * rows are checked only if `shared` (an arm checks them once). section 0 and
+ * shared 1: exactly arm_params_validate.
+ */
+int arm_params_validate_section(const arm_params *p, int section, int shared, char *msg,
+                                size_t msg_size);
 
 /* Precomputed, immutable data for one parameter set. Treat as opaque. */
 typedef struct {

@@ -23,30 +23,39 @@
  *   unit       as in modelDescription.xml ("" dimensionless)
  *   quantity   Modelica-style quantity name ("" none)
  *
+ * ARM_PARAMS_TABLE is the concatenation of ARM_PARAMS_SECTION_TABLE (what
+ * each section of a multi-section arm has its own value of: ARM_PARAMS_NSECTION
+ * scalar rows, first) and ARM_PARAMS_SHARED_TABLE (one value for the whole arm).
+ *
  * Needs ARM_MAX_QUAD, ARM_MAX_MSF_ORDER and the enum constants of arm.h.
  */
 #ifndef ARM_PARAMS_TABLE_H
 #define ARM_PARAMS_TABLE_H
 
-#define ARM_PARAMS_TABLE(X, ctx)                                                                   \
-    X(ctx, L0, , REAL, 0.15, GT(0), UNBOUNDED, "m", "Length", "actuator length at l = 0")          \
-    X(ctx, r, , REAL, 0.009, GT(0), UNBOUNDED, "m", "Length",                                      \
-      "actuator pitch radius (and slice radius)")                                                  \
-    X(ctx, l_min, , REAL, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length",                                \
-      "lower mechanical limit of each l[i]")                                                       \
-    X(ctx, l_max, , REAL, 0.044, UNBOUNDED, UNBOUNDED, "m", "Length",                              \
-      "upper mechanical limit of each l[i]")                                                       \
-    X(ctx, m0, , REAL, 0.05, GT(0), UNBOUNDED, "kg", "Mass", "construction mass")                  \
-    X(ctx, r_h, , REAL, 0.0025, GE(0), UNBOUNDED, "m", "Length",                                   \
-      "actuator bore radius (water inside the actuators)")                                         \
-    X(ctx, k1, , REAL, 700.0, GE(0), UNBOUNDED, "N/m", "TranslationalSpringConstant",              \
-      "actuator stiffness inside the limits")                                                      \
-    X(ctx, k2, , REAL, 1e6, GE(0), UNBOUNDED, "N/m", "TranslationalSpringConstant",                \
-      "actuator stiffness beyond the limits")                                                      \
-    X(ctx, K_b, , REAL, 0.1, GE(0), UNBOUNDED, "N.m/rad", "RotationalSpringConstant",              \
-      "bending stiffness")                                                                         \
-    X(ctx, d, , REAL, 15.0, GE(0), UNBOUNDED, "N.s/m", "TranslationalDampingConstant",             \
-      "inherent joint-space damping")                                                              \
+/* The parameters of one section: in an arm of several sections (chain.h,
+   docs/model.md section 10) each section has its own value of each (all scalars). */
+#define ARM_PARAMS_SECTION_TABLE(X, ctx)                                                  \
+    X(ctx, L0, , REAL, 0.15, GT(0), UNBOUNDED, "m", "Length", "actuator length at l = 0") \
+    X(ctx, r, , REAL, 0.009, GT(0), UNBOUNDED, "m", "Length",                             \
+      "actuator pitch radius (and slice radius)")                                         \
+    X(ctx, l_min, , REAL, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length",                       \
+      "lower mechanical limit of each l[i]")                                              \
+    X(ctx, l_max, , REAL, 0.044, UNBOUNDED, UNBOUNDED, "m", "Length",                     \
+      "upper mechanical limit of each l[i]")                                              \
+    X(ctx, m0, , REAL, 0.05, GT(0), UNBOUNDED, "kg", "Mass", "construction mass")         \
+    X(ctx, r_h, , REAL, 0.0025, GE(0), UNBOUNDED, "m", "Length",                          \
+      "actuator bore radius (water inside the actuators)")                                \
+    X(ctx, k1, , REAL, 700.0, GE(0), UNBOUNDED, "N/m", "TranslationalSpringConstant",     \
+      "actuator stiffness inside the limits")                                             \
+    X(ctx, k2, , REAL, 1e6, GE(0), UNBOUNDED, "N/m", "TranslationalSpringConstant",       \
+      "actuator stiffness beyond the limits")                                             \
+    X(ctx, K_b, , REAL, 0.1, GE(0), UNBOUNDED, "N.m/rad", "RotationalSpringConstant",     \
+      "bending stiffness")                                                                \
+    X(ctx, d, , REAL, 15.0, GE(0), UNBOUNDED, "N.s/m", "TranslationalDampingConstant",    \
+      "inherent joint-space damping")
+
+/* The parameters of the whole arm: one value for every section. */
+#define ARM_PARAMS_SHARED_TABLE(X, ctx)                                                            \
     X(ctx, rho_w, , REAL, 1000.0, GE(0), UNBOUNDED, "kg/m3", "Density", "density of water")        \
     X(ctx, g_vec, [3], REAL, ((i) == 2 ? -9.81 : 0.0), UNBOUNDED, UNBOUNDED, "m/s2",               \
       "Acceleration", "gravity in the base frame (x, y, z)")                                       \
@@ -65,5 +74,8 @@
       "elastic law at the limits: 0 continuous, 1 paper")                                          \
     X(ctx, n_quad, , INT, 12, GE(4), LE(ARM_MAX_QUAD), "", "",                                     \
       "Gauss-Legendre nodes along the backbone")
+
+/* Every parameter of a section's arm_params: the per-section rows first. */
+#define ARM_PARAMS_TABLE(X, ctx) ARM_PARAMS_SECTION_TABLE(X, ctx) ARM_PARAMS_SHARED_TABLE(X, ctx)
 
 #endif /* ARM_PARAMS_TABLE_H */

@@ -11,32 +11,18 @@
 
 /* --- set-up -------------------------------------------------------------- */
 
-/* The parameters that the whole arm shares: equal in every section. */
+/* The parameters that the whole arm shares (ARM_PARAMS_SHARED_TABLE, the rows
+   after the per-section ones): equal in every section. */
 static void check_shared(prow_problems *m, int j, const arm_params *p, const arm_params *base)
 {
-    const struct {
-        const char *name;
-        int same;
-    } shared[] = {
-        {"rho_w", p->rho_w == base->rho_w},
-        {"g_vec", p->g_vec[0] == base->g_vec[0] && p->g_vec[1] == base->g_vec[1] &&
-                      p->g_vec[2] == base->g_vec[2]},
-        {"in_water", p->in_water == base->in_water},
-        {"C_n", p->C_n == base->C_n},
-        {"C_f", p->C_f == base->C_f},
-        {"C_top", p->C_top == base->C_top},
-        {"added_mass", p->added_mass == base->added_mass},
-        {"C_a", p->C_a == base->C_a},
-        {"kinematics", p->kinematics == base->kinematics},
-        {"msf_order", p->msf_order == base->msf_order},
-        {"limit_law", p->limit_law == base->limit_law},
-        {"n_quad", p->n_quad == base->n_quad},
-    };
-    for (size_t k = 0; k < sizeof shared / sizeof shared[0]; k++) {
-        if (!shared[k].same) {
+    for (int k = ARM_PARAMS_NSECTION; k < ARM_PARAMS_NROWS; k++) {
+        const prow *row = &arm_params_rows[k];
+        int same = 1;
+        for (int i = 0; i < row->count; i++) same &= prow_get(p, row, i) == prow_get(base, row, i);
+        if (!same) {
             prow_problem(
                 m, "section %d: %s differs from section 1: one value holds for the whole arm\n",
-                j + 1, shared[k].name);
+                j + 1, row->name);
         }
     }
 }
@@ -181,6 +167,10 @@ arm_shape arm_chain_shape(const arm_chain *chain, const double q[], int j)
 void arm_chain_pose(const arm_chain *chain, const double q[], int j, double xi, double R[9],
                     double p[3])
 {
+    if (chain->n == 1) { /* the one-section function itself, as for the other terms */
+        arm_pose(&chain->section[0], q, xi, R, p);
+        return;
+    }
     double u[ARM_CHAIN_MAX_NQ] = {0};
     arm_chain_u_of_q(chain, q, u);
     arm_chain_general_pose(chain, u, j, xi, R, p, NULL, NULL);

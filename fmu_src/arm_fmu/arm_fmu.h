@@ -1,5 +1,6 @@
 /*
- * arm_fmu.h -- the ContinuumArm FMU's instance and its internal functions.
+ * arm_fmu.h -- the instance of the arm FMUs (ContinuumArm, and ContinuumArm<N>
+ * of N = ARM_FMU_NSEC sections, arm_fmu_sections.h) and its internal functions.
  *
  *   variables.h   the variable table (one source of truth, with the core's
  *                 parameter table inside)
@@ -15,21 +16,23 @@
 #define ARM_FMU_H
 
 #include "arm.h"
+#include "arm_fmu_sections.h"
+#include "chain.h"
 #include "fmu_common.h"
 #include "fmu_vars.h"
 #include "integrator.h"
 #include "variables.h"
 
 typedef struct {
-    fmu_base base;         /* first member (see fmu_common.h) */
-    double v[VR_COUNT];    /* every variable's value, Integer and Boolean as 0/1.. */
-    double dtau[ARM_NQ];   /* input derivatives for the next doStep */
-    int tolerance_defined; /* from fmi2SetupExperiment */
+    fmu_base base;           /* first member (see fmu_common.h) */
+    double v[VR_COUNT];      /* every variable's value, Integer and Boolean as 0/1.. */
+    double dtau[ARM_FMU_NU]; /* input derivatives for the next doStep (tau_e, F_tip) */
+    int tolerance_defined;   /* from fmi2SetupExperiment */
     double tolerance;
     double start_time;
     int stop_time_defined;
     double stop_time;
-    arm_model model; /* valid from fmi2ExitInitializationMode on */
+    arm_chain chain; /* valid from fmi2ExitInitializationMode on */
     arm_integ integ; /* created in fmi2ExitInitializationMode */
     int stale;       /* ARM_FMU_STALE_* groups of outputs not yet computed */
 } arm_instance;
@@ -37,8 +40,13 @@ typedef struct {
 /* Output groups computed on demand (a doStep only copies l and ldot). */
 enum { ARM_FMU_STALE_SHAPE = 1, ARM_FMU_STALE_ENERGY = 2 };
 
-/* Parameters from the variable values. */
-void arm_fmu_params(const arm_instance *inst, arm_params *p);
+/* Each section's parameters from the variable values (section 1 first). */
+void arm_fmu_params(const arm_instance *inst, arm_params p[ARM_FMU_NSEC]);
+
+/* Validates every section's parameters, naming them as the variables are
+   named ("l_max[2] = ...: ..." in an FMU of several sections), and fills
+   *chain if they are valid. Returns the number of problems; msg as below. */
+int arm_fmu_init_chain(const arm_params p[ARM_FMU_NSEC], arm_chain *chain, char *msg, size_t size);
 
 /* Validates the FMU's own parameters (ARM_FMU_SETTINGS: start state and
    solver) by their rows; returns the number of problems, writes
@@ -61,7 +69,7 @@ typedef struct {
     unsigned fmu_state; /* one FMU_ST_* bit */
     double time;
     double v[VR_COUNT];
-    double dtau[ARM_NQ]; /* input derivatives for the next doStep */
+    double dtau[ARM_FMU_NU]; /* input derivatives for the next doStep */
     int tolerance_defined;
     double tolerance, start_time;
     int stop_time_defined;
@@ -90,9 +98,9 @@ const char *arm_fmu_value_problem(arm_fmu_vr vr, double x);
 int arm_fmu_check_experiment(int tolerance_defined, double tolerance, double start,
                              int stop_defined, double stop, char *msg, size_t size);
 /* A motion state y = (l, ldot), named by the variables from l_vr and ldot_vr:
-   finite, and L0 + l_i > 0. */
-int arm_fmu_check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_fmu_vr l_vr,
-                         arm_fmu_vr ldot_vr, char *msg, size_t size);
+   finite, and L0 + l_i > 0 (L0 of actuator i's section). */
+int arm_fmu_check_motion(const arm_params p[ARM_FMU_NSEC], const double y[ARM_INTEG_NY],
+                         arm_fmu_vr l_vr, arm_fmu_vr ldot_vr, char *msg, size_t size);
 /* Whether a saved state is one after initialisation (with an integrator). */
 int arm_fmu_saved_initialised(const arm_fmu_saved *s);
 /* Everything of a saved state that needs no model: every variable value and

@@ -74,34 +74,36 @@ int arm_fmu_check_experiment(int tolerance_defined, double tolerance, double sta
                             &used);
 }
 
-static int check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_fmu_vr l_vr,
-                        arm_fmu_vr ldot_vr, char *msg, size_t size, size_t *used)
+static int check_motion(const arm_params p[ARM_FMU_NSEC], const double y[ARM_INTEG_NY],
+                        arm_fmu_vr l_vr, arm_fmu_vr ldot_vr, char *msg, size_t size, size_t *used)
 {
     int count = 0, i;
-    for (i = 0; i < ARM_NQ; i++) {
-        char l_buf[64], ldot_buf[64];
+    for (i = 0; i < ARM_FMU_NQ; i++) {
+        char l_buf[64], ldot_buf[64], L0[64];
         const char *l = name_of((arm_fmu_vr)(l_vr + i), l_buf);
         const char *ldot = name_of((arm_fmu_vr)(ldot_vr + i), ldot_buf);
+        const double L0_i = p[i / 3].L0; /* of actuator i's section */
+        name_of((arm_fmu_vr)(VR_L0 + i / 3), L0);
         if (!isfinite(y[i])) {
             add_line(msg, size, used, "%s = %g: not a finite number", l, y[i]);
             count++;
-        } else if (!(p->L0 + y[i] > 0)) {
+        } else if (!(L0_i + y[i] > 0)) {
             add_line(msg, size, used,
-                     "%s = %g: L0 + %s must be > 0 (L0 = %g): an actuator of "
+                     "%s = %g: %s + %s must be > 0 (%s = %g): an actuator of "
                      "positive length",
-                     l, y[i], l, p->L0);
+                     l, y[i], L0, l, L0, L0_i);
             count++;
         }
-        if (!isfinite(y[ARM_NQ + i])) {
-            add_line(msg, size, used, "%s = %g: not a finite number", ldot, y[ARM_NQ + i]);
+        if (!isfinite(y[ARM_FMU_NQ + i])) {
+            add_line(msg, size, used, "%s = %g: not a finite number", ldot, y[ARM_FMU_NQ + i]);
             count++;
         }
     }
     return count;
 }
 
-int arm_fmu_check_motion(const arm_params *p, const double y[ARM_INTEG_NY], arm_fmu_vr l_vr,
-                         arm_fmu_vr ldot_vr, char *msg, size_t size)
+int arm_fmu_check_motion(const arm_params p[ARM_FMU_NSEC], const double y[ARM_INTEG_NY],
+                         arm_fmu_vr l_vr, arm_fmu_vr ldot_vr, char *msg, size_t size)
 {
     size_t used;
     clear(msg, size, &used);
@@ -118,8 +120,8 @@ int arm_fmu_saved_initialised(const arm_fmu_saved *s)
 static int check_last_input(const arm_integ_snapshot *g, char *msg, size_t size, size_t *used)
 {
     int count = 0, i;
-    for (i = 0; i < ARM_NQ; i++) {
-        const arm_fmu_vr vr = (arm_fmu_vr)(VR_TAU_E + i);
+    for (i = 0; i < ARM_INTEG_NU; i++) {
+        const arm_fmu_vr vr = (arm_fmu_vr)arm_fmu_input_vr(i);
         char name[64];
         const char *why = arm_fmu_value_problem(vr, g->tau[i]);
         name_of(vr, name);
@@ -195,8 +197,8 @@ int arm_fmu_check_saved(const arm_fmu_saved *s, char *msg, size_t size)
             count++;
         }
     }
-    for (i = 0; i < ARM_NQ; i++) {
-        const arm_fmu_vr vr = (arm_fmu_vr)(VR_TAU_E + i);
+    for (i = 0; i < ARM_FMU_NU; i++) {
+        const arm_fmu_vr vr = (arm_fmu_vr)arm_fmu_input_vr(i);
         const char *why = arm_fmu_value_problem(vr, s->dtau[i]);
         if (why != NULL) {
             add_line(msg, size, &used, "der(%s) = %g: %s", name_of(vr, name), s->dtau[i], why);

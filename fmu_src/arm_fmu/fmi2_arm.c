@@ -1,5 +1,5 @@
-/* fmi2_arm.c -- the FMI 2.0 Co-Simulation functions of the ContinuumArm FMU
-   (those not shared through fmu_common_fmi2.c). */
+/* fmi2_arm.c -- the FMI 2.0 Co-Simulation functions of the arm FMUs
+   (ContinuumArm, ContinuumArm<N>; those not shared through fmu_common_fmi2.c). */
 #include <stdio.h>
 #include <string.h>
 
@@ -72,40 +72,40 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
 static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY])
 {
     int i;
-    for (i = 0; i < ARM_NQ; i++) {
+    for (i = 0; i < ARM_FMU_NQ; i++) {
         y[i] = inst->v[VR_L_START + i];
-        y[ARM_NQ + i] = inst->v[VR_LDOT_START + i];
+        y[ARM_FMU_NQ + i] = inst->v[VR_LDOT_START + i];
     }
 }
 
 /* Validates all parameters, the solver settings and the start values, and
-   fills inst->model; logs each problem. */
+   fills inst->chain; logs each problem. */
 static fmi2Status check_params(arm_instance *inst, const char *fn)
 {
     char msg[MSG_SIZE];
-    arm_params p;
+    arm_params p[ARM_FMU_NSEC];
     double y0[ARM_INTEG_NY];
     int bad;
-    arm_fmu_params(inst, &p);
-    bad = arm_model_init(&inst->model, &p, msg, sizeof msg);
+    arm_fmu_params(inst, p);
+    bad = arm_fmu_init_chain(p, &inst->chain, msg, sizeof msg);
     if (bad != 0) log_lines(inst, fn, "invalid parameter", msg);
     if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
         log_lines(inst, fn, "invalid parameter", msg);
         bad = 1;
     }
     initial_state(inst, y0);
-    if (bad == 0 && arm_fmu_check_motion(&p, y0, VR_L_START, VR_LDOT_START, msg, sizeof msg) != 0) {
+    if (bad == 0 && arm_fmu_check_motion(p, y0, VR_L_START, VR_LDOT_START, msg, sizeof msg) != 0) {
         log_lines(inst, fn, "invalid parameter", msg);
         bad = 1;
     }
     return bad ? fmi2Error : fmi2OK;
 }
 
-/* The input variables tau_e. */
-static void input_values(const arm_instance *inst, double tau[ARM_NQ])
+/* The input variables: tau_e, then F_tip. */
+static void input_values(const arm_instance *inst, double u[ARM_FMU_NU])
 {
     int i;
-    for (i = 0; i < ARM_NQ; i++) tau[i] = inst->v[VR_TAU_E + i];
+    for (i = 0; i < ARM_FMU_NU; i++) u[i] = inst->v[arm_fmu_input_vr(i)];
 }
 
 /* Outputs during initialisation mode: from the start values. */
@@ -140,14 +140,14 @@ static void integ_config(const arm_instance *inst, arm_integ_config *cfg)
 }
 
 /* (Re)creates the integrator at (t0, y0) with the current input
-   (inst->model must be valid). */
+   (inst->chain must be valid). */
 static fmi2Status create_integrator(arm_instance *inst, const char *fn, const arm_integ_config *cfg,
                                     double t0, const double y0[ARM_INTEG_NY])
 {
-    double tau[ARM_NQ];
-    input_values(inst, tau);
+    double u[ARM_FMU_NU];
+    input_values(inst, u);
     arm_integ_free(&inst->integ);
-    if (arm_integ_create(&inst->integ, cfg, &inst->model, integ_log, inst, t0, y0, tau) != 0) {
+    if (arm_integ_create(&inst->integ, cfg, &inst->chain, integ_log, inst, t0, y0, u) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "solver setup failed: %s", inst->integ.msg);
         arm_integ_free(&inst->integ);
         return fmi2Error;
@@ -171,7 +171,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     FMU_BASE->state = FMU_ST_STEP_COMPLETE;
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS,
             "initialised at t = %g: solver %d, rtol %g, atol %g, in_water %d", inst->start_time,
-            (int)cfg.solver, cfg.rtol, cfg.atol, inst->model.p.in_water);
+            (int)cfg.solver, cfg.rtol, cfg.atol, inst->chain.section[0].p.in_water);
     FMU_END();
 }
 
@@ -216,18 +216,20 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     if (fmu_check_array_args(FMU_BASE, FMU_FN, vr, nvr, value) != 0) FMU_CHECK(fmi2Error);
     if (nvr > 0 && order == NULL) FMU_FAIL(fmi2Error, "NULL order");
     for (i = 0; i < nvr; i++) {
-        const fmu_var *x = &arm_fmu_vars[ARM_FMU_ROW_TAU_E];
+        const fmu_var *x;
         const char *why;
         char name[64];
-        if (vr[i] - (fmi2ValueReference)VR_TAU_E >= (fmi2ValueReference)ARM_NQ)
+        int elem;
+        if (arm_fmu_input_index(vr[i]) < 0)
             FMU_FAIL(fmi2Error, "value reference %u is not a Real input", (unsigned)vr[i]);
-        fmu_var_name(x, (int)(vr[i] - VR_TAU_E), name, sizeof name);
+        x = fmu_var_find(&arm_fmu_table, vr[i], &elem);
+        fmu_var_name(x, elem, name, sizeof name);
         if (order[i] != 1)
             FMU_FAIL(fmi2Error, "order %d of %s: only order 1 is supported", (int)order[i], name);
         why = fmu_var_value_problem(x, value[i]);
         if (why != NULL) FMU_FAIL(fmi2Error, "der(%s) = %g: %s", name, value[i], why);
     }
-    for (i = 0; i < nvr; i++) inst->dtau[vr[i] - VR_TAU_E] = value[i];
+    for (i = 0; i < nvr; i++) inst->dtau[arm_fmu_input_index(vr[i])] = value[i];
     FMU_END();
 }
 
@@ -240,14 +242,14 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     arm_instance *inst = (arm_instance *)c;
     arm_integ *g = &inst->integ;
     const double t = currentCommunicationPoint, h = communicationStepSize;
-    double t_end, tau[ARM_NQ];
+    double t_end, tau[ARM_FMU_NU];
     arm_integ_result res;
     (void)noSetFMUStatePriorToCurrentPoint;
     FMU_CHECK(fmu_check_step(FMU_BASE, FMU_FN, t, h));
     t_end = t + h;
     if (inst->stop_time_defined && t_end > inst->stop_time + fmu_time_slack(t_end))
         FMU_FAIL(fmi2Error, "the step to %.17g passes the stop time %.17g", t_end, inst->stop_time);
-    /* the input over this step: tau_e(t') = tau_e + der(tau_e) (t' - t) */
+    /* the input over this step: u(t') = u + der(u) (t' - t), u = (tau_e, F_tip) */
     input_values(inst, tau);
     arm_integ_set_input(g, tau, inst->dtau);
     res = arm_integ_advance(g, t, h);
@@ -317,11 +319,12 @@ static void load(arm_instance *inst, const arm_fmu_saved *s)
 /* Checks a saved state as the setters, fmi2SetupExperiment and the
    initialisation check what they take in, plus the state (the motion at the
    saved time and its outputs) by the start values' rules. Leaves inst as it
-   is; fills *model for an initialised state. Logs each problem. */
+   is; fills *chain for an initialised state. Logs each problem. */
 static fmi2Status check_saved(const arm_instance *inst, const char *fn, const arm_fmu_saved *s,
-                              arm_model *model)
+                              arm_chain *chain)
 {
     char msg[MSG_SIZE];
+    arm_params p[ARM_FMU_NSEC];
     arm_instance tmp = *inst; /* only for the checks that read an instance */
     if (arm_fmu_check_saved(s, msg, sizeof msg) != 0) {
         log_lines(inst, fn, "invalid saved state", msg);
@@ -331,7 +334,8 @@ static fmi2Status check_saved(const arm_instance *inst, const char *fn, const ar
     load(&tmp, s);
     memset(&tmp.integ, 0, sizeof tmp.integ); /* never run: holds the state for the outputs */
     if (check_params(&tmp, fn) != fmi2OK) return fmi2Error;
-    if (arm_fmu_check_motion(&tmp.model.p, s->integ.y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
+    arm_fmu_params(&tmp, p);
+    if (arm_fmu_check_motion(p, s->integ.y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
         log_lines(inst, fn, "invalid saved state", msg);
         return fmi2Error;
     }
@@ -340,7 +344,7 @@ static fmi2Status check_saved(const arm_instance *inst, const char *fn, const ar
         fmu_log_status(&inst->base, fmi2Error, fn, "invalid saved state: non-finite outputs");
         return fmi2Error;
     }
-    *model = tmp.model;
+    *chain = tmp.chain;
     return fmi2OK;
 }
 
@@ -352,20 +356,20 @@ static fmi2Status restore(arm_instance *inst, const char *fn, const unsigned cha
 {
     char msg[MSG_SIZE];
     arm_fmu_saved s;
-    arm_model model;
+    arm_chain chain;
     arm_integ_config cfg;
     fmi2Status st;
     if (arm_fmu_state_read(data, size, &s, msg, sizeof msg) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "%s", msg);
         return fmi2Error;
     }
-    if (check_saved(inst, fn, &s, &model) != fmi2OK) return fmi2Error;
+    if (check_saved(inst, fn, &s, &chain) != fmi2OK) return fmi2Error;
     load(inst, &s);
     if (!arm_fmu_saved_initialised(&s)) {
         arm_integ_free(&inst->integ);
         return fmi2OK;
     }
-    inst->model = model;
+    inst->chain = chain;
     integ_config(inst, &cfg);
     st = create_integrator(inst, fn, &cfg, inst->start_time + s.integ.t, s.integ.y);
     if (st != fmi2OK) return st;

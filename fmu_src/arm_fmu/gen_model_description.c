@@ -1,5 +1,5 @@
 /*
- * gen_model_description.c -- what ContinuumArm's generator program writes
+ * gen_model_description.c -- what an arm FMU's generator program writes
  * (through the shared main, fmu_src/common/generator.h, from variables.h):
  * modelDescription.xml, the variable table of documentation/index.html and
  * the Python mirror of the core's parameter table and the FMU's own
@@ -49,10 +49,21 @@ static const fmu_py_rows py_tuples[] = {
      arm_fmu_setting_rows, ARM_FMU_N_SETTINGS},
 };
 
+#if ARM_FMU_NSEC == 1
+#define DESCRIPTION                                                                    \
+    "Variable-length continuum arm section (Godage et al., ROBIO 2011, made exact in " \
+    "docs/model.md of the contarm repository): actuator forces in, shape out; CVODE inside"
+#else
+#define DESCRIPTION                                                                        \
+    "Continuum arm of " ARM_FMU_STR(                                                       \
+        ARM_FMU_NSEC) " variable-length sections (Godage et al., "                         \
+                      "ROBIO 2011, chained as in docs/model.md section 10 of the contarm " \
+                      "repository): actuator "                                             \
+                      "forces in, shape out; CVODE inside"
+#endif
+
 static const fmu_generator generator = {
-    {ARM_FMU_MODEL_NAME, ARM_FMU_GUID,
-     "Variable-length continuum arm section (Godage et al., ROBIO 2011, made exact in "
-     "docs/model.md of the contarm repository): actuator forces in, shape out; CVODE inside",
+    {ARM_FMU_MODEL_NAME, ARM_FMU_GUID, DESCRIPTION,
      "fmu_src/arm_fmu/gen_model_description.c from variables.h", "contarm gen_model_description",
      /* can_interpolate_inputs */ 1, /* DefaultExperiment */ 1.0, 1e-6, 1e-3, category_descriptions,
      &arm_fmu_table, NULL, dependencies},

@@ -39,10 +39,16 @@ static const double JAC_SQRT_EPS = 1.4901161193847656e-08; /* sqrt(DBL_EPSILON) 
 static const double JAC_SCALE_L = 1e-3;                    /* [m] */
 static const double JAC_SCALE_LDOT = 1e-2;                 /* [m/s] */
 
-static void input_at(const arm_integ *integ, double t, double tau[ARM_NQ])
+static void input_at(const arm_integ *integ, double t, double u[ARM_INTEG_NU])
 {
     int i;
-    for (i = 0; i < ARM_NQ; i++) tau[i] = integ->tau[i] + integ->dtau[i] * (t - integ->t_tau);
+    for (i = 0; i < ARM_INTEG_NU; i++) u[i] = integ->tau[i] + integ->dtau[i] * (t - integ->t_tau);
+}
+
+/* L0 of actuator i's section. */
+static double rest_length(const arm_integ *integ, int i)
+{
+    return integ->chain->section[i / 3].p.L0;
 }
 
 /* The first actuator without a length (L0 + l_i <= 0), or -1. The model (and
@@ -52,8 +58,8 @@ static void input_at(const arm_integ *integ, double t, double tau[ARM_NQ])
 static int unphysical_actuator(const arm_integ *integ, const double y[ARM_INTEG_NY])
 {
     int i;
-    for (i = 0; i < ARM_NQ; i++)
-        if (!(integ->model->p.L0 + y[i] > 0)) return i;
+    for (i = 0; i < ARM_FMU_NQ; i++)
+        if (!(rest_length(integ, i) + y[i] > 0)) return i;
     return -1;
 }
 
@@ -67,11 +73,13 @@ static int state_physical(const arm_integ *integ, const double y[ARM_INTEG_NY])
 static int report_unphysical(arm_integ *integ, double t, const double y[ARM_INTEG_NY])
 {
     const int i = unphysical_actuator(integ, y);
+    char L0[16] = "L0";
     if (i < 0) return 0;
+    if (ARM_FMU_NSEC > 1) snprintf(L0, sizeof L0, "L0[%d]", i / 3 + 1);
     snprintf(integ->msg, sizeof integ->msg,
-             "actuator %d compressed to zero length (L0 + l[%d] = %g m) at t = %.17g: the model "
+             "actuator %d compressed to zero length (%s + l[%d] = %g m) at t = %.17g: the model "
              "ends there",
-             i + 1, i + 1, integ->model->p.L0 + y[i], integ->cfg.t_origin + t);
+             i + 1, L0, i + 1, rest_length(integ, i) + y[i], integ->cfg.t_origin + t);
     return 1;
 }
 
@@ -79,11 +87,11 @@ static int report_unphysical(arm_integ *integ, double t, const double y[ARM_INTE
 static int rhs_at_physical(const arm_integ *integ, double t, const double y[ARM_INTEG_NY],
                            double ydot[ARM_INTEG_NY])
 {
-    double tau[ARM_NQ];
+    double u[ARM_INTEG_NU];
     int i, rc;
-    input_at(integ, t, tau);
-    for (i = 0; i < ARM_NQ; i++) ydot[i] = y[ARM_NQ + i];
-    rc = arm_qddot(integ->model, y, y + ARM_NQ, tau, ydot + ARM_NQ);
+    input_at(integ, t, u);
+    for (i = 0; i < ARM_FMU_NQ; i++) ydot[i] = y[ARM_FMU_NQ + i];
+    rc = arm_chain_qddot(integ->chain, y, y + ARM_FMU_NQ, u, u + ARM_FMU_NQ, ydot + ARM_FMU_NQ);
     if (rc != 0) return 1;
     for (i = 0; i < ARM_INTEG_NY; i++)
         if (!isfinite(ydot[i])) return 1;
@@ -123,7 +131,7 @@ static int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *
     (void)tmp3;
     memcpy(yy, y0, sizeof yy);
     for (j = 0; j < ARM_INTEG_NY; j++) {
-        const double scale = j < ARM_NQ ? JAC_SCALE_L : JAC_SCALE_LDOT;
+        const double scale = j < ARM_FMU_NQ ? JAC_SCALE_L : JAC_SCALE_LDOT;
         double *col = SUNDenseMatrix_Column(J, j);
         double dy;
         yy[j] = y0[j] + JAC_SQRT_EPS * fmax(fabs(y0[j]), scale);
@@ -142,9 +150,10 @@ static int cvode_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user_dat
     const double *l = N_VGetArrayPointer(y);
     int i;
     (void)t;
-    for (i = 0; i < ARM_NQ; i++) {
-        g[2 * i] = l[i] - integ->model->p.l_max;
-        g[2 * i + 1] = l[i] - integ->model->p.l_min;
+    for (i = 0; i < ARM_FMU_NQ; i++) {
+        const arm_params *p = &integ->chain->section[i / 3].p;
+        g[2 * i] = l[i] - p->l_max;
+        g[2 * i + 1] = l[i] - p->l_min;
     }
     return 0;
 }
@@ -245,9 +254,9 @@ arm_integ_stats arm_integ_get_stats(const arm_integ *integ)
         }                                                                              \
     } while (0)
 
-int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_model *model,
+int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_chain *chain,
                      arm_integ_log_fn log, void *log_ctx, double t0, const double y0[ARM_INTEG_NY],
-                     const double tau0[ARM_NQ])
+                     const double tau0[ARM_INTEG_NU])
 {
     SUNContext ctx = NULL;
     N_Vector nv;
@@ -255,7 +264,7 @@ int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_mo
     SUNLinearSolver LS;
     memset(integ, 0, sizeof *integ);
     integ->cfg = *cfg;
-    integ->model = model;
+    integ->chain = chain;
     integ->log = log;
     integ->log_ctx = log_ctx;
     integ->t = t0 - cfg->t_origin;
@@ -334,10 +343,11 @@ void arm_integ_set_state(arm_integ *integ, double t, const double y[ARM_INTEG_NY
     integ->need_restart = 1;
 }
 
-void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const double dtau[ARM_NQ])
+void arm_integ_set_input(arm_integ *integ, const double tau[ARM_INTEG_NU],
+                         const double dtau[ARM_INTEG_NU])
 {
     int i, changed = 0;
-    for (i = 0; i < ARM_NQ; i++) {
+    for (i = 0; i < ARM_INTEG_NU; i++) {
         if (tau[i] != integ->tau[i] || dtau[i] != integ->dtau[i]) changed = 1;
         integ->tau[i] = tau[i];
         integ->dtau[i] = dtau[i];
@@ -589,12 +599,15 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end)
             integ->stats.roots++;
             used += (size_t)snprintf(buf, sizeof buf,
                                      "limit event at t = %.17g:", integ->cfg.t_origin + tret);
-            for (k = 0; k < ARM_INTEG_NROOTS && used < sizeof buf; k++)
-                if (roots[k] != 0)
-                    used +=
-                        (size_t)snprintf(buf + used, sizeof buf - used, " l[%d] %s %s", k / 2 + 1,
-                                         roots[k] > 0 ? "rises through" : "falls through",
-                                         k % 2 == 0 ? "l_max" : "l_min");
+            for (k = 0; k < ARM_INTEG_NROOTS && used < sizeof buf; k++) {
+                char limit[16];
+                if (roots[k] == 0) continue;
+                /* the limit of actuator k / 2's section: l_max[j] in an arm of several */
+                snprintf(limit, sizeof limit, "%s", k % 2 == 0 ? "l_max" : "l_min");
+                if (ARM_FMU_NSEC > 1) snprintf(limit + 5, sizeof limit - 5, "[%d]", k / 6 + 1);
+                used += (size_t)snprintf(buf + used, sizeof buf - used, " l[%d] %s %s", k / 2 + 1,
+                                         roots[k] > 0 ? "rises through" : "falls through", limit);
+            }
             if (integ->log) integ->log(integ->log_ctx, 0, buf);
             if (++events > ARM_INTEG_MAX_EVENTS_PER_STEP) {
                 integ->need_restart = 1;
@@ -646,7 +659,7 @@ arm_integ_result arm_integ_advance(arm_integ *integ, double t_start, double h)
         return ARM_INTEG_DISCARD;
     }
     /* a linear input is a new one at each step start */
-    for (i = 0; i < ARM_NQ; i++)
+    for (i = 0; i < ARM_INTEG_NU; i++)
         if (integ->dtau[i] != 0 && t0 != integ->t_tau) integ->need_restart = 1;
     integ->t_tau = t0;
     integ->t = t0;

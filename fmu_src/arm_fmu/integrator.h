@@ -3,8 +3,9 @@
  * FMU: CVODE BDF or Adams (Newton iteration, dense linear solver, Jacobian by
  * difference quotients computed here without allocation) or fixed-step explicit RK4.
  *
- * State y = (l[1..3], ldot[1..3]). The input over a step is linear:
- * tau_e(t) = tau + dtau * (t - t_tau).
+ * State y = (l[1..NQ], ldot[1..NQ]), NQ = ARM_FMU_NQ (three actuators per
+ * section of the arm_chain). The input u = (tau_e[1..NQ], F_tip[1..3]) over
+ * a step is linear: u(t) = tau + dtau * (t - t_tau).
  *
  * The integrator owns its state: the FMU fills an arm_integ_config, creates
  * the integrator from it, sets the input and advances through the functions
@@ -22,16 +23,18 @@
  * exactly there (CVodeSetStopTime). CVODE's history is kept from step to step
  * unless a restart is due: a changed input, a state set from outside, a
  * saved or restored snapshot, a limit crossing located by rootfinding
- * (l_i - l_max, l_i - l_min).
+ * (l_i - l_max, l_i - l_min with the limits of actuator i's section).
  */
 #ifndef ARM_FMU_INTEGRATOR_H
 #define ARM_FMU_INTEGRATOR_H
 
-#include "arm.h"
+#include "arm_fmu_sections.h"
+#include "chain.h"
 
 enum {
-    ARM_INTEG_NY = 2 * ARM_NQ,     /* the state size: l and ldot */
-    ARM_INTEG_NROOTS = 2 * ARM_NQ, /* each l_i against l_max and l_min */
+    ARM_INTEG_NY = 2 * ARM_FMU_NQ,     /* the state size: l and ldot */
+    ARM_INTEG_NU = ARM_FMU_NU,         /* the input size: tau_e and F_tip */
+    ARM_INTEG_NROOTS = 2 * ARM_FMU_NQ, /* each l_i against l_max and l_min */
     ARM_INTEG_MSG = 512
 };
 
@@ -79,7 +82,7 @@ typedef struct {
 typedef struct {
     double t; /* time since the start */
     double y[ARM_INTEG_NY];
-    double tau[ARM_NQ], dtau[ARM_NQ];
+    double tau[ARM_INTEG_NU], dtau[ARM_INTEG_NU];
     double t_tau; /* start of the last step, since the start */
     arm_integ_stats stats;
 } arm_integ_snapshot;
@@ -89,13 +92,13 @@ typedef struct {
 typedef struct {
     arm_integ_config cfg;
     /* the model and the logger (not owned) */
-    const arm_model *model;
+    const arm_chain *chain;
     arm_integ_log_fn log;
     void *log_ctx;
     /* state */
     double t; /* time since the start (cfg.t_origin) */
     double y[ARM_INTEG_NY];
-    double tau[ARM_NQ], dtau[ARM_NQ], t_tau;
+    double tau[ARM_INTEG_NU], dtau[ARM_INTEG_NU], t_tau;
     int need_restart;
     int rhs_unphysical;        /* right-hand sides refused this step: an actuator at zero length */
     int counts_valid;          /* CVODE's counters belong to this run */
@@ -112,12 +115,12 @@ typedef struct {
 } arm_integ;
 
 /* Creates the integrator in *integ (any previous content is overwritten, not
-   freed) at (t0, y0) with the constant input tau0. model and log_ctx must
+   freed) at (t0, y0) with the constant input tau0. chain and log_ctx must
    outlive it; log may be NULL. Returns 0, or -1 with a message in integ->msg
    (free it then too). */
-int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_model *model,
+int arm_integ_create(arm_integ *integ, const arm_integ_config *cfg, const arm_chain *chain,
                      arm_integ_log_fn log, void *log_ctx, double t0, const double y0[ARM_INTEG_NY],
-                     const double tau0[ARM_NQ]);
+                     const double tau0[ARM_INTEG_NU]);
 
 /* Frees the CVODE objects and zeroes *integ, as if never created (safe on a
    zeroed or freed struct). */
@@ -128,9 +131,10 @@ void arm_integ_free(arm_integ *integ);
    which the FMU's outputs are computed from during initialisation. */
 void arm_integ_set_state(arm_integ *integ, double t, const double y[ARM_INTEG_NY]);
 
-/* The input over the next step: tau_e(t') = tau + dtau (t' - t_start) from
-   the step's start. A changed input restarts the solver. */
-void arm_integ_set_input(arm_integ *integ, const double tau[ARM_NQ], const double dtau[ARM_NQ]);
+/* The input over the next step: u(t') = tau + dtau (t' - t_start) from the
+   step's start (u = tau_e, F_tip). A changed input restarts the solver. */
+void arm_integ_set_input(arm_integ *integ, const double tau[ARM_INTEG_NU],
+                         const double dtau[ARM_INTEG_NU]);
 
 /* Integrates a step of h from the host's communication point t_start (the
    FMU has checked that it is the current time). While the host's time value

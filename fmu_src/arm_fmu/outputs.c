@@ -7,9 +7,9 @@
 void arm_fmu_update_state_outputs(arm_instance *inst)
 {
     int i;
-    for (i = 0; i < ARM_NQ; i++) {
+    for (i = 0; i < ARM_FMU_NQ; i++) {
         inst->v[VR_L + i] = inst->integ.y[i];
-        inst->v[VR_LDOT + i] = inst->integ.y[ARM_NQ + i];
+        inst->v[VR_LDOT + i] = inst->integ.y[ARM_FMU_NQ + i];
     }
     inst->stale = ARM_FMU_STALE_SHAPE | ARM_FMU_STALE_ENERGY;
 }
@@ -25,24 +25,26 @@ int arm_fmu_outputs_needed(arm_fmu_vr vr)
 int arm_fmu_refresh_outputs(arm_instance *inst, int groups)
 {
     double *v = inst->v;
-    const double *q = inst->integ.y, *qdot = inst->integ.y + ARM_NQ;
+    const double *q = inst->integ.y, *qdot = inst->integ.y + ARM_FMU_NQ;
     int i;
     groups &= inst->stale;
     if (groups & ARM_FMU_STALE_SHAPE) {
         double R[9], p[3];
-        arm_shape shape = arm_shape_of(&inst->model, q);
         arm_integ_stats st = arm_integ_get_stats(&inst->integ);
-        arm_pose(&inst->model, q, 1.0, R, p);
-        for (i = 0; i < ARM_NQ; i++) v[VR_P_TIP + i] = p[i];
-        v[VR_PHI] = shape.phi;
-        v[VR_THETA] = shape.theta;
-        v[VR_S] = shape.s;
+        arm_chain_tip_pose(&inst->chain, q, R, p);
+        for (i = 0; i < 3; i++) v[VR_P_TIP + i] = p[i];
+        for (i = 0; i < ARM_FMU_NSEC; i++) {
+            const arm_shape shape = arm_chain_shape(&inst->chain, q, i);
+            v[VR_PHI + i] = shape.phi;
+            v[VR_THETA + i] = shape.theta;
+            v[VR_S + i] = shape.s;
+        }
 #define STAT_OUT(st, id, name, field, desc) v[VR_##id] = (double)(st).field;
         ARM_FMU_STATS(STAT_OUT, st)
 #undef STAT_OUT
     }
     if (groups & ARM_FMU_STALE_ENERGY) {
-        arm_energy e = arm_energy_of(&inst->model, q, qdot);
+        arm_energy e = arm_chain_energy(&inst->chain, q, qdot);
         v[VR_E_KIN] = e.E_kin;
         v[VR_E_POT] = e.E_pot;
     }

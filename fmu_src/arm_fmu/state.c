@@ -1,20 +1,22 @@
 /*
- * state.c -- the serialised FMU state of ContinuumArm.
+ * state.c -- the serialised FMU state of the arm FMUs (NQ = ARM_FMU_NQ
+ * actuators, NU = NQ + 3 inputs: tau_e, then F_tip).
  *
  * Byte layout (native byte order, checked by a marker; no pointers):
  *   header   fmu_state.h's: char magic[4] "CARM", uint32 version, uint32
  *            byte-order marker 0x01020304, uint32 total size, uint32 VR_COUNT
  *   payload  uint32 FMI state bit, double time,
- *            double v[VR_COUNT] (every variable), double der(tau_e)[3],
+ *            double v[VR_COUNT] (every variable), double der(u)[NU],
  *            int32 tolerance_defined, double tolerance, double start_time,
  *            int32 stop_time_defined, double stop_time,
- *            then the integrator's arm_integ_snapshot: double t, double y[6]
- *            (l, ldot), double tau[3], dtau[3], t_tau (the input of the last
+ *            then the integrator's arm_integ_snapshot: double t, double y[2 NQ]
+ *            (l, ldot), double u[NU], du[NU], t_tau (the input of the last
  *            step), int64 statistics[6] (the arm_integ_stats fields in the
  *            order of ARM_FMU_STATS)
  *
  * Version 2: t and t_tau are times since start_time (the integrator's time),
- * no longer absolute times. A state is only read by the version that wrote it.
+ * no longer absolute times. Version 3: the input F_tip (in v, der(u), u, du).
+ * A state is only read by the version that wrote it.
  *
  * CVODE's history (Nordsieck array, step size, order) is not part of it: a
  * restored instance restarts CVODE at the saved time. Saving makes the live
@@ -73,8 +75,8 @@ static void transfer(fmu_buf *b, void *payload, int reading)
 
 #undef io
 
-/* version 2: the solver's times relative to the start time */
-static const fmu_state_layout layout = {ARM_FMU_MODEL_NAME, {'C', 'A', 'R', 'M'},  2,
+/* version 3: with F_tip */
+static const fmu_state_layout layout = {ARM_FMU_MODEL_NAME, {'C', 'A', 'R', 'M'},  3,
                                         VR_COUNT,           sizeof(arm_fmu_saved), transfer};
 
 fmi2Status arm_fmu_state_take(const fmu_base *b, const char *fn, const arm_fmu_saved *saved,
