@@ -19,7 +19,61 @@
     canNotUseMemoryManagementFunctions="false"
     canGetAndSetFMUstate="true"
     canSerializeFMUstate="true"
-    providesDirectionalDerivative="false"/>
+    providesDirectionalDerivative="false">
+    <SourceFiles>
+      <File name="fmu_common.c"/>
+      <File name="fmu_common_fmi2.c"/>
+      <File name="fmu_vars.c"/>
+      <File name="fmu_state.c"/>
+      <File name="param_rows.c"/>
+      <File name="vars.c"/>
+      <File name="outputs.c"/>
+      <File name="integrator.c"/>
+      <File name="checks.c"/>
+      <File name="state.c"/>
+      <File name="fmi2_arm.c"/>
+      <File name="params.c"/>
+      <File name="quadrature.c"/>
+      <File name="shape_functions.c"/>
+      <File name="kinematics.c"/>
+      <File name="inertia.c"/>
+      <File name="velocity_terms.c"/>
+      <File name="planar_slice.c"/>
+      <File name="potential.c"/>
+      <File name="fluid.c"/>
+      <File name="linalg.c"/>
+      <File name="dynamics.c"/>
+      <File name="chain.c"/>
+      <File name="chain_general.c"/>
+      <File name="chain_recursive.c"/>
+      <File name="chain_slice.c"/>
+      <File name="cvode.c"/>
+      <File name="cvode_io.c"/>
+      <File name="cvode_ls.c"/>
+      <File name="cvode_nls.c"/>
+      <File name="cvode_proj.c"/>
+      <File name="sundials_band.c"/>
+      <File name="sundials_context.c"/>
+      <File name="sundials_dense.c"/>
+      <File name="sundials_direct.c"/>
+      <File name="sundials_iterative.c"/>
+      <File name="sundials_linearsolver.c"/>
+      <File name="sundials_logger.c"/>
+      <File name="sundials_math.c"/>
+      <File name="sundials_matrix.c"/>
+      <File name="sundials_memory.c"/>
+      <File name="sundials_nonlinearsolver.c"/>
+      <File name="sundials_nvector.c"/>
+      <File name="sundials_nvector_senswrapper.c"/>
+      <File name="sundials_version.c"/>
+      <File name="nvector_serial.c"/>
+      <File name="sunmatrix_dense.c"/>
+      <File name="sunmatrix_band.c"/>
+      <File name="sunlinsol_dense.c"/>
+      <File name="sunnonlinsol_newton.c"/>
+      <File name="sunnonlinsol_fixedpoint.c"/>
+    </SourceFiles>
+  </CoSimulation>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>

@@ -1,19 +1,16 @@
 """The ContinuumArm FMU as an artefact (issue 3, items 1-3): validation, exported
 symbols, linked libraries, modelDescription.xml against the C variable table and
-docs/model.md, documentation, licences, and a rebuild from sources/ alone."""
+docs/model.md, documentation and licences (the rebuild from sources/ alone:
+tests/test_fmu_sources.py)."""
 from __future__ import annotations
 
 import re
-import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
-import numpy as np
-import pytest
-
-from test_fmu_helpers import OUTPUTS, ROOT
+from test_fmu_helpers import ROOT
 
 FMU = ROOT / "build" / "ContinuumArm.fmu"
 CANONICAL = ROOT / "modelDescription.xml"
@@ -80,10 +77,9 @@ def test_fmu_layout():
     with zipfile.ZipFile(FMU) as z:
         names = set(z.namelist())
     for required in ["modelDescription.xml", "binaries/linux64/ContinuumArm.so",
-                     "sources/buildDescription.xml", "documentation/index.html"]:
+                     "documentation/index.html", "sources/fmi2_arm.c", "sources/arm.h"]:
         assert required in names
     assert any(n.startswith("documentation/licenses/") and not n.endswith("/") for n in names)
-    assert "sources/arm_fmu/fmi2_arm.c" in names and "sources/arm/arm.h" in names
 
 
 def test_only_libc_and_libm_are_linked():
@@ -200,52 +196,3 @@ def test_documentation_lists_every_variable_and_the_licence():
     # the SUNDIALS licence text itself (BSD-3-Clause), taken from its source package
     assert any("Redistribution and use in source and binary forms" in t and "BSD" in t
                for t in lic)
-
-
-def _sundials_prefix() -> Path:
-    cache = (ROOT / "build" / "cmake" / "CMakeCache.txt").read_text()
-    m = re.search(r"^SUNDIALS_DIR:\w+=(.*)$", cache, re.M)
-    assert m, "SUNDIALS_DIR not in the CMake cache"
-    return Path(m.group(1)).resolve().parents[2]
-
-
-@pytest.mark.slow
-def test_rebuild_from_sources_alone(tmp_path):
-    """Compile sources/ by buildDescription.xml (plus the FMI headers and SUNDIALS,
-    which the importer provides) and run the rebuilt binary against the original."""
-    import fmpy
-    from fmpy import simulate_fmu
-    src = tmp_path / "fmu"
-    with zipfile.ZipFile(FMU) as z:
-        z.extractall(src)
-    bd = ET.parse(src / "sources" / "buildDescription.xml").getroot()
-    fs = bd.find("BuildConfiguration/SourceFileSet")
-    files = [src / "sources" / f.get("name") for f in fs.findall("SourceFile")]
-    incs = [src / "sources" / i.get("name") for i in fs.findall("IncludeDirectory")]
-    libs = [lib.get("name") for lib in bd.findall("BuildConfiguration/Library")]
-    assert "sundials_cvode" in libs
-    prefix = _sundials_prefix()
-    so = tmp_path / "ContinuumArm.so"
-    cmd = (["gcc", "-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden",
-            "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
-           + [f"-I{i}" for i in incs]
-           + [f"-I{Path(fmpy.__file__).parent / 'c-code'}", f"-I{prefix / 'include'}"]
-           + [str(f) for f in files]
-           + ["-o", str(so), "-Wl,--exclude-libs,ALL", "-Wl,-z,defs", f"-L{prefix / 'lib'}",
-              "-lsundials_cvode", "-lsundials_nvecserial", "-lsundials_sunlinsoldense",
-              "-lsundials_sunmatrixdense", "-lsundials_sunnonlinsolnewton", "-lm"])
-    subprocess.run(cmd, check=True, capture_output=True)
-    shutil.copy(so, src / "binaries" / "linux64" / "ContinuumArm.so")
-    rebuilt = tmp_path / "rebuilt.fmu"
-    with zipfile.ZipFile(rebuilt, "w") as z:
-        for f in src.rglob("*"):
-            z.write(f, f.relative_to(src).as_posix())
-
-    def run(path: Path) -> np.ndarray:
-        r = simulate_fmu(str(path), stop_time=0.3, output_interval=1e-3, step_size=1e-3,
-                         start_values={"in_water": True, "tau_e[1]": 25.0}, output=OUTPUTS[:3])
-        return np.array([list(x) for x in r])
-
-    a, b = run(FMU), run(rebuilt)
-    assert a.shape == b.shape and a[-1, 1] > 0.01
-    assert np.abs(a - b).max() < 1e-9

@@ -105,6 +105,21 @@ int fmu_md_check(const fmu_md *md)
     return 0;
 }
 
+/* <SourceFiles> of an interface element: what an FMI 2.0 importer compiles, from
+   sources/, to rebuild the binary (the list comes from the build: md_writer.h). */
+static void write_source_files(FILE *f)
+{
+    const char *const *s = fmu_md_source_files;
+    if (*s == NULL) return;
+    fputs("    <SourceFiles>\n", f);
+    for (; *s != NULL; s++) {
+        fputs("      <File name=\"", f);
+        escaped(f, *s);
+        fputs("\"/>\n", f);
+    }
+    fputs("    </SourceFiles>\n", f);
+}
+
 static void write_header(FILE *f, const fmu_md *md)
 {
     char step[32], stop[32], tol[32];
@@ -132,8 +147,10 @@ static void write_header(FILE *f, const fmu_md *md)
             "    canNotUseMemoryManagementFunctions=\"false\"\n"
             "    canGetAndSetFMUstate=\"true\"\n"
             "    canSerializeFMUstate=\"true\"\n"
-            "    providesDirectionalDerivative=\"false\"/>\n",
+            "    providesDirectionalDerivative=\"false\">\n",
             md->model_name, md->can_interpolate_inputs ? "true" : "false");
+    write_source_files(f);
+    fputs("  </CoSimulation>\n", f);
     fputs("  <UnitDefinitions>\n", f);
     for (u = 0; u < N_UNITS; u++) {
         if (!unit_used(md, units[u].name)) continue;

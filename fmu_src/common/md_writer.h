@@ -38,6 +38,12 @@ struct fmu_md {
     fmu_md_deps_fn deps;
 };
 
+/* The .c files of the FMU's sources/ (names relative to it), NULL-terminated:
+   written into each interface element as <SourceFiles>. Not kept by hand:
+   cmake/fmu.cmake generates its definition for each generator program from
+   the files add_fmu() packs into sources/. */
+extern const char *const fmu_md_source_files[];
+
 /* The ModelVariables index (1-based) of value reference vr. */
 int fmu_md_index(const fmu_md *md, fmi2ValueReference vr);
 
