@@ -3,8 +3,10 @@
 #
 #   cmake -DSUNDIALS_SOURCE=path/to/sundials-x.y.z.tar.gz \
 #         -DSUNDIALS_PREFIX=path/to/install [-DSUNDIALS_WORK=dir] \
+#         [-DSUNDIALS_TOOLCHAIN=cmake/mingw-w64-x86_64.cmake] \
 #         -P cmake/build_sundials.cmake
 #
+# SUNDIALS_TOOLCHAIN: a CMake toolchain file, to cross-build (the win64 DLLs).
 # The top-level CMakeLists.txt runs this same script when it is configured
 # with -DSUNDIALS_SOURCE=... and no installed SUNDIALS is found.
 cmake_minimum_required(VERSION 3.16)
@@ -45,6 +47,10 @@ set(_args
   -DENABLE_MPI=OFF -DENABLE_OPENMP=OFF -DENABLE_PTHREAD=OFF
   -DSUNDIALS_BUILD_WITH_MONITORING=OFF -DSUNDIALS_BUILD_WITH_PROFILING=OFF
   -DSUNDIALS_INDEX_SIZE=64 -DSUNDIALS_PRECISION=double)
+if(SUNDIALS_TOOLCHAIN)
+  get_filename_component(_tc "${SUNDIALS_TOOLCHAIN}" ABSOLUTE)
+  list(APPEND _args "-DCMAKE_TOOLCHAIN_FILE=${_tc}")
+endif()
 
 message(STATUS "build_sundials: configuring CVODE from ${_top}")
 execute_process(COMMAND "${CMAKE_COMMAND}" ${_args}

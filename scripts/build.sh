@@ -11,6 +11,16 @@ else
     bash "$ROOT/scripts/setup.sh"
     source "$ROOT/scripts/env.sh"
 fi
+# binaries/win64 needs MinGW-w64 (scripts/setup.sh installs it); without it, linux64 only
+win64=ON
+if ! command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1; then
+    win64=OFF
+    echo "build: skipped binaries/win64 (no x86_64-w64-mingw32-gcc: apt-get install gcc-mingw-w64-x86-64)" >&2
+fi
+if ! command -v wine >/dev/null 2>&1; then
+    echo "build: no Wine (apt-get install wine64 wine): tests/test_fmu_win64.py will skip its run" >&2
+fi
 cmake -S "$ROOT" -B "$ROOT/build/cmake" -DSUNDIALS_DIR="$SUNDIALS_CONFIG_DIR" \
-      -DPython3_EXECUTABLE="$PYTHON" "$@" >/dev/null
+      ${SUNDIALS_SOURCE:+-DSUNDIALS_SOURCE="$SUNDIALS_SOURCE"} \
+      -DPython3_EXECUTABLE="$PYTHON" -DFMU_WIN64=$win64 "$@" >/dev/null
 cmake --build "$ROOT/build/cmake" -j2

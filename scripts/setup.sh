@@ -7,6 +7,9 @@
 #     pyarrow tqdm wheel, and this repository (pip install -e .)
 #   - SUNDIALS CVODE (static, PIC) into build/deps/sundials, from Debian's
 #     source package (scripts/fetch_sundials.sh), unless SUNDIALS_DIR is given
+#   - apt, for the win64 DLLs and their test: gcc-mingw-w64-x86-64 (MinGW-w64) and
+#     wine64 + wine (the loader on PATH); where apt-get or root is missing, these are
+#     skipped with a message (linux64 builds without them)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$ROOT"
@@ -31,6 +34,20 @@ if [[ ${#missing[@]} -gt 0 ]]; then
     apt-get update -qq
     apt-get install -y -qq --no-install-recommends "${missing[@]}" ca-certificates >&2
     source "$ROOT/scripts/env.sh"
+fi
+
+# ---- the win64 cross-compiler and Wine (optional: binaries/win64, tests/test_fmu_win64.py) ----
+win_missing=()
+command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 || win_missing+=(gcc-mingw-w64-x86-64)
+command -v wine >/dev/null 2>&1 || win_missing+=(wine64 wine)
+if [[ ${#win_missing[@]} -gt 0 ]]; then
+    if command -v apt-get >/dev/null 2>&1 && [[ $(id -u) -eq 0 ]]; then
+        log "apt-get install ${win_missing[*]}"
+        [[ ${#missing[@]} -gt 0 ]] || apt-get update -qq
+        apt-get install -y -qq --no-install-recommends "${win_missing[@]}" >&2
+    else
+        log "skipping ${win_missing[*]} (needs root and apt-get): no binaries/win64, its test skips"
+    fi
 fi
 
 # ---- Python packages ----
@@ -73,14 +90,12 @@ if [[ "$here_pkg" != "$ROOT" ]] || ! "$PYTHON" -m pip show contarm >/dev/null 2>
 fi
 
 # ---- SUNDIALS ----
+# the source tarball always: the FMUs' sources/ carry CVODE's sources from it (cmake/sundials.cmake)
+# (fetch_sundials.sh downloads it once, then prints the one in build/deps/src)
+tarball="${SUNDIALS_SOURCE:-$(bash "$ROOT/scripts/fetch_sundials.sh" "$ROOT/build/deps/src")}"
 if [[ -n "${SUNDIALS_DIR:-}" ]]; then
     log "using SUNDIALS_DIR=$SUNDIALS_DIR"
 elif [[ ! -f "$SUNDIALS_CONFIG_DIR/SUNDIALSConfig.cmake" ]]; then
-    tarball="${SUNDIALS_SOURCE:-}"
-    if [[ -z "$tarball" ]]; then
-        log "fetching the SUNDIALS source package"
-        tarball=$(bash "$ROOT/scripts/fetch_sundials.sh" "$ROOT/build/deps/src")
-    fi
     log "building CVODE from $tarball"
     cmake -DSUNDIALS_SOURCE="$tarball" -DSUNDIALS_PREFIX="$SUNDIALS_PREFIX" \
           -P "$ROOT/cmake/build_sundials.cmake" >&2

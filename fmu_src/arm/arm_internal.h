@@ -127,8 +127,10 @@ typedef struct {
  * The integrand loops are compiled twice, for AVX2 and for baseline x86-64,
  * and the loader picks one for the processor (GCC target_clones). Both keep
  * IEEE order (no FMA contraction in C99 mode), so results are bit-identical.
+ * Not on Windows: the loader's choice needs ifunc, which PE/COFF lacks (MinGW).
  */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(ARM_NO_CLONES)
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(_WIN32) && \
+    !defined(ARM_NO_CLONES)
 #define ARM_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define ARM_VECTOR_CLONES
