@@ -6,6 +6,7 @@ Fig. 7 scenes. sources/ is flat, lists no file twice and holds CVODE with its li
 from __future__ import annotations
 
 import dataclasses
+import os
 import re
 import subprocess
 import sys
@@ -56,8 +57,10 @@ def rebuilt(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
             for item in zi.infolist():
                 if not item.filename.startswith("binaries/"):
                     zo.writestr(item, zi.read(item))
+        # (fmpy runs `cmake --build`, which reads the parallel level from the environment)
         r = subprocess.run([sys.executable, "-m", "fmpy.cli", "compile", str(fmu)],
-                           capture_output=True, text=True)
+                           capture_output=True, text=True,
+                           env=dict(os.environ, CMAKE_BUILD_PARALLEL_LEVEL="2"))
         assert r.returncode == 0, f"fmpy compile {name}:\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
         out[name] = fmu
     return out

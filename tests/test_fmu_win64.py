@@ -137,3 +137,71 @@ def test_fig5_water_under_wine_agrees_with_linux64(tmp_path: Path) -> None:
     assert l_lin[:, 0].max() > 0.02                       # the step response happened
     assert np.abs(win[:, 1:4] - l_lin).max() <= 1e-9      # [m]
     assert np.abs(win[:, 4] - lin.column("arm.phi")).max() <= 1e-9   # [rad]
+
+
+def _replay_on_linux64(fmu: Path, items: list[str], stop: float, step: float,
+                       unzip: Path) -> np.ndarray:
+    """What fmu_host.c does, through fmpy on the linux64 binary: the same calls in order."""
+    from fmpy import extract
+    from fmpy.fmi2 import FMU2Slave
+    md = read_model_description(str(fmu))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu), str(unzip)),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="host")
+    slave.instantiate()
+    slave.setupExperiment(startTime=0.0, stopTime=stop)
+    parts = [s.split(":") for s in items]
+    for p in parts:
+        if p[0] == "p":
+            {"r": slave.setReal, "i": slave.setInteger,
+             "b": slave.setBoolean}[p[1]]([int(p[2])], [float(p[3]) if p[1] == "r" else
+                                                         int(float(p[3]))])
+    slave.enterInitializationMode()
+    last: dict[int, float] = {}
+    outs = [int(p[1]) for p in parts if p[0] == "y"]
+
+    def inputs(t: float) -> None:
+        for p in parts:
+            if p[0] == "u":
+                v = float(p[4]) if t >= float(p[2]) else float(p[3])
+                if last.get(int(p[1])) != v:
+                    slave.setReal([int(p[1])], [v])
+                    last[int(p[1])] = v
+
+    rows = []
+    inputs(0.0)
+    slave.exitInitializationMode()
+    n = int(np.floor(stop / step + 0.5))
+    for k in range(n):
+        inputs(k * step)
+        rows.append([k * step, *slave.getReal(outs)])
+        slave.doStep(k * step, step)
+    inputs(n * step)
+    rows.append([n * step, *slave.getReal(outs)])
+    slave.terminate()
+    slave.freeInstance()
+    return np.array(rows)
+
+
+@pytest.mark.skipif(WINE is None, reason="Wine not installed (apt-get install wine64 wine; "
+                                         "scripts/setup.sh does)")
+def test_pid_under_wine_is_bit_identical_to_linux64(tmp_path: Path) -> None:
+    """The PID law is + - * / only: Windows and linux64 agree bit for bit (saturation and
+    anti-windup included: u_max is reached)."""
+    fmu = BUILD / "JointPID.fmu"
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    items = [f"p:r:{vr['Kp']}:2000", f"p:r:{vr['Ki']}:4000", f"p:r:{vr['Kd']}:1",
+             f"p:r:{vr['u_max']}:50", f"u:{vr['r[1]']}:0.01:0:0.02",
+             f"u:{vr['r[2]']}:0:0.01:0.01", f"u:{vr['y[1]']}:0.03:0:0.015",
+             f"u:{vr['r[3]']}:0:0:0", f"u:{vr['y[2]']}:0:0:0", f"u:{vr['y[3]']}:0:0:0",
+             *[f"y:{vr[f'u[{i}]']}" for i in (1, 2, 3)]]
+    env = dict(os.environ, WINEPREFIX=str(BUILD / "wine"), WINEDEBUG="-all")
+    run = subprocess.run([WINE, str(_host(tmp_path)), str(_dll(tmp_path, "JointPID")), md.guid,
+                          "0.1", "0.001", *items], capture_output=True, text=True, env=env,
+                         timeout=300)
+    assert run.returncode == 0, run.stderr[-3000:]
+    win = np.loadtxt(run.stdout.splitlines())
+    lin = _replay_on_linux64(fmu, items, 0.1, 0.001, tmp_path / "unzipped")
+    assert win.shape == lin.shape == (101, 4)
+    assert win[:, 1].max() == 50.0 and np.ptp(win[:, 2]) > 0    # saturates; channel 2 acts
+    assert np.array_equal(win, lin)

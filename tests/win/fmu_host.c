@@ -78,8 +78,8 @@ static void load(HMODULE dll, api *a)
         (fmi2SetupExperimentTYPE *)(void (*)(void))symbol(dll, "fmi2SetupExperiment");
     a->enter_init = (fmi2EnterInitializationModeTYPE *)(void (*)(void))symbol(
         dll, "fmi2EnterInitializationMode");
-    a->exit_init = (fmi2ExitInitializationModeTYPE *)(void (*)(void))symbol(
-        dll, "fmi2ExitInitializationMode");
+    a->exit_init =
+        (fmi2ExitInitializationModeTYPE *)(void (*)(void))symbol(dll, "fmi2ExitInitializationMode");
     a->set_real = (fmi2SetRealTYPE *)(void (*)(void))symbol(dll, "fmi2SetReal");
     a->set_integer = (fmi2SetIntegerTYPE *)(void (*)(void))symbol(dll, "fmi2SetInteger");
     a->set_boolean = (fmi2SetBooleanTYPE *)(void (*)(void))symbol(dll, "fmi2SetBoolean");
