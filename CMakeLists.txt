@@ -22,6 +22,25 @@ if(CONTARM_LTO)
   endif()
 endif()
 
+# The project's version and release date: pyproject.toml is the one source
+# ([project] version, [tool.contarm] release-date); modelDescription.xml
+# carries both (fmu_src/common/md_writer.c).
+file(STRINGS "${CMAKE_SOURCE_DIR}/pyproject.toml" _ver REGEX "^version = \"[^\"]+\"$" LIMIT_COUNT 1)
+file(STRINGS "${CMAKE_SOURCE_DIR}/pyproject.toml" _date REGEX "^release-date = \"[^\"]+\"$"
+     LIMIT_COUNT 1)
+string(REGEX REPLACE "^version = \"([^\"]+)\"$" "\\1" CONTARM_VERSION "${_ver}")
+string(REGEX REPLACE "^release-date = \"([^\"]+)\"$" "\\1" CONTARM_RELEASE_DATE "${_date}")
+if(NOT CONTARM_VERSION OR NOT CONTARM_RELEASE_DATE)
+  message(FATAL_ERROR "pyproject.toml: no version = \"...\" or release-date = \"...\" line")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/pyproject.toml")
+message(STATUS "contarm ${CONTARM_VERSION} (${CONTARM_RELEASE_DATE})")
+
+# the licence of the project's own code, as every FMU's documentation/licenses/ holds it
+configure_file("${CMAKE_SOURCE_DIR}/LICENSE" "${CMAKE_BINARY_DIR}/licenses/contarm-LICENSE.txt"
+               COPYONLY)
+set(CONTARM_LICENSE_FILE "${CMAKE_BINARY_DIR}/licenses/contarm-LICENSE.txt")
+
 set(FMU_OUTPUT_DIR "${CMAKE_SOURCE_DIR}/build" CACHE PATH "where the .fmu files land")
 option(FMU_ASAN_VARIANTS "also build AddressSanitizer FMUs into build/asan/" ON)
 

@@ -5,7 +5,12 @@
   modelName="ContinuumArm"
   guid="{3f1c8a52-6b0e-4c8e-9a51-c0a7a1e5d201}"
   description="Variable-length continuum arm section (Godage et al., ROBIO 2011, made exact in docs/model.md of the contarm repository): actuator forces in, shape out; CVODE inside"
+  author="The contarm developers"
+  version="0.1.0"
+  copyright="Copyright (c) 2026 The contarm developers"
+  license="BSD-3-Clause (documentation/licenses/contarm-LICENSE.txt); SUNDIALS CVODE, linked in: BSD-3-Clause (documentation/licenses/)"
   generationTool="contarm gen_model_description"
+  generationDateAndTime="2026-12-15T00:00:00Z"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation
@@ -21,11 +26,11 @@
     canSerializeFMUstate="true"
     providesDirectionalDerivative="false"/>
   <UnitDefinitions>
-    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m"><BaseUnit m="1"/><DisplayUnit name="mm" factor="1000"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
-    <Unit name="rad"><BaseUnit rad="1"/></Unit>
+    <Unit name="rad"><BaseUnit rad="1"/><DisplayUnit name="deg" factor="57.295779513082323"/></Unit>
     <Unit name="kg"><BaseUnit kg="1"/></Unit>
     <Unit name="kg/m3"><BaseUnit kg="1" m="-3"/></Unit>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
@@ -34,6 +39,39 @@
     <Unit name="N.m/rad"><BaseUnit kg="1" m="2" s="-2" rad="-1"/></Unit>
     <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Modelica.Units.SI.Force"><Real quantity="Force" unit="N"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.Length"><Real quantity="Length" unit="m" displayUnit="mm"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.Velocity"><Real quantity="Velocity" unit="m/s"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.Angle"><Real quantity="Angle" unit="rad" displayUnit="deg"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.Energy"><Real quantity="Energy" unit="J"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.Mass"><Real quantity="Mass" unit="kg"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.TranslationalSpringConstant"><Real quantity="TranslationalSpringConstant" unit="N/m"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.RotationalSpringConstant"><Real quantity="RotationalSpringConstant" unit="N.m/rad"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.TranslationalDampingConstant"><Real quantity="TranslationalDampingConstant" unit="N.s/m"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.Density"><Real quantity="Density" unit="kg/m3"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.Acceleration"><Real quantity="Acceleration" unit="m/s2"/></SimpleType>
+    <SimpleType name="Modelica.Units.SI.Time"><Real quantity="Time" unit="s"/></SimpleType>
+    <SimpleType name="ContinuumArm.Kinematics" description="kinematics: 0 exact, 1 msf (modal Taylor form)">
+      <Enumeration>
+        <Item name="exact" value="0"/>
+        <Item name="msf" value="1"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="ContinuumArm.LimitLaw" description="elastic law at the limits: 0 continuous, 1 paper">
+      <Enumeration>
+        <Item name="continuous" value="0"/>
+        <Item name="paper" value="1"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="ContinuumArm.Solver" description="integrator: 0 CVODE BDF, 1 CVODE Adams, 2 fixed-step RK4">
+      <Enumeration>
+        <Item name="CVODE_BDF" value="0" description="CVODE BDF"/>
+        <Item name="CVODE_Adams" value="1" description="CVODE Adams"/>
+        <Item name="RK4" value="2"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="initialisation, limit events located by rootfinding"/>
     <Category name="logStatusWarning" description="messages of status fmi2Warning"/>
@@ -48,187 +86,187 @@
     <!-- 1 -->
     <ScalarVariable name="tau_e[1]" valueReference="0" description="force of each actuator (pressure force)"
       causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Force" unit="N" start="0"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="tau_e[2]" valueReference="1" description="force of each actuator (pressure force)"
       causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Force" unit="N" start="0"/>
     </ScalarVariable>
     <!-- 3 -->
     <ScalarVariable name="tau_e[3]" valueReference="2" description="force of each actuator (pressure force)"
       causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Force" unit="N" start="0"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="l[1]" valueReference="3" description="extension of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" nominal="0.044"/>
     </ScalarVariable>
     <!-- 5 -->
     <ScalarVariable name="l[2]" valueReference="4" description="extension of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" nominal="0.044"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="l[3]" valueReference="5" description="extension of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" nominal="0.044"/>
     </ScalarVariable>
     <!-- 7 -->
     <ScalarVariable name="ldot[1]" valueReference="6" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s"/>
     </ScalarVariable>
     <!-- 8 -->
     <ScalarVariable name="ldot[2]" valueReference="7" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s"/>
     </ScalarVariable>
     <!-- 9 -->
     <ScalarVariable name="ldot[3]" valueReference="8" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s"/>
     </ScalarVariable>
     <!-- 10 -->
     <ScalarVariable name="phi" valueReference="9" description="bending angle (&gt;= 0)"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad"/>
+      <Real declaredType="Modelica.Units.SI.Angle" unit="rad" min="0"/>
     </ScalarVariable>
     <!-- 11 -->
     <ScalarVariable name="theta" valueReference="10" description="bending-plane angle (0 when straight)"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad"/>
+      <Real declaredType="Modelica.Units.SI.Angle" unit="rad"/>
     </ScalarVariable>
     <!-- 12 -->
     <ScalarVariable name="s" valueReference="11" description="neutral-axis length"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" min="0"/>
     </ScalarVariable>
     <!-- 13 -->
     <ScalarVariable name="p_tip[1]" valueReference="12" description="tip position (base frame: x, y, z)"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m"/>
     </ScalarVariable>
     <!-- 14 -->
     <ScalarVariable name="p_tip[2]" valueReference="13" description="tip position (base frame: x, y, z)"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m"/>
     </ScalarVariable>
     <!-- 15 -->
     <ScalarVariable name="p_tip[3]" valueReference="14" description="tip position (base frame: x, y, z)"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m"/>
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="E_kin" valueReference="15" description="kinetic energy"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="J"/>
+      <Real declaredType="Modelica.Units.SI.Energy" unit="J" min="0"/>
     </ScalarVariable>
     <!-- 17 -->
     <ScalarVariable name="E_pot" valueReference="16" description="potential energy: gravity and buoyancy, bending, elastic"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="J"/>
+      <Real declaredType="Modelica.Units.SI.Energy" unit="J"/>
     </ScalarVariable>
     <!-- 18 -->
     <ScalarVariable name="n_steps" valueReference="17" description="solver statistics: internal steps since initialisation"
-      causality="output" variability="discrete" initial="calculated">
-      <Integer/>
+      causality="local" variability="discrete" initial="calculated">
+      <Integer min="0"/>
     </ScalarVariable>
     <!-- 19 -->
     <ScalarVariable name="n_rhs_evals" valueReference="18" description="solver statistics: right-hand-side evaluations (incl. difference-quotient Jacobians)"
-      causality="output" variability="discrete" initial="calculated">
-      <Integer/>
+      causality="local" variability="discrete" initial="calculated">
+      <Integer min="0"/>
     </ScalarVariable>
     <!-- 20 -->
     <ScalarVariable name="n_jac_evals" valueReference="19" description="solver statistics: Jacobian evaluations"
-      causality="output" variability="discrete" initial="calculated">
-      <Integer/>
+      causality="local" variability="discrete" initial="calculated">
+      <Integer min="0"/>
     </ScalarVariable>
     <!-- 21 -->
     <ScalarVariable name="n_err_test_fails" valueReference="20" description="solver statistics: local error test failures"
-      causality="output" variability="discrete" initial="calculated">
-      <Integer/>
+      causality="local" variability="discrete" initial="calculated">
+      <Integer min="0"/>
     </ScalarVariable>
     <!-- 22 -->
     <ScalarVariable name="n_restarts" valueReference="21" description="solver statistics: solver restarts (changed input, limit event, state set)"
-      causality="output" variability="discrete" initial="calculated">
-      <Integer/>
+      causality="local" variability="discrete" initial="calculated">
+      <Integer min="0"/>
     </ScalarVariable>
     <!-- 23 -->
     <ScalarVariable name="n_limit_events" valueReference="22" description="solver statistics: limit crossings located by rootfinding"
-      causality="output" variability="discrete" initial="calculated">
-      <Integer/>
+      causality="local" variability="discrete" initial="calculated">
+      <Integer min="0"/>
     </ScalarVariable>
     <!-- 24 -->
     <ScalarVariable name="L0" valueReference="23" description="actuator length at l = 0"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.15"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" min="0" start="0.15"/>
     </ScalarVariable>
     <!-- 25 -->
     <ScalarVariable name="r" valueReference="24" description="actuator pitch radius (and slice radius)"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.009"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" min="0" start="0.009"/>
     </ScalarVariable>
     <!-- 26 -->
     <ScalarVariable name="l_min" valueReference="25" description="lower mechanical limit of each l[i]"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" start="0"/>
     </ScalarVariable>
     <!-- 27 -->
     <ScalarVariable name="l_max" valueReference="26" description="upper mechanical limit of each l[i]"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.044"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" start="0.044"/>
     </ScalarVariable>
     <!-- 28 -->
     <ScalarVariable name="m0" valueReference="27" description="construction mass"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.05"/>
+      <Real declaredType="Modelica.Units.SI.Mass" unit="kg" min="0" start="0.05"/>
     </ScalarVariable>
     <!-- 29 -->
     <ScalarVariable name="r_h" valueReference="28" description="actuator bore radius (water inside the actuators)"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.0025"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" min="0" start="0.0025"/>
     </ScalarVariable>
     <!-- 30 -->
     <ScalarVariable name="k1" valueReference="29" description="actuator stiffness inside the limits"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" start="7e+02"/>
+      <Real declaredType="Modelica.Units.SI.TranslationalSpringConstant" unit="N/m" min="0" start="7e+02"/>
     </ScalarVariable>
     <!-- 31 -->
     <ScalarVariable name="k2" valueReference="30" description="actuator stiffness beyond the limits"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" start="1e+06"/>
+      <Real declaredType="Modelica.Units.SI.TranslationalSpringConstant" unit="N/m" min="0" start="1e+06"/>
     </ScalarVariable>
     <!-- 32 -->
     <ScalarVariable name="K_b" valueReference="31" description="bending stiffness"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m/rad" start="0.1"/>
+      <Real declaredType="Modelica.Units.SI.RotationalSpringConstant" unit="N.m/rad" min="0" start="0.1"/>
     </ScalarVariable>
     <!-- 33 -->
     <ScalarVariable name="d" valueReference="32" description="inherent joint-space damping"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" start="15"/>
+      <Real declaredType="Modelica.Units.SI.TranslationalDampingConstant" unit="N.s/m" min="0" start="15"/>
     </ScalarVariable>
     <!-- 34 -->
     <ScalarVariable name="rho_w" valueReference="33" description="density of water"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" start="1e+03"/>
+      <Real declaredType="Modelica.Units.SI.Density" unit="kg/m3" min="0" start="1e+03"/>
     </ScalarVariable>
     <!-- 35 -->
     <ScalarVariable name="g_vec[1]" valueReference="34" description="gravity in the base frame (x, y, z)"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Acceleration" unit="m/s2" start="0"/>
     </ScalarVariable>
     <!-- 36 -->
     <ScalarVariable name="g_vec[2]" valueReference="35" description="gravity in the base frame (x, y, z)"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Acceleration" unit="m/s2" start="0"/>
     </ScalarVariable>
     <!-- 37 -->
     <ScalarVariable name="g_vec[3]" valueReference="36" description="gravity in the base frame (x, y, z)"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="-9.81"/>
+      <Real declaredType="Modelica.Units.SI.Acceleration" unit="m/s2" start="-9.81"/>
     </ScalarVariable>
     <!-- 38 -->
     <ScalarVariable name="in_water" valueReference="37" description="in water: buoyancy, drag and lift"
@@ -238,17 +276,17 @@
     <!-- 39 -->
     <ScalarVariable name="C_n" valueReference="38" description="normal (cross-flow) drag coefficient"
       causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.2"/>
+      <Real min="0" start="1.2"/>
     </ScalarVariable>
     <!-- 40 -->
     <ScalarVariable name="C_f" valueReference="39" description="skin-friction coefficient"
       causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.02"/>
+      <Real min="0" start="0.02"/>
     </ScalarVariable>
     <!-- 41 -->
     <ScalarVariable name="C_top" valueReference="40" description="drag coefficient of the top plate"
       causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.17"/>
+      <Real min="0" start="1.17"/>
     </ScalarVariable>
     <!-- 42 -->
     <ScalarVariable name="added_mass" valueReference="41" description="added mass of the entrained water (in water only)"
@@ -258,82 +296,82 @@
     <!-- 43 -->
     <ScalarVariable name="C_a" valueReference="42" description="added-mass coefficient"
       causality="parameter" variability="fixed" initial="exact">
-      <Real start="1"/>
+      <Real min="0" start="1"/>
     </ScalarVariable>
     <!-- 44 -->
     <ScalarVariable name="kinematics" valueReference="43" description="kinematics: 0 exact, 1 msf (modal Taylor form)"
       causality="parameter" variability="fixed" initial="exact">
-      <Integer start="0"/>
+      <Enumeration declaredType="ContinuumArm.Kinematics" start="0"/>
     </ScalarVariable>
     <!-- 45 -->
     <ScalarVariable name="msf_order" valueReference="44" description="total Taylor degree of the msf form"
       causality="parameter" variability="fixed" initial="exact">
-      <Integer start="8"/>
+      <Integer min="1" max="16" start="8"/>
     </ScalarVariable>
     <!-- 46 -->
     <ScalarVariable name="limit_law" valueReference="45" description="elastic law at the limits: 0 continuous, 1 paper"
       causality="parameter" variability="fixed" initial="exact">
-      <Integer start="0"/>
+      <Enumeration declaredType="ContinuumArm.LimitLaw" start="0"/>
     </ScalarVariable>
     <!-- 47 -->
     <ScalarVariable name="n_quad" valueReference="46" description="Gauss-Legendre nodes along the backbone"
       causality="parameter" variability="fixed" initial="exact">
-      <Integer start="12"/>
+      <Integer min="4" max="64" start="12"/>
     </ScalarVariable>
     <!-- 48 -->
     <ScalarVariable name="l_start[1]" valueReference="47" description="initial l"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" nominal="0.044" start="0"/>
     </ScalarVariable>
     <!-- 49 -->
     <ScalarVariable name="l_start[2]" valueReference="48" description="initial l"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" nominal="0.044" start="0"/>
     </ScalarVariable>
     <!-- 50 -->
     <ScalarVariable name="l_start[3]" valueReference="49" description="initial l"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" nominal="0.044" start="0"/>
     </ScalarVariable>
     <!-- 51 -->
     <ScalarVariable name="ldot_start[1]" valueReference="50" description="initial ldot"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 52 -->
     <ScalarVariable name="ldot_start[2]" valueReference="51" description="initial ldot"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 53 -->
     <ScalarVariable name="ldot_start[3]" valueReference="52" description="initial ldot"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 54 -->
     <ScalarVariable name="solver" valueReference="53" description="integrator: 0 CVODE BDF, 1 CVODE Adams, 2 fixed-step RK4"
       causality="parameter" variability="fixed" initial="exact">
-      <Integer start="0"/>
+      <Enumeration declaredType="ContinuumArm.Solver" start="0"/>
     </ScalarVariable>
     <!-- 55 -->
     <ScalarVariable name="rtol" valueReference="54" description="relative tolerance (fmi2SetupExperiment's tolerance overrides it when defined)"
       causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-06"/>
+      <Real min="0" max="1" start="1e-06"/>
     </ScalarVariable>
     <!-- 56 -->
     <ScalarVariable name="atol" valueReference="55" description="absolute tolerance of every state (m and m/s)"
       causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-08"/>
+      <Real min="0" start="1e-08"/>
     </ScalarVariable>
     <!-- 57 -->
     <ScalarVariable name="h_max" valueReference="56" description="largest internal step (0: no limit)"
       causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Time" unit="s" min="0" start="0"/>
     </ScalarVariable>
     <!-- 58 -->
     <ScalarVariable name="rk4_substeps" valueReference="57" description="RK4 steps per communication step (solver 2)"
       causality="parameter" variability="fixed" initial="exact">
-      <Integer start="10"/>
+      <Integer min="1" max="1000000" start="10"/>
     </ScalarVariable>
     <!-- 59 -->
     <ScalarVariable name="limit_events" valueReference="58" description="locate limit crossings by rootfinding and restart the solver there (CVODE)"
@@ -362,12 +400,6 @@
       <Unknown index="15" dependencies=""/>
       <Unknown index="16" dependencies=""/>
       <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
-      <Unknown index="22" dependencies=""/>
-      <Unknown index="23" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="4" dependencies="48"/>
@@ -384,12 +416,6 @@
       <Unknown index="15"/>
       <Unknown index="16"/>
       <Unknown index="17"/>
-      <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
-      <Unknown index="22" dependencies=""/>
-      <Unknown index="23" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

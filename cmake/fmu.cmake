@@ -51,6 +51,8 @@ function(fmu_generated)
   target_include_directories(${G_GENERATOR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FMU_COMMON_DIR}
                              ${FMI_HEADERS_DIR})
   target_compile_options(${G_GENERATOR} PRIVATE ${FMU_WARNINGS})
+  target_compile_definitions(${G_GENERATOR} PRIVATE CONTARM_VERSION="${CONTARM_VERSION}"
+                             CONTARM_RELEASE_DATE="${CONTARM_RELEASE_DATE}")
   target_link_libraries(${G_GENERATOR} PRIVATE ${G_LINK_LIBRARIES} m)
   set_target_properties(${G_GENERATOR} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

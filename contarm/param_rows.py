@@ -44,8 +44,10 @@ class ParamRow:
 
     @property
     def fmi_type(self) -> str:
-        """The FMI 2.0 type: Real, Integer (integer and enumeration) or Boolean."""
-        return {"real": "Real", "boolean": "Boolean"}.get(self.kind, "Integer")
+        """The FMI 2.0 type of its variable: Real, Integer, Enumeration or Boolean (an
+        Enumeration is set and got as an Integer)."""
+        return {"real": "Real", "boolean": "Boolean", "enumeration": "Enumeration"}.get(
+            self.kind, "Integer")
 
     def range_text(self) -> str:
         """What the row allows, as the C tables say it (param_rows.c, prow_range_text):

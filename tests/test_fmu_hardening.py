@@ -127,8 +127,8 @@ def _patched(data: bytes, arm: Arm, field: str, value: float, index: int | str =
 
 def _all_values(arm: Arm) -> tuple[list[float], list[int], list[bool]]:
     by_type: dict[str, list[int]] = {"Real": [], "Integer": [], "Boolean": []}
-    for v in arm.md.modelVariables:
-        by_type[v.type].append(int(v.valueReference))
+    for v in arm.md.modelVariables:  # an Enumeration is got as an Integer
+        by_type[v.type.replace("Enumeration", "Integer")].append(int(v.valueReference))
     return (list(arm.fmu.getReal(by_type["Real"])), list(arm.fmu.getInteger(by_type["Integer"])),
             list(arm.fmu.getBoolean(by_type["Boolean"])))
 

@@ -79,7 +79,7 @@ class Arm:
             var = self.vars[name]
             if var.type == "Real":
                 self.fmu.setReal([var.valueReference], [float(value)])
-            elif var.type == "Integer":
+            elif var.type in ("Integer", "Enumeration"):
                 self.fmu.setInteger([var.valueReference], [int(value)])
             else:
                 self.fmu.setBoolean([var.valueReference], [bool(value)])
@@ -88,7 +88,7 @@ class Arm:
         var = self.vars[name]
         if var.type == "Real":
             return self.fmu.getReal([var.valueReference])[0]
-        if var.type == "Integer":
+        if var.type in ("Integer", "Enumeration"):
             return self.fmu.getInteger([var.valueReference])[0]
         return self.fmu.getBoolean([var.valueReference])[0]
 

@@ -150,7 +150,7 @@ class FMU:
             ty = self.types[k]
             if ty == "Real":
                 st = self.call(self.slave.setReal, [self.vr[k]], [float(v)])
-            elif ty == "Integer":
+            elif ty in ("Integer", "Enumeration"):   # an Enumeration is an fmi2Integer
                 st = self.call(self.slave.setInteger, [self.vr[k]], [int(v)])
             else:
                 st = self.call(self.slave.setBoolean, [self.vr[k]], [bool(v)])

@@ -55,7 +55,7 @@ def run_libcosim(scene: Scene) -> dict[str, np.ndarray]:
             info = tables[u.name][k]
             if info.type == "Boolean":
                 ex.boolean_initial_value(idx[u.name], info.vr, bool(v))
-            elif info.type == "Integer":
+            elif info.type in ("Integer", "Enumeration"):
                 ex.integer_initial_value(idx[u.name], info.vr, int(v))
             else:
                 ex.real_initial_value(idx[u.name], info.vr, float(v))

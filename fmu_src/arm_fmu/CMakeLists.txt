@@ -15,6 +15,6 @@ add_fmu(NAME ContinuumArm
         MODEL_DESCRIPTION "${_gen}/modelDescription.xml"
         DOCUMENTATION "${_gen}/index.html"
         LINK_LIBRARIES arm_core ${SUNDIALS_CVODE_LIBS}
-        LICENSES ${SUNDIALS_LICENSE_FILES}
+        LICENSES ${CONTARM_LICENSE_FILE} ${SUNDIALS_LICENSE_FILES}
         EXTERNAL_LIBRARIES "sundials_cvode ${SUNDIALS_VERSION_FOUND}"
         DEPENDS ContinuumArm_generated "${CMAKE_CURRENT_SOURCE_DIR}/doc/index.html.in")

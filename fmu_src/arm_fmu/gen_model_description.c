@@ -40,6 +40,17 @@ static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initia
     return 1;
 }
 
+/* The states' scale for error control and scaling (FMI's nominal): the
+   stroke of an actuator between its default limits for l and l_start. */
+static double nominal(const fmu_md *md, const fmu_var *x, int elem)
+{
+    arm_params p;
+    arm_params_default(&p);
+    (void)md;
+    (void)elem;
+    return x->vr == VR_L || x->vr == VR_L_START ? p.l_max - p.l_min : 0.0;
+}
+
 /* The Python mirror: the core's rows, then the FMU's own parameters. */
 static const int core_rows[] = {ARM_PARAMS_TABLE(PROW_X_INDEX, ARM_FMU_ROW_)};
 static const fmu_py_rows py_tuples[] = {
@@ -53,9 +64,11 @@ static const fmu_generator generator = {
     {ARM_FMU_MODEL_NAME, ARM_FMU_GUID,
      "Variable-length continuum arm section (Godage et al., ROBIO 2011, made exact in "
      "docs/model.md of the contarm repository): actuator forces in, shape out; CVODE inside",
+     "BSD-3-Clause (documentation/licenses/contarm-LICENSE.txt); SUNDIALS CVODE, linked in: "
+     "BSD-3-Clause (documentation/licenses/)",
      "fmu_src/arm_fmu/gen_model_description.c from variables.h", "contarm gen_model_description",
      /* can_interpolate_inputs */ 1, /* DefaultExperiment */ 1.0, 1e-6, 1e-3, category_descriptions,
-     &arm_fmu_table, NULL, dependencies},
+     &arm_fmu_table, NULL, dependencies, nominal, NULL},
     arm_fmu_start_values,
     {"The arm's parameter rows and record fields, from the C tables.",
      "fmu_src/arm_fmu/gen_model_description.c",

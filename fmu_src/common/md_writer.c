@@ -2,8 +2,18 @@
    from an FMU's variable table (md_writer.h). */
 #include "md_writer.h"
 
+#include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <time.h>
+
+/* The project's version and its release date (ISO 8601, UTC), given by the
+   build from pyproject.toml (cmake/fmu.cmake, fmu_generated). */
+#if !defined(CONTARM_VERSION) || !defined(CONTARM_RELEASE_DATE)
+#error "md_writer.c: build with -DCONTARM_VERSION=... -DCONTARM_RELEASE_DATE=..."
+#endif
+#define CONTARM_AUTHOR "The contarm developers"
 
 /* The units any of our variables may use, as SI base-unit exponents. */
 typedef struct {
@@ -19,6 +29,16 @@ static const unit_def units[] = {
     {"J", 1, 2, -2, 0},
 };
 enum { N_UNITS = sizeof units / sizeof units[0] };
+
+/* The display units tools offer (display value = factor * value): lengths in
+   mm, angles in degrees. */
+static const struct {
+    const char *unit, *name, *factor;
+} display_units[] = {{"m", "mm", "1000"}, {"rad", "deg", "57.295779513082323"}};
+enum { N_DISPLAY_UNITS = sizeof display_units / sizeof display_units[0] };
+
+/* The type of a Real with a quantity: Modelica's (Modelica.Units.SI). */
+#define SI_TYPE_PREFIX "Modelica.Units.SI."
 
 /* s with the XML special characters written as entities. */
 static void escaped(FILE *f, const char *s)
@@ -36,7 +56,8 @@ static void escaped(FILE *f, const char *s)
 
 static const char *causality_name(fmu_causality c)
 {
-    return c == FMU_INPUT ? "input" : c == FMU_OUTPUT ? "output" : "parameter";
+    return c == FMU_INPUT ? "input" : c == FMU_OUTPUT ? "output" : c == FMU_LOCAL ? "local" :
+                                                                                  "parameter";
 }
 
 static const char *variability_name(fmu_variability v)
@@ -105,10 +126,164 @@ int fmu_md_check(const fmu_md *md)
     return 0;
 }
 
+/* generationDateAndTime: SOURCE_DATE_EPOCH (seconds since 1970, UTC) when
+   the environment gives it, as reproducible builds ask; else the release date
+   of the version, so that the same sources give the same file (the
+   committed copy at the top of the repository is compared with fresh
+   output). 0, or -1 with a message if SOURCE_DATE_EPOCH is not a time. */
+static int generation_date(char *buf, size_t size)
+{
+    const char *epoch = getenv("SOURCE_DATE_EPOCH");
+    char *end;
+    long long secs;
+    time_t t;
+    struct tm *tm;
+    if (epoch == NULL || epoch[0] == '\0') {
+        snprintf(buf, size, "%s", CONTARM_RELEASE_DATE);
+        return 0;
+    }
+    errno = 0;
+    secs = strtoll(epoch, &end, 10);
+    t = (time_t)secs;
+    tm = errno == 0 && *end == '\0' && secs >= 0 && (long long)t == secs ? gmtime(&t) : NULL;
+    if (tm == NULL || strftime(buf, size, "%Y-%m-%dT%H:%M:%SZ", tm) == 0) {
+        fprintf(stderr, "SOURCE_DATE_EPOCH = '%s' is not a time in seconds since 1970\n", epoch);
+        return -1;
+    }
+    return 0;
+}
+
+static int row_is_enum(const fmu_var *x)
+{
+    return x->p.type == PROW_ENUM;
+}
+
+/* The declared type of an Enumeration row: "<model>.<Field in CamelCase>"
+   (limit_law -> ContinuumArm.LimitLaw). */
+static void enum_type_name(const fmu_md *md, const fmu_var *x, char *buf, size_t size)
+{
+    const char *c;
+    size_t used = (size_t)snprintf(buf, size, "%s.", md->model_name);
+    int upper = 1;
+    for (c = x->p.name; *c != '\0' && used + 1 < size; c++) {
+        if (*c == '_') {
+            upper = 1;
+            continue;
+        }
+        buf[used++] = upper && *c >= 'a' && *c <= 'z' ? (char)(*c - 'a' + 'A') : *c;
+        upper = 0;
+    }
+    if (used < size) buf[used] = '\0';
+}
+
+/* 1 if an earlier row of the same FMI type declares the same type (quantity
+   for Reals), so that each SimpleType is written once. */
+static int quantity_seen_before(const fmu_md *md, int k)
+{
+    const fmu_var *x = &md->vars->vars[k];
+    int j;
+    for (j = 0; j < k; j++) {
+        const fmu_var *y = &md->vars->vars[j];
+        if (y->p.type == PROW_REAL && strcmp(y->p.quantity, x->p.quantity) == 0) return 1;
+    }
+    return 0;
+}
+
+static const char *display_unit_of(const char *unit)
+{
+    int d;
+    for (d = 0; d < N_DISPLAY_UNITS; d++)
+        if (strcmp(display_units[d].unit, unit) == 0) return display_units[d].name;
+    return NULL;
+}
+
+/* <UnitDefinitions>: the units the variables use, in SI base units, with
+   their display units. */
+static void write_units(FILE *f, const fmu_md *md)
+{
+    int u, d;
+    fputs("  <UnitDefinitions>\n", f);
+    for (u = 0; u < N_UNITS; u++) {
+        if (!unit_used(md, units[u].name)) continue;
+        fputs("    <Unit name=\"", f);
+        escaped(f, units[u].name);
+        fputs("\"><BaseUnit", f);
+        if (units[u].kg) fprintf(f, " kg=\"%d\"", units[u].kg);
+        if (units[u].m) fprintf(f, " m=\"%d\"", units[u].m);
+        if (units[u].s) fprintf(f, " s=\"%d\"", units[u].s);
+        if (units[u].rad) fprintf(f, " rad=\"%d\"", units[u].rad);
+        fputs("/>", f);
+        for (d = 0; d < N_DISPLAY_UNITS; d++)
+            if (strcmp(display_units[d].unit, units[u].name) == 0)
+                fprintf(f, "<DisplayUnit name=\"%s\" factor=\"%s\"/>", display_units[d].name,
+                        display_units[d].factor);
+        fputs("</Unit>\n", f);
+    }
+    fputs("  </UnitDefinitions>\n", f);
+}
+
+/* "CVODE BDF" -> "CVODE_BDF": an enumeration item's name is an identifier
+   (Modelica tools make literals of them); the label is its description. */
+static void write_item_name(FILE *f, const char *label, size_t len)
+{
+    size_t i;
+    for (i = 0; i < len; i++) {
+        const char c = label[i];
+        const int ident = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                          (c >= '0' && c <= '9' && i > 0) || c == '_';
+        fputc(ident ? c : '_', f);
+    }
+}
+
+/* <TypeDefinitions>: one Real type per quantity, named as Modelica names it,
+   with its SI unit and display unit; one Enumeration type per selector. */
+static void write_types(FILE *f, const fmu_md *md)
+{
+    const fmu_var_table *t = md->vars;
+    char name[128];
+    int k, item;
+    fputs("  <TypeDefinitions>\n", f);
+    for (k = 0; k < t->n_vars; k++) {
+        const fmu_var *x = &t->vars[k];
+        if (x->p.type != PROW_REAL || x->p.quantity[0] == '\0' || quantity_seen_before(md, k))
+            continue;
+        fprintf(f, "    <SimpleType name=\"" SI_TYPE_PREFIX "%s\"><Real quantity=\"%s\"",
+                x->p.quantity, x->p.quantity);
+        if (x->p.unit[0] != '\0') {
+            const char *display = display_unit_of(x->p.unit);
+            fprintf(f, " unit=\"%s\"", x->p.unit);
+            if (display != NULL) fprintf(f, " displayUnit=\"%s\"", display);
+        }
+        fputs("/></SimpleType>\n", f);
+    }
+    for (k = 0; k < t->n_vars; k++) {
+        const fmu_var *x = &t->vars[k];
+        const char *s = x->p.items;
+        if (!row_is_enum(x)) continue;
+        enum_type_name(md, x, name, sizeof name);
+        fprintf(f, "    <SimpleType name=\"%s\" description=\"", name);
+        escaped(f, x->p.description);
+        fputs("\">\n      <Enumeration>\n", f);
+        for (item = 0; item < prow_enum_count(&x->p); item++) {
+            const size_t len = strcspn(s, "|");
+            fputs("        <Item name=\"", f);
+            write_item_name(f, s, len);
+            fprintf(f, "\" value=\"%d\"", (int)x->p.lo.value + item);
+            if (s[strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")] !=
+                s[len]) /* the label is no identifier */
+                fprintf(f, " description=\"%.*s\"", (int)len, s);
+            fputs("/>\n", f);
+            s += len + (s[len] == '|');
+        }
+        fputs("      </Enumeration>\n    </SimpleType>\n", f);
+    }
+    fputs("  </TypeDefinitions>\n", f);
+}
+
 static void write_header(FILE *f, const fmu_md *md)
 {
     char step[32], stop[32], tol[32];
-    int u, k;
+    int k;
     fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", f);
     fprintf(f, "<!-- Generated by %s. -->\n", md->generated_by);
     fprintf(f,
@@ -117,9 +292,14 @@ static void write_header(FILE *f, const fmu_md *md)
             md->model_name, md->guid);
     escaped(f, md->description);
     fprintf(f,
-            "\"\n  generationTool=\"%s\"\n  variableNamingConvention=\"structured\"\n"
-            "  numberOfEventIndicators=\"0\">\n",
-            md->generation_tool);
+            "\"\n  author=\"" CONTARM_AUTHOR "\"\n  version=\"" CONTARM_VERSION "\"\n"
+            "  copyright=\"Copyright (c) %.4s " CONTARM_AUTHOR "\"\n  license=\"",
+            CONTARM_RELEASE_DATE);
+    escaped(f, md->license);
+    fprintf(f,
+            "\"\n  generationTool=\"%s\"\n  generationDateAndTime=\"%s\"\n"
+            "  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"0\">\n",
+            md->generation_tool, md->generation_date);
     fprintf(f,
             "  <CoSimulation\n"
             "    modelIdentifier=\"%s\"\n"
@@ -134,19 +314,9 @@ static void write_header(FILE *f, const fmu_md *md)
             "    canSerializeFMUstate=\"true\"\n"
             "    providesDirectionalDerivative=\"false\"/>\n",
             md->model_name, md->can_interpolate_inputs ? "true" : "false");
-    fputs("  <UnitDefinitions>\n", f);
-    for (u = 0; u < N_UNITS; u++) {
-        if (!unit_used(md, units[u].name)) continue;
-        fputs("    <Unit name=\"", f);
-        escaped(f, units[u].name);
-        fputs("\"><BaseUnit", f);
-        if (units[u].kg) fprintf(f, " kg=\"%d\"", units[u].kg);
-        if (units[u].m) fprintf(f, " m=\"%d\"", units[u].m);
-        if (units[u].s) fprintf(f, " s=\"%d\"", units[u].s);
-        if (units[u].rad) fprintf(f, " rad=\"%d\"", units[u].rad);
-        fputs("/></Unit>\n", f);
-    }
-    fputs("  </UnitDefinitions>\n  <LogCategories>\n", f);
+    write_units(f, md);
+    write_types(f, md);
+    fputs("  <LogCategories>\n", f);
     for (k = 0; k < FMU_LOG_N; k++) {
         fprintf(f, "    <Category name=\"%s\"", fmu_log_category_name((fmu_log_category)k));
         if (md->category_descriptions != NULL) {
@@ -167,10 +337,39 @@ static void write_header(FILE *f, const fmu_md *md)
     fprintf(f, " stepSize=\"%s\"/>\n", step);
 }
 
+/* min and max: the bounds validation enforces (the row's lo and hi). FMI's
+   min and max are inclusive: an exclusive bound GT(x) of a Real is written
+   as min = x, and the strict check stays in the validation (an Integer's
+   GT(x) is min = x + 1, exact). An enumeration's range is its items.
+   nominal: where the FMU gives one (md->nominal). */
+static void write_bounds(FILE *f, const fmu_md *md, const fmu_var *x, int elem)
+{
+    char buf[32];
+    double nominal;
+    if (x->p.type == PROW_BOOL || row_is_enum(x)) return;
+    if (x->p.lo.kind != PROW_UNBOUNDED) {
+        const double lo = x->p.lo.value +
+                          (x->p.type == PROW_INT && x->p.lo.kind == PROW_EXCLUSIVE ? 1.0 : 0.0);
+        value_str(x, lo, buf, sizeof buf);
+        fprintf(f, " min=\"%s\"", buf);
+    }
+    if (x->p.hi.kind != PROW_UNBOUNDED) {
+        const double hi = x->p.hi.value -
+                          (x->p.type == PROW_INT && x->p.hi.kind == PROW_EXCLUSIVE ? 1.0 : 0.0);
+        value_str(x, hi, buf, sizeof buf);
+        fprintf(f, " max=\"%s\"", buf);
+    }
+    nominal = md->nominal != NULL && x->p.type == PROW_REAL ? md->nominal(md, x, elem) : 0.0;
+    if (nominal > 0) {
+        prow_format_real(nominal, buf, sizeof buf);
+        fprintf(f, " nominal=\"%s\"", buf);
+    }
+}
+
 static void write_variable(FILE *f, const fmu_md *md, const fmu_var *x, int elem)
 {
     const fmi2ValueReference vr = x->vr + (fmi2ValueReference)elem;
-    char name[64], start[64];
+    char name[64], start[64], type[128];
     fmu_var_name(x, elem, name, sizeof name);
     fprintf(f, "    <!-- %d -->\n", fmu_md_index(md, vr));
     fputs("    <ScalarVariable name=\"", f);
@@ -181,12 +380,20 @@ static void write_variable(FILE *f, const fmu_md *md, const fmu_var *x, int elem
             variability_name(x->variability));
     if (x->initial == FMU_INITIAL_EXACT) fputs(" initial=\"exact\"", f);
     if (x->initial == FMU_INITIAL_CALCULATED) fputs(" initial=\"calculated\"", f);
-    fprintf(f, ">\n      <%s", fmu_type_name(fmu_var_type(x)));
+    if (row_is_enum(x)) {
+        enum_type_name(md, x, type, sizeof type);
+        fprintf(f, ">\n      <Enumeration declaredType=\"%s\"", type);
+    } else {
+        fprintf(f, ">\n      <%s", fmu_type_name(fmu_var_type(x)));
+        if (x->p.type == PROW_REAL && x->p.quantity[0] != '\0')
+            fprintf(f, " declaredType=\"" SI_TYPE_PREFIX "%s\"", x->p.quantity);
+    }
     if (x->p.unit[0] != '\0') {
         fputs(" unit=\"", f);
         escaped(f, x->p.unit);
         fputc('"', f);
     }
+    write_bounds(f, md, x, elem);
     if (x->initial != FMU_INITIAL_CALCULATED) {
         value_str(x, md->start[vr], start, sizeof start);
         fprintf(f, " start=\"%s\"", start);
@@ -284,13 +491,16 @@ int fmu_md_main(const fmu_md *md, int argc, char **argv)
     FILE *out;
     int rc = 0;
     if (argc == 3 && strcmp(argv[1], "xml") == 0) {
-        if (fmu_md_check(md) != 0) return 1;
+        char date[32];
+        fmu_md dated = *md;
+        if (fmu_md_check(md) != 0 || generation_date(date, sizeof date) != 0) return 1;
+        dated.generation_date = date;
         out = fopen(argv[2], "w");
         if (out == NULL) {
             perror(argv[2]);
             return 1;
         }
-        fmu_md_write_xml(out, md);
+        fmu_md_write_xml(out, &dated);
     } else if (argc == 4 && strcmp(argv[1], "html") == 0) {
         if (fmu_md_check(md) != 0) return 1;
         out = fopen(argv[3], "w");

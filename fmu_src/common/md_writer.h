@@ -25,9 +25,13 @@ typedef struct fmu_md fmu_md;
 typedef int (*fmu_md_deps_fn)(const fmu_md *md, const fmu_var *x, int elem, int initial, char *buf,
                               size_t size);
 
+/* The nominal value of Real element (x, elem), or 0 for none. */
+typedef double (*fmu_md_nominal_fn)(const fmu_md *md, const fmu_var *x, int elem);
+
 struct fmu_md {
     const char *model_name, *guid;
     const char *description;
+    const char *license; /* the license attribute: which licences, where their texts are */
     const char *generated_by; /* for the comment at the top */
     const char *generation_tool;
     int can_interpolate_inputs;
@@ -36,6 +40,8 @@ struct fmu_md {
     const fmu_var_table *vars;
     const double *start; /* start values, indexed by value reference */
     fmu_md_deps_fn deps;
+    fmu_md_nominal_fn nominal;   /* NULL: no nominal values */
+    const char *generation_date; /* set by fmu_md_main (SOURCE_DATE_EPOCH or the release date) */
 };
 
 /* The ModelVariables index (1-based) of value reference vr. */
@@ -54,7 +60,9 @@ void fmu_md_write_xml(FILE *f, const fmu_md *md);
 int fmu_md_write_html(FILE *out, const char *template_path, const fmu_md *md);
 
 /* The xml and html modes of a generator program (generator.h): "xml OUT"
-   or "html TEMPLATE OUT"; 0 on success, 1 on failure, 2 for other arguments. */
+   or "html TEMPLATE OUT"; 0 on success, 1 on failure, 2 for other arguments.
+   The XML's generationDateAndTime is SOURCE_DATE_EPOCH from the environment
+   if set, else the release date of the version. */
 int fmu_md_main(const fmu_md *md, int argc, char **argv);
 
 #ifdef __cplusplus

@@ -17,4 +17,5 @@ add_fmu(NAME JointPID
         HEADERS ${PID_HEADERS}
         MODEL_DESCRIPTION "${_gen}/modelDescription.xml"
         DOCUMENTATION "${_gen}/index.html"
+        LICENSES ${CONTARM_LICENSE_FILE}
         DEPENDS JointPID_generated "${CMAKE_CURRENT_SOURCE_DIR}/doc/index.html.in")

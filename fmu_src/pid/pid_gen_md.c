@@ -9,6 +9,16 @@
 #include "generator.h"
 #include "pid_variables.h"
 
+static const char *const category_descriptions[FMU_LOG_N] = {
+    "initialisation",
+    "messages of status fmi2Warning",
+    "messages of status fmi2Discard (always passed on)",
+    "messages of status fmi2Error (always passed on)",
+    "messages of status fmi2Fatal (always passed on)",
+    "every FMI function call and its status",
+    "not used (the law has no solver)",
+};
+
 /* u[k] feeds through from r[k] and y[k]; at initialisation also from every
    parameter. */
 static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initial, char *buf,
@@ -36,9 +46,10 @@ static const fmu_generator generator = {
     {PID_MODEL_NAME, PID_GUID,
      "Three-channel sampled joint-space PID (Godage et al., ROBIO 2011, eq. 23; docs/model.md "
      "section 7 of the contarm repository)",
+     "BSD-3-Clause (documentation/licenses/contarm-LICENSE.txt)",
      "fmu_src/pid/pid_gen_md.c from pid_variables.h", "contarm pid_gen_md",
      /* can_interpolate_inputs */ 0, /* DefaultExperiment (no tolerance) */ 1.0, 0.0, 1e-5,
-     /* category descriptions */ NULL, &pid_fmu_table, NULL, dependencies},
+     category_descriptions, &pid_fmu_table, NULL, dependencies, NULL, NULL},
     pid_fmu_start_values,
     {"The joint PID's parameter rows and record fields, from the C law's table.",
      "fmu_src/pid/pid_gen_md.c", "fmu_src/pid/pid_params_table.h",
