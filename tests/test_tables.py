@@ -273,3 +273,63 @@ def test_pid_validation_is_the_rows(case: tuple[ParamRow, int, float, bool]) -> 
                 f": {row.problem(value)}")
     finally:
         f.fmu.freeInstance()
+
+
+def _types(fmu: Path) -> dict[str, ET.Element]:
+    with zipfile.ZipFile(fmu) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    return {t.get("name"): t[0] for t in root.find("TypeDefinitions")}
+
+
+def _xml_bound(text: str | None) -> float | None:
+    return None if text is None else float(text)
+
+
+@pytest.mark.parametrize("which", ["arm", "pid"])
+def test_model_description_bounds_are_what_validation_enforces(which: str) -> None:
+    """min and max of every parameter element are the bounds the validation enforces (FMI's
+    are inclusive: an exclusive bound of a Real is written as itself, the value is refused and
+    the next one up accepted; an Integer's exclusive bound moves by one); the selectors are
+    Enumerations whose items are the row's labels; Reals with a quantity are declared through
+    Modelica's type of that name and unit."""
+    fmu, rows = ((ARM_FMU, list(ARM_PARAM_ROWS) + list(ARM_FMU_SETTING_ROWS)) if which == "arm"
+                 else (build_pid_fmu(), list(PID_PARAM_ROWS)))
+    svs = {sv.get("name"): sv[0] for sv in _model_variables(fmu)}
+    types = _types(fmu)
+    checked = 0
+    for row in rows:
+        for name in row.element_names():
+            t = svs[name]
+            lo, hi = _xml_bound(t.get("min")), _xml_bound(t.get("max"))
+            if row.kind in ("boolean", "enumeration"):
+                assert lo is None and hi is None, name
+            else:
+                assert (lo is None) == (row.lo is None) and (hi is None) == (row.hi is None), name
+                step = 1.0 if row.kind == "integer" else 0.0
+                if lo is not None:
+                    assert row.lo is not None
+                    assert lo == row.lo + (0.0 if row.lo_inclusive else step), name
+                    assert (row.problem(lo) is None) == (row.lo_inclusive or step > 0), name
+                    assert row.problem(_below(lo, row)) is not None, name
+                    assert row.problem(_above(lo, row)) is None or hi == lo, name
+                if hi is not None:
+                    assert row.hi is not None
+                    assert hi == row.hi - (0.0 if row.hi_inclusive else step), name
+                    assert (row.problem(hi) is None) == (row.hi_inclusive or step > 0), name
+                    assert row.problem(_above(hi, row)) is not None, name
+                checked += 1
+            if row.kind == "enumeration":
+                assert t.tag == "Enumeration"
+                items = types[t.get("declaredType")].findall("Item")
+                assert [int(i.get("value")) for i in items] == \
+                    list(range(int(row.lo or 0), int(row.lo or 0) + len(row.items))), name
+                assert [i.get("description") or i.get("name") for i in items] == \
+                    list(row.items), name
+            declared = t.get("declaredType")
+            if row.kind == "real" and row.quantity:
+                assert declared == f"Modelica.Units.SI.{row.quantity}", name
+                assert types[declared].get("quantity") == row.quantity, name
+                assert types[declared].get("unit") == row.unit, name
+            elif row.kind != "enumeration":
+                assert declared is None, name
+    assert checked > 0
