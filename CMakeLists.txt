@@ -74,6 +74,14 @@ if(EXISTS "${CMAKE_SOURCE_DIR}/fmu_src/pid/CMakeLists.txt")
   add_subdirectory(fmu_src/pid)
 endif()
 
+# documentation/reference.csv and .svg: each FMU run over its default experiment
+include(cmake/fmu_reference.cmake)
+foreach(_fmu ContinuumArm JointPID)
+  if(TARGET ${_fmu}_fmu)
+    fmu_reference(${_fmu})
+  endif()
+endforeach()
+
 # cmake --build build/cmake --target update_generated: copies the generated
 # files that are committed (tests compare them with fresh output) over their
 # copies in the source tree, after a table changed.

@@ -12,6 +12,7 @@ import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from test_fmu_helpers import ROOT
@@ -107,3 +108,26 @@ def test_solver_statistics_are_local() -> None:
 def test_every_log_category_is_described(name: str) -> None:
     cats = list(_root(FMUS[name]).find("LogCategories"))
     assert cats and all(c.get("description") for c in cats)
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_reference_result_of_the_default_experiment(name: str) -> None:
+    """documentation/reference.csv is what the FMU gives over its default experiment, bit for
+    bit (made at build time by running the built FMU); the SVG plots it."""
+    from contarm.cosim.fmu_reference import csv_text, run_default_experiment
+
+    with zipfile.ZipFile(FMUS[name]) as z:
+        csv = z.read("documentation/reference.csv").decode()
+        svg = z.read("documentation/reference.svg").decode()
+    names, rows = run_default_experiment(FMUS[name])
+    assert csv == csv_text(names, rows)
+    de = _root(FMUS[name]).find("DefaultExperiment")
+    assert rows[0, 0] == float(de.get("startTime")) and rows[-1, 0] == float(de.get("stopTime"))
+    outputs = [sv.get("name") for sv in _root(FMUS[name]).find("ModelVariables")
+               if sv.get("causality") == "output" and sv[0].tag == "Real"]
+    assert csv.splitlines()[0] == ",".join(["time"] + outputs)
+    assert svg.lstrip().startswith("<?xml") and "<svg" in svg
+    assert all(f">{n}<" in svg or n in svg for n in outputs)
+    if name == "ContinuumArm":   # in air, no force: the arm sags under its weight, stays straight
+        l1 = rows[:, names.index("l[1]")]
+        assert l1[-1] < 0 and np.allclose(rows[:, names.index("phi")], 0, atol=1e-12)
