@@ -74,9 +74,11 @@ if(EXISTS "${CMAKE_SOURCE_DIR}/fmu_src/pid/CMakeLists.txt")
   add_subdirectory(fmu_src/pid)
 endif()
 
+add_subdirectory(fmu_src/signal)
+
 # documentation/reference.csv and .svg: each FMU run over its default experiment
 include(cmake/fmu_reference.cmake)
-foreach(_fmu ContinuumArm JointPID)
+foreach(_fmu ContinuumArm JointPID Signal)
   if(TARGET ${_fmu}_fmu)
     fmu_reference(${_fmu})
   endif()
@@ -93,4 +95,6 @@ add_custom_target(update_generated
           "${CMAKE_SOURCE_DIR}/contarm/model/arm_params_table.py"
   COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/JointPID/pid_params_table.py"
           "${CMAKE_SOURCE_DIR}/contarm/control/pid_params_table.py"
-  DEPENDS ContinuumArm_generated JointPID_generated VERBATIM)
+  COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/Signal/signal_params_table.py"
+          "${CMAKE_SOURCE_DIR}/contarm/cosim/signal_params_table.py"
+  DEPENDS ContinuumArm_generated JointPID_generated Signal_generated VERBATIM)

@@ -5,7 +5,8 @@ Verbs:
 - ``run SCENE.toml``: one scene: CSV, PNG and metrics.json into out/<scene>/;
 - ``run-all``: every scene of scenarios/, plus out/summary.md and docs/results/summary.md;
 - ``steps SCENE --steps ...``: a scene at several communication steps (stability, accuracy);
-- ``ssp SCENE``: the scene as an SSP package, run by fmpy's SSP simulator, against the master;
+- ``ssp SCENE``: the scene as an SSP package, run by fmpy's SSP simulator and by ecos, against
+  the master;
 - ``sweep SCENE --out RESULTS.parquet``: many runs with varied parameters (a grid, samples or
   CSV rows) on a Dask cluster, one Parquet row each, plus summary plots;
 - ``fit SCENE --out DIR``: least-squares calibration of parameters to target metrics or a
@@ -311,7 +312,7 @@ def parser() -> argparse.ArgumentParser:
     st.add_argument("--out", type=Path, default=None, help="output directory (out/)")
     st.set_defaults(func=_steps)
     sp = sub.add_parser("ssp", help="write a closed-loop scene as an SSP package, run it with "
-                        "fmpy's SSP simulator and compare with the master")
+                        "fmpy's SSP simulator and ecos and compare with the master")
     sp.add_argument("scene", type=Path)
     sp.add_argument("--stop", type=float, default=None, help="stop time (default: the scene's)")
     sp.add_argument("--out", type=Path, default=None, help="output directory (out/)")

@@ -30,6 +30,7 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 BUILD_HINT = "build it in a checkout with `bash scripts/build.sh`"
 ARM_FMU_NAME = "ContinuumArm.fmu"
 PID_FMU_NAME = "JointPID.fmu"
+SIGNAL_FMU_NAME = "Signal.fmu"
 
 
 class MissingFileError(FileNotFoundError):
@@ -84,6 +85,13 @@ def pid_fmu(build: str | Path | None = None, check: bool = True) -> Path:
     """build/JointPID.fmu; ``check`` raises MissingFileError when it is not built."""
     path = build_dir(build) / PID_FMU_NAME
     return require(path, "the JointPID FMU") if check else path
+
+
+def signal_fmu(build: str | Path | None = None, check: bool = True) -> Path:
+    """build/Signal.fmu (the reference-signal source of SSP packages); ``check`` raises
+    MissingFileError when it is not built."""
+    path = build_dir(build) / SIGNAL_FMU_NAME
+    return require(path, "the Signal FMU") if check else path
 
 
 def have_fmus(build: str | Path | None = None) -> bool:

@@ -26,6 +26,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 
 from contarm.control.pid import PID_PARAM_ROWS, PIDParams
+from contarm.cosim.signal_params_table import SIGNAL_PARAM_ROWS
 from contarm.model import core
 from contarm.model.params import ARM_FMU_SETTING_ROWS, ARM_PARAM_ROWS, ArmParams, ParamRow
 from test_fmu_helpers import Arm
@@ -38,6 +39,7 @@ ARM_FMU = ROOT / "build" / "ContinuumArm.fmu"
 GENERATED = [
     (BIN / "gen_model_description", ROOT / "contarm" / "model" / "arm_params_table.py"),
     (BIN / "pid_gen_md", ROOT / "contarm" / "control" / "pid_params_table.py"),
+    (BIN / "signal_gen_md", ROOT / "contarm" / "cosim" / "signal_params_table.py"),
 ]
 
 # The SI unit of each quantity the tables use.
@@ -45,10 +47,11 @@ QUANTITY_UNIT = {
     "Length": "m", "Mass": "kg", "Density": "kg/m3", "Acceleration": "m/s2", "Force": "N",
     "Time": "s", "Velocity": "m/s", "Angle": "rad", "Energy": "J",
     "TranslationalSpringConstant": "N/m", "RotationalSpringConstant": "N.m/rad",
-    "TranslationalDampingConstant": "N.s/m",
+    "TranslationalDampingConstant": "N.s/m", "Frequency": "Hz",
 }
 
-ALL_ROWS = list(ARM_PARAM_ROWS) + list(ARM_FMU_SETTING_ROWS) + list(PID_PARAM_ROWS)
+ALL_ROWS = (list(ARM_PARAM_ROWS) + list(ARM_FMU_SETTING_ROWS) + list(PID_PARAM_ROWS) +
+            list(SIGNAL_PARAM_ROWS))
 
 
 @pytest.mark.parametrize("generator,committed", GENERATED, ids=lambda x: Path(x).name)
