@@ -2,9 +2,9 @@
 # Installs what the project needs on a fresh Debian machine; does nothing that
 # is already done (idempotent). Run as root (or with the tools present).
 #   - apt: gcc, make, cmake, python3 with pip and venv, dpkg-dev (apt-get source),
-#     clang-format (the C style test)
-#   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy hypothesis dask[distributed]
-#     pyarrow tqdm wheel, and this repository (pip install -e .)
+#     clang-format (the C style test), libtbb12 (ecospy's native library needs it)
+#   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy hypothesis
+#     dask[distributed] pyarrow tqdm wheel, and this repository (pip install -e .)
 #   - SUNDIALS CVODE (static, PIC) into build/deps/sundials, from Debian's
 #     source package (scripts/fetch_sundials.sh), unless SUNDIALS_DIR is given
 set -euo pipefail
@@ -21,6 +21,7 @@ command -v cmake >/dev/null 2>&1 || missing+=(cmake)
 command -v dpkg-source >/dev/null 2>&1 || missing+=(dpkg-dev)
 command -v xz >/dev/null 2>&1 || missing+=(xz-utils)
 command -v clang-format >/dev/null 2>&1 || missing+=(clang-format)
+ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12 ' || missing+=(libtbb12)
 if [[ -z "$PYTHON" ]]; then missing+=(python3 python3-pip python3-venv); fi
 if [[ ${#missing[@]} -gt 0 ]]; then
     if ! command -v apt-get >/dev/null 2>&1 || [[ $(id -u) -ne 0 ]]; then
@@ -60,9 +61,9 @@ if ! "$PYTHON" -m pip --version >/dev/null 2>&1; then
     "$PYTHON" -m ensurepip --upgrade >/dev/null 2>&1 || {
         apt-get update -qq && apt-get install -y -qq --no-install-recommends python3-pip >&2; }
 fi
-if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy, wheel, hypothesis, dask.distributed, pyarrow, tqdm" 2>/dev/null; then
-    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy wheel hypothesis dask[distributed] pyarrow tqdm"
-    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy wheel hypothesis "dask[distributed]" pyarrow tqdm >&2
+if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy, ecospy, wheel, hypothesis, dask.distributed, pyarrow, tqdm" 2>/dev/null; then
+    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy wheel hypothesis dask[distributed] pyarrow tqdm"
+    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy wheel hypothesis "dask[distributed]" pyarrow tqdm >&2
 fi
 here_pkg=$(cd / && "$PYTHON" -c "import contarm, os; print(os.path.dirname(os.path.dirname(os.path.abspath(contarm.__file__))))" 2>/dev/null || true)
 if [[ "$here_pkg" != "$ROOT" ]] || ! "$PYTHON" -m pip show contarm >/dev/null 2>&1; then

@@ -91,7 +91,6 @@ def test_fmpy_ssp_equals_the_master_on_the_same_system(scene_and_ssp, fmpy_resul
 
 
 def test_ecos_equals_fmpy_bit_for_bit(scene_and_ssp, fmpy_result) -> None:
-    pytest.importorskip("ecospy")
     sc, path = scene_and_ssp
     ecos = run_ecos(sc, path, ARM_OUT + ["pid.u[1]", "pid.r[1]"])
     assert len(ecos["time"]) == len(fmpy_result["time"])
@@ -103,7 +102,6 @@ def test_ecos_equals_fmpy_bit_for_bit(scene_and_ssp, fmpy_result) -> None:
 def test_the_boolean_parameter_reaches_the_fmus_in_both_tools(tmp_path: Path) -> None:
     """in_water = false (in air) is honoured by fmpy and ecos alike: both equal the master in
     air, and differ from the same loop in water."""
-    pytest.importorskip("ecospy")
     air = with_parameters(_fig7(0.21), {"arm.in_water": False})
     water = _fig7(0.21)
     path = write_ssp(air, tmp_path / "fig7_air.ssp")

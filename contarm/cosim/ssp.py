@@ -148,7 +148,7 @@ def run_ecos(scene: Scene, ssp: Path, variables: list[str]) -> dict[str, np.ndar
     what fmpy records)."""
     from ecospy import EcosSimulation
 
-    fed = {}
+    fed: dict[str, str] = {}
     for dst, src in scene.connections.items():
         fed.setdefault(src, dst)
     ids = [fed.get(v, v).replace(".", "::", 1) for v in variables]
