@@ -40,31 +40,30 @@
     X(ctx, N_RESTARTS, "n_restarts", restarts,                                           \
       "solver restarts (changed input, limit event, state set)")                         \
     X(ctx, N_ROOTS, "n_limit_events", roots, "limit crossings located by rootfinding")
-#define ARM_FMU_STAT_VAR_(X_ctx, id, name, field, desc)                                   \
-    FMU_X_CALL(X_ctx, id, name, 1, INT, LOCAL_DISCRETE, 0, GE(0), UNBOUNDED, "", "",      \
+#define ARM_FMU_STAT_VAR_(X_ctx, id, name, field, desc)                              \
+    FMU_X_CALL(X_ctx, id, name, 1, INT, LOCAL_DISCRETE, 0, GE(0), UNBOUNDED, "", "", \
                "solver statistics: " desc)
 
 /* Inputs and outputs. An output's bounds are what physics gives (the state
    check keeps every actuator length L0 + l[i] > 0, so s > 0), written into
    modelDescription.xml as min, never checked. */
-#define ARM_FMU_IO(X, ctx)                                                                     \
-    FMU_X_REAL_IO(X, ctx, INPUT, TAU_E, "tau_e", ARM_NQ, "N", "Force",                         \
-                  "force of each actuator (pressure force)")                                   \
-    FMU_X_REAL_IO(X, ctx, OUTPUT, L, "l", ARM_NQ, "m", "Length", "extension of each actuator") \
-    FMU_X_REAL_IO(X, ctx, OUTPUT, LDOT, "ldot", ARM_NQ, "m/s", "Velocity",                     \
-                  "extension rate of each actuator")                                           \
-    X(ctx, PHI, "phi", 1, REAL, OUTPUT, 0.0, GE(0), UNBOUNDED, "rad", "Angle",                 \
-      "bending angle (>= 0)")                                                                  \
-    FMU_X_REAL_IO(X, ctx, OUTPUT, THETA, "theta", 1, "rad", "Angle",                           \
-                  "bending-plane angle (0 when straight)")                                     \
-    X(ctx, S, "s", 1, REAL, OUTPUT, 0.0, GT(0), UNBOUNDED, "m", "Length",                      \
-      "neutral-axis length")                                                                   \
-    FMU_X_REAL_IO(X, ctx, OUTPUT, P_TIP, "p_tip", 3, "m", "Length",                            \
-                  "tip position (base frame: x, y, z)")                                        \
-    X(ctx, E_KIN, "E_kin", 1, REAL, OUTPUT, 0.0, GE(0), UNBOUNDED, "J", "Energy",              \
-      "kinetic energy")                                                                        \
-    FMU_X_REAL_IO(X, ctx, OUTPUT, E_POT, "E_pot", 1, "J", "Energy",                            \
-                  "potential energy: gravity and buoyancy, bending, elastic")                  \
+#define ARM_FMU_IO(X, ctx)                                                                       \
+    FMU_X_REAL_IO(X, ctx, INPUT, TAU_E, "tau_e", ARM_NQ, "N", "Force",                           \
+                  "force of each actuator (pressure force)")                                     \
+    FMU_X_REAL_IO(X, ctx, OUTPUT, L, "l", ARM_NQ, "m", "Length", "extension of each actuator")   \
+    FMU_X_REAL_IO(X, ctx, OUTPUT, LDOT, "ldot", ARM_NQ, "m/s", "Velocity",                       \
+                  "extension rate of each actuator")                                             \
+    X(ctx, PHI, "phi", 1, REAL, OUTPUT, 0.0, GE(0), UNBOUNDED, "rad", "Angle",                   \
+      "bending angle (>= 0)")                                                                    \
+    FMU_X_REAL_IO(X, ctx, OUTPUT, THETA, "theta", 1, "rad", "Angle",                             \
+                  "bending-plane angle (0 when straight)")                                       \
+    X(ctx, S, "s", 1, REAL, OUTPUT, 0.0, GT(0), UNBOUNDED, "m", "Length", "neutral-axis length") \
+    FMU_X_REAL_IO(X, ctx, OUTPUT, P_TIP, "p_tip", 3, "m", "Length",                              \
+                  "tip position (base frame: x, y, z)")                                          \
+    X(ctx, E_KIN, "E_kin", 1, REAL, OUTPUT, 0.0, GE(0), UNBOUNDED, "J", "Energy",                \
+      "kinetic energy")                                                                          \
+    FMU_X_REAL_IO(X, ctx, OUTPUT, E_POT, "E_pot", 1, "J", "Energy",                              \
+                  "potential energy: gravity and buoyancy, bending, elastic")                    \
     ARM_FMU_STATS(ARM_FMU_STAT_VAR_, (X, ctx))
 
 /* The FMU's own parameters: the start state and the solver. */

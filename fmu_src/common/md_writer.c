@@ -56,8 +56,10 @@ static void escaped(FILE *f, const char *s)
 
 static const char *causality_name(fmu_causality c)
 {
-    return c == FMU_INPUT ? "input" : c == FMU_OUTPUT ? "output" : c == FMU_LOCAL ? "local" :
-                                                                                  "parameter";
+    return c == FMU_INPUT    ? "input"
+           : c == FMU_OUTPUT ? "output"
+           : c == FMU_LOCAL  ? "local"
+                             : "parameter";
 }
 
 static const char *variability_name(fmu_variability v)
@@ -348,14 +350,14 @@ static void write_bounds(FILE *f, const fmu_md *md, const fmu_var *x, int elem)
     double nominal;
     if (x->p.type == PROW_BOOL || row_is_enum(x)) return;
     if (x->p.lo.kind != PROW_UNBOUNDED) {
-        const double lo = x->p.lo.value +
-                          (x->p.type == PROW_INT && x->p.lo.kind == PROW_EXCLUSIVE ? 1.0 : 0.0);
+        const double lo =
+            x->p.lo.value + (x->p.type == PROW_INT && x->p.lo.kind == PROW_EXCLUSIVE ? 1.0 : 0.0);
         value_str(x, lo, buf, sizeof buf);
         fprintf(f, " min=\"%s\"", buf);
     }
     if (x->p.hi.kind != PROW_UNBOUNDED) {
-        const double hi = x->p.hi.value -
-                          (x->p.type == PROW_INT && x->p.hi.kind == PROW_EXCLUSIVE ? 1.0 : 0.0);
+        const double hi =
+            x->p.hi.value - (x->p.type == PROW_INT && x->p.hi.kind == PROW_EXCLUSIVE ? 1.0 : 0.0);
         value_str(x, hi, buf, sizeof buf);
         fprintf(f, " max=\"%s\"", buf);
     }

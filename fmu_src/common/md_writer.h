@@ -31,7 +31,7 @@ typedef double (*fmu_md_nominal_fn)(const fmu_md *md, const fmu_var *x, int elem
 struct fmu_md {
     const char *model_name, *guid;
     const char *description;
-    const char *license; /* the license attribute: which licences, where their texts are */
+    const char *license;      /* the license attribute: which licences, where their texts are */
     const char *generated_by; /* for the comment at the top */
     const char *generation_tool;
     int can_interpolate_inputs;

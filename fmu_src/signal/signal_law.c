@@ -33,7 +33,8 @@ int sig_params_validate(const sig_params *p, char *msg, size_t size)
 static double ramp(const sig_params *p, double t)
 {
     if (t < p->t0) return p->offset;
-    if (p->t1_given && t >= p->t1) return p->after_given ? p->after : p->offset + p->slope * (p->t1 - p->t0);
+    if (p->t1_given && t >= p->t1)
+        return p->after_given ? p->after : p->offset + p->slope * (p->t1 - p->t0);
     return p->offset + p->slope * (t - p->t0);
 }
 

@@ -14,8 +14,8 @@
 #define SIG_GUID       "{8d2e6a41-93c5-4f7b-b1d0-5e4c2a7f9b63}"
 #define SIG_MODEL_NAME "Signal"
 
-#define SIG_FMU_VARIABLES(X, ctx)                                                          \
-    FMU_X_REAL_IO(X, ctx, OUTPUT, Y, "y", 1, "", "", "the signal at the FMU's time")       \
+#define SIG_FMU_VARIABLES(X, ctx)                                                    \
+    FMU_X_REAL_IO(X, ctx, OUTPUT, Y, "y", 1, "", "", "the signal at the FMU's time") \
     SIG_PARAMS_TABLE(FMU_X_PARAM, (X, ctx, sig_params))
 
 typedef enum { SIG_FMU_VARIABLES(FMU_X_VR, SIG_VR_) SIG_VR_END } sig_fmu_vr;
