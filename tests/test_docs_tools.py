@@ -2,6 +2,7 @@
 same l[1] at 1 s as one another and as the contarm master, to 1e-10 m (issue 11, item 6)."""
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
@@ -59,3 +60,16 @@ def test_every_tool_example_runs_and_agrees() -> None:
     for name, v in values.items():
         assert abs(v - ref) < 1e-10, (name, v, ref)
     assert f"prints `l[1]` at 1 s, {ref:.13f} m" in PAGE.read_text()   # the page's number
+
+
+@pytest.mark.skipif(os.environ.get("CONTARM_RUST_FMI") != "1",
+                    reason="opt-in (CONTARM_RUST_FMI=1): builds the Rust fmi crate from crates.io")
+def test_rust_fmi_crate_runs_the_example() -> None:
+    """scripts/check_rust_fmi.sh: the docs/tools.md example with the Rust `fmi` crate agrees
+    with the contarm master to 1e-10 m and reads the `local` solver statistics."""
+    r = subprocess.run(["bash", str(ROOT / "scripts" / "check_rust_fmi.sh")], cwd=str(ROOT),
+                       capture_output=True, text=True, timeout=1200)
+    assert r.returncode == 0, r.stderr[-2000:]
+    value = float(re.search(r"^l\[1\]\(1 s\) = ([-0-9.e]+)$", r.stdout, flags=re.M).group(1))
+    assert abs(value - _master()) < 1e-10
+    assert int(re.search(r"^n_steps = (\d+)$", r.stdout, flags=re.M).group(1)) > 100
