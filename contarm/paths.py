@@ -16,10 +16,11 @@ measured tables     ``CONTARM_RESULTS_DIR`` ``docs/results/``
 their figures       ``CONTARM_FIGURES_DIR`` ``docs/figures/``
 ==================  ======================  ==========================================
 
-The FMUs (``ContinuumArm.fmu``, ``JointPID.fmu``) and the benchmark programs live in the
-build directory. A product that is missing raises ``MissingFileError``, whose message names
-the file and says how to build it; installed outside a checkout (``pip install .``) with no
-``CONTARM_BUILD_DIR``, the same error says how to point the package at a build.
+The FMUs (``ContinuumArm.fmu``, ``JointPID.fmu``, ``Signal.fmu``) and the benchmark programs
+live in the build directory. A product that is missing raises ``MissingFileError``, whose
+message names the file and says how to build it; installed outside a checkout
+(``pip install .``) with no ``CONTARM_BUILD_DIR``, the same error says how to point the package
+at a build.
 """
 from __future__ import annotations
 

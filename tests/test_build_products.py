@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 BUILD = Path(__file__).resolve().parent.parent / "build"
-PRODUCTS = ["ContinuumArm.fmu", "JointPID.fmu", "asan/ContinuumArm.fmu", "asan/JointPID.fmu",
-            "lib/libarm_core.so", "lib/libarm_core_baseline.so", "bin/arm_core_ctest",
-            "bin/arm_core_bench"]
+PRODUCTS = ["ContinuumArm.fmu", "JointPID.fmu", "Signal.fmu", "asan/ContinuumArm.fmu",
+            "asan/JointPID.fmu", "lib/libarm_core.so", "lib/libarm_core_baseline.so",
+            "bin/arm_core_ctest", "bin/arm_core_bench"]
 
 
 @pytest.mark.parametrize("name", PRODUCTS)

@@ -14,14 +14,10 @@
 #include "arm_fmu.h"
 #include "generator.h"
 
+/* logEvents and logSolver; the others: md_writer.c's common descriptions */
 static const char *const category_descriptions[FMU_LOG_N] = {
-    "initialisation, limit events located by rootfinding",
-    "messages of status fmi2Warning",
-    "messages of status fmi2Discard (always passed on)",
-    "messages of status fmi2Error (always passed on)",
-    "messages of status fmi2Fatal (always passed on)",
-    "every FMI function call and its status",
-    "solver messages of CVODE",
+    [FMU_LOG_EVENTS] = "initialisation, limit events located by rootfinding",
+    [FMU_LOG_SOLVER] = "solver messages of CVODE",
 };
 
 /* No output depends directly on an input (all are functions of the state);

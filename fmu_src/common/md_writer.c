@@ -282,6 +282,16 @@ static void write_types(FILE *f, const fmu_md *md)
     fputs("  </TypeDefinitions>\n", f);
 }
 
+/* The categories every FMU logs the same way (fmu_common.c); an FMU
+   describes the others (events, solver). */
+static const char *const common_category_descriptions[FMU_LOG_N] = {
+    [FMU_LOG_WARNING] = "messages of status fmi2Warning",
+    [FMU_LOG_DISCARD] = "messages of status fmi2Discard (always passed on)",
+    [FMU_LOG_ERROR] = "messages of status fmi2Error (always passed on)",
+    [FMU_LOG_FATAL] = "messages of status fmi2Fatal (always passed on)",
+    [FMU_LOG_CALLS] = "every FMI function call and its status",
+};
+
 static void write_header(FILE *f, const fmu_md *md)
 {
     char step[32], stop[32], tol[32];
@@ -321,9 +331,11 @@ static void write_header(FILE *f, const fmu_md *md)
     fputs("  <LogCategories>\n", f);
     for (k = 0; k < FMU_LOG_N; k++) {
         fprintf(f, "    <Category name=\"%s\"", fmu_log_category_name((fmu_log_category)k));
-        if (md->category_descriptions != NULL) {
+        const char *d = md->category_descriptions != NULL ? md->category_descriptions[k] : NULL;
+        if (d == NULL) d = common_category_descriptions[k];
+        if (d != NULL) {
             fputs(" description=\"", f);
-            escaped(f, md->category_descriptions[k]);
+            escaped(f, d);
             fputc('"', f);
         }
         fputs("/>\n", f);

@@ -35,8 +35,10 @@ struct fmu_md {
     const char *generated_by; /* for the comment at the top */
     const char *generation_tool;
     int can_interpolate_inputs;
-    double stop_time, tolerance, step_size;   /* DefaultExperiment; tolerance 0: none */
-    const char *const *category_descriptions; /* FMU_LOG_N of them, or NULL */
+    double stop_time, tolerance, step_size; /* DefaultExperiment; tolerance 0: none */
+    /* FMU_LOG_N of them, or NULL; a NULL entry (or array): the common
+       description of a status or calls category, none for the others */
+    const char *const *category_descriptions;
     const fmu_var_table *vars;
     const double *start; /* start values, indexed by value reference */
     fmu_md_deps_fn deps;

@@ -9,14 +9,10 @@
 #include "generator.h"
 #include "signal_variables.h"
 
+/* logEvents and logSolver; the others: md_writer.c's common descriptions */
 static const char *const category_descriptions[FMU_LOG_N] = {
-    "initialisation",
-    "messages of status fmi2Warning",
-    "messages of status fmi2Discard (always passed on)",
-    "messages of status fmi2Error (always passed on)",
-    "messages of status fmi2Fatal (always passed on)",
-    "every FMI function call and its status",
-    "not used (no solver)",
+    [FMU_LOG_EVENTS] = "initialisation",
+    [FMU_LOG_SOLVER] = "not used (no solver)",
 };
 
 /* y depends on no input (there is none); at initialisation on every parameter. */
