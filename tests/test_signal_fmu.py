@@ -1,9 +1,11 @@
 """The Signal FMU (fmu_src/signal/, the reference-signal source of the SSP packages) computes
 the scene signals of contarm/cosim/signals.py bit for bit: every form, at and around its
-switching times; it refuses invalid parameters with a message; its state round-trips."""
+switching times; it refuses invalid parameters with a message; its state round-trips; and all
+of it again against the AddressSanitizer build (build/asan/Signal.fmu)."""
 from __future__ import annotations
 
 import math
+import os
 import shutil
 import subprocess
 import sys
@@ -19,7 +21,11 @@ from contarm import paths
 from contarm.cosim import signals as sig
 from contarm.cosim.signal_source import fmu_parameters
 
-FMU = paths.signal_fmu(check=False)
+from fmu_host import ROOT, run_pytest_under_asan
+
+# $CONTARM_SIGNAL_FMU: the FMU under test (the sanitizer build, from the last test here)
+FMU = Path(os.environ.get("CONTARM_SIGNAL_FMU") or paths.signal_fmu(check=False))
+ASAN_FMU = ROOT / "build" / "asan" / "Signal.fmu"
 pytestmark = pytest.mark.skipif(not FMU.is_file(), reason="build the FMUs first: bash scripts/build.sh")
 
 SIGNALS: dict[str, sig.Signal] = {
@@ -141,3 +147,13 @@ def test_state_round_trip() -> None:
 def test_fmpy_validate_is_clean() -> None:
     from fmpy.validation import validate_fmu
     assert validate_fmu(str(FMU)) == []
+
+
+@pytest.mark.skipif(bool(os.environ.get("CONTARM_SIGNAL_FMU")) or not ASAN_FMU.is_file(),
+                    reason="already the sanitizer run, or no build/asan/Signal.fmu")
+def test_signal_tests_pass_against_the_asan_build() -> None:
+    r = run_pytest_under_asan({"CONTARM_SIGNAL_FMU": str(ASAN_FMU)}, "-k", "not asan",
+                              str(ROOT / "tests" / "test_signal_fmu.py"))
+    assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])
+    assert "AddressSanitizer" not in r.stderr
+    assert " passed" in r.stdout
