@@ -79,7 +79,8 @@ def _units(fmu: Path) -> dict[str, str]:
 
 
 def write_svg(fmu: Path, names: Sequence[str], rows: np.ndarray, path: Path) -> None:
-    """One panel per unit of the outputs, in the display units (mm, deg) of modelDescription."""
+    """One panel per array output (l[1..3]) and per unit of the scalar ones, in the display
+    units (mm, deg) of modelDescription."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -87,12 +88,13 @@ def write_svg(fmu: Path, names: Sequence[str], rows: np.ndarray, path: Path) -> 
     plt.rcParams["svg.hashsalt"] = "contarm-reference"   # the same ids at every run
     units = _units(fmu)
     display = {"m": ("mm", 1e3), "rad": ("deg", 180.0 / math.pi)}
-    groups: dict[str, list[int]] = {}
+    groups: dict[tuple[str, str], list[int]] = {}
     for j, name in enumerate(names[1:], 1):
-        groups.setdefault(units.get(name, ""), []).append(j)
-    fig, axes = plt.subplots(len(groups), 1, figsize=(7, 2.2 * len(groups)), sharex=True,
-                             squeeze=False)
-    for ax, (unit, cols) in zip(axes[:, 0], groups.items()):
+        unit = units.get(name, "")
+        groups.setdefault((unit, name.split("[")[0] if "[" in name else ""), []).append(j)
+    fig, axes = plt.subplots(len(groups), 1, figsize=(7, 1.8 * len(groups) + 0.6),
+                             sharex=True, squeeze=False)
+    for ax, ((unit, _), cols) in zip(axes[:, 0], groups.items()):
         shown, factor = display.get(unit, (unit, 1.0))
         for j in cols:
             ax.plot(rows[:, 0], rows[:, j] * factor, label=names[j])
