@@ -73,6 +73,10 @@ endif()
 if(EXISTS "${CMAKE_SOURCE_DIR}/fmu_src/pid/CMakeLists.txt")
   add_subdirectory(fmu_src/pid)
 endif()
+# the Modelica library's C entry points, its Resources/Library and generated files
+if(TARGET arm_core)
+  add_subdirectory(fmu_src/modelica)
+endif()
 
 add_subdirectory(fmu_src/signal)
 
@@ -98,3 +102,6 @@ add_custom_target(update_generated
   COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/Signal/signal_params_table.py"
           "${CMAKE_SOURCE_DIR}/contarm/cosim/signal_params_table.py"
   DEPENDS ContinuumArm_generated JointPID_generated Signal_generated VERBATIM)
+if(TARGET update_generated_modelica)
+  add_dependencies(update_generated update_generated_modelica)
+endif()
