@@ -32,9 +32,12 @@ enum { N_UNITS = sizeof units / sizeof units[0] };
 
 /* The display units tools offer (display value = factor * value): lengths in
    mm, angles in degrees. */
-static const struct {
+typedef struct {
     const char *unit, *name, *factor;
-} display_units[] = {{"m", "mm", "1000"}, {"rad", "deg", "57.295779513082323"}};
+} display_unit;
+
+static const display_unit display_units[] = {{"m", "mm", "1000"},
+                                             {"rad", "deg", "57.295779513082323"}};
 enum { N_DISPLAY_UNITS = sizeof display_units / sizeof display_units[0] };
 
 /* The type of a Real with a quantity: Modelica's (Modelica.Units.SI). */
@@ -178,8 +181,7 @@ static void enum_type_name(const fmu_md *md, const fmu_var *x, char *buf, size_t
     if (used < size) buf[used] = '\0';
 }
 
-/* 1 if an earlier row of the same FMI type declares the same type (quantity
-   for Reals), so that each SimpleType is written once. */
+/* 1 if an earlier Real row has the quantity of row k: each SimpleType once. */
 static int quantity_seen_before(const fmu_md *md, int k)
 {
     const fmu_var *x = &md->vars->vars[k];
@@ -191,11 +193,12 @@ static int quantity_seen_before(const fmu_md *md, int k)
     return 0;
 }
 
-static const char *display_unit_of(const char *unit)
+/* The display unit of a unit, NULL if it has none. */
+static const display_unit *display_unit_of(const char *unit)
 {
     int d;
     for (d = 0; d < N_DISPLAY_UNITS; d++)
-        if (strcmp(display_units[d].unit, unit) == 0) return display_units[d].name;
+        if (strcmp(display_units[d].unit, unit) == 0) return &display_units[d];
     return NULL;
 }
 
@@ -203,9 +206,10 @@ static const char *display_unit_of(const char *unit)
    their display units. */
 static void write_units(FILE *f, const fmu_md *md)
 {
-    int u, d;
+    int u;
     fputs("  <UnitDefinitions>\n", f);
     for (u = 0; u < N_UNITS; u++) {
+        const display_unit *d = display_unit_of(units[u].name);
         if (!unit_used(md, units[u].name)) continue;
         fputs("    <Unit name=\"", f);
         escaped(f, units[u].name);
@@ -215,26 +219,34 @@ static void write_units(FILE *f, const fmu_md *md)
         if (units[u].s) fprintf(f, " s=\"%d\"", units[u].s);
         if (units[u].rad) fprintf(f, " rad=\"%d\"", units[u].rad);
         fputs("/>", f);
-        for (d = 0; d < N_DISPLAY_UNITS; d++)
-            if (strcmp(display_units[d].unit, units[u].name) == 0)
-                fprintf(f, "<DisplayUnit name=\"%s\" factor=\"%s\"/>", display_units[d].name,
-                        display_units[d].factor);
+        if (d != NULL) fprintf(f, "<DisplayUnit name=\"%s\" factor=\"%s\"/>", d->name, d->factor);
         fputs("</Unit>\n", f);
     }
     fputs("  </UnitDefinitions>\n", f);
 }
 
+/* Whether c may stand at position i of an identifier. */
+static int ident_char(char c, size_t i)
+{
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9' && i > 0) ||
+           c == '_';
+}
+
 /* "CVODE BDF" -> "CVODE_BDF": an enumeration item's name is an identifier
-   (Modelica tools make literals of them); the label is its description. */
-static void write_item_name(FILE *f, const char *label, size_t len)
+   (Modelica tools make literals of them); a label that is none becomes the
+   item's description. */
+static void write_item(FILE *f, int value, const char *label, size_t len)
 {
     size_t i;
+    int same = 1;
+    fputs("        <Item name=\"", f);
     for (i = 0; i < len; i++) {
-        const char c = label[i];
-        const int ident = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-                          (c >= '0' && c <= '9' && i > 0) || c == '_';
-        fputc(ident ? c : '_', f);
+        same &= ident_char(label[i], i);
+        fputc(ident_char(label[i], i) ? label[i] : '_', f);
     }
+    fprintf(f, "\" value=\"%d\"", value);
+    if (!same) fprintf(f, " description=\"%.*s\"", (int)len, label);
+    fputs("/>\n", f);
 }
 
 /* <TypeDefinitions>: one Real type per quantity, named as Modelica names it,
@@ -252,9 +264,9 @@ static void write_types(FILE *f, const fmu_md *md)
         fprintf(f, "    <SimpleType name=\"" SI_TYPE_PREFIX "%s\"><Real quantity=\"%s\"",
                 x->p.quantity, x->p.quantity);
         if (x->p.unit[0] != '\0') {
-            const char *display = display_unit_of(x->p.unit);
+            const display_unit *d = display_unit_of(x->p.unit);
             fprintf(f, " unit=\"%s\"", x->p.unit);
-            if (display != NULL) fprintf(f, " displayUnit=\"%s\"", display);
+            if (d != NULL) fprintf(f, " displayUnit=\"%s\"", d->name);
         }
         fputs("/></SimpleType>\n", f);
     }
@@ -268,13 +280,7 @@ static void write_types(FILE *f, const fmu_md *md)
         fputs("\">\n      <Enumeration>\n", f);
         for (item = 0; item < prow_enum_count(&x->p); item++) {
             const size_t len = strcspn(s, "|");
-            fputs("        <Item name=\"", f);
-            write_item_name(f, s, len);
-            fprintf(f, "\" value=\"%d\"", (int)x->p.lo.value + item);
-            if (s[strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")] !=
-                s[len]) /* the label is no identifier */
-                fprintf(f, " description=\"%.*s\"", (int)len, s);
-            fputs("/>\n", f);
+            write_item(f, (int)x->p.lo.value + item, s, len);
             s += len + (s[len] == '|');
         }
         fputs("      </Enumeration>\n    </SimpleType>\n", f);
