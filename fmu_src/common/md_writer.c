@@ -245,7 +245,13 @@ static void write_item(FILE *f, int value, const char *label, size_t len)
         fputc(ident_char(label[i], i) ? label[i] : '_', f);
     }
     fprintf(f, "\" value=\"%d\"", value);
-    if (!same) fprintf(f, " description=\"%.*s\"", (int)len, label);
+    if (!same) {
+        char text[128];
+        snprintf(text, sizeof text, "%.*s", (int)len, label);
+        fputs(" description=\"", f);
+        escaped(f, text);
+        fputc('"', f);
+    }
     fputs("/>\n", f);
 }
 
