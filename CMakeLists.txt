@@ -22,6 +22,25 @@ if(CONTARM_LTO)
   endif()
 endif()
 
+# The project's version and release date: pyproject.toml is the one source
+# ([project] version, [tool.contarm] release-date); modelDescription.xml
+# carries both (fmu_src/common/md_writer.c).
+file(STRINGS "${CMAKE_SOURCE_DIR}/pyproject.toml" _ver REGEX "^version = \"[^\"]+\"$" LIMIT_COUNT 1)
+file(STRINGS "${CMAKE_SOURCE_DIR}/pyproject.toml" _date REGEX "^release-date = \"[^\"]+\"$"
+     LIMIT_COUNT 1)
+string(REGEX REPLACE "^version = \"([^\"]+)\"$" "\\1" CONTARM_VERSION "${_ver}")
+string(REGEX REPLACE "^release-date = \"([^\"]+)\"$" "\\1" CONTARM_RELEASE_DATE "${_date}")
+if(NOT CONTARM_VERSION OR NOT CONTARM_RELEASE_DATE)
+  message(FATAL_ERROR "pyproject.toml: no version = \"...\" or release-date = \"...\" line")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/pyproject.toml")
+message(STATUS "contarm ${CONTARM_VERSION} (${CONTARM_RELEASE_DATE})")
+
+# the licence of the project's own code, as every FMU's documentation/licenses/ holds it
+configure_file("${CMAKE_SOURCE_DIR}/LICENSE" "${CMAKE_BINARY_DIR}/licenses/contarm-LICENSE.txt"
+               COPYONLY)
+set(CONTARM_LICENSE_FILE "${CMAKE_BINARY_DIR}/licenses/contarm-LICENSE.txt")
+
 set(FMU_OUTPUT_DIR "${CMAKE_SOURCE_DIR}/build" CACHE PATH "where the .fmu files land")
 option(FMU_ASAN_VARIANTS "also build AddressSanitizer FMUs into build/asan/" ON)
 
@@ -59,6 +78,15 @@ if(TARGET arm_core)
   add_subdirectory(fmu_src/modelica)
 endif()
 
+add_subdirectory(fmu_src/signal)
+
+# documentation/reference.csv and .svg: each FMU run over its default experiment
+include(cmake/fmu_reference.cmake)
+get_property(_fmus GLOBAL PROPERTY CONTARM_FMUS)
+foreach(_fmu IN LISTS _fmus)
+  fmu_reference(${_fmu})
+endforeach()
+
 # cmake --build build/cmake --target update_generated: copies the generated
 # files that are committed (tests compare them with fresh output) over their
 # copies in the source tree, after a table changed.
@@ -70,7 +98,9 @@ add_custom_target(update_generated
           "${CMAKE_SOURCE_DIR}/contarm/model/arm_params_table.py"
   COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/JointPID/pid_params_table.py"
           "${CMAKE_SOURCE_DIR}/contarm/control/pid_params_table.py"
-  DEPENDS ContinuumArm_generated JointPID_generated VERBATIM)
+  COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/Signal/signal_params_table.py"
+          "${CMAKE_SOURCE_DIR}/contarm/cosim/signal_params_table.py"
+  DEPENDS ContinuumArm_generated JointPID_generated Signal_generated VERBATIM)
 if(TARGET update_generated_modelica)
   add_dependencies(update_generated update_generated_modelica)
 endif()

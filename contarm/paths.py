@@ -16,10 +16,11 @@ measured tables     ``CONTARM_RESULTS_DIR`` ``docs/results/``
 their figures       ``CONTARM_FIGURES_DIR`` ``docs/figures/``
 ==================  ======================  ==========================================
 
-The FMUs (``ContinuumArm.fmu``, ``JointPID.fmu``) and the benchmark programs live in the
-build directory. A product that is missing raises ``MissingFileError``, whose message names
-the file and says how to build it; installed outside a checkout (``pip install .``) with no
-``CONTARM_BUILD_DIR``, the same error says how to point the package at a build.
+The FMUs (``ContinuumArm.fmu``, ``JointPID.fmu``, ``Signal.fmu``) and the benchmark programs
+live in the build directory. A product that is missing raises ``MissingFileError``, whose
+message names the file and says how to build it; installed outside a checkout
+(``pip install .``) with no ``CONTARM_BUILD_DIR``, the same error says how to point the package
+at a build.
 """
 from __future__ import annotations
 
@@ -30,6 +31,7 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 BUILD_HINT = "build it in a checkout with `bash scripts/build.sh`"
 ARM_FMU_NAME = "ContinuumArm.fmu"
 PID_FMU_NAME = "JointPID.fmu"
+SIGNAL_FMU_NAME = "Signal.fmu"
 
 
 class MissingFileError(FileNotFoundError):
@@ -84,6 +86,13 @@ def pid_fmu(build: str | Path | None = None, check: bool = True) -> Path:
     """build/JointPID.fmu; ``check`` raises MissingFileError when it is not built."""
     path = build_dir(build) / PID_FMU_NAME
     return require(path, "the JointPID FMU") if check else path
+
+
+def signal_fmu(build: str | Path | None = None, check: bool = True) -> Path:
+    """build/Signal.fmu (the reference-signal source of SSP packages); ``check`` raises
+    MissingFileError when it is not built."""
+    path = build_dir(build) / SIGNAL_FMU_NAME
+    return require(path, "the Signal FMU") if check else path
 
 
 def have_fmus(build: str | Path | None = None) -> bool:

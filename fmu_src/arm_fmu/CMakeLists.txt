@@ -56,7 +56,7 @@ limit events are located at each section's own <code>l_min[j]</code>, <code>l_ma
           MODEL_DESCRIPTION "${_gen}/modelDescription.xml"
           DOCUMENTATION "${_gen}/index.html"
           LINK_LIBRARIES arm_core ${SUNDIALS_CVODE_LIBS}
-          LICENSES ${SUNDIALS_LICENSE_FILES}
+          LICENSES ${CONTARM_LICENSE_FILE} ${SUNDIALS_LICENSE_FILES}
           DEPENDS ${ARM_FMU_NAME}_generated "${CMAKE_CURRENT_SOURCE_DIR}/doc/index.html.in")
 endfunction()
 

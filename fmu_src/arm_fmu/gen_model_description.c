@@ -14,14 +14,10 @@
 #include "arm_fmu.h"
 #include "generator.h"
 
+/* logEvents and logSolver; the others: md_writer.c's common descriptions */
 static const char *const category_descriptions[FMU_LOG_N] = {
-    "initialisation, limit events located by rootfinding",
-    "messages of status fmi2Warning",
-    "messages of status fmi2Discard (always passed on)",
-    "messages of status fmi2Error (always passed on)",
-    "messages of status fmi2Fatal (always passed on)",
-    "every FMI function call and its status",
-    "solver messages of CVODE",
+    [FMU_LOG_EVENTS] = "initialisation, limit events located by rootfinding",
+    [FMU_LOG_SOLVER] = "solver messages of CVODE",
 };
 
 /* No output depends directly on an input (all are functions of the state);
@@ -38,6 +34,17 @@ static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initia
     else if (fmu_var_type(x) != FMU_INTEGER)
         return 0;
     return 1;
+}
+
+/* The states' scale for error control and scaling (FMI's nominal): the
+   stroke of an actuator between its default limits for l and l_start. */
+static double nominal(const fmu_md *md, const fmu_var *x, int elem)
+{
+    arm_params p;
+    arm_params_default(&p);
+    (void)md;
+    (void)elem;
+    return x->vr == VR_L || x->vr == VR_L_START ? p.l_max - p.l_min : 0.0;
 }
 
 /* The Python mirror: the core's rows, then the FMU's own parameters. */
@@ -64,9 +71,11 @@ static const fmu_py_rows py_tuples[] = {
 
 static const fmu_generator generator = {
     {ARM_FMU_MODEL_NAME, ARM_FMU_GUID, DESCRIPTION,
+     "BSD-3-Clause (documentation/licenses/contarm-LICENSE.txt); SUNDIALS CVODE, linked in: "
+     "BSD-3-Clause (documentation/licenses/)",
      "fmu_src/arm_fmu/gen_model_description.c from variables.h", "contarm gen_model_description",
      /* can_interpolate_inputs */ 1, /* DefaultExperiment */ 1.0, 1e-6, 1e-3, category_descriptions,
-     &arm_fmu_table, NULL, dependencies},
+     &arm_fmu_table, NULL, dependencies, nominal, NULL},
     arm_fmu_start_values,
     {"The arm's parameter rows and record fields, from the C tables.",
      "fmu_src/arm_fmu/gen_model_description.c",

@@ -28,8 +28,9 @@
 #include "fmu_vars.h"
 #include "integrator.h"
 
-/* The solver statistics: one Integer output per field of arm_integ_stats,
-   X(ctx, ID, name, field, description). */
+/* The solver statistics: one Integer per field of arm_integ_stats, X(ctx, ID,
+   name, field, description); causality local (readable, not signals to
+   connect: an importer that reads every output as a Real, cofmupy, skips them). */
 #define ARM_FMU_STATS(X, ctx)                                                            \
     X(ctx, N_STEPS, "n_steps", steps, "internal steps since initialisation")             \
     X(ctx, N_RHS, "n_rhs_evals", rhs_evals,                                              \
@@ -39,8 +40,8 @@
     X(ctx, N_RESTARTS, "n_restarts", restarts,                                           \
       "solver restarts (changed input, limit event, state set)")                         \
     X(ctx, N_ROOTS, "n_limit_events", roots, "limit crossings located by rootfinding")
-#define ARM_FMU_STAT_VAR_(X_ctx, id, name, field, desc)                                   \
-    FMU_X_CALL(X_ctx, id, name, 1, INT, OUTPUT_DISCRETE, 0, UNBOUNDED, UNBOUNDED, "", "", \
+#define ARM_FMU_STAT_VAR_(X_ctx, id, name, field, desc)                              \
+    FMU_X_CALL(X_ctx, id, name, 1, INT, LOCAL_DISCRETE, 0, GE(0), UNBOUNDED, "", "", \
                "solver statistics: " desc)
 
 /* Descriptions that say more in an FMU of several sections. */
@@ -52,21 +53,24 @@
 #define ARM_FMU_TIP_DESC          "tip position of the last section (base frame: x, y, z)"
 #endif
 
-/* Inputs and outputs (actuator i of section j is element 3 (j - 1) + i). */
+/* Inputs and outputs (actuator i of section j is element 3 (j - 1) + i). An
+   output's bounds are what physics gives (the state check keeps every actuator
+   length L0 + l[i] > 0, so s > 0), written into modelDescription.xml as min,
+   never checked. */
 #define ARM_FMU_IO(X, ctx)                                                                         \
     FMU_X_REAL_IO(X, ctx, INPUT, TAU_E, "tau_e", ARM_FMU_NQ, "N", "Force",                         \
                   "force of each actuator (pressure force)")                                       \
     FMU_X_REAL_IO(X, ctx, OUTPUT, L, "l", ARM_FMU_NQ, "m", "Length", "extension of each actuator") \
     FMU_X_REAL_IO(X, ctx, OUTPUT, LDOT, "ldot", ARM_FMU_NQ, "m/s", "Velocity",                     \
                   "extension rate of each actuator")                                               \
-    FMU_X_REAL_IO(X, ctx, OUTPUT, PHI, "phi", ARM_FMU_NSEC, "rad", "Angle",                        \
-                  ARM_FMU_PER_SECTION("bending angle (>= 0)"))                                     \
+    X(ctx, PHI, "phi", ARM_FMU_NSEC, REAL, OUTPUT, 0.0, GE(0), UNBOUNDED, "rad", "Angle",             \
+      ARM_FMU_PER_SECTION("bending angle (>= 0)"))                                     \
     FMU_X_REAL_IO(X, ctx, OUTPUT, THETA, "theta", ARM_FMU_NSEC, "rad", "Angle",                    \
                   ARM_FMU_PER_SECTION("bending-plane angle (0 when straight)"))                    \
-    FMU_X_REAL_IO(X, ctx, OUTPUT, S, "s", ARM_FMU_NSEC, "m", "Length",                             \
-                  ARM_FMU_PER_SECTION("neutral-axis length"))                                      \
+    X(ctx, S, "s", ARM_FMU_NSEC, REAL, OUTPUT, 0.0, GT(0), UNBOUNDED, "m", "Length",                  \
+      ARM_FMU_PER_SECTION("neutral-axis length"))                                      \
     FMU_X_REAL_IO(X, ctx, OUTPUT, P_TIP, "p_tip", 3, "m", "Length", ARM_FMU_TIP_DESC)              \
-    FMU_X_REAL_IO(X, ctx, OUTPUT, E_KIN, "E_kin", 1, "J", "Energy", "kinetic energy")              \
+    X(ctx, E_KIN, "E_kin", 1, REAL, OUTPUT, 0.0, GE(0), UNBOUNDED, "J", "Energy", "kinetic energy")              \
     FMU_X_REAL_IO(X, ctx, OUTPUT, E_POT, "E_pot", 1, "J", "Energy",                                \
                   "potential energy: gravity and buoyancy, bending, elastic")                      \
     ARM_FMU_STATS(ARM_FMU_STAT_VAR_, (X, ctx))
