@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from .. import paths
-from .master import MasterError, describe_fmu, run_scene
+from .master import OPTIONAL_INPUTS, MasterError, describe_fmu, run_scene
 from .scene import Scene
 from .signal_source import as_signal_units
 
@@ -53,6 +53,14 @@ def _parameter(name: str, v: float | int | bool) -> str:
     return f'            <ssv:Parameter name={_attr(name)}>{val}</ssv:Parameter>'
 
 
+def _loose_optional_input(system: Scene, unit: str, name: str, causality: str) -> bool:
+    """An optional input (the arm's F_tip) that nothing drives gets no connector: both tools
+    set every input connector before each step, from a connection or with a value of their own,
+    while the scene means the FMU's start value."""
+    return causality == "input" and name.partition("[")[0] in OPTIONAL_INPUTS \
+        and f"{unit}.{name}" not in system.connections and f"{unit}.{name}" not in system.inputs
+
+
 def ssd_text(scene: Scene, signal_fmu: Path | None = None) -> str:
     """SystemStructure.ssd of a scene whose units are all FMUs (its input signals become
     Signal components, ``signal_fmu`` or build/Signal.fmu)."""
@@ -70,6 +78,8 @@ def ssd_text(scene: Scene, signal_fmu: Path | None = None) -> str:
                   f'type="application/x-fmu-sharedlibrary" source="resources/{u.fmu.name}">',
                   '        <ssd:Connectors>']
         for name, info in table.items():
+            if _loose_optional_input(system, u.name, name, info.causality):
+                continue
             if info.causality in ("input", "output") and info.type == "Real":
                 lines.append(f'          <ssd:Connector name={_attr(name)} '
                              f'kind="{info.causality}"><ssc:Real/></ssd:Connector>')

@@ -63,14 +63,15 @@
     FMU_X_REAL_IO(X, ctx, OUTPUT, L, "l", ARM_FMU_NQ, "m", "Length", "extension of each actuator") \
     FMU_X_REAL_IO(X, ctx, OUTPUT, LDOT, "ldot", ARM_FMU_NQ, "m/s", "Velocity",                     \
                   "extension rate of each actuator")                                               \
-    X(ctx, PHI, "phi", ARM_FMU_NSEC, REAL, OUTPUT, 0.0, GE(0), UNBOUNDED, "rad", "Angle",             \
-      ARM_FMU_PER_SECTION("bending angle (>= 0)"))                                     \
+    X(ctx, PHI, "phi", ARM_FMU_NSEC, REAL, OUTPUT, 0.0, GE(0), UNBOUNDED, "rad", "Angle",          \
+      ARM_FMU_PER_SECTION("bending angle (>= 0)"))                                                 \
     FMU_X_REAL_IO(X, ctx, OUTPUT, THETA, "theta", ARM_FMU_NSEC, "rad", "Angle",                    \
                   ARM_FMU_PER_SECTION("bending-plane angle (0 when straight)"))                    \
-    X(ctx, S, "s", ARM_FMU_NSEC, REAL, OUTPUT, 0.0, GT(0), UNBOUNDED, "m", "Length",                  \
-      ARM_FMU_PER_SECTION("neutral-axis length"))                                      \
+    X(ctx, S, "s", ARM_FMU_NSEC, REAL, OUTPUT, 0.0, GT(0), UNBOUNDED, "m", "Length",               \
+      ARM_FMU_PER_SECTION("neutral-axis length"))                                                  \
     FMU_X_REAL_IO(X, ctx, OUTPUT, P_TIP, "p_tip", 3, "m", "Length", ARM_FMU_TIP_DESC)              \
-    X(ctx, E_KIN, "E_kin", 1, REAL, OUTPUT, 0.0, GE(0), UNBOUNDED, "J", "Energy", "kinetic energy")              \
+    X(ctx, E_KIN, "E_kin", 1, REAL, OUTPUT, 0.0, GE(0), UNBOUNDED, "J", "Energy",                  \
+      "kinetic energy")                                                                            \
     FMU_X_REAL_IO(X, ctx, OUTPUT, E_POT, "E_pot", 1, "J", "Energy",                                \
                   "potential energy: gravity and buoyancy, bending, elastic")                      \
     ARM_FMU_STATS(ARM_FMU_STAT_VAR_, (X, ctx))
