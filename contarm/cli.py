@@ -14,6 +14,7 @@ Verbs:
   (docs/results/calibration.md);
 - ``report``: the accuracy and stability report (all stages, or ``--only ...``);
 - ``reference``, ``extreme``, ``workprecision``, ``stability``, ``msf``: one stage of it;
+- ``arm3``: accuracy and stability of the three-section arm (docs/results/arm3_accuracy.md);
 - ``bench core``, ``bench chain``, ``bench fmu``, ``bench sweep``: the benchmarks (docs/results/bench_*.md).
 
 Every verb has ``--help``. The built FMUs and programs are found through contarm.paths
@@ -44,6 +45,8 @@ DELEGATED: dict[str, tuple[str, str]] = {
             "(docs/results/msf_convergence.md)"),
     "calibration": ("contarm.studies.calibration", "the fluid coefficients fitted to the "
                     "paper's Fig. 5 water numbers (docs/results/calibration.md)"),
+    "arm3": ("contarm.studies.arm3", "accuracy and stability of the three-section arm "
+             "(docs/results/arm3_accuracy.md)"),
 }
 BENCHES: dict[str, tuple[str, str]] = {
     "core": ("contarm.bench.core", "ns per qddot evaluation, C core against the numpy twin"),

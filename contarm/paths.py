@@ -29,6 +29,7 @@ from pathlib import Path
 PACKAGE_DIR = Path(__file__).resolve().parent
 BUILD_HINT = "build it in a checkout with `bash scripts/build.sh`"
 ARM_FMU_NAME = "ContinuumArm.fmu"
+ARM3_FMU_NAME = "ContinuumArm3.fmu"
 PID_FMU_NAME = "JointPID.fmu"
 
 
@@ -78,6 +79,13 @@ def arm_fmu(build: str | Path | None = None, check: bool = True) -> Path:
     """build/ContinuumArm.fmu; ``check`` raises MissingFileError when it is not built."""
     path = build_dir(build) / ARM_FMU_NAME
     return require(path, "the ContinuumArm FMU") if check else path
+
+
+def arm3_fmu(build: str | Path | None = None, check: bool = True) -> Path:
+    """build/ContinuumArm3.fmu (three sections); ``check`` raises MissingFileError when it is
+    not built."""
+    path = build_dir(build) / ARM3_FMU_NAME
+    return require(path, "the ContinuumArm3 FMU") if check else path
 
 
 def pid_fmu(build: str | Path | None = None, check: bool = True) -> Path:

@@ -34,7 +34,8 @@ Invariants (each violation names its kind):
                       (contarm/control/pid.py) while the model knows the law's state
   law-nan             JointPID: u returned with OK while the law's raw output is NaN
   law-state           JointPID: a step returned OK and left the law's state non-finite
-  arm-length          ContinuumArm: L0 + l[i] > 0 (initial values and outputs), phi >= 0,
+  arm-length          ContinuumArm(3): L0 + l[i] > 0 (initial values and outputs, L0 of
+                      actuator i's section), every phi >= 0,
                       solver statistics >= 0
   invalid-params-ok   JointPID: ExitInitializationMode accepted parameters that the law's
                       own rules reject
@@ -482,26 +483,35 @@ class ArmRules(Rules):
             return "D2"
         return super().classify(kind, message)
 
+    def L0(self, k: int) -> Any:
+        """L0 of actuator k's section (1-based k): the scalar L0 of ContinuumArm, the
+        element L0[j] of an FMU of several sections (ContinuumArm3)."""
+        if any(v.name == "L0" for v in self.m.fmu.variables):
+            return self.value("L0")
+        return self.value(f"L0[{(k - 1) // 3 + 1}]")
+
     def bad_start(self) -> bool:
-        L0 = self.value("L0")
-        starts = [self.value(f"l_start[{i}]") for i in (1, 2, 3)]
-        return L0 is not None and any(l is not None and not L0 + l > 0 for l in starts)
+        n = sum(v.name.startswith("l_start[") for v in self.m.fmu.variables)
+        for k in range(1, n + 1):
+            L0, l = self.L0(k), self.value(f"l_start[{k}]")
+            if L0 is not None and l is not None and not L0 + l > 0:
+                return True
+        return False
 
     def initialised(self) -> None:
         if self.bad_start():
             self.m.fail("arm-length", "initialised with L0 + l_start <= 0")
 
     def outputs(self, values: dict[str, Any]) -> None:
-        L0 = self.value("L0")
-        if L0 is not None and not L0 > 0:
-            L0 = None           # an invalid L0 (initialisation rejects it)
         for name, x in values.items():
             if not math.isfinite(x):
                 continue                         # a nonfinite-ok of its own
-            if name.startswith("l[") and L0 is not None and not L0 + x > 0:
-                self.m.fail("arm-length", f"{name} = {x!r} with L0 = {L0!r}")
-            if name == "phi" and not x >= 0:
-                self.m.fail("arm-length", f"phi = {x!r}")
+            if name.startswith("l["):
+                L0 = self.L0(int(name[2:-1]))   # (an invalid L0: initialisation rejects it)
+                if L0 is not None and L0 > 0 and not L0 + x > 0:
+                    self.m.fail("arm-length", f"{name} = {x!r} with L0 = {L0!r}")
+            if name.partition("[")[0] == "phi" and not x >= 0:
+                self.m.fail("arm-length", f"{name} = {x!r}")
             if name.startswith("n_") and x < 0:
                 self.m.fail("arm-length", f"{name} = {x}")
 
@@ -586,7 +596,8 @@ class PidRules(Rules):
                 self.m.fail("u-twin", f"u[{i + 1}] = {u!r}, the law gives {want[i]!r}")
 
 
-RULES: dict[str, type[Rules]] = {"ContinuumArm": ArmRules, "JointPID": PidRules}
+RULES: dict[str, type[Rules]] = {"ContinuumArm": ArmRules, "ContinuumArm3": ArmRules,
+                                 "JointPID": PidRules}
 
 
 def check(fmu: FMU, ops: list[list[Any]], calls: list[dict[str, Any]],

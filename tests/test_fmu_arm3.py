@@ -350,3 +350,30 @@ def test_hanging_payload_rests_at_the_static_balance(n):
             a.free()
         assert np.abs(y[3 * n:]).max() < 1e-9                 # at rest
         assert np.abs(y[:3 * n] - q_eq).max() < 1e-10, (y[:3 * n], q_eq)
+
+
+# ---------------------------------------------------------------- accuracy (issue 9, item 7)
+
+@pytest.mark.slow
+@pytest.mark.skipif(UNDER_ASAN, reason="accuracy is checked on the release build")
+def test_s_curve_scene_matches_radau_references():
+    """Scene (a) over 0.3 s (the drive steps at 0.2 s): the FMU at rtol 1e-12 against the C
+    core's right-hand side under scipy's Radau at rtol 1e-12, to 1e-9 m; and that right-hand
+    side is the numpy twin's along the trajectory (the twin itself is too slow to integrate
+    here: ``python -m contarm arm3`` does, docs/results/arm3_accuracy.md)."""
+    from contarm.model import chain_twin
+    from contarm.model.core import Chain
+    from contarm.studies import arm3 as study
+    sc = study.scene(stop=0.3)
+    t, Y, _ = study.reference(sc, "core")
+    tf, Yf, _ = study.fmu_run(sc, rtol=1e-12, atol=1e-14)
+    assert np.allclose(tf, t, atol=1e-12)
+    err = np.abs(Yf[:, :NQ] - Y[:, :NQ]).max()
+    print(f"S-curve 0..0.3 s: FMU rtol 1e-12 vs Radau 1e-12 (core RHS): {err:.2e} m")
+    assert err < 1e-9
+    assert np.abs(Y[-1, :NQ] - Y[0, :NQ]).max() > 1e-3  # the drive moved the arm
+    ps, chain = study.sections(sc), Chain(study.sections(sc))
+    for k in (50, 200, 230, 260, 300):
+        q, qd, tau = Y[k, :NQ], Y[k, NQ:], study.tau_e(sc, t[k])
+        a, b = chain.qddot(q, qd, tau), chain_twin.qddot(ps, q, qd, tau)
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max() + 1e-12, k

@@ -1,6 +1,8 @@
 """The ContinuumArm FMU as an artefact (issue 3, items 1-3): validation, exported
 symbols, linked libraries, modelDescription.xml against the C variable table and
-docs/model.md, documentation, licences, and a rebuild from sources/ alone."""
+docs/model.md, documentation, licences, and a rebuild from sources/ alone. The
+three-section ContinuumArm3, made of the same sources, passes the same artefact tests
+(validation, layout, symbols, libraries, rebuild)."""
 from __future__ import annotations
 
 import re
@@ -19,7 +21,12 @@ FMU = ROOT / "build" / "ContinuumArm.fmu"
 CANONICAL = ROOT / "modelDescription.xml"
 GENERATED = ROOT / "build" / "cmake" / "generated" / "ContinuumArm" / "modelDescription.xml"
 GENERATOR = ROOT / "build" / "cmake" / "bin" / "gen_model_description"
-SO = ROOT / "build" / "cmake" / "fmu_bin" / "ContinuumArm" / "ContinuumArm.so"
+FMU3 = ROOT / "build" / "ContinuumArm3.fmu"
+BOTH = pytest.mark.parametrize("fmu", [FMU, FMU3], ids=lambda p: p.stem)
+
+
+def _so(fmu: Path) -> Path:
+    return ROOT / "build" / "cmake" / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
 
 # docs/model.md section 9, ContinuumArm: name -> (causality, type, unit)
 MODEL_MD_SECTION_9: dict[str, tuple[str, str, str | None]] = {}
@@ -68,33 +75,41 @@ def _variables(xml_path: Path) -> dict[str, dict[str, str]]:
     return out
 
 
-def test_fmpy_validate_reports_no_problems():
+@BOTH
+def test_fmpy_validate_reports_no_problems(fmu):
     from fmpy.validation import validate_fmu
-    assert validate_fmu(str(FMU)) == []
-    r = subprocess.run(["fmpy", "validate", str(FMU)], capture_output=True, text=True)
+    assert validate_fmu(str(fmu)) == []
+    r = subprocess.run(["fmpy", "validate", str(fmu)], capture_output=True, text=True)
     if r.returncode == 0:  # the command-line tool, where it is on PATH
         assert "No problems found" in r.stdout
 
 
-def test_fmu_layout():
-    with zipfile.ZipFile(FMU) as z:
+@BOTH
+def test_fmu_layout(fmu):
+    with zipfile.ZipFile(fmu) as z:
         names = set(z.namelist())
-    for required in ["modelDescription.xml", "binaries/linux64/ContinuumArm.so",
+        config = z.read("sources/arm_fmu_config.h").decode()
+    n = 1 if fmu.stem == "ContinuumArm" else int(fmu.stem[len("ContinuumArm"):])
+    assert f"#define ARM_FMU_NSEC {n} " in config  # the section count travels with the sources
+    for required in ["modelDescription.xml", f"binaries/linux64/{fmu.stem}.so",
                      "sources/buildDescription.xml", "documentation/index.html"]:
         assert required in names
     assert any(n.startswith("documentation/licenses/") and not n.endswith("/") for n in names)
     assert "sources/arm_fmu/fmi2_arm.c" in names and "sources/arm/arm.h" in names
 
 
-def test_only_libc_and_libm_are_linked():
-    out = subprocess.run(["ldd", str(SO)], capture_output=True, text=True, check=True).stdout
+@BOTH
+def test_only_libc_and_libm_are_linked(fmu):
+    out = subprocess.run(["ldd", str(_so(fmu))], capture_output=True, text=True,
+                         check=True).stdout
     libs = [line.split()[0] for line in out.strip().splitlines()]
     allowed = re.compile(r"^(linux-vdso\.so\.1|libc\.so\.6|libm\.so\.6|/lib64/ld-linux-x86-64\.so\.2)$")
     assert libs and all(allowed.match(x) for x in libs), libs
 
 
-def test_only_fmi2_functions_are_exported():
-    out = subprocess.run(["nm", "-D", "--defined-only", str(SO)], capture_output=True,
+@BOTH
+def test_only_fmi2_functions_are_exported(fmu):
+    out = subprocess.run(["nm", "-D", "--defined-only", str(_so(fmu))], capture_output=True,
                          text=True, check=True).stdout
     syms = [line.split()[-1] for line in out.strip().splitlines()]
     assert syms and all(s.startswith("fmi2") for s in syms), [s for s in syms if not s.startswith("fmi2")]
@@ -210,13 +225,14 @@ def _sundials_prefix() -> Path:
 
 
 @pytest.mark.slow
-def test_rebuild_from_sources_alone(tmp_path):
+@BOTH
+def test_rebuild_from_sources_alone(tmp_path, fmu):
     """Compile sources/ by buildDescription.xml (plus the FMI headers and SUNDIALS,
     which the importer provides) and run the rebuilt binary against the original."""
     import fmpy
     from fmpy import simulate_fmu
     src = tmp_path / "fmu"
-    with zipfile.ZipFile(FMU) as z:
+    with zipfile.ZipFile(fmu) as z:
         z.extractall(src)
     bd = ET.parse(src / "sources" / "buildDescription.xml").getroot()
     fs = bd.find("BuildConfiguration/SourceFileSet")
@@ -225,7 +241,7 @@ def test_rebuild_from_sources_alone(tmp_path):
     libs = [lib.get("name") for lib in bd.findall("BuildConfiguration/Library")]
     assert "sundials_cvode" in libs
     prefix = _sundials_prefix()
-    so = tmp_path / "ContinuumArm.so"
+    so = tmp_path / f"{fmu.stem}.so"
     cmd = (["gcc", "-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden",
             "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
            + [f"-I{i}" for i in incs]
@@ -235,7 +251,7 @@ def test_rebuild_from_sources_alone(tmp_path):
               "-lsundials_cvode", "-lsundials_nvecserial", "-lsundials_sunlinsoldense",
               "-lsundials_sunmatrixdense", "-lsundials_sunnonlinsolnewton", "-lm"])
     subprocess.run(cmd, check=True, capture_output=True)
-    shutil.copy(so, src / "binaries" / "linux64" / "ContinuumArm.so")
+    shutil.copy(so, src / "binaries" / "linux64" / f"{fmu.stem}.so")
     rebuilt = tmp_path / "rebuilt.fmu"
     with zipfile.ZipFile(rebuilt, "w") as z:
         for f in src.rglob("*"):
@@ -246,6 +262,6 @@ def test_rebuild_from_sources_alone(tmp_path):
                          start_values={"in_water": True, "tau_e[1]": 25.0}, output=OUTPUTS[:3])
         return np.array([list(x) for x in r])
 
-    a, b = run(FMU), run(rebuilt)
+    a, b = run(fmu), run(rebuilt)
     assert a.shape == b.shape and a[-1, 1] > 0.01
     assert np.abs(a - b).max() < 1e-9

@@ -42,7 +42,7 @@ from fuzz_model import DEFECTS, OPEN, Violation, check, untolerated
 from fuzz_runner import FMU, Stats, Worker, fmu_path, load_fmu
 from fuzz_strategies import Ops
 
-PID, ARM = "JointPID", "ContinuumArm"
+PID, ARM, ARM3 = "JointPID", "ContinuumArm", "ContinuumArm3"
 HANG_BOUND = 20.0          # seconds per sequence (x4 under AddressSanitizer)
 MAX_OPS = 30
 BUDGET = settings().max_examples        # of the active profile
@@ -150,6 +150,12 @@ def test_fuzz_jointpid(ops: list[list[Any]]) -> None:
 @given(sequences(ARM))
 def test_fuzz_continuum_arm(ops: list[list[Any]]) -> None:
     run(ARM, ops)
+
+
+@budget(0.3)
+@given(sequences(ARM3))
+def test_fuzz_continuum_arm3(ops: list[list[Any]]) -> None:
+    run(ARM3, ops)
 
 
 @budget(0.5)

@@ -168,3 +168,46 @@ def test_summary_has_paper_numbers_beside_ours() -> None:
         "paper": {"arm.l[1]": {"overshoot": 25.66}}}})
     row = next(l for l in text.splitlines() if "overshoot" in l and "fig5_air" in l)
     assert "| 20 % | 25.66 % |" in row
+
+
+@pytest.mark.skipif(not paths.arm3_fmu(check=False).is_file(),
+                    reason="build the FMUs first: bash scripts/build.sh")
+def test_the_three_section_scenes_load() -> None:
+    """Scene (a): every actuator at the bias, one per section driven (sections 1 and 3 up,
+    2 down) at 0.2 s; scene (b): three PID units, nine channels, straight -> S -> straight."""
+    a = load_scene(paths.scene_file("arm3_scurve"))
+    assert [u.name for u in a.units] == ["arm"] and a.unit("arm").fmu.name == "ContinuumArm3.fmu"
+    before = [a.inputs[f"arm.tau_e[{k}]"].value(0.1999) for k in range(1, 10)]
+    after = [a.inputs[f"arm.tau_e[{k}]"].value(0.2) for k in range(1, 10)]
+    assert before == [14.0] * 9
+    assert [k + 1 for k in range(9) if after[k] != 14.0] == [1, 4, 7]
+    assert after[0] > 14.0 > after[3] and after[6] == after[0]
+    assert any(p.x == "arm.p_tip[1]" for p in a.plots)   # the tip path
+    b = load_scene(paths.scene_file("arm3_closed_loop"))
+    assert [u.name for u in b.units] == ["pid1", "pid2", "pid3", "arm"]
+    for j in (1, 2, 3):
+        for i in (1, 2, 3):
+            k = 3 * (j - 1) + i
+            assert b.connections[f"pid{j}.y[{i}]"] == f"arm.l[{k}]"
+            assert b.connections[f"arm.tau_e[{k}]"] == f"pid{j}.u[{i}]"
+            r = b.inputs[f"pid{j}.r[{i}]"]
+            assert r.value(0.4) == r.value(2.5) == 0.02 and r.value(1.0) != 0.02
+    assert b.metrics is not None and (b.metrics.step_time, b.metrics.end_time) == (0.5, 2.0)
+
+
+@pytest.mark.parametrize("extra,key,expected", [
+    ('[metrics]\nstep_time = 0.2\nend_time = 0.1\nvariables = ["arm.l[1]"]\n',
+     "'metrics.end_time'", "a time after step_time"),
+    ('[[plots]]\nylabel = "z"\nvariables = ["arm.l[1]"]\nx = "arm.l[2]"\n',
+     "'plots[0].variables'", "variables listed in record.variables"),
+])
+def test_path_plots_and_end_times_are_checked(tmp_path: Path, extra: str, key: str,
+                                              expected: str) -> None:
+    path = write(tmp_path, GOOD + extra)
+    with pytest.raises(SceneError) as exc:
+        load_scene(path)
+    assert key in str(exc.value) and expected in str(exc.value), str(exc.value)
+    good = GOOD.replace('variables = ["arm.l[1]"]', 'variables = ["arm.l[1]", "arm.l[2]"]')
+    sc = load_scene(write(tmp_path, good + extra.replace("end_time = 0.1", "end_time = 0.5")))
+    assert (sc.metrics is None or sc.metrics.end_time == 0.5)
+    assert all(p.x in (None, "arm.l[2]") for p in sc.plots)

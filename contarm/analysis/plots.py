@@ -30,10 +30,16 @@ def _label(var: str) -> str:
     greek = {"phi": r"$\phi$", "theta": r"$\theta$"}
     if name in greek:
         return greek[name]
+    base = name.rstrip("0123456789")
+    if base in greek:                                  # 'phi2' (a section's) -> phi_2
+        return greek[base][:-1] + "_{" + name[len(base):] + "}$"
     if name.startswith("tau_e"):
         return r"$\tau_{e," + name[5:] + "}$"
-    if len(name) >= 2 and name[-1].isdigit():
-        return f"${name[:-1]}_{name[-1]}$"
+    digits = name[len(name.rstrip("0123456789")):]
+    if digits and len(name) > len(digits):
+        base = name[:-len(digits)]
+        head, _, sub = base.partition("_")           # 'p_tip2' -> p_{tip,2}
+        return f"${head}_{{{sub + ',' if sub else ''}{digits}}}$"
     return name
 
 
@@ -41,23 +47,33 @@ def plot_scene(scene: Scene, result: Result, path: Path) -> Path:
     n = len(scene.plots)
     if n == 0:
         raise ValueError(f"{scene.path}: no [[plots]] to draw")
-    fig, axes = plt.subplots(n, 1, figsize=(6.4, 2.4 * n + 0.6), sharex=True, squeeze=False)
+    paths = any(spec.x for spec in scene.plots)       # a panel against a variable, not time
+    fig, axes = plt.subplots(n, 1, figsize=(6.4, 2.4 * n + 0.6), sharex=not paths,
+                             squeeze=False)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, spec in zip(axes[:, 0], scene.plots):
+        xs = result.column(spec.x) if spec.x else result.time
         for j, var in enumerate(spec.variables):
             label = spec.labels[j] if spec.labels else _label(var)
-            ax.plot(result.time, result.column(var), color=colors[j % len(colors)], lw=1.4,
+            ax.plot(xs, result.column(var), color=colors[j % len(colors)], lw=1.4,
                     label=label)
         for j, var in enumerate(spec.references):
-            ax.plot(result.time, result.column(var), color="k", ls="--", lw=1.0,
+            ax.plot(xs, result.column(var), color="k", ls="--", lw=1.0,
                     label=_label(var) + " (reference)")
         ax.set_ylabel(spec.ylabel)
         if spec.title:
             ax.set_title(spec.title, fontsize=10)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8, loc="best")
-    axes[-1, 0].set_xlabel("time [s]")
-    axes[-1, 0].set_xlim(result.time[0], result.time[-1])
+        if spec.x:
+            ax.set_xlabel(spec.xlabel or _label(spec.x))
+            ax.set_aspect("equal", adjustable="datalim")
+        elif paths:
+            ax.set_xlabel("time [s]")
+            ax.set_xlim(result.time[0], result.time[-1])
+    if not paths:
+        axes[-1, 0].set_xlabel("time [s]")
+        axes[-1, 0].set_xlim(result.time[0], result.time[-1])
     fig.suptitle(scene.title or scene.name, fontsize=11)
     return save_figure(fig, path)
 

@@ -29,9 +29,12 @@ recorded variables, the plots and the metrics. Layout (see ``scenarios/*.toml``)
 
     [[plots]]                  # one panel each, stacked as in the paper's figure
     title = "..."; ylabel = "..."; variables = [...]; references = ["pid.r[1]"]
+    x = "arm.p_tip[1]"         # optional: plot against this variable, not time (a path)
+    xlabel = "x [m]"
 
     [metrics]
     step_time = 0.2
+    end_time = 2.0             # optional: the response ends here (a later step follows)
     variables = ["arm.l[1]", "arm.phi"]
     [metrics.paper."arm.l[1]"] # the paper's numbers, for the summary
     overshoot = 25.66
@@ -75,6 +78,8 @@ class PlotSpec:
     variables: tuple[str, ...]
     references: tuple[str, ...] = ()
     labels: tuple[str, ...] = ()
+    x: str | None = None               # the horizontal axis: a recorded variable, else time
+    xlabel: str = ""
 
 
 @dataclass(frozen=True)
@@ -83,6 +88,7 @@ class MetricsSpec:
     variables: tuple[str, ...]
     paper: dict[str, dict[str, float]] = field(default_factory=dict)
     notes: dict[str, dict[str, str]] = field(default_factory=dict)   # one sentence per row
+    end_time: float | None = None      # the step's response ends here (a later step follows)
 
 
 @dataclass(frozen=True)
@@ -364,11 +370,12 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
     for j, pd in enumerate(plots_raw):
         key = f"plots[{j}]"
         pd = ctx.table(pd, key)
-        ctx.keys(pd, key, ("title", "ylabel", "variables", "references", "labels"),
-                 ("ylabel", "variables"))
+        ctx.keys(pd, key, ("title", "ylabel", "variables", "references", "labels", "x",
+                           "xlabel"), ("ylabel", "variables"))
         vars_ = ctx.strings(pd, "variables", f"{key}.variables")
         refs = ctx.strings(pd, "references", f"{key}.references", ())
-        for v in vars_ + refs:
+        x = ctx.string(pd, "x", f"{key}.x", "") or None
+        for v in vars_ + refs + ((x,) if x else ()):
             if v not in record:
                 raise ctx.fail(f"{key}.variables", "variables listed in record.variables", v)
         labels = ctx.strings(pd, "labels", f"{key}.labels", ())
@@ -376,12 +383,13 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
             raise ctx.fail(f"{key}.labels", f"{len(vars_)} labels, one per variable", labels)
         plots.append(PlotSpec(title=ctx.string(pd, "title", f"{key}.title", ""),
                               ylabel=ctx.string(pd, "ylabel", f"{key}.ylabel"),
-                              variables=vars_, references=refs, labels=labels))
+                              variables=vars_, references=refs, labels=labels, x=x,
+                              xlabel=ctx.string(pd, "xlabel", f"{key}.xlabel", "")))
 
     metrics: MetricsSpec | None = None
     if "metrics" in doc:
         md = ctx.table(doc["metrics"], "metrics")
-        ctx.keys(md, "metrics", ("step_time", "variables", "paper", "notes"),
+        ctx.keys(md, "metrics", ("step_time", "end_time", "variables", "paper", "notes"),
                  ("step_time", "variables"))
         mvars = ctx.strings(md, "variables", "metrics.variables")
         for v in mvars:
@@ -389,8 +397,13 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
                 raise ctx.fail("metrics.variables", "variables listed in record.variables", v)
         paper: dict[str, dict[str, float]] = _per_metric(ctx, md, "paper", ctx.number)
         notes: dict[str, dict[str, str]] = _per_metric(ctx, md, "notes", ctx.string)
-        metrics = MetricsSpec(step_time=ctx.number(md, "step_time", "metrics.step_time"),
-                              variables=mvars, paper=paper, notes=notes)
+        step_time = ctx.number(md, "step_time", "metrics.step_time")
+        end_time = ctx.number(md, "end_time", "metrics.end_time", math.inf)
+        if not end_time > step_time:
+            raise ctx.fail("metrics.end_time", f"a time after step_time = {step_time:g}",
+                           end_time)
+        metrics = MetricsSpec(step_time=step_time, variables=mvars, paper=paper, notes=notes,
+                              end_time=None if math.isinf(end_time) else end_time)
 
     return Scene(path=path, name=ctx.string(doc, "name", "name", path.stem),
                  title=ctx.string(doc, "title", "title", ""), stop_time=stop, step=step,

@@ -76,6 +76,10 @@ def ssd_text(scene: Scene) -> str:
                      f'source="resources/{u.fmu.name}">')
         lines.append('        <ssd:Connectors>')
         for name, info in table.items():
+            full = f"{u.name}.{name}"
+            if info.causality == "input" and full not in scene.inputs \
+                    and full not in scene.connections:
+                continue    # an optional input left at its start value (master.OPTIONAL_INPUTS)
             if info.causality in ("input", "output") and info.type == "Real":
                 lines.append(f'          <ssd:Connector name={quoteattr(name)} '
                              f'kind="{info.causality}"><ssc:Real/></ssd:Connector>')

@@ -48,9 +48,11 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
     record["extremes"] = {n: [float(result.column(n).min()), float(result.column(n).max())]
                           for n in result.names}
     if scene.metrics is not None:
-        cols = {v: result.column(v) for v in scene.metrics.variables}
+        end = scene.metrics.end_time
+        keep_ = slice(None) if end is None else result.time <= end + 1e-12
+        cols = {v: result.column(v)[keep_] for v in scene.metrics.variables}
         record["step_time"] = scene.metrics.step_time
-        record["metrics"] = scene_metrics(result.time, cols, scene.metrics.step_time)
+        record["metrics"] = scene_metrics(result.time[keep_], cols, scene.metrics.step_time)
         record["paper"] = scene.metrics.paper
         record["notes"] = scene.metrics.notes
     if sets:

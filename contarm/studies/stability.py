@@ -32,7 +32,7 @@ import math
 import sys
 import time
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -89,16 +89,20 @@ def _h_of(n: int) -> float:
 
 
 def largest_stable_step(variant: dict[str, Any], pid: dict[str, Any] | None = None,
-                        iters: int = 7, log: Any = None) -> dict[str, Any]:
-    """Scan SCAN, then bisection on log h (h = 1/N) around the first diverged step."""
+                        iters: int = 7, log: Any = None,
+                        probe_fn: Callable[..., dict[str, Any]] | None = None
+                        ) -> dict[str, Any]:
+    """Scan SCAN, then bisection on log h (h = 1/N) around the first diverged step.
+    ``probe_fn(h, variant, pid)`` runs one probe (default: probe, the Fig. 7 loop)."""
     probes = []
+    probe_fn = probe_fn or probe
 
     def run(n: int) -> bool:
-        p = probe(_h_of(n), variant, pid)
+        p = probe_fn(_h_of(n), variant, pid)
         probes.append({k: p.get(k, math.nan) for k in ("h", "diverged", "swing", "off", "wall")})
         if log:
             log(f"    h = {_h_of(n):.4g} s: {'diverged' if p['diverged'] else 'stable'} "
-                f"(swing {p['swing']:.3g} N, |l1 - r1| up to {p.get('off', math.nan):.2g} m)")
+                f"(swing {p['swing']:.3g} N, |l - r| up to {p.get('off', math.nan):.2g} m)")
         return p["diverged"]
 
     first_bad = None

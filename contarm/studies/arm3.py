@@ -1,0 +1,287 @@
+"""Accuracy and stability of the three-section arm (issue 9, item 7).
+
+    python -m contarm arm3 [--twin-stop 0.5] [--fast]
+
+1. The ContinuumArm3 FMU (CVODE BDF at rtol 1e-12, and at the default 1e-6) against reference
+   solutions of the open-loop S-curve scene (scenarios/arm3_scurve.toml, scene (a)): the numpy
+   twin (contarm/model/chain_twin.py, an independent implementation of docs/model.md section
+   10) integrated by scipy's Radau at rtol 1e-12 over the first ``--twin-stop`` seconds (it
+   costs ~15 ms per right-hand side), and the C core's right-hand side under the same Radau
+   over the whole scene. The reference is integrated piecewise between the input steps.
+2. msf kinematics (order 8) against the exact kinematics on the same scene: the model error
+   per section (bending angle, length of the neutral axis, actuator lengths) and at the tip.
+3. The largest stable communication step of the closed-loop scene (b)
+   (scenarios/arm3_closed_loop.toml), as contarm/studies/stability.py measures it for one
+   section: scan and bisection on h = 1/N with a divergence criterion (any controller output
+   swinging by more than SWING, or any actuator more than OFF from its reference, over the
+   last 0.3 s of a run that holds the S-curve), with and without the derivative filter.
+
+Writes docs/results/arm3_accuracy.md.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+import time
+from typing import Any, Callable, Sequence
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .. import paths
+from ..analysis.results import command_line, command_parser, write_results
+from ..cosim import signals as sig
+from ..cosim.scene import Scene, load_scene, with_parameters
+from ..model.params import ArmParams
+from . import stability
+
+SCURVE, CLOSED = "arm3_scurve", "arm3_closed_loop"
+N_SEC = 3
+NQ = 3 * N_SEC
+L = tuple(f"arm.l[{k}]" for k in range(1, NQ + 1))
+LDOT = tuple(f"arm.ldot[{k}]" for k in range(1, NQ + 1))
+SHAPE = tuple(f"arm.{v}[{j}]" for v in ("phi", "s") for j in range(1, N_SEC + 1))
+TIP = ("arm.p_tip[1]", "arm.p_tip[2]", "arm.p_tip[3]")
+GRID = 1e-3          # [s] comparison grid: the scene's communication step
+HOLD = (1.2, 1.5)    # [s] the window of the stability criterion in scene (b): S-curve held
+
+
+# ------------------------------------------------------------------------- scene (a)
+
+def scene(name: str = SCURVE, stop: float | None = None) -> Scene:
+    sc = load_scene(paths.scene_file(name))
+    return sc if stop is None else dataclasses.replace(sc, stop_time=stop)
+
+
+def sections(sc: Scene) -> list[ArmParams]:
+    """The arm's per-section parameters from the unit's FMU parameters ('k1[2]' is section
+    2's, 'in_water' every section's; start values and solver settings are not the model's)."""
+    fields = {f.name for f in dataclasses.fields(ArmParams)}
+    per: list[dict[str, Any]] = [{} for _ in range(N_SEC)]
+    for key, value in sc.unit("arm").parameters.items():
+        base, _, idx = key.partition("[")
+        if base not in fields:
+            continue
+        if idx and base != "g_vec":
+            per[int(idx[:-1]) - 1][base] = value
+        else:
+            for d in per:
+                d[base] = value
+    return [ArmParams(**d) for d in per]
+
+
+def start_state(sc: Scene) -> np.ndarray:
+    p = sc.unit("arm").parameters
+    return np.array([float(p.get(f"l_start[{k}]", 0.0)) for k in range(1, NQ + 1)] +
+                    [float(p.get(f"ldot_start[{k}]", 0.0)) for k in range(1, NQ + 1)])
+
+
+def tau_e(sc: Scene, t: float) -> np.ndarray:
+    return np.array([sc.inputs[f"arm.tau_e[{k}]"].value(t) for k in range(1, NQ + 1)])
+
+
+def breaks(sc: Scene) -> list[float]:
+    """The instants where an input steps (the reference is integrated piece by piece)."""
+    ts = {s.t0 for s in sc.inputs.values() if isinstance(s, sig.Step)}
+    return sorted(t for t in ts if 0.0 < t < sc.stop_time)
+
+
+def rhs_of(ps: list[ArmParams], which: str) -> Callable[[np.ndarray, np.ndarray, np.ndarray],
+                                                         np.ndarray]:
+    """qddot(q, qdot, tau): the numpy twin's or the C core's (ctypes)."""
+    if which == "twin":
+        from ..model import chain_twin
+        return lambda q, qd, tau: chain_twin.qddot(ps, q, qd, tau)
+    from ..model.core import Chain
+    chain = Chain(ps)
+    return lambda q, qd, tau: chain.qddot(q, qd, tau)
+
+
+def reference(sc: Scene, which: str = "core", rtol: float = 1e-12, atol: float = 1e-14
+              ) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
+    """Radau on the scene's grid up to its stop time, piecewise between input steps:
+    (t, Y with columns l[1..NQ], ldot[1..NQ], info)."""
+    qddot = rhs_of(sections(sc), which)
+    t = np.round(np.arange(0.0, sc.stop_time + GRID / 2, GRID), 12)
+    edges = [0.0, *breaks(sc), sc.stop_time]
+    y = start_state(sc)
+    rows, nfev, start = [y], 0, time.perf_counter()
+    for a, b in zip(edges, edges[1:]):
+        tau = tau_e(sc, a)
+        pts = t[(t > a + 1e-12) & (t <= b + 1e-12)]
+        res = solve_ivp(lambda _, z: np.concatenate([z[NQ:], qddot(z[:NQ], z[NQ:], tau)]),
+                        (a, b), y, method="Radau", t_eval=pts, rtol=rtol, atol=atol)
+        if res.status != 0:
+            raise RuntimeError(f"Radau failed on [{a}, {b}]: {res.message}")
+        rows += list(res.y.T)
+        y, nfev = res.y[:, -1], nfev + int(res.nfev)
+    return t, np.array(rows), {"nfev": nfev, "wall": time.perf_counter() - start}
+
+
+def fmu_run(sc: Scene, record: Sequence[str] = L + LDOT, **params: Any
+            ) -> tuple[np.ndarray, np.ndarray, float]:
+    """The scene through the master with arm parameters changed: (t, values, wall)."""
+    from ..cosim.master import run_scene
+    run = with_parameters(sc, {f"arm.{k}": v for k, v in params.items()})
+    run = dataclasses.replace(run, record=tuple(record), plots=(), metrics=None)
+    res = run_scene(run)
+    return res.time, res.values, res.wall_time
+
+
+def agreement(twin_stop: float, log: Any = print) -> dict[str, Any]:
+    """Item 1: the FMU against the twin's and the core's Radau references."""
+    out: dict[str, Any] = {"rows": []}
+    full = scene()
+    refs = {}
+    for which, sc in (("twin", scene(stop=twin_stop)), ("core", full)):
+        log(f"  reference: {which} right-hand side, Radau rtol 1e-12, 0..{sc.stop_time:g} s")
+        t, Y, info = reference(sc, which)
+        refs[which] = (sc, t, Y, info)
+        log(f"    {info['nfev']} right-hand sides, {info['wall']:.1f} s")
+    for rtol in (1e-12, 1e-6):
+        for which, (sc, t, Y, info) in refs.items():
+            tf, Yf, wall = fmu_run(sc, rtol=rtol, atol=rtol * 1e-2)
+            assert np.allclose(tf, t, atol=1e-12)
+            err_l = float(np.abs(Yf[:, :NQ] - Y[:, :NQ]).max())
+            err_v = float(np.abs(Yf[:, NQ:] - Y[:, NQ:]).max())
+            out["rows"].append({"rtol": rtol, "reference": which, "stop": sc.stop_time,
+                                "err_l": err_l, "err_ldot": err_v, "nfev": info["nfev"],
+                                "ref_wall": info["wall"], "fmu_wall": wall})
+            log(f"  FMU rtol {rtol:g} vs {which} (0..{sc.stop_time:g} s): max |l - l_ref| = "
+                f"{err_l:.2e} m, max |ldot - ldot_ref| = {err_v:.2e} m/s")
+    tw, cr = refs["twin"], refs["core"]
+    n = len(tw[1])
+    out["twin_vs_core"] = float(np.abs(tw[2][:, :NQ] - cr[2][:n, :NQ]).max())
+    return out
+
+
+def msf_error(log: Any = print) -> dict[str, Any]:
+    """Item 2: msf order 8 against exact kinematics, per section, on scene (a)."""
+    sc = scene()
+    record = L + SHAPE + TIP
+    runs = {}
+    for name, params in (("exact", {}), ("msf", {"kinematics": 1, "msf_order": 8})):
+        t, V, _ = fmu_run(sc, record, rtol=1e-10, atol=1e-12, **params)
+        runs[name] = V
+    d = np.abs(runs["msf"] - runs["exact"])
+    col = {n: i for i, n in enumerate(record)}
+    per = []
+    for j in range(1, N_SEC + 1):
+        dl = d[:, [col[f"arm.l[{3 * (j - 1) + i}]"] for i in (1, 2, 3)]].max()
+        per.append({"section": j, "phi": float(d[:, col[f"arm.phi[{j}]"]].max()),
+                    "s": float(d[:, col[f"arm.s[{j}]"]].max()), "l": float(dl),
+                    "phi_max": float(runs["exact"][:, col[f"arm.phi[{j}]"]].max())})
+    tip = float(np.linalg.norm(runs["msf"][:, [col[n] for n in TIP]] -
+                               runs["exact"][:, [col[n] for n in TIP]], axis=1).max())
+    log(f"  msf 8 vs exact: tip {tip:.2e} m; " +
+        "; ".join(f"section {r['section']}: phi {r['phi']:.2e} rad" for r in per))
+    return {"sections": per, "tip": tip}
+
+
+# ------------------------------------------------------------------------- scene (b)
+
+def probe_closed_loop(h: float, pid: dict[str, Any] | None = None,
+                      arm_rtol: float = 1e-8) -> dict[str, Any]:
+    """Scene (b) at step h up to the end of HOLD; diverged as stability.probe says, over
+    HOLD, for every channel."""
+    from ..cosim.master import MasterError, run_scene
+    sc = scene(CLOSED, stop=HOLD[1])
+    changes: dict[str, Any] = {"arm.rtol": arm_rtol, "arm.atol": 1e-3 * arm_rtol}
+    for j in (1, 2, 3):
+        changes.update({f"pid{j}.{k}": v for k, v in (pid or {}).items()})
+    sc = with_parameters(sc, changes)
+    us = tuple(f"pid{j}.u[{i}]" for j in (1, 2, 3) for i in (1, 2, 3))
+    rs = tuple(f"pid{j}.r[{i}]" for j in (1, 2, 3) for i in (1, 2, 3))
+    sc = dataclasses.replace(sc, step=h, record_every=1, record=L + us + rs, plots=(),
+                             metrics=None)
+    try:
+        res = run_scene(sc)
+    except MasterError as exc:
+        return {"h": h, "diverged": True, "swing": math.inf, "off": math.inf,
+                "note": str(exc)[:160], "wall": math.nan}
+    late = res.time >= HOLD[0] - 1e-12
+    V = res.values[late]
+    swing = float((V[:, NQ:2 * NQ].max(axis=0) - V[:, NQ:2 * NQ].min(axis=0)).max())
+    off = float(np.abs(V[:, :NQ] - V[:, 2 * NQ:]).max())
+    diverged = swing > stability.SWING or off > stability.OFF or \
+        not np.all(np.isfinite(res.values))
+    return {"h": h, "diverged": bool(diverged), "swing": swing, "off": off,
+            "wall": res.wall_time}
+
+
+VARIANTS = {"scene (b): T_f = 0.5 ms": {}, "no derivative filter (T_f = 0)": {"T_f": 0.0}}
+
+
+def stable_steps(fast: bool, log: Any = print) -> dict[str, Any]:
+    out = {}
+    for name, pid in VARIANTS.items():
+        log(f"  {name}")
+        out[name] = stability.largest_stable_step(
+            {}, pid, iters=3 if fast else 7, log=log,
+            probe_fn=lambda h, _v, p: probe_closed_loop(h, p))
+    return out
+
+
+# ------------------------------------------------------------------------- the table
+
+def markdown(acc: dict[str, Any], msf: dict[str, Any], stab: dict[str, Any]) -> str:
+    lines = ["Scene (a): scenarios/arm3_scurve.toml (open loop, in water, 1 ms grid); the "
+             "reference integrations are scipy Radau at rtol 1e-12, atol 1e-14, piecewise "
+             "between the input steps.", "",
+             "## 1. ContinuumArm3 against the references", "",
+             "| FMU rtol | reference | horizon [s] | max abs(l - l_ref) [m] | "
+             "max abs(ldot - ldot_ref) [m/s] | reference RHS evaluations | reference wall [s] |",
+             "|---|---|---|---|---|---|---|"]
+    names = {"twin": "numpy twin (chain_twin.py)", "core": "C core's right-hand side"}
+    for r in acc["rows"]:
+        lines.append(f"| {r['rtol']:g} | {names[r['reference']]} | {r['stop']:g} | "
+                     f"{r['err_l']:.2e} | {r['err_ldot']:.2e} | {r['nfev']} | "
+                     f"{r['ref_wall']:.1f} |")
+    lines += ["", f"The two references agree to {acc['twin_vs_core']:.2e} m in l over the "
+              "twin's horizon (the twin costs ~15 ms per right-hand side: the whole scene "
+              "by it would take hours).", "",
+              "## 2. msf (order 8) against exact kinematics", "",
+              "Both through the FMU at rtol 1e-10 over the whole scene; the largest "
+              "difference over time.", "",
+              "| section | max bending angle (exact) [rad] | phi [rad] | s [m] | "
+              "actuator lengths [m] |", "|---|---|---|---|---|"]
+    for r in msf["sections"]:
+        lines.append(f"| {r['section']} | {r['phi_max']:.3f} | {r['phi']:.2e} | "
+                     f"{r['s']:.2e} | {r['l']:.2e} |")
+    lines += ["", f"Tip position: max distance {msf['tip']:.2e} m.", "",
+              "## 3. Stable communication step of scene (b)", "",
+              f"scenarios/arm3_closed_loop.toml up to {HOLD[1]:g} s (Gauss-Seidel, "
+              "controllers first): diverged when over "
+              f"[{HOLD[0]:g}, {HOLD[1]:g}] s a controller output swings by more than "
+              f"{stability.SWING:g} N or an actuator is more than {stability.OFF:g} m from its "
+              "reference. Scan, then bisection on h = 1/N.", "",
+              "| variant | largest stable h [s] | smallest unstable h [s] | probes | note |",
+              "|---|---|---|---|---|"]
+    for name, r in stab.items():
+        lines.append(f"| {name} | {r['h_stable']:.4g} | {r['h_unstable']:.4g} | "
+                     f"{len(r['probes'])} | {r['note']} |")
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = command_parser("arm3", __doc__.splitlines()[0], measures=True)
+    ap.add_argument("--twin-stop", type=float, default=0.5,
+                    help="horizon of the numpy-twin reference [s] (0.5)")
+    ap.add_argument("--fast", action="store_true", help="fewer bisection steps")
+    args = ap.parse_args(argv)
+    try:
+        paths.arm3_fmu()
+    except paths.MissingFileError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    print("1. FMU against the references")
+    acc = agreement(args.twin_stop)
+    print("2. msf against exact kinematics")
+    msf = msf_error()
+    print("3. stable communication step of scene (b)")
+    stab = stable_steps(args.fast)
+    path = write_results("arm3_accuracy", "Accuracy and stability of the three-section arm",
+                         markdown(acc, msf, stab), command_line("arm3", argv), args.results)
+    print(f"written: {path}")
+    return 0
