@@ -15,7 +15,8 @@ Verbs:
 - ``report``: the accuracy and stability report (all stages, or ``--only ...``);
 - ``reference``, ``extreme``, ``workprecision``, ``stability``, ``msf``: one stage of it;
 - ``arm3``: accuracy and stability of the three-section arm (docs/results/arm3_accuracy.md);
-- ``bench core``, ``bench chain``, ``bench fmu``, ``bench sweep``: the benchmarks (docs/results/bench_*.md).
+- ``bench core``, ``bench chain``, ``bench fmu``, ``bench arm3``, ``bench sweep``: the benchmarks
+  (docs/results/bench_*.md).
 
 Every verb has ``--help``. The built FMUs and programs are found through contarm.paths
 (``CONTARM_BUILD_DIR``); a missing one is a one-line error naming it and how to build it.
@@ -52,6 +53,8 @@ BENCHES: dict[str, tuple[str, str]] = {
     "core": ("contarm.bench.core", "ns per qddot evaluation, C core against the numpy twin"),
     "chain": ("contarm.bench.chain", "ns per qddot evaluation of the N-section C core, N = 1..8"),
     "fmu": ("contarm.bench.fmu", "real-time factor, memory and solver work of the arm FMU"),
+    "arm3": ("contarm.bench.arm3", "real-time factor, memory and solver work of the "
+             "three-section FMU, beside the numpy twin"),
     "sweep": ("contarm.bench.sweep", "throughput of a Fig. 5 water sweep on 1, 2 and all "
               "workers, overhead per run"),
 }

@@ -44,6 +44,22 @@ HOST_C = r"""
 #include <time.h>
 #include "fmi2Functions.h"
 
+/* optional lists "vr:before:after,..." (inputs stepped at t_step besides vr_tau) and
+   "vr:value,..." (parameters set before initialisation); "-" for none */
+typedef struct { fmi2ValueReference vr; double a, b; } spec;
+static int parse(const char *s, spec *out, int max) {
+    int n = 0;
+    while (s && *s && *s != '-' && n < max) {
+        char *end;
+        out[n].vr = (fmi2ValueReference)strtoul(s, &end, 10);
+        out[n].a = strtod(end + 1, &end);
+        out[n].b = *end == ':' ? strtod(end + 1, &end) : out[n].a;
+        n++;
+        s = *end == ',' ? end + 1 : end;
+    }
+    return n;
+}
+
 /* glibc's allocator, wrapped: counts calls and live bytes of the whole process */
 extern void *__libc_malloc(size_t);
 extern void *__libc_calloc(size_t, size_t);
@@ -89,7 +105,11 @@ int main(int argc, char **argv) {
     fmi2Boolean water = fmi2True;
     fmi2Component *many;
     long long live0, live1;
-    if (argc < 15) return 2;
+    spec in[64], par[64];
+    int n_in, n_par, j;
+    if (argc < 17) return 2;
+    n_in = parse(argv[15], in, 64);
+    n_par = parse(argv[16], par, 64);
     lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 2; }
     LOAD(fmi2Instantiate) LOAD(fmi2FreeInstance) LOAD(fmi2SetupExperiment)
@@ -102,12 +122,17 @@ int main(int argc, char **argv) {
         fmi2SetupExperiment(c, 1, rtol, 0.0, 0, 0.0);
         fmi2SetBoolean(c, &vr_water, 1, &water);
         fmi2SetBoolean(c, &vr_over, 1, &over);
+        for (j = 0; j < n_par; j++) fmi2SetReal(c, &par[j].vr, 1, &par[j].a);
         fmi2EnterInitializationMode(c);
         if (fmi2ExitInitializationMode(c) != fmi2OK) return 1;
         for (k = 0; k < steps; k++) {
             double t = k * h, t0;
             f = t >= t_step - 1e-12 ? force : 0.0;
             fmi2SetReal(c, &vr_tau, 1, &f);
+            for (j = 0; j < n_in; j++) {
+                double x = t >= t_step - 1e-12 ? in[j].b : in[j].a;
+                fmi2SetReal(c, &in[j].vr, 1, &x);
+            }
             if (k == 1) a0 = n_alloc;
             t0 = now();
             if (fmi2DoStep(c, t, h, fmi2True) != fmi2OK) return 1;
@@ -128,6 +153,7 @@ int main(int argc, char **argv) {
             many[i] = fmi2Instantiate("m", fmi2CoSimulation, guid, "", &cb, 0, 0);
             fmi2SetupExperiment(many[i], 1, rtol, 0.0, 0, 0.0);
             fmi2SetBoolean(many[i], &vr_water, 1, &water);
+            for (j = 0; j < n_par; j++) fmi2SetReal(many[i], &par[j].vr, 1, &par[j].a);
             fmi2EnterInitializationMode(many[i]);
             fmi2ExitInitializationMode(many[i]);
             fmi2DoStep(many[i], 0.0, h, fmi2True);
@@ -145,8 +171,13 @@ int main(int argc, char **argv) {
 """
 
 
-def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False) -> dict[str, Any]:
-    """(a) and (d): the C host, compiled on first use into build/bench/."""
+def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False,
+           force: tuple[str, float] = ("tau_e[1]", FORCE),
+           inputs: dict[str, tuple[float, float]] | None = None,
+           params: dict[str, float] | None = None, rtol: float = RTOL) -> dict[str, Any]:
+    """(a) and (d): the C host, compiled on first use into build/bench/. By default the Fig. 5
+    scene (``force``: the input stepped from 0 at T_STEP); ``inputs`` steps more inputs from
+    their first to their second value, ``params`` sets Real parameters before initialisation."""
     import fmpy
     md, unzip_dir = extracted(fmu)
     vr = {v.name: v.valueReference for v in md.modelVariables}
@@ -158,10 +189,12 @@ def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False) -> dict[
         subprocess.run(["gcc", "-std=c99", "-O2", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
                         str(src), "-o", str(exe), "-ldl"], check=True)
     so = Path(unzip_dir) / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
-    out = subprocess.run([str(exe), str(so), md.guid, str(vr["tau_e[1]"]), str(vr["l[1]"]),
-                          str(vr["in_water"]), str(repeat), str(n_live), str(RTOL), str(T_END),
-                          str(H), str(T_STEP), str(FORCE), str(vr["overstep"]),
-                          str(int(overstep))],
+    ins = ",".join(f"{vr[k]}:{a!r}:{b!r}" for k, (a, b) in (inputs or {}).items()) or "-"
+    pars = ",".join(f"{vr[k]}:{x!r}" for k, x in (params or {}).items()) or "-"
+    out = subprocess.run([str(exe), str(so), md.guid, str(vr[force[0]]), str(vr["l[1]"]),
+                          str(vr["in_water"]), str(repeat), str(n_live), str(rtol), str(T_END),
+                          str(H), str(T_STEP), str(force[1]), str(vr["overstep"]),
+                          str(int(overstep)), ins, pars],
                          capture_output=True, text=True, check=True).stdout
     return json.loads(out)
 
