@@ -363,7 +363,7 @@ def test_s_curve_scene_matches_radau_references():
     here: ``python -m contarm arm3`` does, docs/results/arm3_accuracy.md)."""
     from contarm.model import chain_twin
     from contarm.model.core import Chain
-    from contarm.studies import arm3 as study
+    from contarm.analysis import sections as study
     sc = study.scene(stop=0.3)
     t, Y, _ = study.reference(sc, "core")
     tf, Yf, _ = study.fmu_run(sc, rtol=1e-12, atol=1e-14)

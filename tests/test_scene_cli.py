@@ -25,7 +25,8 @@ def test_help() -> None:
               if ln.startswith("    ") and ln[4] != " "]
     assert listed == VERBS
     assert set(DELEGATED) >= {"report", "reference", "extreme", "workprecision", "stability",
-                              "msf", "calibration"} and set(BENCHES) == {"core", "chain", "fmu", "sweep"}
+                              "msf", "calibration", "arm3"}
+    assert set(BENCHES) == {"core", "chain", "fmu", "arm3", "sweep"}
 
 
 @pytest.mark.parametrize("verb", VERBS[:-1] + [f"bench {b}" for b in BENCHES])

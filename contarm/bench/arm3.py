@@ -26,8 +26,8 @@ import numpy as np
 
 from .. import paths
 from ..analysis.results import command_line, command_parser, write_results
-from ..studies import arm3 as scene_a
-from .fmu import H, T_END, T_STEP, _started, c_host
+from ..analysis import sections as scene_a
+from .fmu import H, T_END, T_STEP, _started, c_host, memory_table
 
 RTOL = 1e-6
 NQ = scene_a.NQ
@@ -106,31 +106,30 @@ def main(argv: list[str] | None = None) -> int:
              f"{args.repeat}")
     print(title)
     md = [title + ".", "", "| (a) doStep timed in a C host | wall [ms] | real-time factor | "
-          "per doStep [us] | CVODE steps | RHS evaluations | Jacobians (6N = 18 RHS each) |",
-          "|---|---|---|---|---|---|---|"]
+          "thread CPU [ms] | real-time factor (CPU) | per doStep, CPU [us] | CVODE steps | "
+          "RHS evaluations | Jacobians (6N = 18 RHS each) |",
+          "|---|---|---|---|---|---|---|---|---|"]
     # the host steps `force` from 0; the list of inputs, set after it, gives its real values
     first = next(iter(inputs))
     host: dict[str, Any] = {}
+    md_notes: list[str] = []
     for over in (False, True):
         h = c_host(fmu, args.repeat, args.live if not over else 1, overstep=over,
                    force=(first, inputs[first][1]), inputs=inputs, params=starts, rtol=RTOL)
         host = h if not over else host
         _, stats = fmu_trajectory(RTOL, over)
-        sec = h["doStep_seconds"]
+        sec, cpu = h["doStep_seconds"], h["doStep_cpu_seconds"]
         label = "overstep=1 (interpolate)" if over else "overstep=0 (stop at each point)"
-        print(f"{label}: {sec * 1e3:.2f} ms, real-time factor {T_END / sec:.0f}x, "
-              f"{sec / h['steps'] * 1e6:.2f} us per doStep; {stats}")
-        md.append(f"| {label} | {sec * 1e3:.2f} | {T_END / sec:.0f}x | "
-                  f"{sec / h['steps'] * 1e6:.2f} | {stats['n_steps']} | {stats['n_rhs_evals']} "
-                  f"| {stats['n_jac_evals']} |")
-    md += ["", "| (d) memory | value |", "|---|---|",
-           f"| heap of one instance | {host['bytes_one_instance'] / 1024:.1f} kB |",
-           f"| heap per instance, {host['n_live']} live | "
-           f"{host['bytes_per_instance_of_many'] / 1024:.1f} kB |",
-           f"| left after freeing one / all | {host['bytes_left_after_free_one']} B / "
-           f"{host['bytes_left_after_free_many']} B |",
-           f"| allocations inside doStep after the first step | "
-           f"{host['allocs_after_first_step']} |"]
+        print(f"{label}: {sec * 1e3:.2f} ms wall, real-time factor {T_END / sec:.0f}x; "
+              f"{cpu * 1e3:.2f} ms CPU, {T_END / cpu:.0f}x; {stats}")
+        md.append(f"| {label} | {sec * 1e3:.2f} | {T_END / sec:.0f}x | {cpu * 1e3:.2f} | "
+                  f"{T_END / cpu:.0f}x | {cpu / h['steps'] * 1e6:.2f} | {stats['n_steps']} | "
+                  f"{stats['n_rhs_evals']} | {stats['n_jac_evals']} |")
+        jac = 18 * stats["n_jac_evals"] / stats["n_rhs_evals"]
+        md_notes.append(f"{label}: the difference-quotient Jacobians take {jac:.0%} of the "
+                        "right-hand sides.")
+    md += ["", "Wall time counts the waits of a shared machine; thread CPU time does not. "
+           + " ".join(md_notes), "", *memory_table(host)]
     print(md[-4], md[-1], sep="\n")
     if not args.no_twin:
         ref, _ = fmu_trajectory(1e-12)

@@ -83,6 +83,8 @@ static void *cb_calloc(size_t a, size_t b) { return calloc(a, b); }
 static void cb_free(void *p) { free(p); }
 
 static double now(void) { struct timespec ts; clock_gettime(CLOCK_MONOTONIC, &ts); return ts.tv_sec + 1e-9 * ts.tv_nsec; }
+/* the thread's CPU time: what a loaded (shared) machine does not inflate */
+static double cpu(void) { struct timespec ts; clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts); return ts.tv_sec + 1e-9 * ts.tv_nsec; }
 
 #define LOAD(name) static name##TYPE *name; name = (name##TYPE *)dlsym(lib, #name); \
     if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
@@ -99,8 +101,9 @@ int main(int argc, char **argv) {
     double rtol = atof(argv[8]), t_end = atof(argv[9]), h = atof(argv[10]);
     double t_step = atof(argv[11]), force = atof(argv[12]);
     int steps = (int)(t_end / h + 0.5), r, k;
-    double best = 1e30, l1 = 0;
+    double best = 1e30, best_cpu = 1e30, l1 = 0;
     long allocs_in_steps = -1;
+    double c0;
     fmi2CallbackFunctions cb = {logger, cb_calloc, cb_free, NULL, NULL};
     fmi2Boolean water = fmi2True;
     fmi2Component *many;
@@ -117,7 +120,7 @@ int main(int argc, char **argv) {
     LOAD(fmi2SetReal) LOAD(fmi2GetReal) LOAD(fmi2SetBoolean)
     for (r = 0; r < repeat; r++) {
         fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, guid, "", &cb, 0, 0);
-        double total = 0, f = 0;
+        double total = 0, total_cpu = 0, f = 0;
         long a0 = 0;
         fmi2SetupExperiment(c, 1, rtol, 0.0, 0, 0.0);
         fmi2SetBoolean(c, &vr_water, 1, &water);
@@ -135,15 +138,18 @@ int main(int argc, char **argv) {
             }
             if (k == 1) a0 = n_alloc;
             t0 = now();
+            c0 = cpu();
             if (fmi2DoStep(c, t, h, fmi2True) != fmi2OK) return 1;
+            total_cpu += cpu() - c0;
             total += now() - t0;
             fmi2GetReal(c, &vr_l1, 1, &l1);
         }
         if (r == 0) allocs_in_steps = n_alloc - a0;
         if (total < best) best = total;
+        if (total_cpu < best_cpu) best_cpu = total_cpu;
         fmi2FreeInstance(c);
     }
-    printf("{\"doStep_seconds\": %.9g, \"steps\": %d, \"l1_end\": %.17g, \"allocs_after_first_step\": %ld", best, steps, l1, allocs_in_steps);
+    printf("{\"doStep_seconds\": %.9g, \"doStep_cpu_seconds\": %.9g, \"steps\": %d, \"l1_end\": %.17g, \"allocs_after_first_step\": %ld", best, best_cpu, steps, l1, allocs_in_steps);
     /* memory: one instance, then n_live live ones (initialised, one step taken) */
     many = (fmi2Component *)calloc((size_t)n_live, sizeof *many);
     for (r = 0; r < 2; r++) {
@@ -197,6 +203,18 @@ def c_host(fmu: Path, repeat: int, n_live: int, overstep: bool = False,
                           str(int(overstep)), ins, pars],
                          capture_output=True, text=True, check=True).stdout
     return json.loads(out)
+
+
+def memory_table(host: dict[str, Any]) -> list[str]:
+    """(d) as Markdown rows, from c_host's figures."""
+    return ["| (d) memory | value |", "|---|---|",
+            f"| heap of one instance | {host['bytes_one_instance'] / 1024:.1f} kB |",
+            f"| heap per instance, {host['n_live']} live | "
+            f"{host['bytes_per_instance_of_many'] / 1024:.1f} kB |",
+            f"| left after freeing one / all | {host['bytes_left_after_free_one']} B / "
+            f"{host['bytes_left_after_free_many']} B |",
+            f"| allocations inside doStep after the first step | "
+            f"{host['allocs_after_first_step']} |"]
 
 
 def _started(fmu: Path, name: str, rtol: float, params: dict[str, Any]) -> FMU:
@@ -346,14 +364,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{host['bytes_left_after_free_many']} B")
     print(f"    allocations inside doStep after the first step: "
           f"{host['allocs_after_first_step']}")
-    md += ["", "| (d) memory | value |", "|---|---|",
-           f"| heap of one instance | {host['bytes_one_instance'] / 1024:.1f} kB |",
-           f"| heap per instance, {host['n_live']} live | "
-           f"{host['bytes_per_instance_of_many'] / 1024:.1f} kB |",
-           f"| left after freeing one / all | {host['bytes_left_after_free_one']} B / "
-           f"{host['bytes_left_after_free_many']} B |",
-           f"| allocations inside doStep after the first step | "
-           f"{host['allocs_after_first_step']} |"]
+    md += ["", *memory_table(host)]
     print("(e) input changed at every 10 us communication step (as in a closed loop):")
     md += ["", "| (e) input changed at every 10 us step | per doStep [us] (Python) | "
            "solver steps per doStep | RHS evaluations per doStep | l[1](0.2 s) - BDF's [m] |",
