@@ -5,6 +5,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 mkdir -p docs/figures
 for f in out/fig5.png out/fig7/fig7.png out/fig8/fig8.png out/fig9/fig9.png \
+         out/arm3_scurve/arm3_scurve.png out/arm3_closed_loop/arm3_closed_loop.png \
          out/report/wp_fig5_water.png out/report/wp_fig7.png out/report/stability.png; do
     [[ -f "$f" ]] || { echo "missing $f: run python -m contarm run-all and python -m contarm report" >&2; exit 1; }
     cp "$f" docs/figures/
