@@ -377,3 +377,69 @@ def test_s_curve_scene_matches_radau_references():
         q, qd, tau = Y[k, :NQ], Y[k, NQ:], study.tau_e(sc, t[k])
         a, b = chain.qddot(q, qd, tau), chain_twin.qddot(ps, q, qd, tau)
         assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max() + 1e-12, k
+
+
+@pytest.mark.parametrize("n", [1, 3])
+def test_tip_force_takes_an_input_derivative(n):
+    """der(F_tip) makes the load linear over the next step, as der(tau_e) does the forces:
+    a ramp from 0 acts as half the final force on the step's mean (to first order), and the
+    derivative holds for one step only; der() of an output is an error."""
+    ends = []
+    for der in (None, -40.0, "mid"):
+        a = Arm("der", path=FMUS[n])
+        try:
+            a.init(tolerance=1e-12, atol=1e-14, in_water=True,
+                   **_state_params(np.full(3 * n, 0.02)))
+            if der == "mid":
+                a.set(F_tip_3=-40.0 * 0.5e-2)           # the ramp's mean, held
+            elif der is not None:
+                a.fmu.setRealInputDerivatives([a.vr("F_tip[3]")], [1], [der])
+            a.step(1e-2)
+            ends.append(a.reals([f"l[{k + 1}]" for k in range(3 * n)]))
+            if der == -40.0:
+                fails(a.fmu.setRealInputDerivatives, [a.vr("l[1]")], [1], [1.0])
+        finally:
+            a.free()
+    none, ramp, mid = (np.array(e) for e in ends)
+    assert np.abs(ramp - none).max() > 1e-7                    # the ramp acted
+    assert np.abs(ramp - mid).max() < 0.5 * np.abs(mid - none).max()
+
+
+BAD_STATES3 = [  # field of the serialised state, value, index, what the log names
+    ("v", -1.0, "r[2]", "r[2]"),
+    ("v", 0.05, "l_min[3]", "l_min[3]"),
+    ("v", math.nan, "tau_e[8]", "tau_e[8]"),
+    ("v", math.inf, "F_tip[1]", "F_tip[1]"),
+    ("y", -1.0, 4, "L0[2]"),            # l[5] = -1 m: L0[2] + l[5] < 0
+    ("y", math.nan, NQ + 7, "ldot[8]"),
+    ("dtau_next", math.inf, NQ + 1, "der(F_tip[2])"),
+    ("tau", math.nan, NQ + 2, "F_tip[3]"),
+]
+
+
+@pytest.mark.parametrize("field,value,index,named", BAD_STATES3,
+                         ids=[f"{f}[{i}]={v}" for f, v, i, _ in BAD_STATES3])
+def test_bad_restored_state_is_an_error_and_changes_nothing(arm3, field, value, index, named):
+    """As tests/test_fmu_hardening.py does for ContinuumArm: a corrupted state is refused,
+    naming the element, and the instance is as it was."""
+    from contarm.cosim.fmu import FMU
+    from test_fmu_hardening import _all_values, _patched
+    arm3.init(in_water=True)
+    arm3.set(**s_curve_inputs())
+    run(arm3, 20)
+    good = arm3.fmu.getFMUstate()
+    data = bytes(arm3.fmu.serializeFMUstate(good))
+    bad = arm3.fmu.deSerializeFMUstate(_patched(data, arm3, field, value, index, nq=NQ))
+    t0 = arm3.time
+    ahead = run(arm3, 10)
+    before = _all_values(arm3)
+    n_log = len(arm3.log.records)
+    assert FMU.call(arm3.fmu.setFMUstate, bad) == fmi2Error
+    assert _all_values(arm3) == before
+    text = "\n".join(m for _, _, m in arm3.log.records[n_log:])
+    assert "fmi2SetFMUstate" in text and named in text, text
+    arm3.fmu.setFMUstate(good)
+    arm3.time = t0
+    assert np.array_equal(run(arm3, 10), ahead)
+    arm3.fmu.freeFMUstate(bad)
+    arm3.fmu.freeFMUstate(good)

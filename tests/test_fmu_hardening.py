@@ -113,9 +113,10 @@ def _layout(count: int, nq: int = 3) -> dict[str, tuple[int, str]]:
     return out
 
 
-def _patched(data: bytes, arm: Arm, field: str, value: float, index: int | str = 0) -> bytes:
+def _patched(data: bytes, arm: Arm, field: str, value: float, index: int | str = 0,
+             nq: int = 3) -> bytes:
     count = struct.unpack_from("<I", data, 16)[0]
-    layout = _layout(count)
+    layout = _layout(count, nq)
     assert layout["end"][0] == len(data)  # the layout above is the FMU's
     pos, fmt = layout[field]
     if isinstance(index, str):  # a variable's name: its value reference is its index in v
