@@ -14,7 +14,7 @@
    (scenarios/arm3_closed_loop.toml), as contarm/studies/stability.py measures it for one
    section: scan and bisection on h = 1/N with a divergence criterion (any controller output
    swinging by more than SWING, or any actuator more than OFF from its reference, over the
-   last 0.3 s of a run that holds the S-curve), with and without the derivative filter.
+   last 0.5 s of the S-curve), with and without the derivative filter.
 
 Writes docs/results/arm3_accuracy.md.
 """
@@ -34,7 +34,9 @@ from ..analysis.sections import (CLOSED, L, N_SEC, NQ, SHAPE, TIP, fmu_run, refe
 from ..cosim.scene import with_parameters
 from . import stability
 
-HOLD = (1.2, 1.5)    # [s] the window of the stability criterion in scene (b): S-curve held
+HOLD = (1.5, 2.0)    # [s] the window of the stability criterion in scene (b): S-curve held
+SWING = 20.0         # [N] a controller output swinging by more has lost stability (between
+#                      its bounds 0 and 50 N); the stable loop still settles by a few N there
 
 
 def agreement(twin_stop: float, log: Any = print) -> dict[str, Any]:
@@ -91,8 +93,10 @@ def msf_error(log: Any = print) -> dict[str, Any]:
 
 def probe_closed_loop(h: float, pid: dict[str, Any] | None = None,
                       arm_rtol: float = 1e-8) -> dict[str, Any]:
-    """Scene (b) at step h up to the end of HOLD; diverged as stability.probe says, over
-    HOLD, for every channel."""
+    """Scene (b) at step h up to the end of HOLD (the S-curve's last instant: the references
+    step back there, so that sample is left out); diverged when over HOLD a controller
+    output swings by more than SWING or an actuator is more than stability.OFF from its
+    reference, for any channel."""
     from ..cosim.master import MasterError, run_scene
     sc = scene(CLOSED, stop=HOLD[1])
     changes: dict[str, Any] = {"arm.rtol": arm_rtol, "arm.atol": 1e-3 * arm_rtol}
@@ -108,11 +112,11 @@ def probe_closed_loop(h: float, pid: dict[str, Any] | None = None,
     except MasterError as exc:
         return {"h": h, "diverged": True, "swing": math.inf, "off": math.inf,
                 "note": str(exc)[:160], "wall": math.nan}
-    late = res.time >= HOLD[0] - 1e-12
+    late = (res.time >= HOLD[0] - 1e-12) & (res.time < HOLD[1] - h / 2)
     V = res.values[late]
     swing = float((V[:, NQ:2 * NQ].max(axis=0) - V[:, NQ:2 * NQ].min(axis=0)).max())
     off = float(np.abs(V[:, :NQ] - V[:, 2 * NQ:]).max())
-    diverged = swing > stability.SWING or off > stability.OFF or \
+    diverged = swing > SWING or off > stability.OFF or \
         not np.all(np.isfinite(res.values))
     return {"h": h, "diverged": bool(diverged), "swing": swing, "off": off,
             "wall": res.wall_time}
@@ -161,9 +165,10 @@ def markdown(acc: dict[str, Any], msf: dict[str, Any], stab: dict[str, Any]) -> 
               "## 3. Stable communication step of scene (b)", "",
               f"scenarios/arm3_closed_loop.toml up to {HOLD[1]:g} s (Gauss-Seidel, "
               "controllers first): diverged when over "
-              f"[{HOLD[0]:g}, {HOLD[1]:g}] s a controller output swings by more than "
-              f"{stability.SWING:g} N or an actuator is more than {stability.OFF:g} m from its "
-              "reference. Scan, then bisection on h = 1/N.", "",
+              f"[{HOLD[0]:g}, {HOLD[1]:g}) s a controller output swings by more than "
+              f"{SWING:g} N (a lost loop swings between the bounds 0 and 50 N; the stable one "
+              f"still settles by a few N) or an actuator is more than {stability.OFF:g} m from "
+              "its reference. Scan, then bisection on h = 1/N.", "",
               "| variant | largest stable h [s] | smallest unstable h [s] | probes | note |",
               "|---|---|---|---|---|"]
     for name, r in stab.items():
