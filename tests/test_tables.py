@@ -147,6 +147,26 @@ def test_arm_model_description_is_the_rows() -> None:
         ARM_FMU_SETTING_ROWS[-1].element_names()[-1], "F_tip[1]", "F_tip[2]", "F_tip[3]"]
 
 
+def test_arm3_model_description_is_the_rows() -> None:
+    """ContinuumArm3's parameters are the same rows: each per-section one an array of three
+    (every element its default, the description saying so), the start state of nine."""
+    from contarm.model.chain_twin import PER_SECTION
+    n = 3
+
+    def widened(row: ParamRow) -> ParamRow:
+        if row.name in PER_SECTION:
+            return dataclasses.replace(row, count=n, default=(row.default,) * n,
+                                       description=row.description +
+                                       " (one per section, section 1 at the base)")
+        if row.name in ("l_start", "ldot_start"):
+            return dataclasses.replace(row, count=3 * n, default=(0.0,) * (3 * n))
+        return row
+    svs = _model_variables(ROOT / "build" / "ContinuumArm3.fmu")
+    _check_parameters(svs, [widened(r) for r in list(ARM_PARAM_ROWS) +
+                            list(ARM_FMU_SETTING_ROWS)])
+    assert [r.name for r in ARM_PARAM_ROWS[:len(PER_SECTION)]] == list(PER_SECTION)
+
+
 def test_pid_model_description_is_the_rows() -> None:
     svs = _model_variables(build_pid_fmu())
     _check_parameters(svs, list(PID_PARAM_ROWS))
