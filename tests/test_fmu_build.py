@@ -1,7 +1,8 @@
 """The ContinuumArm FMU as an artefact (issue 3, items 1-3): validation, exported
 symbols, linked libraries, modelDescription.xml against the C variable table and
 docs/model.md, documentation and licences (the rebuild from sources/ alone:
-tests/test_fmu_sources.py)."""
+tests/test_fmu_sources.py). The three-section ContinuumArm3, made of the same sources,
+passes the same artefact tests (validation, layout, symbols, libraries)."""
 from __future__ import annotations
 
 import re
@@ -16,7 +17,12 @@ FMU = ROOT / "build" / "ContinuumArm.fmu"
 CANONICAL = ROOT / "modelDescription.xml"
 GENERATED = ROOT / "build" / "cmake" / "generated" / "ContinuumArm" / "modelDescription.xml"
 GENERATOR = ROOT / "build" / "cmake" / "bin" / "gen_model_description"
-SO = ROOT / "build" / "cmake" / "fmu_bin" / "ContinuumArm" / "ContinuumArm.so"
+FMU3 = ROOT / "build" / "ContinuumArm3.fmu"
+BOTH = pytest.mark.parametrize("fmu", [FMU, FMU3], ids=lambda p: p.stem)
+
+
+def _so(fmu: Path) -> Path:
+    return ROOT / "build" / "cmake" / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
 
 # docs/model.md section 9, ContinuumArm: name -> (causality, type, unit)
 MODEL_MD_SECTION_9: dict[str, tuple[str, str, str | None]] = {}
@@ -65,32 +71,40 @@ def _variables(xml_path: Path) -> dict[str, dict[str, str]]:
     return out
 
 
-def test_fmpy_validate_reports_no_problems():
+@BOTH
+def test_fmpy_validate_reports_no_problems(fmu):
     from fmpy.validation import validate_fmu
-    assert validate_fmu(str(FMU)) == []
-    r = subprocess.run(["fmpy", "validate", str(FMU)], capture_output=True, text=True)
+    assert validate_fmu(str(fmu)) == []
+    r = subprocess.run(["fmpy", "validate", str(fmu)], capture_output=True, text=True)
     if r.returncode == 0:  # the command-line tool, where it is on PATH
         assert "No problems found" in r.stdout
 
 
-def test_fmu_layout():
-    with zipfile.ZipFile(FMU) as z:
+@BOTH
+def test_fmu_layout(fmu):
+    with zipfile.ZipFile(fmu) as z:
         names = set(z.namelist())
-    for required in ["modelDescription.xml", "binaries/linux64/ContinuumArm.so",
+        config = z.read("sources/arm_fmu_config.h").decode()
+    n = 1 if fmu.stem == "ContinuumArm" else int(fmu.stem[len("ContinuumArm"):])
+    assert f"#define ARM_FMU_NSEC {n} " in config  # the section count travels with the sources
+    for required in ["modelDescription.xml", f"binaries/linux64/{fmu.stem}.so",
                      "documentation/index.html", "sources/fmi2_arm.c", "sources/arm.h"]:
         assert required in names
     assert any(n.startswith("documentation/licenses/") and not n.endswith("/") for n in names)
 
 
-def test_only_libc_and_libm_are_linked():
-    out = subprocess.run(["ldd", str(SO)], capture_output=True, text=True, check=True).stdout
+@BOTH
+def test_only_libc_and_libm_are_linked(fmu):
+    out = subprocess.run(["ldd", str(_so(fmu))], capture_output=True, text=True,
+                         check=True).stdout
     libs = [line.split()[0] for line in out.strip().splitlines()]
     allowed = re.compile(r"^(linux-vdso\.so\.1|libc\.so\.6|libm\.so\.6|/lib64/ld-linux-x86-64\.so\.2)$")
     assert libs and all(allowed.match(x) for x in libs), libs
 
 
-def test_only_fmi2_functions_are_exported():
-    out = subprocess.run(["nm", "-D", "--defined-only", str(SO)], capture_output=True,
+@BOTH
+def test_only_fmi2_functions_are_exported(fmu):
+    out = subprocess.run(["nm", "-D", "--defined-only", str(_so(fmu))], capture_output=True,
                          text=True, check=True).stdout
     syms = [line.split()[-1] for line in out.strip().splitlines()]
     assert syms and all(s.startswith("fmi2") for s in syms), [s for s in syms if not s.startswith("fmi2")]
