@@ -11,6 +11,8 @@ import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
+import pytest
+
 from test_fmu_helpers import ROOT
 
 FMU = ROOT / "build" / "ContinuumArm.fmu"
@@ -23,6 +25,7 @@ BOTH = pytest.mark.parametrize("fmu", [FMU, FMU3], ids=lambda p: p.stem)
 
 def _so(fmu: Path) -> Path:
     return ROOT / "build" / "cmake" / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
+
 
 # docs/model.md section 9, ContinuumArm: name -> (causality, type, unit)
 MODEL_MD_SECTION_9: dict[str, tuple[str, str, str | None]] = {}
