@@ -7,7 +7,16 @@
   description="Variable-length continuum arm section (Godage et al., ROBIO 2011, made exact in docs/model.md of the contarm repository): actuator forces in, shape out; CVODE inside"
   generationTool="contarm gen_model_description"
   variableNamingConvention="structured"
-  numberOfEventIndicators="0">
+  numberOfEventIndicators="6">
+  <ModelExchange
+    modelIdentifier="ContinuumArm"
+    needsExecutionTool="false"
+    completedIntegratorStepNotNeeded="true"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="false"
+    canGetAndSetFMUstate="false"
+    canSerializeFMUstate="false"
+    providesDirectionalDerivative="false"/>
   <CoSimulation
     modelIdentifier="ContinuumArm"
     needsExecutionTool="false"
@@ -78,17 +87,17 @@
     <!-- 7 -->
     <ScalarVariable name="ldot[1]" valueReference="6" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+      <Real derivative="4" unit="m/s"/>
     </ScalarVariable>
     <!-- 8 -->
     <ScalarVariable name="ldot[2]" valueReference="7" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+      <Real derivative="5" unit="m/s"/>
     </ScalarVariable>
     <!-- 9 -->
     <ScalarVariable name="ldot[3]" valueReference="8" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+      <Real derivative="6" unit="m/s"/>
     </ScalarVariable>
     <!-- 10 -->
     <ScalarVariable name="phi" valueReference="9" description="bending angle (&gt;= 0)"
@@ -345,23 +354,38 @@
       causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
+    <!-- 61 -->
+    <ScalarVariable name="lddot[1]" valueReference="60" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
+      causality="local" variability="continuous" initial="calculated">
+      <Real derivative="7" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="lddot[2]" valueReference="61" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
+      causality="local" variability="continuous" initial="calculated">
+      <Real derivative="8" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="lddot[3]" valueReference="62" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
+      causality="local" variability="continuous" initial="calculated">
+      <Real derivative="9" unit="m/s2"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="4" dependencies=""/>
-      <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
+      <Unknown index="4" dependencies="4"/>
+      <Unknown index="5" dependencies="5"/>
+      <Unknown index="6" dependencies="6"/>
+      <Unknown index="7" dependencies="7"/>
+      <Unknown index="8" dependencies="8"/>
+      <Unknown index="9" dependencies="9"/>
+      <Unknown index="10" dependencies="4 5 6"/>
+      <Unknown index="11" dependencies="4 5 6"/>
+      <Unknown index="12" dependencies="4 5 6"/>
+      <Unknown index="13" dependencies="4 5 6"/>
+      <Unknown index="14" dependencies="4 5 6"/>
+      <Unknown index="15" dependencies="4 5 6"/>
+      <Unknown index="16" dependencies="4 5 6 7 8 9"/>
+      <Unknown index="17" dependencies="4 5 6"/>
       <Unknown index="18" dependencies=""/>
       <Unknown index="19" dependencies=""/>
       <Unknown index="20" dependencies=""/>
@@ -369,6 +393,14 @@
       <Unknown index="22" dependencies=""/>
       <Unknown index="23" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="7" dependencies="7"/>
+      <Unknown index="8" dependencies="8"/>
+      <Unknown index="9" dependencies="9"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="4" dependencies="48"/>
       <Unknown index="5" dependencies="49"/>
@@ -390,6 +422,9 @@
       <Unknown index="21" dependencies=""/>
       <Unknown index="22" dependencies=""/>
       <Unknown index="23" dependencies=""/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -26,6 +26,7 @@
 
 set(FMU_COMMON_DIR "${CMAKE_SOURCE_DIR}/fmu_src/common")
 set(FMU_COMMON_SOURCES "${FMU_COMMON_DIR}/fmu_common.c" "${FMU_COMMON_DIR}/fmu_common_fmi2.c"
+    "${FMU_COMMON_DIR}/fmu_common_me.c"
     "${FMU_COMMON_DIR}/fmu_vars.c" "${FMU_COMMON_DIR}/fmu_state.c"
     "${FMU_COMMON_DIR}/param_rows.c")
 set(FMU_COMMON_HEADERS "${FMU_COMMON_DIR}/fmu_common.h" "${FMU_COMMON_DIR}/fmu_vars.h"

@@ -547,7 +547,7 @@ class PidRules(Rules):
 
     def input_set(self, v: Any, x: Any) -> None:
         law = self.m.law
-        if law is not None and v.causality == "input":
+        if law is not None and v.name[:2] in ("r[", "y["):   # ydot: model exchange only
             (law.r if v.name[0] == "r" else law.y)[int(v.name[2]) - 1] = float(x)
 
     def stepped(self, h: float) -> None:

@@ -512,14 +512,13 @@ def test_null_arrays_are_errors_not_crashes(arm):
     assert "NULL vr with nvr = 1" in arm.log.text()
 
 
-def test_model_exchange_is_refused():
+def test_an_unknown_interface_is_refused():
+    """fmuType must be fmi2ModelExchange (0) or fmi2CoSimulation (1)."""
     from ctypes import byref
-    from fmpy.fmi2 import fmi2ModelExchange
     a = Arm("me")  # loads the library and keeps a logger alive
-    inst = a.fmu.fmi2Instantiate(b"me", fmi2ModelExchange, a.md.guid.encode(), b"",
-                                 byref(a._cb), 0, 0)
+    inst = a.fmu.fmi2Instantiate(b"me", 7, a.md.guid.encode(), b"", byref(a._cb), 0, 0)
     assert not inst
-    assert "only fmi2CoSimulation" in a.log.text()
+    assert "fmuType 7: only fmi2CoSimulation and fmi2ModelExchange" in a.log.text()
     a.free()
 
 

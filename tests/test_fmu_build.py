@@ -174,9 +174,16 @@ def test_model_structure():
     ms = root.find("ModelStructure")
     listed = [int(u.get("index")) for u in ms.find("Outputs")]
     assert listed == outputs
-    assert all(u.get("dependencies") == "" for u in ms.find("Outputs"))  # no feedthrough
+    # no feedthrough: outputs depend on the continuous states (l, ldot) only
+    states = {names.index(f"{v}[{i}]") + 1 for v in ("l", "ldot") for i in (1, 2, 3)}
+    for u in ms.find("Outputs"):
+        deps = {int(d) for d in u.get("dependencies").split()}
+        assert deps <= states, names[int(u.get("index")) - 1]
+    out_deps = {int(u.get("index")): u.get("dependencies") for u in ms.find("Outputs")}
+    assert out_deps[names.index("l[2]") + 1] == str(names.index("l[2]") + 1)
     init = {int(u.get("index")): u.get("dependencies") for u in ms.find("InitialUnknowns")}
-    assert sorted(init) == outputs
+    lddot = [names.index(f"lddot[{i}]") + 1 for i in (1, 2, 3)]
+    assert sorted(init) == outputs + lddot   # and model exchange's derivatives
     assert names[int(init[names.index("l[2]") + 1]) - 1] == "l_start[2]"
     assert names[int(init[names.index("ldot[3]") + 1]) - 1] == "ldot_start[3]"
     cats = [c.get("name") for c in root.find("LogCategories")]

@@ -175,7 +175,7 @@ NAN, INF = math.nan, math.inf
 # value reference; fmu_src/pid/pid_state.c, fmu_src/arm_fmu/state.c). test_state_layouts
 # checks them against real states.
 HEADER = 20
-INTEGRATOR_L1 = {ARM: 576}     # ContinuumArm: l[1] of the integrator's saved state
+INTEGRATOR_L1 = {ARM: 600}     # ContinuumArm: l[1] of the integrator's saved state
 
 
 def offset(name: str, field: str) -> int:

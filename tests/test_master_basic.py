@@ -101,7 +101,8 @@ def loop_scene(tmp_path: Path, **top: object) -> object:
     doc = {"stop_time": 0.1, "step": 1e-4, **top,
            "units": {"pid": {"python": "JointPID"}, "arm": {"fmu": str(fake)}},
            "inputs": {"pid.r[1]": {"type": "step", "t0": 0.02, "after": 0.031},
-                      "pid.r[2]": 0.0, "pid.r[3]": 0.0},
+                      "pid.r[2]": 0.0, "pid.r[3]": 0.0,
+                      **{f"pid.ydot[{i}]": 0.0 for i in (1, 2, 3)}},   # unused: sampled law
            "connections": {**{f"pid.y[{i}]": f"arm.l[{i}]" for i in (1, 2, 3)},
                            **{f"arm.tau_e[{i}]": f"pid.u[{i}]" for i in (1, 2, 3)}},
            "record": {"variables": ["arm.l[1]", "pid.u[1]", "pid.r[1]"]}}

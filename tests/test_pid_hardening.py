@@ -36,11 +36,12 @@ status_of = FMU.call  # the status of one FMU2Slave call
 U = [f"u[{i}]" for i in (1, 2, 3)]
 
 # The serialised JointPID state (fmu_src/pid/pid_state.c): the common header (magic and four
-# uint32), uint32 FMI state, double time, double v[17] by value reference, then the law's
+# uint32), uint32 FMI state, double time, double v[32] by value reference (the 17 of
+# co-simulation, then model exchange's ydot and the law's states and rates), then the law's
 # state: double integral[3], v_prev[3], x_filt[3], h_prev, int32 started.
-AT = {"state": 20, "time": 24, "v": 32, "integral": 168, "v_prev": 192, "x_filt": 216,
-      "h_prev": 240, "started": 248}
-SIZE = 252
+AT = {"state": 20, "time": 24, "v": 32, "integral": 288, "v_prev": 312, "x_filt": 336,
+      "h_prev": 360, "started": 368}
+SIZE = 372
 STEP_COMPLETE, STEP_FAILED, FATAL = 4, 8, 64
 
 

@@ -139,16 +139,24 @@ def _check_parameters(svs: list[ET.Element], rows: list[ParamRow]) -> None:
             assert sv.get("description") == row.description, row.name
 
 
+def _no_parameter_after(svs: list[ET.Element], last: str) -> None:
+    """The table's parameters are all of them: after the last only model exchange's
+    variables follow (inputs and calculated locals)."""
+    names = [sv.get("name") for sv in svs]
+    rest = svs[names.index(last) + 1:]
+    assert all(sv.get("causality") in ("input", "local") for sv in rest)
+
+
 def test_arm_model_description_is_the_rows() -> None:
     svs = _model_variables(ARM_FMU)
     _check_parameters(svs, list(ARM_PARAM_ROWS) + list(ARM_FMU_SETTING_ROWS))
-    assert svs[-1].get("name") == ARM_FMU_SETTING_ROWS[-1].element_names()[-1]
+    _no_parameter_after(svs, ARM_FMU_SETTING_ROWS[-1].element_names()[-1])
 
 
 def test_pid_model_description_is_the_rows() -> None:
     svs = _model_variables(build_pid_fmu())
     _check_parameters(svs, list(PID_PARAM_ROWS))
-    assert svs[-1].get("name") == PID_PARAM_ROWS[-1].element_names()[-1]
+    _no_parameter_after(svs, PID_PARAM_ROWS[-1].element_names()[-1])
 
 
 def _doc_ranges(fmu: Path) -> dict[str, str]:

@@ -176,6 +176,8 @@ for _i in range(N_CHANNELS):
     PID_VARIABLES[f"r[{_i + 1}]"] = VarInfo(f"r[{_i + 1}]", 1 + _i, "Real", "input", "m")
     PID_VARIABLES[f"y[{_i + 1}]"] = VarInfo(f"y[{_i + 1}]", 4 + _i, "Real", "input", "m")
     PID_VARIABLES[f"u[{_i + 1}]"] = VarInfo(f"u[{_i + 1}]", 7 + _i, "Real", "output", "N", True)
+    # the measured rate: an input of the FMU for its continuous law, unused by the sampled one
+    PID_VARIABLES[f"ydot[{_i + 1}]"] = VarInfo(f"ydot[{_i + 1}]", 17 + _i, "Real", "input", "m/s")
 
 
 class PythonPIDUnit:
@@ -206,13 +208,15 @@ class PythonPIDUnit:
                 r[vr - 1] = v
             elif 4 <= vr <= 6:
                 y[vr - 4] = v
+            elif 17 <= vr <= 19:
+                pass                    # ydot: the sampled law does not read it
             else:
                 raise MasterError(f"{self.name}: value reference {vr} is not an input")
         self.pid.set_inputs(r, y)
 
     def get_real(self, vrs: Sequence[int]) -> list[float]:
         u = self.pid.outputs()
-        vals = {**{1 + i: self.pid.r[i] for i in range(3)},
+        vals = {**{1 + i: self.pid.r[i] for i in range(3)}, **{17 + i: 0.0 for i in range(3)},
                 **{4 + i: self.pid.y[i] for i in range(3)}, **{7 + i: u[i] for i in range(3)}}
         return [vals[vr] for vr in vrs]
 

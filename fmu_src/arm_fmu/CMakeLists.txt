@@ -1,5 +1,5 @@
 # The ContinuumArm FMU: build/ContinuumArm.fmu (and build/asan/ContinuumArm.fmu).
-set(ARM_FMU_SOURCES vars.c outputs.c integrator.c checks.c state.c fmi2_arm.c)
+set(ARM_FMU_SOURCES vars.c outputs.c integrator.c checks.c state.c fmi2_arm.c fmi2_arm_me.c)
 set(ARM_FMU_HEADERS arm_fmu.h integrator.h variables.h)
 
 # modelDescription.xml, documentation/index.html and the Python mirror of the

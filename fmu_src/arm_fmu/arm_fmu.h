@@ -10,6 +10,7 @@
  *                 start values, restored states)
  *   state.c       the serialised FMU state (versioned byte layout)
  *   fmi2_arm.c    the FMI 2.0 functions
+ *   fmi2_arm_me.c the model-exchange answers (states, derivatives, events)
  */
 #ifndef ARM_FMU_H
 #define ARM_FMU_H
@@ -53,6 +54,14 @@ void arm_fmu_update_state_outputs(arm_instance *inst);
 int arm_fmu_outputs_needed(arm_fmu_vr vr);
 /* Computes the stale groups among `groups`; 0, or -1 if an output is not finite. */
 int arm_fmu_refresh_outputs(arm_instance *inst, int groups);
+
+/* Model exchange (fmi2_arm_me.c): dx/dt = (ldot, qddot) at the current
+   state and input into dx (and lddot into v); fmi2Discard if an actuator
+   has no length. */
+fmi2Status arm_fmu_derivatives(arm_instance *inst, const char *fn, double dx[ARM_INTEG_NY]);
+/* The outputs in initialisation mode, from the values set so far: checks
+   them, fills the model, sets the start state (fmi2_arm.c). */
+fmi2Status arm_fmu_init_mode_outputs(arm_instance *inst, const char *fn);
 
 /* The contents of an FMU state: what fmi2GetFMUstate saves of an instance
    and fmi2SetFMUstate gives back (not the callbacks, not the model, which

@@ -27,8 +27,10 @@ static void log_lines(const arm_instance *inst, const char *fn, const char *what
 
 /* ---- the instance (fmi2Instantiate, fmi2Reset, fmi2FreeInstance: fmu_common_fmi2.c) ---- */
 
-const fmu_kind fmu_model_kind = {ARM_FMU_MODEL_NAME, sizeof(arm_instance), ARM_FMU_GUID,
-                                 &arm_fmu_table, offsetof(arm_instance, v)};
+const fmu_kind fmu_model_kind = {ARM_FMU_MODEL_NAME,        sizeof(arm_instance),
+                                 ARM_FMU_GUID,              &arm_fmu_table,
+                                 offsetof(arm_instance, v), ARM_INTEG_NY,
+                                 ARM_INTEG_NROOTS};
 
 void fmu_model_reset(fmu_base *b)
 {
@@ -109,7 +111,7 @@ static void input_values(const arm_instance *inst, double tau[ARM_NQ])
 }
 
 /* Outputs during initialisation mode: from the start values. */
-static fmi2Status init_mode_outputs(arm_instance *inst, const char *fn)
+fmi2Status arm_fmu_init_mode_outputs(arm_instance *inst, const char *fn)
 {
     double y0[ARM_INTEG_NY];
     fmi2Status st = check_params(inst, fn);
@@ -164,11 +166,13 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     FMU_CHECK(check_params(inst, FMU_FN));
     initial_state(inst, y0);
     integ_config(inst, &cfg);
+    /* model exchange: the importer integrates (fmi2_arm_me.c) */
+    if (FMU_BASE->type == fmi2ModelExchange) cfg.solver = ARM_SOLVER_RK4;
     FMU_CHECK(create_integrator(inst, FMU_FN, &cfg, inst->start_time, y0));
     inst->base.time = inst->start_time;
     if (arm_fmu_update_outputs(inst) != 0)
         FMU_FAIL(fmi2Error, "non-finite outputs at the start values");
-    FMU_BASE->state = FMU_ST_STEP_COMPLETE;
+    FMU_BASE->state = fmu_initialised_state(FMU_BASE);
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS,
             "initialised at t = %g: solver %d, rtol %g, atol %g, in_water %d", inst->start_time,
             (int)cfg.solver, cfg.rtol, cfg.atol, inst->model.p.in_water);
@@ -190,14 +194,31 @@ fmi2Status fmi2Terminate(fmi2Component c)
 
 /* ---- outputs for the getters (fmu_vars_get of fmu_src/common/fmu_vars.c) ---- */
 
+/* Whether vr[] holds an element of lddot (computed at each get: it follows
+   the input, which the setters change without telling the outputs). */
+static int lddot_asked(const fmi2ValueReference vr[], size_t nvr)
+{
+    size_t i;
+    for (i = 0; i < nvr; i++)
+        if (vr[i] >= VR_LDDOT && vr[i] <= VR_LDDOT_LAST_) return 1;
+    return 0;
+}
+
 fmi2Status fmu_model_outputs(fmu_base *b, const char *fn, const fmi2ValueReference vr[], size_t nvr)
 {
     arm_instance *inst = (arm_instance *)b;
     size_t i;
     int groups = 0;
     for (i = 0; i < nvr; i++) groups |= arm_fmu_outputs_needed((arm_fmu_vr)vr[i]);
-    if (b->state == FMU_ST_INIT_MODE && fmu_vars_any_output(&arm_fmu_table, vr, nvr))
-        return init_mode_outputs(inst, fn);
+    if (b->state == FMU_ST_INIT_MODE && fmu_vars_any_output(&arm_fmu_table, vr, nvr)) {
+        const fmi2Status st = arm_fmu_init_mode_outputs(inst, fn);
+        if (st != fmi2OK || !lddot_asked(vr, nvr)) return st;
+    }
+    if (lddot_asked(vr, nvr)) {
+        double dx[ARM_INTEG_NY];
+        const fmi2Status st = arm_fmu_derivatives(inst, fn, dx);
+        if (st != fmi2OK) return st;
+    }
     if ((groups & inst->stale) != 0 && arm_fmu_refresh_outputs(inst, groups) != 0) {
         fmu_log_status(b, fmi2Error, fn, "non-finite outputs at t = %.17g", b->time);
         return fmi2Error;
@@ -298,6 +319,8 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     FMU_BEGIN(c, "fmi2GetFMUstate", FMU_MASK_GET_FMU_STATE);
     arm_fmu_saved saved;
+    if (FMU_BASE->type == fmi2ModelExchange)
+        FMU_FAIL(fmi2Error, "not provided in model exchange (canGetAndSetFMUstate is false there)");
     if (FMUstate == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate"); /* before saving restarts */
     FMU_CHECK(capture((arm_instance *)c, FMU_FN, &saved));
     FMU_CHECK(arm_fmu_state_take(FMU_BASE, FMU_FN, &saved, FMUstate));
@@ -378,6 +401,8 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
     FMU_BEGIN(c, "fmi2SetFMUstate", FMU_MASK_SET_FMU_STATE);
     const fmu_snapshot *s = (const fmu_snapshot *)FMUstate;
+    if (FMU_BASE->type == fmi2ModelExchange)
+        FMU_FAIL(fmi2Error, "not provided in model exchange (canGetAndSetFMUstate is false there)");
     if (s == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
     FMU_CHECK(restore((arm_instance *)c, FMU_FN, s->data, s->size));
     FMU_END();

@@ -24,19 +24,46 @@ static const char *const category_descriptions[FMU_LOG_N] = {
     "solver messages of CVODE",
 };
 
-/* No output depends directly on an input (all are functions of the state);
-   at initialisation l and ldot are the start values, the statistics 0, and
-   shape and energies functions of (nearly) every parameter. */
+/* No output depends directly on an input: all are functions of the state
+   (l, ldot), the shape and potential energy of l alone, the statistics of
+   none. At initialisation l and ldot are the start values, the statistics
+   0, and shape, energies and lddot functions of (nearly) every parameter. */
 static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initial, char *buf,
                         size_t size)
 {
-    if (!initial) return 1;
-    if (x->vr == VR_L)
-        fmu_md_add_dep(md, buf, size, VR_L_START + (fmi2ValueReference)elem);
-    else if (x->vr == VR_LDOT)
-        fmu_md_add_dep(md, buf, size, VR_LDOT_START + (fmi2ValueReference)elem);
-    else if (fmu_var_type(x) != FMU_INTEGER)
-        return 0;
+    if (initial) {
+        if (x->vr == VR_L)
+            fmu_md_add_dep(md, buf, size, VR_L_START + (fmi2ValueReference)elem);
+        else if (x->vr == VR_LDOT)
+            fmu_md_add_dep(md, buf, size, VR_LDOT_START + (fmi2ValueReference)elem);
+        else if (fmu_var_type(x) != FMU_INTEGER)
+            return 0;
+        return 1;
+    }
+    if (x->vr == VR_L || x->vr == VR_LDOT)
+        fmu_md_add_dep(md, buf, size, x->vr + (fmi2ValueReference)elem);
+    else if (fmu_var_type(x) == FMU_INTEGER)
+        return 1;
+    else
+        fmu_md_add_deps(md, buf, size, VR_L, ARM_NQ);
+    if (x->vr == VR_E_KIN) fmu_md_add_deps(md, buf, size, VR_LDOT, ARM_NQ);
+    return 1;
+}
+
+/* Model exchange: the states l, ldot with der(l) = ldot, der(ldot) = lddot
+   (fmi2_arm_me.c); lddot depends on every state and input. */
+static const fmu_md_states states[] = {{VR_L, VR_LDOT, ARM_NQ}, {VR_LDOT, VR_LDDOT, ARM_NQ}};
+
+static int der_dependencies(const fmu_md *md, const fmu_md_states *row, int elem, char *buf,
+                            size_t size)
+{
+    if (row->der == VR_LDOT) {
+        fmu_md_add_dep(md, buf, size, VR_LDOT + (fmi2ValueReference)elem);
+        return 1;
+    }
+    fmu_md_add_deps(md, buf, size, VR_TAU_E, ARM_NQ);
+    fmu_md_add_deps(md, buf, size, VR_L, ARM_NQ);
+    fmu_md_add_deps(md, buf, size, VR_LDOT, ARM_NQ);
     return 1;
 }
 
@@ -55,7 +82,7 @@ static const fmu_generator generator = {
      "docs/model.md of the contarm repository): actuator forces in, shape out; CVODE inside",
      "fmu_src/arm_fmu/gen_model_description.c from variables.h", "contarm gen_model_description",
      /* can_interpolate_inputs */ 1, /* DefaultExperiment */ 1.0, 1e-6, 1e-3, category_descriptions,
-     &arm_fmu_table, NULL, dependencies},
+     &arm_fmu_table, NULL, dependencies, states, 2, ARM_INTEG_NROOTS, der_dependencies},
     arm_fmu_start_values,
     {"The arm's parameter rows and record fields, from the C tables.",
      "fmu_src/arm_fmu/gen_model_description.c",

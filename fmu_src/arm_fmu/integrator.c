@@ -136,16 +136,21 @@ static int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *
     return 0;
 }
 
+void arm_integ_limit_indicators(const arm_model *model, const double y[ARM_INTEG_NY],
+                                double g[ARM_INTEG_NROOTS])
+{
+    int i;
+    for (i = 0; i < ARM_NQ; i++) {
+        g[2 * i] = y[i] - model->p.l_max;
+        g[2 * i + 1] = y[i] - model->p.l_min;
+    }
+}
+
 static int cvode_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data)
 {
     const arm_integ *integ = (const arm_integ *)user_data;
-    const double *l = N_VGetArrayPointer(y);
-    int i;
     (void)t;
-    for (i = 0; i < ARM_NQ; i++) {
-        g[2 * i] = l[i] - integ->model->p.l_max;
-        g[2 * i + 1] = l[i] - integ->model->p.l_min;
-    }
+    arm_integ_limit_indicators(integ->model, N_VGetArrayPointer(y), g);
     return 0;
 }
 

@@ -164,4 +164,10 @@ arm_integ_stats arm_integ_get_stats(const arm_integ *integ);
 int arm_integ_rhs(const arm_integ *integ, double t, const double y[ARM_INTEG_NY],
                   double ydot[ARM_INTEG_NY]);
 
+/* The functions whose zeros are the limit crossings, as CVODE's rootfinding
+   locates them (and a model-exchange importer's solver): g[2i] = l_i -
+   l_max, g[2i+1] = l_i - l_min. */
+void arm_integ_limit_indicators(const arm_model *model, const double y[ARM_INTEG_NY],
+                                double g[ARM_INTEG_NROOTS]);
+
 #endif /* ARM_FMU_INTEGRATOR_H */

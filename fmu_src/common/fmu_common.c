@@ -19,9 +19,9 @@ const char *fmu_log_category_name(fmu_log_category cat)
 }
 
 /* The names of the states, by bit (FMU_ST_*). */
-static const char *const state_names[] = {"instantiated", "initializationMode", "stepComplete",
-                                          "stepFailed",   "terminated",         "error",
-                                          "fatal"};
+static const char *const state_names[] = {
+    "instantiated", "initializationMode", "stepComplete", "stepFailed",         "terminated",
+    "error",        "fatal",              "eventMode",    "continuousTimeMode"};
 
 static const char *state_name(unsigned state)
 {
@@ -84,7 +84,7 @@ static void log_raw(const fmi2CallbackFunctions *cb, const char *name, fmi2Statu
 }
 
 static int instantiate_check(fmi2String instance_name, fmi2Type fmu_type, fmi2String guid,
-                             const char *expected_guid, const fmi2CallbackFunctions *functions)
+                             const fmu_kind *kind, const fmi2CallbackFunctions *functions)
 {
     const char *cat = category_names[FMU_LOG_ERROR];
     if (functions == NULL || functions->logger == NULL) return -1;
@@ -92,15 +92,16 @@ static int instantiate_check(fmi2String instance_name, fmi2Type fmu_type, fmi2St
         log_raw(functions, "?", fmi2Error, cat, "fmi2Instantiate: missing instance name");
         return -1;
     }
-    if (fmu_type != fmi2CoSimulation) {
+    if (fmu_type != fmi2CoSimulation && !(fmu_type == fmi2ModelExchange && kind->n_states > 0)) {
         log_raw(functions, instance_name, fmi2Error, cat,
-                "fmi2Instantiate: only fmi2CoSimulation is supported");
+                "fmi2Instantiate: fmuType %d: only fmi2CoSimulation%s is supported",
+                (int)fmu_type, kind->n_states > 0 ? " and fmi2ModelExchange" : "");
         return -1;
     }
-    if (guid == NULL || strcmp(guid, expected_guid) != 0) {
+    if (guid == NULL || strcmp(guid, kind->guid) != 0) {
         log_raw(functions, instance_name, fmi2Error, cat,
                 "fmi2Instantiate: GUID '%s' does not match '%s'", guid != NULL ? guid : "(null)",
-                expected_guid);
+                kind->guid);
         return -1;
     }
     return 0;
@@ -125,7 +126,7 @@ void *fmu_instance_new(const fmu_kind *kind, fmi2String instance_name, fmi2Type 
                        fmi2Boolean logging_on)
 {
     fmu_base *b;
-    if (instantiate_check(instance_name, fmu_type, guid, kind->guid, functions) != 0) return NULL;
+    if (instantiate_check(instance_name, fmu_type, guid, kind, functions) != 0) return NULL;
     b = (fmu_base *)fmu_alloc(functions, 1, kind->size);
     if (b == NULL) return NULL;
     memset(b, 0, kind->size);
@@ -135,7 +136,13 @@ void *fmu_instance_new(const fmu_kind *kind, fmi2String instance_name, fmi2Type 
     }
     b->vars = kind->vars;
     b->v_offset = kind->v_offset;
+    b->type = fmu_type;
     return b;
+}
+
+unsigned fmu_initialised_state(const fmu_base *b)
+{
+    return b->type == fmi2ModelExchange ? FMU_ST_EVENT_MODE : FMU_ST_STEP_COMPLETE;
 }
 
 void fmu_instance_free(fmu_base *b)

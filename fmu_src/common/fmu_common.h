@@ -46,7 +46,8 @@
 extern "C" {
 #endif
 
-/* ---- states of the FMI 2.0 co-simulation state machine (one bit each) ---- */
+/* ---- states of the FMI 2.0 state machines (one bit each): co-simulation,
+   and model exchange's event and continuous-time modes ---- */
 enum {
     FMU_ST_INSTANTIATED = 1u << 0,
     FMU_ST_INIT_MODE = 1u << 1,
@@ -54,12 +55,15 @@ enum {
     FMU_ST_STEP_FAILED = 1u << 3,   /* after fmi2Discard from fmi2DoStep */
     FMU_ST_TERMINATED = 1u << 4,
     FMU_ST_ERROR = 1u << 5,
-    FMU_ST_FATAL = 1u << 6
+    FMU_ST_FATAL = 1u << 6,
+    FMU_ST_EVENT_MODE = 1u << 7, /* model exchange */
+    FMU_ST_CT_MODE = 1u << 8     /* model exchange: continuous-time mode */
 };
 
+#define FMU_ST_ME_RUNNING (FMU_ST_EVENT_MODE | FMU_ST_CT_MODE)
 #define FMU_ST_ANY_NONFATAL                                                               \
     (FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | \
-     FMU_ST_TERMINATED | FMU_ST_ERROR)
+     FMU_ST_TERMINATED | FMU_ST_ERROR | FMU_ST_ME_RUNNING)
 
 /* ---- the states in which each function may be called ---- */
 #define FMU_MASK_FREE_INSTANCE     FMU_ST_ANY_NONFATAL
@@ -67,12 +71,13 @@ enum {
 #define FMU_MASK_SETUP_EXPERIMENT  FMU_ST_INSTANTIATED
 #define FMU_MASK_ENTER_INIT        FMU_ST_INSTANTIATED
 #define FMU_MASK_EXIT_INIT         FMU_ST_INIT_MODE
-#define FMU_MASK_TERMINATE         (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED)
+#define FMU_MASK_TERMINATE         (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_ME_RUNNING)
 #define FMU_MASK_RESET             FMU_ST_ANY_NONFATAL
 #define FMU_MASK_GET                                                                    \
     (FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | \
-     FMU_ST_ERROR)
-#define FMU_MASK_SET                   (FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE)
+     FMU_ST_ERROR | FMU_ST_ME_RUNNING)
+#define FMU_MASK_SET \
+    (FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE | FMU_ST_ME_RUNNING)
 #define FMU_MASK_GET_FMU_STATE         FMU_ST_ANY_NONFATAL
 #define FMU_MASK_SET_FMU_STATE         FMU_ST_ANY_NONFATAL
 #define FMU_MASK_SERIALIZE             FMU_ST_ANY_NONFATAL
@@ -83,6 +88,14 @@ enum {
 #define FMU_MASK_DO_STEP     FMU_ST_STEP_COMPLETE
 #define FMU_MASK_CANCEL_STEP 0u /* doStep is synchronous: never in progress */
 #define FMU_MASK_GET_STATUS  (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED)
+/* model exchange (FMI 2.0, section 3.2.3) */
+#define FMU_MASK_SET_TIME               FMU_ST_ME_RUNNING
+#define FMU_MASK_SET_STATES             FMU_ST_CT_MODE
+#define FMU_MASK_GET_STATES             (FMU_MASK_GET & ~(FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED))
+#define FMU_MASK_ENTER_EVENT_MODE       FMU_ST_ME_RUNNING
+#define FMU_MASK_NEW_DISCRETE_STATES    FMU_ST_EVENT_MODE
+#define FMU_MASK_ENTER_CT_MODE          FMU_ST_EVENT_MODE
+#define FMU_MASK_COMPLETED_INTEGRATOR   FMU_ST_CT_MODE
 
 /* ---- log categories (names as listed in modelDescription.xml) ---- */
 typedef enum {
@@ -108,6 +121,7 @@ typedef struct {
     unsigned state;                   /* one FMU_ST_* bit */
     unsigned log_mask;                /* bit k: category k enabled */
     fmi2Real time;                    /* current (last successful) time */
+    fmi2Type type;                    /* the interface it was instantiated for */
     const struct fmu_var_table *vars; /* the FMU's variables (fmu_vars.h) */
     size_t v_offset;                  /* where the instance keeps their values (fmu_values) */
 } fmu_base;
@@ -127,12 +141,15 @@ typedef struct {
     const char *guid;                 /* the GUID of its modelDescription.xml */
     const struct fmu_var_table *vars; /* its variables */
     size_t v_offset;                  /* offsetof(instance, value array) */
+    /* model exchange (fmu_common_me.c): the numbers of continuous states and
+       event indicators; 0 states: co-simulation only */
+    size_t n_states, n_event_indicators;
 } fmu_kind;
 
 /*
  * The shared part of fmi2Instantiate: checks the arguments (logging through
- * functions->logger where possible: missing name, not fmi2CoSimulation,
- * wrong GUID), allocates a zeroed instance of kind->size bytes with the
+ * functions->logger where possible: missing name, an interface the FMU does
+ * not provide, wrong GUID), allocates a zeroed instance of kind->size bytes with the
  * host's allocator and fills the fmu_base at its start (state instantiated,
  * all log categories on if logging_on, the variables). NULL on any failure,
  * nothing left allocated. The FMU then sets its own start values.
@@ -155,6 +172,27 @@ void fmu_instance_free(fmu_base *b);
 extern const fmu_kind fmu_model_kind;
 void fmu_model_reset(fmu_base *b);
 void fmu_model_release(fmu_base *b);
+
+/* The state that fmi2ExitInitializationMode leaves the instance in: event
+   mode in model exchange, stepComplete in co-simulation. */
+unsigned fmu_initialised_state(const fmu_base *b);
+
+/* Provided by each FMU with n_states > 0, for the model-exchange functions
+   of fmu_common_me.c (which have checked the state machine, the array and
+   its length, and that the states set are finite). Each returns fmi2OK,
+   or its status after logging why:
+     fmu_me_get_states      the continuous states x[n_states]
+     fmu_me_set_states      takes new states x (the time is b->time)
+     fmu_me_nominals        nominal magnitudes of the states
+     fmu_me_derivatives     dx/dt at the current time, states and inputs
+                            (fmi2Discard where the model ends: outside its
+                            domain, the importer may retry a smaller step)
+     fmu_me_indicators      the event indicators z[n_event_indicators] */
+fmi2Status fmu_me_get_states(fmu_base *b, const char *fn, double x[]);
+fmi2Status fmu_me_set_states(fmu_base *b, const char *fn, const double x[]);
+fmi2Status fmu_me_nominals(fmu_base *b, const char *fn, double x[]);
+fmi2Status fmu_me_derivatives(fmu_base *b, const char *fn, double dx[]);
+fmi2Status fmu_me_indicators(fmu_base *b, const char *fn, double z[]);
 
 /* ---- logging ---- */
 #if defined(__GNUC__)
@@ -284,6 +322,11 @@ void fmu_buf_get(fmu_buf *buf, void *dst, size_t n);
  *   fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate,
  *   fmi2DeSerializeFMUstate (the snapshots of fmu_state.h, checked by the
  *   FMU's fmu_model_state_check).
+ * and in fmu_common_me.c the model-exchange functions (through the FMU's
+ * fmu_me_*): fmi2SetTime, fmi2SetContinuousStates, fmi2GetContinuousStates,
+ * fmi2GetNominalsOfContinuousStates, fmi2GetDerivatives,
+ * fmi2GetEventIndicators, fmi2EnterEventMode, fmi2NewDiscreteStates,
+ * fmi2EnterContinuousTimeMode, fmi2CompletedIntegratorStep.
  */
 
 #ifdef __cplusplus

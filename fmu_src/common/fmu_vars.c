@@ -132,7 +132,7 @@ int fmu_vars_any_output(const fmu_var_table *t, const fmi2ValueReference vr[], s
     size_t i;
     for (i = 0; i < nvr; i++) {
         const fmu_var *x = fmu_var_find(t, vr[i], NULL);
-        if (x != NULL && x->causality == FMU_OUTPUT) return 1;
+        if (x != NULL && (x->causality == FMU_OUTPUT || x->causality == FMU_LOCAL)) return 1;
     }
     return 0;
 }
@@ -167,8 +167,9 @@ fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], c
         const fmu_var *x = fmu_var_find(t, vr[i], &elem);
         char name[64];
         fmu_var_name(x, elem, name, sizeof name);
-        if (x->causality == FMU_OUTPUT) {
-            fmu_log_status(b, fmi2Error, fn, "%s is an output: it cannot be set", name);
+        if (x->causality == FMU_OUTPUT || x->causality == FMU_LOCAL) {
+            fmu_log_status(b, fmi2Error, fn, "%s is %s: it cannot be set", name,
+                           x->causality == FMU_OUTPUT ? "an output" : "calculated");
             return fmi2Error;
         }
         if (x->causality == FMU_PARAMETER && b->state != FMU_ST_INSTANTIATED &&

@@ -13,8 +13,9 @@
  *           references are consecutive in table order.
  *   type    REAL, INT, BOOL, ENUM("...") as in param_rows.h (ENUM is an FMI
  *           Integer)
- *   role    INPUT, OUTPUT, OUTPUT_DISCRETE, PARAMETER (causality, variability
- *           and initial, see FMU_ROLE_*)
+ *   role    INPUT, OUTPUT, OUTPUT_DISCRETE, PARAMETER, LOCAL (causality,
+ *           variability and initial, see FMU_ROLE_*; LOCAL: a calculated
+ *           continuous variable, such as a model-exchange state or derivative)
  *   start   an expression (i: the element index); ignored for outputs
  *   lo, hi, unit, quantity, description  as in param_rows.h
  *
@@ -34,11 +35,12 @@
 extern "C" {
 #endif
 
-#if defined(INPUT) || defined(OUTPUT) || defined(OUTPUT_DISCRETE) || defined(PARAMETER)
+#if defined(INPUT) || defined(OUTPUT) || defined(OUTPUT_DISCRETE) || defined(PARAMETER) || \
+    defined(LOCAL)
 #error "fmu_vars.h: a table role token is defined as a macro"
 #endif
 
-typedef enum { FMU_INPUT, FMU_OUTPUT, FMU_PARAMETER } fmu_causality;
+typedef enum { FMU_INPUT, FMU_OUTPUT, FMU_PARAMETER, FMU_LOCAL } fmu_causality;
 typedef enum { FMU_CONTINUOUS, FMU_DISCRETE, FMU_FIXED } fmu_variability;
 typedef enum { FMU_INITIAL_NONE, FMU_INITIAL_EXACT, FMU_INITIAL_CALCULATED } fmu_initial;
 typedef enum { FMU_REAL, FMU_INTEGER, FMU_BOOLEAN } fmu_type;
@@ -47,6 +49,7 @@ typedef enum { FMU_REAL, FMU_INTEGER, FMU_BOOLEAN } fmu_type;
 #define FMU_ROLE_OUTPUT          FMU_OUTPUT, FMU_CONTINUOUS, FMU_INITIAL_CALCULATED
 #define FMU_ROLE_OUTPUT_DISCRETE FMU_OUTPUT, FMU_DISCRETE, FMU_INITIAL_CALCULATED
 #define FMU_ROLE_PARAMETER       FMU_PARAMETER, FMU_FIXED, FMU_INITIAL_EXACT
+#define FMU_ROLE_LOCAL           FMU_LOCAL, FMU_CONTINUOUS, FMU_INITIAL_CALCULATED
 
 /* One row: a variable of `count` elements. */
 typedef struct {
@@ -137,7 +140,8 @@ const char *fmu_var_value_problem(const fmu_var *x, double v);
 int fmu_vars_check(const fmu_base *b, const fmu_var_table *t, const char *fn, fmu_type type,
                    const fmi2ValueReference vr[], size_t nvr, const void *value);
 
-/* 1 if one of vr[] is an output (vr[] checked by fmu_vars_check). */
+/* 1 if one of vr[] is an output or a local (calculated) variable (vr[]
+   checked by fmu_vars_check). */
 int fmu_vars_any_output(const fmu_var_table *t, const fmi2ValueReference vr[], size_t nvr);
 
 /* 0 if every v[vr[i]] is a value of its type (fmu_var_value_problem), else

@@ -16,7 +16,7 @@ static const unit_def units[] = {
     {"s", 0, 0, 1, 0},      {"rad", 0, 0, 0, 1},      {"kg", 1, 0, 0, 0},
     {"kg/m3", 1, -3, 0, 0}, {"N", 1, 1, -2, 0},       {"N/m", 1, 0, -2, 0},
     {"N.s/m", 1, 0, -1, 0}, {"N/(m.s)", 1, 0, -3, 0}, {"N.m/rad", 1, 2, -2, -1},
-    {"J", 1, 2, -2, 0},
+    {"J", 1, 2, -2, 0},     {"m.s", 0, 1, 1, 0},
 };
 enum { N_UNITS = sizeof units / sizeof units[0] };
 
@@ -36,7 +36,8 @@ static void escaped(FILE *f, const char *s)
 
 static const char *causality_name(fmu_causality c)
 {
-    return c == FMU_INPUT ? "input" : c == FMU_OUTPUT ? "output" : "parameter";
+    return c == FMU_INPUT ? "input" : c == FMU_OUTPUT ? "output" : c == FMU_LOCAL ? "local"
+                                                                                 : "parameter";
 }
 
 static const char *variability_name(fmu_variability v)
@@ -69,6 +70,26 @@ void fmu_md_add_dep(const fmu_md *md, char *buf, size_t size, fmi2ValueReference
     const size_t used = strlen(buf);
     if (used < size)
         snprintf(buf + used, size - used, "%s%d", used > 0 ? " " : "", fmu_md_index(md, vr));
+}
+
+void fmu_md_add_deps(const fmu_md *md, char *buf, size_t size, fmi2ValueReference vr, int count)
+{
+    int k;
+    for (k = 0; k < count; k++) fmu_md_add_dep(md, buf, size, vr + (fmi2ValueReference)k);
+}
+
+/* The state whose derivative vr is (its value reference in *state), or 0. */
+static int derivative_of(const fmu_md *md, fmi2ValueReference vr, fmi2ValueReference *state)
+{
+    int k;
+    for (k = 0; k < md->n_state_rows; k++) {
+        const fmu_md_states *r = &md->states[k];
+        if (vr >= r->der && vr - r->der < (fmi2ValueReference)r->count) {
+            *state = r->state + (vr - r->der);
+            return 1;
+        }
+    }
+    return 0;
 }
 
 static int unit_used(const fmu_md *md, const char *name)
@@ -118,8 +139,20 @@ static void write_header(FILE *f, const fmu_md *md)
     escaped(f, md->description);
     fprintf(f,
             "\"\n  generationTool=\"%s\"\n  variableNamingConvention=\"structured\"\n"
-            "  numberOfEventIndicators=\"0\">\n",
-            md->generation_tool);
+            "  numberOfEventIndicators=\"%d\">\n",
+            md->generation_tool, md->n_state_rows > 0 ? md->n_event_indicators : 0);
+    if (md->n_state_rows > 0)
+        fprintf(f,
+                "  <ModelExchange\n"
+                "    modelIdentifier=\"%s\"\n"
+                "    needsExecutionTool=\"false\"\n"
+                "    completedIntegratorStepNotNeeded=\"true\"\n"
+                "    canBeInstantiatedOnlyOncePerProcess=\"false\"\n"
+                "    canNotUseMemoryManagementFunctions=\"false\"\n"
+                "    canGetAndSetFMUstate=\"false\"\n"
+                "    canSerializeFMUstate=\"false\"\n"
+                "    providesDirectionalDerivative=\"false\"/>\n",
+                md->model_name);
     fprintf(f,
             "  <CoSimulation\n"
             "    modelIdentifier=\"%s\"\n"
@@ -182,6 +215,10 @@ static void write_variable(FILE *f, const fmu_md *md, const fmu_var *x, int elem
     if (x->initial == FMU_INITIAL_EXACT) fputs(" initial=\"exact\"", f);
     if (x->initial == FMU_INITIAL_CALCULATED) fputs(" initial=\"calculated\"", f);
     fprintf(f, ">\n      <%s", fmu_type_name(fmu_var_type(x)));
+    {
+        fmi2ValueReference state;
+        if (derivative_of(md, vr, &state)) fprintf(f, " derivative=\"%d\"", fmu_md_index(md, state));
+    }
     if (x->p.unit[0] != '\0') {
         fputs(" unit=\"", f);
         escaped(f, x->p.unit);
@@ -201,7 +238,9 @@ static void write_unknowns(FILE *f, const fmu_md *md, int initial)
     int k, i;
     for (k = 0; k < t->n_vars; k++) {
         const fmu_var *x = &t->vars[k];
-        if (x->causality != FMU_OUTPUT) continue;
+        /* InitialUnknowns: the calculated locals too (model-exchange states
+           and derivatives, FMI 2.0 section 2.2.8) */
+        if (x->causality != FMU_OUTPUT && !(initial && x->causality == FMU_LOCAL)) continue;
         for (i = 0; i < x->p.count; i++) {
             const int index = fmu_md_index(md, x->vr + (fmi2ValueReference)i);
             deps[0] = '\0';
@@ -211,6 +250,25 @@ static void write_unknowns(FILE *f, const fmu_md *md, int initial)
                 fprintf(f, "      <Unknown index=\"%d\"/>\n", index);
         }
     }
+}
+
+static void write_derivatives(FILE *f, const fmu_md *md)
+{
+    char deps[1024];
+    int k, i;
+    fputs("    <Derivatives>\n", f);
+    for (k = 0; k < md->n_state_rows; k++) {
+        const fmu_md_states *r = &md->states[k];
+        for (i = 0; i < r->count; i++) {
+            const int index = fmu_md_index(md, r->der + (fmi2ValueReference)i);
+            deps[0] = '\0';
+            if (md->der_deps != NULL && md->der_deps(md, r, i, deps, sizeof deps))
+                fprintf(f, "      <Unknown index=\"%d\" dependencies=\"%s\"/>\n", index, deps);
+            else
+                fprintf(f, "      <Unknown index=\"%d\"/>\n", index);
+        }
+    }
+    fputs("    </Derivatives>\n", f);
 }
 
 void fmu_md_write_xml(FILE *f, const fmu_md *md)
@@ -223,7 +281,9 @@ void fmu_md_write_xml(FILE *f, const fmu_md *md)
         for (i = 0; i < t->vars[k].p.count; i++) write_variable(f, md, &t->vars[k], i);
     fputs("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n", f);
     write_unknowns(f, md, 0);
-    fputs("    </Outputs>\n    <InitialUnknowns>\n", f);
+    fputs("    </Outputs>\n", f);
+    if (md->n_state_rows > 0) write_derivatives(f, md);
+    fputs("    <InitialUnknowns>\n", f);
     write_unknowns(f, md, 1);
     fputs("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n", f);
 }

@@ -25,6 +25,19 @@ typedef struct fmu_md fmu_md;
 typedef int (*fmu_md_deps_fn)(const fmu_md *md, const fmu_var *x, int elem, int initial, char *buf,
                               size_t size);
 
+/* Continuous states of model exchange: `count` consecutive elements from
+   value reference `state`, their derivatives from `der`. The states are
+   numbered in the order of these rows. */
+typedef struct {
+    fmi2ValueReference state, der;
+    int count;
+} fmu_md_states;
+
+/* The dependencies of the derivative of state element (row, elem) in
+   <Derivatives>, written as fmu_md_deps_fn; 0: no attribute. */
+typedef int (*fmu_md_der_deps_fn)(const fmu_md *md, const fmu_md_states *row, int elem, char *buf,
+                                  size_t size);
+
 struct fmu_md {
     const char *model_name, *guid;
     const char *description;
@@ -36,6 +49,11 @@ struct fmu_md {
     const fmu_var_table *vars;
     const double *start; /* start values, indexed by value reference */
     fmu_md_deps_fn deps;
+    /* model exchange: states (n_state_rows rows; none: co-simulation only),
+       event indicators, dependencies of the derivatives */
+    const fmu_md_states *states;
+    int n_state_rows, n_event_indicators;
+    fmu_md_der_deps_fn der_deps;
 };
 
 /* The ModelVariables index (1-based) of value reference vr. */
@@ -43,6 +61,8 @@ int fmu_md_index(const fmu_md *md, fmi2ValueReference vr);
 
 /* Appends " <index of vr>" (no leading space at the start) to buf. */
 void fmu_md_add_dep(const fmu_md *md, char *buf, size_t size, fmi2ValueReference vr);
+/* Appends the indices of count consecutive value references from vr. */
+void fmu_md_add_deps(const fmu_md *md, char *buf, size_t size, fmi2ValueReference vr, int count);
 
 /* 0 if every row is well-formed and every unit known, else -1 (on stderr). */
 int fmu_md_check(const fmu_md *md);

@@ -5,7 +5,7 @@
 # law's parameter table are generated from the tables (pid_variables.h,
 # pid_params_table.h) by pid_gen_md through the shared writer.
 
-set(PID_SOURCES pid_law.c pid_vars.c pid_state.c pid_fmu.c)
+set(PID_SOURCES pid_law.c pid_vars.c pid_state.c pid_fmu.c pid_me.c)
 set(PID_HEADERS pid_law.h pid_params_table.h pid_variables.h pid_fmu.h)
 
 fmu_generated(NAME JointPID GENERATOR pid_gen_md SOURCES pid_gen_md.c pid_law.c pid_vars.c

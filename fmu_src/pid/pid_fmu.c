@@ -16,8 +16,13 @@ enum { MSG_SIZE = 1024 };
 
 /* ---- the instance (fmi2Instantiate, fmi2Reset, fmi2FreeInstance: fmu_common_fmi2.c) ---- */
 
-const fmu_kind fmu_model_kind = {PID_MODEL_NAME, sizeof(pid_instance), PID_GUID, &pid_fmu_table,
-                                 offsetof(pid_instance, v)};
+const fmu_kind fmu_model_kind = {PID_MODEL_NAME,
+                                 sizeof(pid_instance),
+                                 PID_GUID,
+                                 &pid_fmu_table,
+                                 offsetof(pid_instance, v),
+                                 2 * PID_N,
+                                 PID_CT_NZ};
 
 void fmu_model_reset(fmu_base *b)
 {
@@ -62,7 +67,8 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     pid_instance *inst = (pid_instance *)c;
     FMU_CHECK(check_params(inst, FMU_FN));
     pid_state_reset(&inst->s);
-    FMU_BASE->state = FMU_ST_STEP_COMPLETE;
+    if (FMU_BASE->type == fmi2ModelExchange) pid_fmu_me_start(inst, &inst->p);
+    FMU_BASE->state = fmu_initialised_state(FMU_BASE);
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS, "initialised at t = %g", FMU_BASE->time);
     FMU_END();
 }
@@ -76,20 +82,38 @@ fmi2Status fmi2Terminate(fmi2Component c)
 
 /* ---- outputs for the getters (fmu_vars_get of fmu_src/common/fmu_vars.c) ---- */
 
+/* Whether vr[] holds one of the law's local variables (states, rates). */
+static int locals_asked(const fmi2ValueReference vr[], size_t nvr)
+{
+    size_t i;
+    for (i = 0; i < nvr; i++)
+        if (vr[i] >= PID_VR_INTEGRAL && vr[i] <= PID_VR_X_FILT_RATE_LAST_) return 1;
+    return 0;
+}
+
 fmi2Status fmu_model_outputs(fmu_base *b, const char *fn, const fmi2ValueReference vr[], size_t nvr)
 {
     pid_instance *inst = (pid_instance *)b;
     char msg[MSG_SIZE];
     pid_params p = inst->p;
+    int i;
     if (!fmu_vars_any_output(&pid_fmu_table, vr, nvr)) return fmi2OK;
     /* u feeds through from r and y: computed at each get. In initialisation
        mode the parameters are those set so far. */
     if (b->state == FMU_ST_INIT_MODE) pid_fmu_params(inst->v, &p);
+    if (b->type == fmi2ModelExchange) return pid_fmu_law(inst, fn, &p, 1);
     if (pid_output(&p, &inst->s, inst->v + PID_VR_R, inst->v + PID_VR_Y, inst->v + PID_VR_U, msg,
-                   sizeof msg) == 0)
-        return fmi2OK;
-    fmu_log_status(b, fmi2Error, fn, "u at t = %.17g: %s", b->time, msg);
-    return fmi2Error;
+                   sizeof msg) != 0) {
+        fmu_log_status(b, fmi2Error, fn, "u at t = %.17g: %s", b->time, msg);
+        return fmi2Error;
+    }
+    if (!locals_asked(vr, nvr)) return fmi2OK;
+    /* co-simulation: the sampled law's states, the continuous law's rates at them */
+    for (i = 0; i < PID_N; i++) {
+        inst->v[PID_VR_INTEGRAL + i] = inst->s.integral[i];
+        inst->v[PID_VR_X_FILT + i] = inst->s.x_filt[i];
+    }
+    return pid_fmu_law(inst, fn, &p, 0);
 }
 
 /* ---- input derivatives (output derivatives: not provided, fmu_common_fmi2.c) ---- */
@@ -128,6 +152,8 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     FMU_BEGIN(c, "fmi2GetFMUstate", FMU_MASK_GET_FMU_STATE);
+    if (FMU_BASE->type == fmi2ModelExchange)
+        FMU_FAIL(fmi2Error, "not provided in model exchange (canGetAndSetFMUstate is false there)");
     FMU_CHECK(pid_fmu_state_take((const pid_instance *)c, FMU_FN, FMUstate));
     FMU_END();
 }
@@ -137,6 +163,8 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
     FMU_BEGIN(c, "fmi2SetFMUstate", FMU_MASK_SET_FMU_STATE);
     const fmu_snapshot *s = (const fmu_snapshot *)FMUstate;
     char msg[MSG_SIZE];
+    if (FMU_BASE->type == fmi2ModelExchange)
+        FMU_FAIL(fmi2Error, "not provided in model exchange (canGetAndSetFMUstate is false there)");
     if (s == NULL) FMU_FAIL(fmi2Error, "NULL FMUstate");
     if (pid_fmu_state_restore((pid_instance *)c, s->data, s->size, msg, sizeof msg) != 0) {
         fmu_log_lines(FMU_BASE, FMU_FN, "", msg);

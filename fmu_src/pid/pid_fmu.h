@@ -6,6 +6,7 @@
  *   pid_vars.c          rows, start values, parameters from the values
  *   pid_state.c         FMU states: serialise (versioned byte layout)
  *   pid_fmu.c           the FMI 2.0 functions
+ *   pid_me.c            the continuous law in model exchange
  *   pid_law.c           the law itself (no FMI)
  */
 #ifndef PID_FMU_H
@@ -22,7 +23,16 @@ typedef struct {
     double v[PID_VR_END]; /* every variable's value by value reference (Boolean 0/1) */
     pid_params p;         /* from v, valid from fmi2ExitInitializationMode on */
     pid_state s;
+    double z[PID_CT_NZ]; /* the continuous law's event indicators, last evaluated */
 } pid_instance;
+
+/* The continuous law (pid_me.c). */
+/* Initial states: integral 0, the filter settled at the current inputs. */
+void pid_fmu_me_start(pid_instance *inst, const pid_params *p);
+/* Evaluates the law at the inputs and the states in v under p: writes the
+   derivatives (and u if set_u) into v, the event indicators into z. Logs a
+   failure. */
+fmi2Status pid_fmu_law(pid_instance *inst, const char *fn, const pid_params *p, int set_u);
 
 /* FMU state snapshots (pid_state.c). */
 /* The work of fmi2GetFMUstate: the instance serialised into *FMUstate

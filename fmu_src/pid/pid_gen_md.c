@@ -9,19 +9,47 @@
 #include "generator.h"
 #include "pid_variables.h"
 
-/* u[k] feeds through from r[k] and y[k]; at initialisation also from every
-   parameter. */
+/* u[k] feeds through from r[k], y[k] and ydot[k] and depends on the
+   states integral[k] and x_filt[k]; at initialisation on every parameter and
+   those inputs. The rates are locals (InitialUnknowns: may depend on all). */
 static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initial, char *buf,
                         size_t size)
 {
+    const fmi2ValueReference e = (fmi2ValueReference)elem;
     int k;
-    (void)x;
-    fmu_md_add_dep(md, buf, size, PID_VR_R + (fmi2ValueReference)elem);
-    fmu_md_add_dep(md, buf, size, PID_VR_Y + (fmi2ValueReference)elem);
-    if (initial)
+    if (x->causality == FMU_LOCAL) return 0;
+    fmu_md_add_dep(md, buf, size, PID_VR_R + e);
+    fmu_md_add_dep(md, buf, size, PID_VR_Y + e);
+    if (initial) {
         for (k = 0; k < pid_fmu_table.n_vars; k++)
             if (pid_fmu_vars[k].causality == FMU_PARAMETER)
-                fmu_md_add_dep(md, buf, size, pid_fmu_vars[k].vr);
+                fmu_md_add_deps(md, buf, size, pid_fmu_vars[k].vr, pid_fmu_vars[k].p.count);
+        fmu_md_add_dep(md, buf, size, PID_VR_YDOT + e);
+        return 1;
+    }
+    fmu_md_add_dep(md, buf, size, PID_VR_YDOT + e);
+    fmu_md_add_dep(md, buf, size, PID_VR_INTEGRAL + e);
+    fmu_md_add_dep(md, buf, size, PID_VR_X_FILT + e);
+    return 1;
+}
+
+/* Model exchange: the states integral and x_filt (pid_me.c). */
+static const fmu_md_states states[] = {{PID_VR_INTEGRAL, PID_VR_INTEGRAL_RATE, PID_N},
+                                       {PID_VR_X_FILT, PID_VR_X_FILT_RATE, PID_N}};
+
+/* der(integral[k]) depends on r[k], y[k], ydot[k] and both states of k (the
+   windup rule reads u_raw); der(x_filt[k]) on r[k], y[k] and x_filt[k]. */
+static int der_dependencies(const fmu_md *md, const fmu_md_states *row, int elem, char *buf,
+                            size_t size)
+{
+    const fmi2ValueReference e = (fmi2ValueReference)elem;
+    fmu_md_add_dep(md, buf, size, PID_VR_R + e);
+    fmu_md_add_dep(md, buf, size, PID_VR_Y + e);
+    if (row->state == PID_VR_INTEGRAL) {
+        fmu_md_add_dep(md, buf, size, PID_VR_YDOT + e);
+        fmu_md_add_dep(md, buf, size, PID_VR_INTEGRAL + e);
+    }
+    fmu_md_add_dep(md, buf, size, PID_VR_X_FILT + e);
     return 1;
 }
 
@@ -34,11 +62,13 @@ static const fmu_py_rows py_tuples[] = {
 
 static const fmu_generator generator = {
     {PID_MODEL_NAME, PID_GUID,
-     "Three-channel sampled joint-space PID (Godage et al., ROBIO 2011, eq. 23; docs/model.md "
-     "section 7 of the contarm repository)",
+     "Three-channel joint-space PID (Godage et al., ROBIO 2011, eq. 23; docs/model.md "
+     "section 7 of the contarm repository): the sampled law in co-simulation, its "
+     "continuous-time limit in model exchange",
      "fmu_src/pid/pid_gen_md.c from pid_variables.h", "contarm pid_gen_md",
      /* can_interpolate_inputs */ 0, /* DefaultExperiment (no tolerance) */ 1.0, 0.0, 1e-5,
-     /* category descriptions */ NULL, &pid_fmu_table, NULL, dependencies},
+     /* category descriptions */ NULL, &pid_fmu_table, NULL, dependencies, states, 2, PID_CT_NZ,
+     der_dependencies},
     pid_fmu_start_values,
     {"The joint PID's parameter rows and record fields, from the C law's table.",
      "fmu_src/pid/pid_gen_md.c", "fmu_src/pid/pid_params_table.h",

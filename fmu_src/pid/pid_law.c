@@ -100,6 +100,13 @@ static int finite_terms(const terms *t, int i, char *msg, size_t size)
     return -1;
 }
 
+/* The anti-windup rule: the integral stops while the output is saturated
+   and the error pushes further out. */
+static int winding_up(const pid_params *p, const terms *t)
+{
+    return (t->raw > p->u_max && p->Ki * t->e > 0.0) || (t->raw < p->u_min && p->Ki * t->e < 0.0);
+}
+
 int pid_output(const pid_params *p, const pid_state *s, const double r[PID_N],
                const double y[PID_N], double u[PID_N], char *msg, size_t size)
 {
@@ -121,8 +128,7 @@ int pid_step(const pid_params *p, pid_state *s, const double r[PID_N], const dou
     int i;
     for (i = 0; i < PID_N; i++) {
         const terms t = channel(p, s, r, y, i);
-        const int windup =
-            (t.raw > p->u_max && p->Ki * t.e > 0.0) || (t.raw < p->u_min && p->Ki * t.e < 0.0);
+        const int windup = winding_up(p, &t);
         if (finite_terms(&t, i, msg, size) != 0) return -1;
         if (!windup) next.integral[i] += h * t.e;
         if (p->T_f > 0.0) {
@@ -135,5 +141,44 @@ int pid_step(const pid_params *p, pid_state *s, const double r[PID_N], const dou
     next.started = 1;
     if (pid_state_check(p, &next, msg, size) != 0) return -1; /* the state after the step */
     *s = next;
+    return 0;
+}
+
+/* ---- the continuous-time law (model exchange) ---- */
+
+int pid_ct_eval(const pid_params *p, const pid_ct_in *in, pid_ct_out *out, char *msg, size_t size)
+{
+    pid_ct_out o;
+    int i;
+    for (i = 0; i < PID_N; i++) {
+        terms t;
+        t.e = in->r[i] - in->y[i];
+        t.v = p->derivative_on_measurement ? -in->y[i] : t.e;
+        if (p->T_f > 0.0) {
+            t.D = p->Kd / p->T_f * (t.v - in->x_filt[i]);
+            o.x_filt_rate[i] = (t.v - in->x_filt[i]) / p->T_f;
+        } else {
+            /* d(r - y)/dt = d(-y)/dt = -ydot between the steps of a
+               piecewise-constant r; a step's impulse lasts one sample in the
+               sampled law and vanishes in its limit */
+            t.D = -p->Kd * in->ydot[i];
+            o.x_filt_rate[i] = 0.0;
+        }
+        t.P = p->Kp * t.e;
+        t.I = p->Ki * in->integral[i];
+        t.raw = t.P + t.I + t.D;
+        if (finite_terms(&t, i, msg, size) != 0 || !isfinite(o.x_filt_rate[i])) {
+            if (isfinite(o.x_filt_rate[i]) == 0)
+                snprintf(msg, size, "channel %d: der(x_filt) = %g: not finite", i + 1,
+                         o.x_filt_rate[i]);
+            return -1;
+        }
+        o.u[i] = fmin(fmax(t.raw, p->u_min), p->u_max);
+        o.integral_rate[i] = winding_up(p, &t) ? 0.0 : t.e;
+        o.z[3 * i] = t.raw - p->u_max;
+        o.z[3 * i + 1] = t.raw - p->u_min;
+        o.z[3 * i + 2] = t.e;
+    }
+    *out = o;
     return 0;
 }

@@ -73,4 +73,36 @@ int pid_output(const pid_params *p, const pid_state *s, const double r[PID_N],
 int pid_step(const pid_params *p, pid_state *s, const double r[PID_N], const double y[PID_N],
              double h, char *msg, size_t size);
 
+/*
+ * The continuous-time law (the limit h -> 0 of the sampled one, the
+ * JointPID FMU's model exchange), per channel i with states I (integral) and
+ * x (filter):
+ *
+ *   e = r - y;  v = derivative_on_measurement ? -y : e
+ *   T_f  > 0: D = Kd/T_f*(v - x),  dx/dt = (v - x)/T_f
+ *   T_f == 0: D = -Kd*ydot (ydot: the measured rate; x unused, dx/dt = 0)
+ *   u_raw = Kp*e + Ki*I + D;  u = min(max(u_raw, u_min), u_max)
+ *   dI/dt = e unless saturated outward (the sampled law's rule)
+ *
+ * Its right-hand side switches where u_raw crosses u_max or u_min and where
+ * e changes sign (the rule's condition): the event indicators z = (u_raw -
+ * u_max, u_raw - u_min, e) per channel.
+ */
+enum { PID_CT_NZ = 3 * PID_N };
+
+typedef struct {
+    double r[PID_N], y[PID_N], ydot[PID_N];
+    double integral[PID_N], x_filt[PID_N];
+} pid_ct_in;
+
+typedef struct {
+    double u[PID_N];
+    double integral_rate[PID_N], x_filt_rate[PID_N];
+    double z[PID_CT_NZ];
+} pid_ct_out;
+
+/* The continuous law at in (valid parameters). 0, or -1 (a non-finite term,
+   reported in msg; out unchanged). */
+int pid_ct_eval(const pid_params *p, const pid_ct_in *in, pid_ct_out *out, char *msg, size_t size);
+
 #endif /* PID_LAW_H */

@@ -1,0 +1,109 @@
+/* fmi2_arm_me.c -- ContinuumArm's answers to the model-exchange functions of
+   fmu_src/common/fmu_common_me.c: continuous states x = (l, ldot), their
+   derivatives (ldot, qddot of the core at the input tau_e), the limit
+   crossings as event indicators and the states' nominal magnitudes.
+
+   In model exchange the importer integrates: fmi2ExitInitializationMode
+   creates the integrator as fixed-step RK4, which allocates nothing and is
+   never advanced; it only holds the state (and the model) that the outputs
+   are computed from (outputs.c), as in co-simulation. */
+#include <math.h>
+#include <stdio.h>
+
+#include "arm_fmu.h"
+
+enum { MSG_SIZE = 1024 };
+
+/* The model and state to answer from: in initialisation mode those of the
+   values set so far (checked first), later the initialised ones. */
+static fmi2Status ready(arm_instance *inst, const char *fn)
+{
+    if (inst->base.state == FMU_ST_INIT_MODE) return arm_fmu_init_mode_outputs(inst, fn);
+    if (inst->integ.model != NULL) return fmi2OK;
+    fmu_log_status(&inst->base, fmi2Error, fn, "the FMU was never initialised");
+    return fmi2Error;
+}
+
+fmi2Status fmu_me_get_states(fmu_base *b, const char *fn, double x[])
+{
+    arm_instance *inst = (arm_instance *)b;
+    int i;
+    const fmi2Status st = ready(inst, fn);
+    if (st != fmi2OK) return st;
+    for (i = 0; i < ARM_INTEG_NY; i++) x[i] = inst->integ.y[i];
+    return fmi2OK;
+}
+
+fmi2Status fmu_me_set_states(fmu_base *b, const char *fn, const double x[])
+{
+    arm_instance *inst = (arm_instance *)b;
+    (void)fn;
+    arm_integ_set_state(&inst->integ, b->time, x);
+    arm_fmu_update_state_outputs(inst); /* the rest on demand */
+    return fmi2OK;
+}
+
+/* Nominal magnitudes: the stroke for l, the stroke per 0.1 s for ldot (the
+   rates of the scenes, 0.05 to 2 m/s). An importer scales its absolute
+   tolerances by them. */
+fmi2Status fmu_me_nominals(fmu_base *b, const char *fn, double x[])
+{
+    arm_instance *inst = (arm_instance *)b;
+    const arm_params *p = &inst->model.p;
+    double stroke;
+    int i;
+    const fmi2Status st = ready(inst, fn);
+    if (st != fmi2OK) return st;
+    stroke = fmax(fmax(fabs(p->l_min), fabs(p->l_max)), 1e-3);
+    for (i = 0; i < ARM_NQ; i++) {
+        x[i] = stroke;
+        x[ARM_NQ + i] = stroke / 0.1;
+    }
+    return fmi2OK;
+}
+
+fmi2Status arm_fmu_derivatives(arm_instance *inst, const char *fn, double dx[ARM_INTEG_NY])
+{
+    char msg[MSG_SIZE];
+    const double *y = inst->integ.y;
+    double tau[ARM_NQ];
+    int i;
+    const fmi2Status st = ready(inst, fn);
+    if (st != fmi2OK) return st;
+    /* finite (the setters' rule) and L0 + l_i > 0: the model ends at zero length */
+    if (arm_fmu_check_motion(&inst->model.p, y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
+        fmu_log_lines(&inst->base, fn, "outside the model at the current states: ", msg);
+        return fmi2Discard;
+    }
+    for (i = 0; i < ARM_NQ; i++) {
+        tau[i] = inst->v[VR_TAU_E + i];
+        dx[i] = y[ARM_NQ + i];
+    }
+    if (arm_qddot(&inst->model, y, y + ARM_NQ, tau, dx + ARM_NQ) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "the core failed at t = %.17g", inst->base.time);
+        return fmi2Error;
+    }
+    for (i = 0; i < ARM_NQ; i++) {
+        if (!isfinite(dx[ARM_NQ + i])) {
+            fmu_log_status(&inst->base, fmi2Error, fn, "lddot[%d] = %g at t = %.17g: not finite",
+                           i + 1, dx[ARM_NQ + i], inst->base.time);
+            return fmi2Error;
+        }
+        inst->v[VR_LDDOT + i] = dx[ARM_NQ + i];
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmu_me_derivatives(fmu_base *b, const char *fn, double dx[])
+{
+    return arm_fmu_derivatives((arm_instance *)b, fn, dx);
+}
+
+fmi2Status fmu_me_indicators(fmu_base *b, const char *fn, double z[])
+{
+    arm_instance *inst = (arm_instance *)b;
+    const fmi2Status st = ready(inst, fn);
+    if (st != fmi2OK) return st;
+    arm_integ_limit_indicators(&inst->model, inst->integ.y, z);
+    return fmi2OK;
+}
