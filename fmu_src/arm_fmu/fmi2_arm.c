@@ -27,9 +27,8 @@ static void log_lines(const arm_instance *inst, const char *fn, const char *what
 
 /* ---- the instance (fmi2Instantiate, fmi2Reset, fmi2FreeInstance: fmu_common_fmi2.c) ---- */
 
-const fmu_kind fmu_model_kind = {ARM_FMU_MODEL_NAME,        sizeof(arm_instance),
-                                 ARM_FMU_GUID,              &arm_fmu_table,
-                                 offsetof(arm_instance, v), ARM_INTEG_NY,
+const fmu_kind fmu_model_kind = {ARM_FMU_MODEL_NAME, sizeof(arm_instance),      ARM_FMU_GUID,
+                                 &arm_fmu_table,     offsetof(arm_instance, v), ARM_INTEG_NY,
                                  ARM_INTEG_NROOTS};
 
 void fmu_model_reset(fmu_base *b)

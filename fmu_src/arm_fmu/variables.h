@@ -86,16 +86,16 @@
 /* Model exchange: the derivative of the state ldot (the states are l and
    ldot, der(l) = ldot; fmi2_arm_me.c). Last, so that every other value
    reference stays as it was. */
-#define ARM_FMU_ME_VARS(X, ctx)                                                              \
-    X(ctx, LDDOT, "lddot", ARM_NQ, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m/s2",           \
-      "Acceleration", "extension acceleration of each actuator (der(ldot)) at the current " \
+#define ARM_FMU_ME_VARS(X, ctx)                                                                    \
+    X(ctx, LDDOT, "lddot", ARM_NQ, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m/s2", "Acceleration", \
+      "extension acceleration of each actuator (der(ldot)) at the current "                        \
       "state and input")
 
 /* Inputs and outputs, the core's parameters (one per row of
    ARM_PARAMS_TABLE), the FMU's own parameters, model exchange's locals. */
-#define ARM_FMU_VARIABLES(X, ctx)                                                              \
-    ARM_FMU_IO(X, ctx) ARM_PARAMS_TABLE(FMU_X_PARAM, (X, ctx, arm_params)) ARM_FMU_SETTINGS(X, \
-                                                                                            ctx) \
+#define ARM_FMU_VARIABLES(X, ctx)                                                \
+    ARM_FMU_IO(X, ctx)                                                           \
+    ARM_PARAMS_TABLE(FMU_X_PARAM, (X, ctx, arm_params)) ARM_FMU_SETTINGS(X, ctx) \
         ARM_FMU_ME_VARS(X, ctx)
 
 /* Value references: VR_<ID> for the first element of each row. */

@@ -20,8 +20,8 @@ const char *fmu_log_category_name(fmu_log_category cat)
 
 /* The names of the states, by bit (FMU_ST_*). */
 static const char *const state_names[] = {
-    "instantiated", "initializationMode", "stepComplete", "stepFailed",         "terminated",
-    "error",        "fatal",              "eventMode",    "continuousTimeMode"};
+    "instantiated", "initializationMode", "stepComplete",      "stepFailed", "terminated", "error",
+    "fatal",        "eventMode",          "continuousTimeMode"};
 
 static const char *state_name(unsigned state)
 {
@@ -94,8 +94,8 @@ static int instantiate_check(fmi2String instance_name, fmi2Type fmu_type, fmi2St
     }
     if (fmu_type != fmi2CoSimulation && !(fmu_type == fmi2ModelExchange && kind->n_states > 0)) {
         log_raw(functions, instance_name, fmi2Error, cat,
-                "fmi2Instantiate: fmuType %d: only fmi2CoSimulation%s is supported",
-                (int)fmu_type, kind->n_states > 0 ? " and fmi2ModelExchange" : "");
+                "fmi2Instantiate: fmuType %d: only fmi2CoSimulation%s is supported", (int)fmu_type,
+                kind->n_states > 0 ? " and fmi2ModelExchange" : "");
         return -1;
     }
     if (guid == NULL || strcmp(guid, kind->guid) != 0) {

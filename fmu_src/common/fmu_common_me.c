@@ -8,14 +8,14 @@
 #include "fmu_common.h"
 
 /* The ME functions exist only for an instance of fmi2ModelExchange. */
-#define ME_BEGIN(c, name, mask)                                                           \
-    FMU_BEGIN(c, name, mask);                                                             \
-    if (FMU_BASE->type != fmi2ModelExchange)                                              \
+#define ME_BEGIN(c, name, mask)              \
+    FMU_BEGIN(c, name, mask);                \
+    if (FMU_BASE->type != fmi2ModelExchange) \
     FMU_FAIL(fmi2Error, "a model-exchange function, but the instance is for co-simulation")
 
 /* 0 if the array is given and has the FMU's length, else logs, -1. */
-static int check_vector(const fmu_base *b, const char *fn, const void *a, size_t n,
-                        size_t expected, const char *what)
+static int check_vector(const fmu_base *b, const char *fn, const void *a, size_t n, size_t expected,
+                        const char *what)
 {
     if (n != expected) {
         fmu_log_status(b, fmi2Error, fn, "%s = %lu: the FMU has %lu", what, (unsigned long)n,
@@ -115,7 +115,8 @@ fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
     FMU_END();
 }
 
-fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component c,
+                                       fmi2Boolean noSetFMUStatePriorToCurrentPoint,
                                        fmi2Boolean *enterEventMode,
                                        fmi2Boolean *terminateSimulation)
 {

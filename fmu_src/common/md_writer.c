@@ -36,8 +36,10 @@ static void escaped(FILE *f, const char *s)
 
 static const char *causality_name(fmu_causality c)
 {
-    return c == FMU_INPUT ? "input" : c == FMU_OUTPUT ? "output" : c == FMU_LOCAL ? "local"
-                                                                                 : "parameter";
+    return c == FMU_INPUT    ? "input"
+           : c == FMU_OUTPUT ? "output"
+           : c == FMU_LOCAL  ? "local"
+                             : "parameter";
 }
 
 static const char *variability_name(fmu_variability v)
@@ -217,7 +219,8 @@ static void write_variable(FILE *f, const fmu_md *md, const fmu_var *x, int elem
     fprintf(f, ">\n      <%s", fmu_type_name(fmu_var_type(x)));
     {
         fmi2ValueReference state;
-        if (derivative_of(md, vr, &state)) fprintf(f, " derivative=\"%d\"", fmu_md_index(md, state));
+        if (derivative_of(md, vr, &state))
+            fprintf(f, " derivative=\"%d\"", fmu_md_index(md, state));
     }
     if (x->p.unit[0] != '\0') {
         fputs(" unit=\"", f);

@@ -16,12 +16,8 @@ enum { MSG_SIZE = 1024 };
 
 /* ---- the instance (fmi2Instantiate, fmi2Reset, fmi2FreeInstance: fmu_common_fmi2.c) ---- */
 
-const fmu_kind fmu_model_kind = {PID_MODEL_NAME,
-                                 sizeof(pid_instance),
-                                 PID_GUID,
-                                 &pid_fmu_table,
-                                 offsetof(pid_instance, v),
-                                 2 * PID_N,
+const fmu_kind fmu_model_kind = {PID_MODEL_NAME, sizeof(pid_instance),      PID_GUID,
+                                 &pid_fmu_table, offsetof(pid_instance, v), 2 * PID_N,
                                  PID_CT_NZ};
 
 void fmu_model_reset(fmu_base *b)

@@ -31,16 +31,16 @@
    with T_f = 0), the states of the law and their derivatives. In
    co-simulation the states show the sampled law's. Last, so that the value
    references above stay as they were. */
-#define PID_FMU_ME_VARS(X, ctx)                                                                   \
-    FMU_X_REAL_IO(X, ctx, INPUT, YDOT, "ydot", PID_N, "m/s", "Velocity",                          \
-                  "measured rate of each actuator (model exchange with T_f = 0: D = -Kd*ydot)")   \
-    X(ctx, INTEGRAL, "integral", PID_N, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m.s", "",        \
-      "integral of the error (state)")                                                            \
-    X(ctx, X_FILT, "x_filt", PID_N, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length",        \
-      "derivative filter state (state; used with T_f > 0)")                                       \
-    X(ctx, INTEGRAL_RATE, "integral_rate", PID_N, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m",    \
-      "Length", "der(integral) of the continuous law")                                            \
-    X(ctx, X_FILT_RATE, "x_filt_rate", PID_N, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m/s",      \
+#define PID_FMU_ME_VARS(X, ctx)                                                                 \
+    FMU_X_REAL_IO(X, ctx, INPUT, YDOT, "ydot", PID_N, "m/s", "Velocity",                        \
+                  "measured rate of each actuator (model exchange with T_f = 0: D = -Kd*ydot)") \
+    X(ctx, INTEGRAL, "integral", PID_N, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m.s", "",      \
+      "integral of the error (state)")                                                          \
+    X(ctx, X_FILT, "x_filt", PID_N, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m", "Length",      \
+      "derivative filter state (state; used with T_f > 0)")                                     \
+    X(ctx, INTEGRAL_RATE, "integral_rate", PID_N, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m",  \
+      "Length", "der(integral) of the continuous law")                                          \
+    X(ctx, X_FILT_RATE, "x_filt_rate", PID_N, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m/s",    \
       "Velocity", "der(x_filt) of the continuous law")
 
 /* Inputs and outputs, then the law's parameters (one per row of
