@@ -93,10 +93,10 @@
 
 /* Inputs and outputs, the core's parameters (one per row of
    ARM_PARAMS_TABLE), the FMU's own parameters, model exchange's locals. */
-#define ARM_FMU_VARIABLES(X, ctx)                                                \
-    ARM_FMU_IO(X, ctx)                                                           \
-    ARM_PARAMS_TABLE(FMU_X_PARAM, (X, ctx, arm_params)) ARM_FMU_SETTINGS(X, ctx) \
-        ARM_FMU_ME_VARS(X, ctx)
+#define ARM_FMU_VARIABLES(X, ctx)                       \
+    ARM_FMU_IO(X, ctx)                                  \
+    ARM_PARAMS_TABLE(FMU_X_PARAM, (X, ctx, arm_params)) \
+    ARM_FMU_SETTINGS(X, ctx) ARM_FMU_ME_VARS(X, ctx)
 
 /* Value references: VR_<ID> for the first element of each row. */
 typedef enum { ARM_FMU_VARIABLES(FMU_X_VR, VR_) VR_COUNT } arm_fmu_vr;
