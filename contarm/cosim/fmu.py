@@ -91,9 +91,9 @@ class FMU:
     """
 
     def __init__(self, path: Path | None = None, name: str = "arm", logging: bool = False,
-                 echo: bool = False) -> None:
+                 echo: bool = False, model_exchange: bool = False) -> None:
         from fmpy import calloc, free  # type: ignore[attr-defined]
-        from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE,
+        from fmpy.fmi2 import (FMU2Model, FMU2Slave, fmi2CallbackAllocateMemoryTYPE,
                                fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
                                fmi2CallbackLoggerTYPE)
 
@@ -122,11 +122,14 @@ class FMU:
         # so the logger takes them as they are.
         self._cb = cb              # the FMU keeps pointers to these: keep them alive
         self._logger = logger
-        cs = md.coSimulation
-        self.can_interpolate_inputs = bool(cs.canInterpolateInputs)
-        self.can_get_set_state = bool(cs.canGetAndSetFMUstate)
-        self.slave = FMU2Slave(guid=md.guid, unzipDirectory=d,
-                               modelIdentifier=cs.modelIdentifier, instanceName=name)
+        # model_exchange: an fmi2ModelExchange instance (fmpy's FMU2Model; ``slave`` is then
+        # the model, driven by contarm.cosim.monolithic)
+        iface = md.modelExchange if model_exchange else md.coSimulation
+        self.can_interpolate_inputs = bool(getattr(iface, "canInterpolateInputs", False))
+        self.can_get_set_state = bool(iface.canGetAndSetFMUstate)
+        kind = FMU2Model if model_exchange else FMU2Slave
+        self.slave = kind(guid=md.guid, unzipDirectory=d, modelIdentifier=iface.modelIdentifier,
+                          instanceName=name)
         self.slave.instantiate(callbacks=cb, loggingOn=logging)
         self.t = 0.0
         self._state: Any = None

@@ -383,8 +383,10 @@ class Result:
     units: list[str]
     values: np.ndarray                       # (n_times, n_names)
     wall_time: float
-    steps: int
+    steps: int                               # communication steps (monolithic: CVODE's steps)
     halvings: int
+    events: int = 0                          # monolithic: state and time events
+    rhs_evals: int = 0                       # monolithic: right-hand sides of the whole system
 
     def column(self, name: str) -> np.ndarray:
         return self.values[:, self.names.index(name)]
@@ -533,6 +535,12 @@ class _Runner:
 def run_scene(scene: Scene, progress: Callable[[float], None] | None = None,
               units: list[Any] | None = None) -> Result:
     """Run a scene; ``units`` may be given (tests inject Python units)."""
+    if scene.algorithm == "monolithic":
+        from .monolithic import run_monolithic
+
+        if units is not None:
+            raise MasterError("the monolithic master makes its own (model-exchange) units")
+        return run_monolithic(scene, progress)
     own = units is None
     if units is None:
         units = make_units(scene)

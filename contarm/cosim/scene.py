@@ -8,7 +8,9 @@ recorded variables, the plots and the metrics. Layout (see ``scenarios/*.toml``)
     title = "..."
     stop_time = 1.0            # [s]
     step = 1e-5                # [s] communication step
-    algorithm = "gauss-seidel" # or "jacobi", or "delayed-jacobi" (fmpy's SSP schedule)
+    algorithm = "gauss-seidel" # or "jacobi", or "delayed-jacobi" (fmpy's SSP schedule), or
+                               # "monolithic" (model exchange, one CVODE: cosim/monolithic.py;
+                               # then rtol = ..., atol = ... its tolerances)
     extrapolate_inputs = false # first-order input extrapolation where a slave can interpolate
     rollback = true            # on fmi2Discard: restore the states and halve the step
     record_every = 1           # record every n-th communication point
@@ -51,7 +53,7 @@ from typing import Any, Callable
 from . import signals as sig
 from ..control.pid import PIDParams
 
-ALGORITHMS = ("gauss-seidel", "jacobi", "delayed-jacobi")
+ALGORITHMS = ("gauss-seidel", "jacobi", "delayed-jacobi", "monolithic")
 PYTHON_UNITS = ("JointPID",)
 METRIC_NAMES = ("overshoot", "rise_time", "settling_time", "final", "initial", "peak")
 
@@ -103,6 +105,8 @@ class Scene:
     plots: tuple[PlotSpec, ...]
     metrics: MetricsSpec | None
     start_time: float = 0.0
+    rtol: float = 0.0                    # monolithic: CVODE's tolerances (0: the defaults)
+    atol: float = 0.0
 
     def unit(self, name: str) -> UnitSpec:
         for u in self.units:
@@ -278,7 +282,7 @@ def _unit(ctx: _Ctx, name: str, d: Any, base: Path) -> UnitSpec:
 
 TOP_KEYS = ("name", "title", "stop_time", "step", "start_time", "algorithm",
             "extrapolate_inputs", "rollback", "record_every", "units", "inputs",
-            "connections", "record", "plots", "metrics")
+            "connections", "record", "plots", "metrics", "rtol", "atol")
 
 
 def load_scene(path: str | Path) -> Scene:
@@ -322,6 +326,12 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
     every = doc.get("record_every", 1)
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise ctx.fail("record_every", "an integer >= 1", every)
+    tols = {k: ctx.number(doc, k, k, 0.0) for k in ("rtol", "atol")}
+    for k, v in tols.items():
+        if k in doc and algorithm != "monolithic":
+            raise ctx.fail(k, "no solver tolerance: only the monolithic master has one", v)
+        if k in doc and not (0.0 < v < 1.0):
+            raise ctx.fail(k, "a number in (0, 1)", v)
 
     units_raw = ctx.table(doc["units"], "units")
     if not units_raw:
@@ -399,11 +409,15 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
                                                 "extrapolate_inputs", False),
                  rollback=ctx.boolean(doc, "rollback", "rollback", True),
                  record_every=every, units=units, inputs=inputs, connections=connections,
-                 record=record, plots=tuple(plots), metrics=metrics, start_time=start)
+                 record=record, plots=tuple(plots), metrics=metrics, start_time=start,
+                 rtol=tols["rtol"], atol=tols["atol"])
 
 
 def with_python_pid(scene: Scene) -> Scene:
-    """The same scene with every JointPID FMU replaced by the Python controller (same law)."""
+    """The same scene with every JointPID FMU replaced by the Python controller (same law).
+    A monolithic scene stays as it is: its continuous law is the FMU's model exchange."""
+    if scene.algorithm == "monolithic":
+        return scene
     units = tuple(
         UnitSpec(u.name, None, "JointPID", u.parameters)
         if u.fmu is not None and u.fmu.stem == "JointPID" else u for u in scene.units)
