@@ -352,7 +352,7 @@
     <!-- 60 -->
     <ScalarVariable name="overstep" valueReference="59" description="CVODE may step past communication points and interpolate while the input is unchanged (off: it stops at each communication point)"
       causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="false"/>
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- 61 -->
     <ScalarVariable name="lddot[1]" valueReference="60" description="extension acceleration of each actuator (der(ldot)) at the current state and input"

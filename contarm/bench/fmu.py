@@ -285,7 +285,8 @@ def main(argv: list[str] | None = None) -> int:
     host = c_host(args.fmu, args.repeat, args.live)
     trajs = {}
     for over in (False, True):
-        label = "overstep=1 (interpolate)" if over else "overstep=0 (stop at each point)"
+        label = "overstep=1 (interpolate; the default)" if over else \
+            "overstep=0 (stop at each point)"
         h = host if not over else c_host(args.fmu, args.repeat, 1, overstep=True)
         print(f"{label}:")
         print(f"(a) doStep timed in a C host:      {h['doStep_seconds'] * 1e3:8.2f} ms  "
@@ -303,9 +304,10 @@ def main(argv: list[str] | None = None) -> int:
                   f"{py * 1e3:.2f} | {T_END / py:.0f}x | {py / (T_END / H) * 1e6:.2f} |")
     traj = trajs[False]
     e2e = fmpy_end_to_end(args.fmu, args.repeat)
-    print(f"(b) fmpy.simulate_fmu end to end (overstep=0):   {e2e * 1e3:8.2f} ms  "
+    print(f"(b) fmpy.simulate_fmu end to end (default: overstep=1):   {e2e * 1e3:8.2f} ms  "
           f"real-time factor {T_END / e2e:7.0f}x")
-    md.append(f"| fmpy.simulate_fmu end to end | 0 | {e2e * 1e3:.2f} | {T_END / e2e:.0f}x | "
+    md.append(f"| fmpy.simulate_fmu end to end (the defaults) | 1 | {e2e * 1e3:.2f} | "
+              f"{T_END / e2e:.0f}x | "
               f"{e2e / (T_END / H) * 1e6:.2f} |")
     print(f"(d) heap per instance: one {host['bytes_one_instance'] / 1024:.1f} kB, "
           f"{host['n_live']} live {host['bytes_per_instance_of_many'] / 1024:.1f} kB each; "
@@ -337,7 +339,8 @@ def main(argv: list[str] | None = None) -> int:
         err = float(np.abs(traj - ref).max())
         err_over = float(np.abs(trajs[True] - ref).max())
         acc = (f"(c) accuracy of the FMU at rtol {RTOL:g}: max |l - l_ref| = {err:.2e} m "
-               f"(overstep=1: {err_over:.2e} m; reference: the FMU at rtol 1e-12)")
+               f"with overstep=0 (overstep=1, the default: {err_over:.2e} m; reference: the "
+               f"FMU at rtol 1e-12)")
         print(acc)
         md += ["", acc[4:] + "; the numpy twin at the largest rtol that is as accurate:", "",
                "| (c) numpy twin, solve_ivp | rtol | wall [ms] | real-time factor | error [m] "

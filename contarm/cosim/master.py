@@ -387,6 +387,8 @@ class Result:
     halvings: int
     events: int = 0                          # monolithic: state and time events
     rhs_evals: int = 0                       # monolithic: right-hand sides of the whole system
+    event_times: np.ndarray | None = None    # monolithic: when, and the recorded variables
+    event_values: np.ndarray | None = None   # there (before the restart)
 
     def column(self, name: str) -> np.ndarray:
         return self.values[:, self.names.index(name)]

@@ -269,7 +269,8 @@ class _System:
         self.failure.append(f"at t = {t}: the event indicators failed")
         return -1
 
-    def record(self, t: float, pa: int) -> None:
+    def values(self, t: float, pa: int) -> list[float]:
+        """The recorded variables at (t, states at pa)."""
         if self.load(t, pa) > 1:
             raise MasterError(f"t = {t}: the units refused the state to record")
         row = [0.0] * self.rec_n
@@ -278,8 +279,11 @@ class _System:
                 raise MasterError(f"t = {t}: fmi2GetReal of recorded variables failed")
             for k, col in enumerate(cols):
                 row[col] = buf[k]
+        return row
+
+    def record(self, t: float, pa: int) -> None:
+        self.rec_v.append(self.values(t, pa))
         self.rec_t.append(t)
-        self.rec_v.append(row)
 
 
 def run_monolithic(scene: Scene, progress: Callable[[float], None] | None = None) -> Result:
@@ -360,6 +364,7 @@ def _integrate(scene: Scene, units: list[MEUnit],
     grid = [t0 + k * scene.step for k in range(0, n, scene.record_every)] + [t_end]
     events = 0
 
+    event_log: list[tuple[float, list[float]]] = []
     totals = [0, 0]             # CVODE's steps and right-hand sides (its counters restart)
 
     def count() -> None:
@@ -377,7 +382,7 @@ def _integrate(scene: Scene, units: list[MEUnit],
         if events > MAX_EVENTS:
             raise MasterError(f"{scene.path}: more than {MAX_EVENTS} events by t = {t} (a "
                               "chattering switch?)")
-        system.load(t, ya)
+        event_log.append((t, system.values(t, ya)))
         if _event_iteration(units, enter=True):
             read_states(ya)
         chk(c.CVodeReInit(mem, t, y), "CVodeReInit")
@@ -421,7 +426,9 @@ def _integrate(scene: Scene, units: list[MEUnit],
     if not np.all(np.isfinite(values)):
         raise MasterError(f"{scene.path}: a recorded variable is not finite")
     return Result(scene.name, np.array(system.rec_t), plan.record_names, plan.record_units,
-                  values, wall, totals[0], 0, events=events, rhs_evals=totals[1])
+                  values, wall, totals[0], 0, events=events, rhs_evals=totals[1],
+                  event_times=np.array([e[0] for e in event_log]),
+                  event_values=np.array([e[1] for e in event_log]).reshape(-1, system.rec_n))
 
 
 def _checker(failure: list[str]) -> Callable[[int, str], None]:

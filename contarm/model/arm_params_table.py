@@ -136,7 +136,7 @@ ARM_FMU_SETTING_ROWS: tuple[ParamRow, ...] = (
              lo=None, lo_inclusive=False, hi=None, hi_inclusive=False, items=(),
              unit="", quantity="",
              description="locate limit crossings by rootfinding and restart the solver there (CVODE)"),
-    ParamRow(name="overstep", ctype="int", count=1, kind="boolean", default=False,
+    ParamRow(name="overstep", ctype="int", count=1, kind="boolean", default=True,
              lo=None, lo_inclusive=False, hi=None, hi_inclusive=False, items=(),
              unit="", quantity="",
              description="CVODE may step past communication points and interpolate while the input is unchanged (off: it stops at each communication point)"),

@@ -79,7 +79,7 @@
       "RK4 steps per communication step (solver 2)")                                              \
     X(ctx, LIMIT_EVENTS, "limit_events", 1, BOOL, PARAMETER, 1, UNBOUNDED, UNBOUNDED, "", "",     \
       "locate limit crossings by rootfinding and restart the solver there (CVODE)")               \
-    X(ctx, OVERSTEP, "overstep", 1, BOOL, PARAMETER, 0, UNBOUNDED, UNBOUNDED, "", "",             \
+    X(ctx, OVERSTEP, "overstep", 1, BOOL, PARAMETER, 1, UNBOUNDED, UNBOUNDED, "", "",             \
       "CVODE may step past communication points and interpolate while the input is "              \
       "unchanged (off: it stops at each communication point)")
 
