@@ -67,3 +67,11 @@ add_custom_target(update_generated
   COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/JointPID/pid_params_table.py"
           "${CMAKE_SOURCE_DIR}/contarm/control/pid_params_table.py"
   DEPENDS ContinuumArm_generated JointPID_generated VERBATIM)
+
+# the monolithic master's right-hand side in C (contarm/cosim/monolithic.py loads
+# build/lib/libcontarm_mono.so when present; without it the master runs its Python loop)
+add_library(contarm_mono SHARED fmu_src/mono/mono_system.c)
+target_include_directories(contarm_mono PRIVATE "${FMI_HEADERS_DIR}")
+set_target_properties(contarm_mono PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_SOURCE_DIR}/build/lib")
+target_compile_options(contarm_mono PRIVATE ${FMU_WARNINGS} -O2)

@@ -225,8 +225,11 @@ def test_solvers_agree():
 
 def test_setup_experiment_tolerance_sets_rtol():
     steps = []
+    # overstep off: stopping at each point, the work grows with the tolerance; with overstep
+    # (the default) rtol 1e-4 takes more steps than 1e-8 here (error-test failures of the
+    # long steps past the points, docs/fmu.md)
     for tol in (1e-4, 1e-8):
-        a = Arm().init(tolerance=tol, rtol=0.5)  # rtol parameter is overridden
+        a = Arm().init(tolerance=tol, rtol=0.5, overstep=False)  # rtol is overridden
         water_scene(a, t_end=0.4)
         steps.append(a.get("n_steps"))
         assert a.get("n_rhs_evals") > a.get("n_steps") > 0

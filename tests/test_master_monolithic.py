@@ -100,3 +100,18 @@ def test_tolerances_belong_to_the_monolithic_master(tmp_path: Path) -> None:
         parse_scene({**doc, "algorithm": "monolithic", "rtol": 2.0}, tmp_path / "s.toml")
     sc = parse_scene({**doc, "algorithm": "monolithic"}, tmp_path / "s.toml")
     assert sc.rtol == 1e-6
+
+
+def test_the_c_right_hand_side_is_the_python_one(monkeypatch: pytest.MonkeyPatch) -> None:
+    """build/lib/libcontarm_mono.so (fmu_src/mono/) and the Python loop it replaces give the
+    same run bit for bit (same calls, same arithmetic), and the C one is used when built."""
+    from contarm.cosim import monolithic
+
+    assert monolithic._mono_library() is not None
+    sc = load_scene(SCENES / "fig9_monolithic.toml")
+    fast = run_scene(sc)
+    monkeypatch.setenv("CONTARM_MONO_PYTHON", "1")
+    assert monolithic._mono_library() is None
+    slow = run_scene(sc)
+    assert np.array_equal(fast.values, slow.values) and fast.steps == slow.steps
+    assert np.array_equal(fast.event_times, slow.event_times)

@@ -387,6 +387,7 @@ class Result:
     halvings: int
     events: int = 0                          # monolithic: state and time events
     rhs_evals: int = 0                       # monolithic: right-hand sides of the whole system
+    cpu_time: float = 0.0                    # monolithic: the loop's thread CPU time [s]
     event_times: np.ndarray | None = None    # monolithic: when, and the recorded variables
     event_values: np.ndarray | None = None   # there (before the restart)
 

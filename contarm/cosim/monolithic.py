@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import os
 import time as _time
 from ctypes import POINTER, byref, c_double, c_int, c_long, c_size_t, c_uint, c_void_p
 from pathlib import Path
@@ -173,6 +174,90 @@ class _Wiring:
         return st
 
 
+def _mono_library() -> Any:
+    """build/lib/libcontarm_mono.so (fmu_src/mono/: the right-hand side in C), or None."""
+    from .. import paths
+    try:
+        path = paths.build_dir() / "lib" / "libcontarm_mono.so"
+    except Exception:
+        return None
+    if os.environ.get("CONTARM_MONO_PYTHON") == "1" or not path.exists():
+        return None
+    lib = ctypes.CDLL(str(path))
+    lib.mono_new.argtypes, lib.mono_new.restype = [c_size_t, c_void_p], c_void_p
+    lib.mono_free.argtypes, lib.mono_free.restype = [c_void_p], None
+    lib.mono_set_unit.argtypes = [c_void_p, c_size_t, c_void_p, c_void_p, c_size_t, c_size_t,
+                                  c_size_t, c_void_p]
+    lib.mono_add_wire.argtypes = [c_void_p, c_size_t, c_size_t, c_size_t, c_size_t, c_void_p]
+    lib.mono_add_signal.argtypes = [c_void_p, c_size_t, c_size_t, c_int, c_void_p]
+    lib.mono_set_order.argtypes = [c_void_p, c_void_p]
+    lib.mono_load.argtypes = [c_void_p, c_double, c_void_p]
+    lib.mono_last_status.argtypes = [c_void_p]
+    return lib
+
+
+def _c_signal(s: Any) -> tuple[int, list[float]] | None:
+    """(kind, parameters) of a signal that mono_system.c evaluates, else None."""
+    if isinstance(s, sig.Constant):
+        return 0, [-math.inf, s.level, s.level, 0.0, 0.0, 0.0]
+    if isinstance(s, sig.Step):
+        return 0, [s.t0, s.before, s.after, 0.0, 0.0, 0.0]
+    if isinstance(s, sig.Ramp):
+        return 1, [s.slope, s.t0, s.t1, s.offset, s.after or 0.0, float(s.after is not None)]
+    return None
+
+
+class _CSystem:
+    """The same system built in C (mono_system.h): CVODE calls mono_rhs and mono_roots."""
+
+    def __init__(self, lib: Any, units: list[MEUnit], plan: Any, array_of: int) -> None:
+        self.lib = lib
+        self.ptr = lib.mono_new(len(units), array_of)
+        if not self.ptr:
+            raise MasterError("mono_new: out of memory")
+        keep: list[Any] = []
+        for k, u in enumerate(units):
+            dll = u.fmu.slave.dll
+            names = ("fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives",
+                     "fmi2GetEventIndicators", "fmi2GetReal", "fmi2SetReal")
+            fns = (c_void_p * 6)(*[ctypes.cast(getattr(dll, n), c_void_p).value for n in names])
+            vrs = (c_uint * max(1, len(plan.input_vrs[k])))(*plan.input_vrs[k])
+            keep += [fns, vrs]
+            self._ok(lib.mono_set_unit(self.ptr, k, fns, u.comp, u.nx, u.nz,
+                                       len(plan.input_vrs[k]), vrs), "mono_set_unit")
+            for w in plan.wires[k]:
+                src_vr = (c_uint * len(w.src_vrs))(*w.src_vrs)
+                self._ok(lib.mono_add_wire(self.ptr, k, w.idx[0], w.src, len(w.src_vrs),
+                                           src_vr), "mono_add_wire")
+            for pos, s in plan.signals[k]:
+                kind, par = _c_signal(s)  # type: ignore[misc]
+                self._ok(lib.mono_add_signal(self.ptr, k, pos, kind, (c_double * 6)(*par)),
+                         "mono_add_signal")
+        self._ok(lib.mono_set_order(self.ptr, (c_size_t * len(units))(*plan.resolve_order)),
+                 "mono_set_order")
+        self.rhs = ctypes.cast(lib.mono_rhs, c_void_p).value
+        self.roots = ctypes.cast(lib.mono_roots, c_void_p).value
+
+    @staticmethod
+    def usable(plan: Any) -> bool:
+        """Every signal of a kind it evaluates, every wire onto consecutive inputs."""
+        return all(_c_signal(s) is not None for sigs in plan.signals for _, s in sigs) and \
+            all(w.idx == list(range(w.idx[0], w.idx[0] + len(w.idx)))
+                for ws in plan.wires for w in ws)
+
+    def _ok(self, rc: int, what: str) -> None:
+        if rc != 0:
+            raise MasterError(f"{what} failed")
+
+    def load(self, t: float, pa: int) -> int:
+        return int(self.lib.mono_load(self.ptr, t, pa))
+
+    def close(self) -> None:
+        if self.ptr:
+            self.lib.mono_free(self.ptr)
+            self.ptr = None
+
+
 class _CVode:
     """The ctypes handles of fmpy's bundled SUNDIALS 7 that this master uses."""
 
@@ -194,6 +279,7 @@ class _CVode:
         self.num_lin_rhs = bind("CVodeGetNumLinRhsEvals", [c_void_p, POINTER(c_long)])
 
         self.get_dky = bind("CVodeGetDky", [c_void_p, c_double, c_int, c_void_p])
+        self.set_user_data = bind("CVodeSetUserData", [c_void_p, c_void_p])
         # the callbacks take their vectors as plain addresses (no ctypes objects per call)
         self.rhs_type = ctypes.CFUNCTYPE(c_int, c_double, c_void_p, c_void_p, c_void_p)
         self.root_type = self.rhs_type
@@ -237,7 +323,8 @@ class _System:
         self.rec_v: list[list[float]] = []
 
     def load(self, t: float, pa: int) -> int:
-        """Time t and states at address pa into every unit, then the inputs resolved;
+        """Time t and states at address pa into every unit, then the inputs resolved
+        (mono_load when the C system is there);
         0, or nonzero if a call did not return fmi2OK (statuses or-ed: 2 is fmi2Discard)."""
         st = 0
         for set_time, set_x, comp, off, n in self.x_parts:
@@ -306,17 +393,30 @@ def run_monolithic(scene: Scene, progress: Callable[[float], None] | None = None
 
 def _integrate(scene: Scene, units: list[MEUnit],
                progress: Callable[[float], None] | None) -> Result:
-    from fmpy.sundials import (N_VNew_Serial, SUN_COMM_NULL, SUNContext, SUNContext_Create,
-                               SUNDenseMatrix, SUNLinSol_Dense, CVodeSetLinearSolver)
-
     cv = _CVode()
-    c = cv.cv
-    rtol = scene.rtol or DEFAULT_RTOL
-    atol = scene.atol or DEFAULT_ATOL
     plan = _plan(scene, units)
     wiring = [_Wiring(units[i], plan.input_vrs[i], plan.signals[i], plan.wires[i], units)
               for i in range(len(units))]
     system = _System(units, [wiring[i] for i in plan.resolve_order], plan, cv.data)
+    lib = _mono_library()
+    csys = None
+    if lib is not None and _CSystem.usable(plan):
+        csys = _CSystem(lib, units, plan, ctypes.cast(cv.data, c_void_p).value or 0)
+    try:
+        return _run(scene, units, plan, system, csys, cv, progress)
+    finally:
+        if csys is not None:
+            csys.close()
+
+
+def _run(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: Any, cv: _CVode,
+         progress: Callable[[float], None] | None) -> Result:
+    from fmpy.sundials import (N_VNew_Serial, SUN_COMM_NULL, SUNContext, SUNContext_Create,
+                               SUNDenseMatrix, SUNLinSol_Dense, CVodeSetLinearSolver)
+
+    c = cv.cv
+    rtol = scene.rtol or DEFAULT_RTOL
+    atol = scene.atol or DEFAULT_ATOL
     specs = {s.name: s for s in scene.units}
     t0, t_end = scene.start_time, scene.stop_time
 
@@ -344,10 +444,16 @@ def _integrate(scene: Scene, units: list[MEUnit],
         u.check(u._get_nom(u.comp, aa + off, u.nx), "fmi2GetNominalsOfContinuousStates")
     np.ctypeslib.as_array(ctypes.cast(aa, POINTER(c_double)), (nx,))[:] *= atol
 
-    f_rhs, f_root = cv.rhs_type(system.rhs), cv.root_type(system.roots)   # alive while it runs
+    if csys is not None:         # CVODE calls the C system, Python only at outputs and events
+        f_rhs, f_root = cv.rhs_type(csys.rhs), cv.root_type(csys.roots)
+        system.load = csys.load  # type: ignore[method-assign]
+    else:
+        f_rhs, f_root = cv.rhs_type(system.rhs), cv.root_type(system.roots)  # kept alive
     mem = c.CVodeCreate(c.CV_BDF, sunctx)
     chk = _checker(system.failure)
     chk(cv.init(mem, f_rhs, t0, y), "CVodeInit")
+    if csys is not None:
+        chk(cv.set_user_data(mem, csys.ptr), "CVodeSetUserData")
     chk(c.CVodeSVtolerances(mem, rtol, abstol), "CVodeSVtolerances")
     A = SUNDenseMatrix(nx, nx, sunctx)
     LS = SUNLinSol_Dense(y, A, sunctx)
@@ -387,7 +493,7 @@ def _integrate(scene: Scene, units: list[MEUnit],
             read_states(ya)
         chk(c.CVodeReInit(mem, t, y), "CVodeReInit")
 
-    wall0 = _time.perf_counter()
+    wall0, cpu0 = _time.perf_counter(), _time.thread_time()
     system.record(t0, ya)
     next_out, next_stop = 1, 0
     chk(cv.set_stop_time(mem, stops[0]), "CVodeSetStopTime")
@@ -418,7 +524,7 @@ def _integrate(scene: Scene, units: list[MEUnit],
                 chk(cv.set_stop_time(mem, stops[next_stop]), "CVodeSetStopTime")
         elif flag == c.CV_ROOT_RETURN:
             restart(t)                               # a state event
-    wall = _time.perf_counter() - wall0
+    wall, cpu = _time.perf_counter() - wall0, _time.thread_time() - cpu0
     count()
     memp = c_void_p(mem)
     c.CVodeFree(byref(memp))
@@ -426,7 +532,7 @@ def _integrate(scene: Scene, units: list[MEUnit],
     if not np.all(np.isfinite(values)):
         raise MasterError(f"{scene.path}: a recorded variable is not finite")
     return Result(scene.name, np.array(system.rec_t), plan.record_names, plan.record_units,
-                  values, wall, totals[0], 0, events=events, rhs_evals=totals[1],
+                  values, wall, totals[0], 0, events=events, rhs_evals=totals[1], cpu_time=cpu,
                   event_times=np.array([e[0] for e in event_log]),
                   event_values=np.array([e[1] for e in event_log]).reshape(-1, system.rec_n))
 
