@@ -12,6 +12,9 @@ Verbs:
   measured series, the Jacobian's columns run in parallel;
 - ``calibration``: the fit of the fluid coefficients to the paper's Fig. 5 water numbers
   (docs/results/calibration.md);
+- ``interfaces``: cost and error of each interface and master (co-simulation with the sampled
+  PID, model exchange with the monolithic master) on Fig. 7 and Fig. 5 water
+  (docs/results/interfaces.md);
 - ``report``: the accuracy and stability report (all stages, or ``--only ...``);
 - ``reference``, ``extreme``, ``workprecision``, ``stability``, ``msf``: one stage of it;
 - ``bench core``, ``bench chain``, ``bench fmu``, ``bench sweep``: the benchmarks (docs/results/bench_*.md).
@@ -42,6 +45,8 @@ DELEGATED: dict[str, tuple[str, str]] = {
     "stability": ("contarm.studies.stability", "report stage: stability of the coupled loop"),
     "msf": ("contarm.studies.msf", "convergence of the msf kinematics "
             "(docs/results/msf_convergence.md)"),
+    "interfaces": ("contarm.studies.interfaces", "cost and error of each interface and master "
+                   "on Fig. 7 and Fig. 5 water (docs/results/interfaces.md)"),
     "calibration": ("contarm.studies.calibration", "the fluid coefficients fitted to the "
                     "paper's Fig. 5 water numbers (docs/results/calibration.md)"),
 }

@@ -104,3 +104,16 @@ def test_behaviour_tests_pass_against_the_asan_build():
     assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])
     assert "AddressSanitizer" not in r.stderr
     assert " passed" in r.stdout
+
+
+@pytest.mark.slow
+def test_model_exchange_tests_pass_against_the_asan_builds():
+    """tests/test_fmu_me.py (both FMUs' model exchange: state machine, bad states and
+    lengths, derivatives, events) against the sanitizer builds of both FMUs."""
+    r = run_pytest_under_asan({"CONTARM_FMU": str(ASAN_FMU),
+                               "CONTARM_PID_FMU": str(ROOT / "build" / "asan" / "JointPID.fmu"),
+                               "CONTARM_ASAN": "1"},
+                              str(ROOT / "tests" / "test_fmu_me.py"))
+    assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])
+    assert "AddressSanitizer" not in r.stderr
+    assert " passed" in r.stdout and " failed" not in r.stdout

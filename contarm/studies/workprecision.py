@@ -21,6 +21,9 @@ Series, Fig. 7 (arm FMU at BDF rtol 1e-8, communication step 1e-5 ... 1e-2 s): t
 variants, each with and without first-order input extrapolation (the arm FMU interpolates its
 input; the PID FMU does not): Gauss-Seidel with the controller first (the scene's order), with
 the Python controller instead of the PID FMU, Jacobi, and Gauss-Seidel with the arm first.
+And the monolithic master (scenarios/fig7_monolithic.toml: both FMUs through model exchange,
+the continuous PID, one CVODE) at rtol = atol = 1e-6 ... 1e-10: no coupling error, only the
+integration's.
 
 ``python -m contarm workprecision [--repeats 5] [--scene fig5|fig7]`` writes
 out/report/wp_fig5_water.png, wp_fig7.png, workprecision.md and workprecision.json.
@@ -38,6 +41,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from .. import paths
 from . import reference as R
 from ..analysis.results import command_parser
 from ..cosim.openloop import run_open_loop
@@ -181,11 +185,40 @@ def cosim(step: float, arm_rtol: float = 1e-8, arm_first: bool = False,
             "wall": res.wall_time, "stats": {"steps": res.steps, "halvings": res.halvings}}
 
 
+MONO_SERIES = "monolithic, ME, continuous PID"
+MONO_TOLS = [1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
+
+
+def fig7_monolithic_point(tol: float, ref: dict[str, Any], repeats: int) -> Point:
+    """scenarios/fig7_monolithic.toml at rtol = atol = tol: both FMUs through model exchange
+    in one CVODE (contarm/cosim/monolithic.py)."""
+    from ..cosim.master import run_scene
+    from ..cosim.scene import load_scene
+
+    sc = load_scene(paths.scene_file("fig7_monolithic"))
+    sc = dataclasses.replace(sc, rtol=tol, atol=tol, record=("arm.l[1]", "arm.l[2]", "arm.l[3]"))
+
+    def go() -> dict[str, Any]:
+        res = run_scene(sc)
+        L = res.values[:, :3]
+        return {"t": np.round(res.time, 12), "l": L, "phi": R.phi_of(R.WATER, L),
+                "wall": res.wall_time, "stats": {"steps": res.steps, "rhs": res.rhs_evals}}
+
+    first, walls = _median_runs(go, repeats)
+    el, ep = R.errors(first["t"], first["l"], first["phi"], _subgrid(ref, first["t"]))
+    return Point("fig7", MONO_SERIES, f"rtol {tol:g}", tol, el, ep, statistics.median(walls),
+                 walls, first["stats"]["steps"], first["stats"]["rhs"])
+
+
 def fig7_points(repeats: int = 5, variants: Sequence[str] | None = None,
                 steps: Sequence[float] = STEPS, log: Callable[[str], None] = print
                 ) -> list[Point]:
     ref = R.load("fig7_continuous")
     pts: list[Point] = []
+    if not variants or MONO_SERIES in variants:
+        for tol in MONO_TOLS:
+            pts.append(fig7_monolithic_point(tol, ref, repeats))
+            log(_line(pts[-1]))
     for label, kw in VARIANTS.items():
         if variants and label not in variants:
             continue
