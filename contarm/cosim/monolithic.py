@@ -75,7 +75,10 @@ class MEUnit:
         self.nx = int(md.numberOfContinuousStates)
         self.nz = int(md.numberOfEventIndicators)
         dll = self.fmu.slave.dll
-        self.comp = ctypes.cast(self.fmu.slave.component, c_void_p).value  # plain ints: faster
+        comp = ctypes.cast(self.fmu.slave.component, c_void_p).value  # a plain int: faster
+        if comp is None:
+            raise MasterError(f"{path}: fmi2Instantiate failed: {self.fmu.log[-1:]}")
+        self.comp: int = comp
 
         def raw(fn: str, *argtypes: Any) -> Any:
             f = getattr(dll, fn)

@@ -327,11 +327,12 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise ctx.fail("record_every", "an integer >= 1", every)
     tols = {k: ctx.number(doc, k, k, 0.0) for k in ("rtol", "atol")}
-    for k, v in tols.items():
-        if k in doc and algorithm != "monolithic":
-            raise ctx.fail(k, "no solver tolerance: only the monolithic master has one", v)
-        if k in doc and not (0.0 < v < 1.0):
-            raise ctx.fail(k, "a number in (0, 1)", v)
+    for tol_key, tol in tols.items():
+        if tol_key in doc and algorithm != "monolithic":
+            raise ctx.fail(tol_key, "no solver tolerance: only the monolithic master has one",
+                           tol)
+        if tol_key in doc and not (0.0 < tol < 1.0):
+            raise ctx.fail(tol_key, "a number in (0, 1)", tol)
 
     units_raw = ctx.table(doc["units"], "units")
     if not units_raw:
