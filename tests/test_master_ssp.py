@@ -39,7 +39,7 @@ def test_package_connects_every_input(scene_and_ssp) -> None:
     inputs = {(comp.get("name"), c.get("name"))
               for comp in system.find(f"{SSD}Elements")
               for c in comp.find(f"{SSD}Connectors") if c.get("kind") == "input"}
-    assert inputs == {("pid", f"{v}[{i}]") for v in "ry" for i in (1, 2, 3)} | \
+    assert inputs == {("pid", f"{v}[{i}]") for v in ("r", "y", "ydot") for i in (1, 2, 3)} | \
         {("arm", f"tau_e[{i}]") for i in (1, 2, 3)}
     assert inputs <= ends
 
@@ -49,8 +49,12 @@ def test_fmpy_ssp_equals_the_master_under_its_schedule(scene_and_ssp) -> None:
     ssp = run_ssp(sc, path)
     assert len(ssp["time"]) == 12000
     same = run_scene(dataclasses.replace(sc, algorithm="delayed-jacobi", rollback=False))
+    # bit for bit, but for the last step: fmpy's SSP simulator gives the FMUs no stop time,
+    # so the arm (overstep on, the default) steps past the end and interpolates there, where
+    # the master's arm, told the stop time, stops on it (a difference at the solver's error)
     for v in ("arm.l[1]", "arm.l[2]", "arm.phi", "pid.u[1]"):
-        assert np.array_equal(ssp[v], same.column(v)[1:]), v
+        assert np.array_equal(ssp[v][:-1], same.column(v)[1:-1]), v
+        assert ssp[v][-1] == pytest.approx(same.column(v)[-1], rel=1e-8, abs=1e-10), v
     # the parameters reached the FMUs: in water, with the PID's clamp
     assert ssp["pid.u[1]"].max() == 50.0
     assert 0.025 < ssp["arm.l[1]"][-1] < 0.032

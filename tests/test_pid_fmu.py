@@ -24,13 +24,17 @@ def pid_fmu_path() -> Path:
 
 def test_model_description_agrees_with_the_table(pid_fmu_path: Path) -> None:
     """Inputs r, y, output u, then the law's parameters in table order (value references
-    from 1, as the Python twin of the FMU has them); u feeds through from r and y."""
+    from 1, as the Python twin of the FMU has them), then model exchange's variables (the
+    input ydot, the states and their rates); u feeds through from r, y and ydot and depends
+    on the states of its channel."""
     with zipfile.ZipFile(pid_fmu_path) as z:
         root = ET.fromstring(z.read("modelDescription.xml"))
     svs = root.find("ModelVariables").findall("ScalarVariable")
     io = [f"{n}[{i}]" for n in ("r", "y", "u") for i in (1, 2, 3)]
     params = [name for row in PID_PARAM_ROWS for name in row.element_names()]
-    assert [sv.get("name") for sv in svs] == io + params
+    me = [f"{n}[{i}]" for n in ("ydot", "integral", "x_filt", "integral_rate", "x_filt_rate")
+          for i in (1, 2, 3)]
+    assert [sv.get("name") for sv in svs] == io + params + me
     assert [int(sv.get("valueReference")) for sv in svs] == list(range(1, len(svs) + 1))
     for sv in svs[:6]:
         assert (sv.get("causality"), sv.get("variability"), sv[0].get("start")) == \
@@ -41,7 +45,9 @@ def test_model_description_agrees_with_the_table(pid_fmu_path: Path) -> None:
     index = {sv.get("name"): str(i + 1) for i, sv in enumerate(svs)}
     outs = root.find("ModelStructure").find("Outputs").findall("Unknown")
     assert [(u.get("index"), u.get("dependencies")) for u in outs] == [
-        (index[f"u[{i}]"], f"{index[f'r[{i}]']} {index[f'y[{i}]']}") for i in (1, 2, 3)]
+        (index[f"u[{i}]"], " ".join(index[f"{n}[{i}]"] for n in ("r", "y", "ydot", "integral",
+                                                                 "x_filt")))
+        for i in (1, 2, 3)]
     # the defaults of the table are those of docs/model.md section 7
     start = {sv.get("name"): sv[0].get("start") for sv in svs}
     assert [float(start[n]) for n in ("Kp", "Ki", "Kd", "u_min", "u_max")] == \
@@ -63,7 +69,7 @@ def test_exports_only_fmi2(pid_fmu_path: Path, tmp_path: Path) -> None:
                           text=True, check=True).stdout.split("\n")
     names = [l.split()[-1] for l in syms if l.strip() and l.split()[1] in "TtDdBbRr"]
     assert names and all(n.startswith("fmi2") for n in names), names
-    assert len(names) == 34
+    assert len(names) == 44       # every FMI 2.0 function: both interfaces
 
 
 def _messages(f: PIDFMU) -> str:
@@ -139,9 +145,9 @@ def test_state_get_set_and_serialise(pid_fmu_path: Path) -> None:
         f.t = t0
         assert _run(f, 30, 20) == ref                      # bit-identical continuation
         blob = f.fmu.serializeFMUstate(state)
-        # header (magic and 4 uint32), FMI state, time, the 16 values (by value reference,
+        # header (magic and 4 uint32), FMI state, time, the 31 values (by value reference,
         # from 1), integral, v_prev, x_filt, h_prev, started
-        assert len(blob) == 4 + 4 * 4 + 4 + 8 + 8 * 17 + 8 * 10 + 4
+        assert len(blob) == 4 + 4 * 4 + 4 + 8 + 8 * 32 + 8 * 10 + 4
         state2 = f.fmu.deSerializeFMUstate(blob)
         f.fmu.setFMUstate(state2)
         f.t = t0

@@ -79,14 +79,22 @@ static fmi2Status eval(fmu_base *b, const char *fn)
     return pid_fmu_law(inst, fn, &p, 1);
 }
 
-fmi2Status fmu_me_get_states(fmu_base *b, const char *fn, double x[])
+/* The law evaluated, then the values of two rows of PID_N (the states, or
+   their rates) into out. */
+static fmi2Status eval_rows(fmu_base *b, const char *fn, pid_fmu_vr first, pid_fmu_vr second,
+                            double out[])
 {
     const pid_instance *inst = (const pid_instance *)b;
     const fmi2Status st = eval(b, fn);
     if (st != fmi2OK) return st;
-    memcpy(x, inst->v + PID_VR_INTEGRAL, PID_N * sizeof(double));
-    memcpy(x + PID_N, inst->v + PID_VR_X_FILT, PID_N * sizeof(double));
+    memcpy(out, inst->v + first, PID_N * sizeof(double));
+    memcpy(out + PID_N, inst->v + second, PID_N * sizeof(double));
     return fmi2OK;
+}
+
+fmi2Status fmu_me_get_states(fmu_base *b, const char *fn, double x[])
+{
+    return eval_rows(b, fn, PID_VR_INTEGRAL, PID_VR_X_FILT, x);
 }
 
 fmi2Status fmu_me_set_states(fmu_base *b, const char *fn, const double x[])
@@ -114,12 +122,7 @@ fmi2Status fmu_me_nominals(fmu_base *b, const char *fn, double x[])
 
 fmi2Status fmu_me_derivatives(fmu_base *b, const char *fn, double dx[])
 {
-    const pid_instance *inst = (const pid_instance *)b;
-    const fmi2Status st = eval(b, fn);
-    if (st != fmi2OK) return st;
-    memcpy(dx, inst->v + PID_VR_INTEGRAL_RATE, PID_N * sizeof(double));
-    memcpy(dx + PID_N, inst->v + PID_VR_X_FILT_RATE, PID_N * sizeof(double));
-    return fmi2OK;
+    return eval_rows(b, fn, PID_VR_INTEGRAL_RATE, PID_VR_X_FILT_RATE, dx);
 }
 
 fmi2Status fmu_me_indicators(fmu_base *b, const char *fn, double z[])
