@@ -355,17 +355,32 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- 61 -->
-    <ScalarVariable name="lddot[1]" valueReference="60" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
+    <ScalarVariable name="F_tip[1]" valueReference="60" description="external force on the tip point of the last section (base frame: x, y, z; generalised force (d p_tip/d l)^T F_tip)"
+      causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="F_tip[2]" valueReference="61" description="external force on the tip point of the last section (base frame: x, y, z; generalised force (d p_tip/d l)^T F_tip)"
+      causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="F_tip[3]" valueReference="62" description="external force on the tip point of the last section (base frame: x, y, z; generalised force (d p_tip/d l)^T F_tip)"
+      causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="lddot[1]" valueReference="63" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
       causality="local" variability="continuous" initial="calculated">
       <Real derivative="7" unit="m/s2"/>
     </ScalarVariable>
-    <!-- 62 -->
-    <ScalarVariable name="lddot[2]" valueReference="61" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
+    <!-- 65 -->
+    <ScalarVariable name="lddot[2]" valueReference="64" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
       causality="local" variability="continuous" initial="calculated">
       <Real derivative="8" unit="m/s2"/>
     </ScalarVariable>
-    <!-- 63 -->
-    <ScalarVariable name="lddot[3]" valueReference="62" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
+    <!-- 66 -->
+    <ScalarVariable name="lddot[3]" valueReference="65" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
       causality="local" variability="continuous" initial="calculated">
       <Real derivative="9" unit="m/s2"/>
     </ScalarVariable>
@@ -397,9 +412,9 @@
       <Unknown index="7" dependencies="7"/>
       <Unknown index="8" dependencies="8"/>
       <Unknown index="9" dependencies="9"/>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 9 61 62 63"/>
+      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 9 61 62 63"/>
+      <Unknown index="66" dependencies="1 2 3 4 5 6 7 8 9 61 62 63"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="4" dependencies="48"/>
@@ -422,9 +437,9 @@
       <Unknown index="21" dependencies=""/>
       <Unknown index="22" dependencies=""/>
       <Unknown index="23" dependencies=""/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

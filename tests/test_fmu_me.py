@@ -25,6 +25,7 @@ from contarm.cosim.fmu import FMU
 ROOT = Path(__file__).resolve().parents[1]
 ARM_FMU = Path(os.environ.get("CONTARM_FMU", ROOT / "build" / "ContinuumArm.fmu"))
 PID_FMU = Path(os.environ.get("CONTARM_PID_FMU", ROOT / "build" / "JointPID.fmu"))
+ARM3_FMU = Path(os.environ.get("CONTARM_FMU3", ROOT / "build" / "ContinuumArm3.fmu"))
 UNDER_ASAN = os.environ.get("CONTARM_ASAN") == "1"
 WATER = {"in_water": True, "d": 15.0}
 
@@ -108,7 +109,7 @@ def fails(status: int, fn: Any, *args: Any) -> None:
 
 # ---------------------------------------------------------------- the model description
 
-@pytest.mark.parametrize("path, nx, nz", [(ARM_FMU, 6, 6), (PID_FMU, 6, 9)])
+@pytest.mark.parametrize("path, nx, nz", [(ARM_FMU, 6, 6), (PID_FMU, 6, 9), (ARM3_FMU, 18, 18)])
 def test_both_interfaces_are_declared(path: Path, nx: int, nz: int) -> None:
     from fmpy import read_model_description
     md = read_model_description(str(path))
@@ -125,13 +126,14 @@ def test_arm_states_and_derivatives_are_the_variables() -> None:
     pairs = [(d.variable.name, d.variable.derivative.name) for d in md.derivatives]
     assert pairs == [(f"ldot[{i}]", f"l[{i}]") for i in (1, 2, 3)] + \
         [(f"lddot[{i}]", f"ldot[{i}]") for i in (1, 2, 3)]
-    # der(l) = ldot depends on ldot alone; der(ldot) on every state and input
+    # der(l) = ldot depends on ldot alone; der(ldot) on every state and input (F_tip too)
     deps = {d.variable.name: {v.name for v in d.dependencies} for d in md.derivatives}
     assert deps["ldot[2]"] == {"ldot[2]"}
-    assert deps["lddot[1]"] == {f"{v}[{i}]" for v in ("tau_e", "l", "ldot") for i in (1, 2, 3)}
+    assert deps["lddot[1]"] == {f"{v}[{i}]" for v in ("tau_e", "l", "ldot", "F_tip")
+                                for i in (1, 2, 3)}
 
 
-@pytest.mark.parametrize("path", [ARM_FMU, PID_FMU])
+@pytest.mark.parametrize("path", [ARM_FMU, PID_FMU, ARM3_FMU])
 def test_fmpy_validates_both_interfaces(path: Path) -> None:
     from fmpy.validation import validate_fmu
     assert validate_fmu(str(path)) == []
@@ -159,6 +161,35 @@ def test_arm_derivatives_are_the_cores_qddot(arm: ME) -> None:
         assert np.array_equal(dx[3:], ref.qddot(q, qd, tau))
         assert np.array_equal(arm.get([f"lddot[{i}]" for i in (1, 2, 3)]), dx[3:])
         assert np.array_equal(arm.get(["l[1]", "l[2]", "l[3]"]), q)   # outputs follow the states
+
+
+def test_three_sections_derivatives_are_the_chains_qddot() -> None:
+    """ContinuumArm3 in model exchange: 18 states (l, ldot of 9 actuators), the derivatives
+    the C chain's qddot with tau_e and the tip force F_tip, bit for bit; 18 indicators
+    against each section's own limits."""
+    from contarm.model import core
+    from contarm.model.params import ArmParams
+
+    a = ME(ARM3_FMU, "arm3")
+    try:
+        a.init({"in_water": True, "l_max[2]": 0.03}).to_ct()
+        chain = core.Chain([ArmParams(in_water=True), ArmParams(in_water=True, l_max=0.03),
+                            ArmParams(in_water=True)])
+        rng = np.random.default_rng(5)
+        for _ in range(10):
+            q, qd = rng.uniform(-0.005, 0.03, 9), rng.uniform(-0.3, 0.3, 9)
+            tau, F = rng.uniform(0, 40, 9), rng.uniform(-2, 2, 3)
+            a.set({**{f"tau_e[{i + 1}]": tau[i] for i in range(9)},
+                   **{f"F_tip[{i + 1}]": F[i] for i in range(3)}})
+            a.set_states(np.concatenate([q, qd]))
+            dx = a.derivatives()
+            assert np.array_equal(dx[:9], qd)
+            assert np.array_equal(dx[9:], chain.qddot(q, qd, tau, F))
+            z = a.indicators()
+            l_max = np.repeat([0.044, 0.03, 0.044], 3)
+            assert np.allclose(z[0::2], q - l_max, rtol=0, atol=1e-15)
+    finally:
+        a.close()
 
 
 def test_arm_initial_states_nominals_and_indicators(arm: ME) -> None:

@@ -150,7 +150,12 @@ def _no_parameter_after(svs: list[ET.Element], last: str) -> None:
 def test_arm_model_description_is_the_rows() -> None:
     svs = _model_variables(ARM_FMU)
     _check_parameters(svs, list(ARM_PARAM_ROWS) + list(ARM_FMU_SETTING_ROWS))
+    # the settings close the parameters; the external load F_tip (inputs) follows them, then
+    # model exchange's locals
     _no_parameter_after(svs, ARM_FMU_SETTING_ROWS[-1].element_names()[-1])
+    names = [sv.get("name") for sv in svs]
+    last = names.index(ARM_FMU_SETTING_ROWS[-1].element_names()[-1])
+    assert names[last + 1:last + 4] == ["F_tip[1]", "F_tip[2]", "F_tip[3]"]
 
 
 def test_pid_model_description_is_the_rows() -> None:

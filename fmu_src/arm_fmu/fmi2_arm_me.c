@@ -1,7 +1,8 @@
-/* fmi2_arm_me.c -- ContinuumArm's answers to the model-exchange functions of
-   fmu_src/common/fmu_common_me.c: continuous states x = (l, ldot), their
-   derivatives (ldot, qddot of the core at the input tau_e), the limit
-   crossings as event indicators and the states' nominal magnitudes.
+/* fmi2_arm_me.c -- the arm FMUs' answers to the model-exchange functions of
+   fmu_src/common/fmu_common_me.c (ContinuumArm, ContinuumArm3, ...: any
+   section count): continuous states x = (l, ldot), their derivatives (ldot,
+   qddot of the chain at the inputs tau_e and F_tip), the limit crossings as
+   event indicators and the states' nominal magnitudes.
 
    In model exchange the importer integrates: fmi2ExitInitializationMode
    creates the integrator as fixed-step RK4, which allocates nothing and is
@@ -19,7 +20,7 @@ enum { MSG_SIZE = 1024 };
 static fmi2Status ready(arm_instance *inst, const char *fn)
 {
     if (inst->base.state == FMU_ST_INIT_MODE) return arm_fmu_init_mode_outputs(inst, fn);
-    if (inst->integ.model != NULL) return fmi2OK;
+    if (inst->integ.chain != NULL) return fmi2OK;
     fmu_log_status(&inst->base, fmi2Error, fn, "the FMU was never initialised");
     return fmi2Error;
 }
@@ -49,15 +50,14 @@ fmi2Status fmu_me_set_states(fmu_base *b, const char *fn, const double x[])
 fmi2Status fmu_me_nominals(fmu_base *b, const char *fn, double x[])
 {
     arm_instance *inst = (arm_instance *)b;
-    const arm_params *p = &inst->model.p;
-    double stroke;
     int i;
     const fmi2Status st = ready(inst, fn);
     if (st != fmi2OK) return st;
-    stroke = fmax(fmax(fabs(p->l_min), fabs(p->l_max)), 1e-3);
-    for (i = 0; i < ARM_NQ; i++) {
+    for (i = 0; i < ARM_FMU_NQ; i++) {
+        const arm_params *p = &inst->chain.section[i / 3].p; /* actuator i's section */
+        const double stroke = fmax(fmax(fabs(p->l_min), fabs(p->l_max)), 1e-3);
         x[i] = stroke;
-        x[ARM_NQ + i] = stroke / 0.1;
+        x[ARM_FMU_NQ + i] = stroke / 0.1;
     }
     return fmi2OK;
 }
@@ -66,30 +66,30 @@ fmi2Status arm_fmu_derivatives(arm_instance *inst, const char *fn, double dx[ARM
 {
     char msg[MSG_SIZE];
     const double *y = inst->integ.y;
-    double tau[ARM_NQ];
+    arm_params p[ARM_FMU_NSEC];
+    double u[ARM_FMU_NU];
     int i;
     const fmi2Status st = ready(inst, fn);
     if (st != fmi2OK) return st;
     /* finite (the setters' rule) and L0 + l_i > 0: the model ends at zero length */
-    if (arm_fmu_check_motion(&inst->model.p, y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
+    arm_fmu_params(inst, p);
+    if (arm_fmu_check_motion(p, y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
         fmu_log_lines(&inst->base, fn, "outside the model at the current states: ", msg);
         return fmi2Discard;
     }
-    for (i = 0; i < ARM_NQ; i++) {
-        tau[i] = inst->v[VR_TAU_E + i];
-        dx[i] = y[ARM_NQ + i];
-    }
-    if (arm_qddot(&inst->model, y, y + ARM_NQ, tau, dx + ARM_NQ) != 0) {
+    for (i = 0; i < ARM_FMU_NU; i++) u[i] = inst->v[arm_fmu_input_vr(i)]; /* tau_e, F_tip */
+    for (i = 0; i < ARM_FMU_NQ; i++) dx[i] = y[ARM_FMU_NQ + i];
+    if (arm_chain_qddot(&inst->chain, y, y + ARM_FMU_NQ, u, u + ARM_FMU_NQ, dx + ARM_FMU_NQ) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "the core failed at t = %.17g", inst->base.time);
         return fmi2Error;
     }
-    for (i = 0; i < ARM_NQ; i++) {
-        if (!isfinite(dx[ARM_NQ + i])) {
+    for (i = 0; i < ARM_FMU_NQ; i++) {
+        if (!isfinite(dx[ARM_FMU_NQ + i])) {
             fmu_log_status(&inst->base, fmi2Error, fn, "lddot[%d] = %g at t = %.17g: not finite",
-                           i + 1, dx[ARM_NQ + i], inst->base.time);
+                           i + 1, dx[ARM_FMU_NQ + i], inst->base.time);
             return fmi2Error;
         }
-        inst->v[VR_LDDOT + i] = dx[ARM_NQ + i];
+        inst->v[VR_LDDOT + i] = dx[ARM_FMU_NQ + i];
     }
     return fmi2OK;
 }
@@ -104,6 +104,6 @@ fmi2Status fmu_me_indicators(fmu_base *b, const char *fn, double z[])
     arm_instance *inst = (arm_instance *)b;
     const fmi2Status st = ready(inst, fn);
     if (st != fmi2OK) return st;
-    arm_integ_limit_indicators(&inst->model, inst->integ.y, z);
+    arm_integ_limit_indicators(&inst->chain, inst->integ.y, z);
     return fmi2OK;
 }

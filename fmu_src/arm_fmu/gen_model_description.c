@@ -1,5 +1,5 @@
 /*
- * gen_model_description.c -- what ContinuumArm's generator program writes
+ * gen_model_description.c -- what an arm FMU's generator program writes
  * (through the shared main, fmu_src/common/generator.h, from variables.h):
  * modelDescription.xml, the variable table of documentation/index.html and
  * the Python mirror of the core's parameter table and the FMU's own
@@ -45,14 +45,15 @@ static int dependencies(const fmu_md *md, const fmu_var *x, int elem, int initia
     else if (fmu_var_type(x) == FMU_INTEGER)
         return 1;
     else
-        fmu_md_add_deps(md, buf, size, VR_L, ARM_NQ);
-    if (x->vr == VR_E_KIN) fmu_md_add_deps(md, buf, size, VR_LDOT, ARM_NQ);
+        fmu_md_add_deps(md, buf, size, VR_L, ARM_FMU_NQ);
+    if (x->vr == VR_E_KIN) fmu_md_add_deps(md, buf, size, VR_LDOT, ARM_FMU_NQ);
     return 1;
 }
 
 /* Model exchange: the states l, ldot with der(l) = ldot, der(ldot) = lddot
-   (fmi2_arm_me.c); lddot depends on every state and input. */
-static const fmu_md_states states[] = {{VR_L, VR_LDOT, ARM_NQ}, {VR_LDOT, VR_LDDOT, ARM_NQ}};
+   (fmi2_arm_me.c); lddot depends on every state and input (tau_e, F_tip). */
+static const fmu_md_states states[] = {{VR_L, VR_LDOT, ARM_FMU_NQ},
+                                       {VR_LDOT, VR_LDDOT, ARM_FMU_NQ}};
 
 static int der_dependencies(const fmu_md *md, const fmu_md_states *row, int elem, char *buf,
                             size_t size)
@@ -61,9 +62,10 @@ static int der_dependencies(const fmu_md *md, const fmu_md_states *row, int elem
         fmu_md_add_dep(md, buf, size, VR_LDOT + (fmi2ValueReference)elem);
         return 1;
     }
-    fmu_md_add_deps(md, buf, size, VR_TAU_E, ARM_NQ);
-    fmu_md_add_deps(md, buf, size, VR_L, ARM_NQ);
-    fmu_md_add_deps(md, buf, size, VR_LDOT, ARM_NQ);
+    fmu_md_add_deps(md, buf, size, VR_TAU_E, ARM_FMU_NQ);
+    fmu_md_add_deps(md, buf, size, VR_L, ARM_FMU_NQ);
+    fmu_md_add_deps(md, buf, size, VR_LDOT, ARM_FMU_NQ);
+    fmu_md_add_deps(md, buf, size, VR_F_TIP, 3);
     return 1;
 }
 
@@ -76,10 +78,21 @@ static const fmu_py_rows py_tuples[] = {
      arm_fmu_setting_rows, ARM_FMU_N_SETTINGS},
 };
 
+#if ARM_FMU_NSEC == 1
+#define DESCRIPTION                                                                    \
+    "Variable-length continuum arm section (Godage et al., ROBIO 2011, made exact in " \
+    "docs/model.md of the contarm repository): actuator forces in, shape out; CVODE inside"
+#else
+#define DESCRIPTION                                                                        \
+    "Continuum arm of " ARM_FMU_STR(                                                       \
+        ARM_FMU_NSEC) " variable-length sections (Godage et al., "                         \
+                      "ROBIO 2011, chained as in docs/model.md section 10 of the contarm " \
+                      "repository): actuator "                                             \
+                      "forces in, shape out; CVODE inside"
+#endif
+
 static const fmu_generator generator = {
-    {ARM_FMU_MODEL_NAME, ARM_FMU_GUID,
-     "Variable-length continuum arm section (Godage et al., ROBIO 2011, made exact in "
-     "docs/model.md of the contarm repository): actuator forces in, shape out; CVODE inside",
+    {ARM_FMU_MODEL_NAME, ARM_FMU_GUID, DESCRIPTION,
      "fmu_src/arm_fmu/gen_model_description.c from variables.h", "contarm gen_model_description",
      /* can_interpolate_inputs */ 1, /* DefaultExperiment */ 1.0, 1e-6, 1e-3, category_descriptions,
      &arm_fmu_table, NULL, dependencies, states, 2, ARM_INTEG_NROOTS, der_dependencies},
