@@ -288,6 +288,12 @@ class _CVode:
         self.root_type = self.rhs_type
         self.init = bind("CVodeInit", [c_void_p, self.rhs_type, c_double, c_void_p])
         self.root_init = bind("CVodeRootInit", [c_void_p, c_int, self.root_type])
+        core = libraries.sundials_core
+        self.free: dict[str, Any] = {}
+        for name in ("N_VDestroy", "SUNMatDestroy", "SUNLinSolFree", "SUNContext_Free"):
+            f = getattr(core, name)
+            f.argtypes, f.restype = [c_void_p], None
+            self.free[name] = f
         nv = libraries.sundials_nvecserial
         self.data = getattr(nv, "N_VGetArrayPointer_Serial")
         self.data.argtypes, self.data.restype = [c_void_p], c_void_p
@@ -414,12 +420,9 @@ def _integrate(scene: Scene, units: list[MEUnit],
 
 def _run(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: Any, cv: _CVode,
          progress: Callable[[float], None] | None) -> Result:
-    from fmpy.sundials import (N_VNew_Serial, SUN_COMM_NULL, SUNContext, SUNContext_Create,
-                               SUNDenseMatrix, SUNLinSol_Dense, CVodeSetLinearSolver)
+    from fmpy.sundials import SUN_COMM_NULL, SUNContext, SUNContext_Create
 
-    c = cv.cv
     rtol = scene.rtol or DEFAULT_RTOL
-    atol = scene.atol or DEFAULT_ATOL
     specs = {s.name: s for s in scene.units}
     t0, t_end = scene.start_time, scene.stop_time
 
@@ -436,7 +439,30 @@ def _run(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: An
     sunctx = SUNContext()
     if SUNContext_Create(SUN_COMM_NULL, byref(sunctx)) != 0:
         raise MasterError("SUNContext_Create failed")
+    owned: list[tuple[str, Any]] = []     # freed in reverse order, also after an error
+    try:
+        return _solve(scene, units, plan, system, csys, cv, progress, sunctx, owned)
+    finally:
+        for name, obj in reversed(owned):
+            if name == "CVodeFree":
+                cv.cv.CVodeFree(byref(c_void_p(obj)))
+            else:
+                cv.free[name](obj)
+        cv.free["SUNContext_Free"](ctypes.addressof(sunctx))
+
+
+def _solve(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: Any,
+           cv: _CVode, progress: Callable[[float], None] | None, sunctx: Any,
+           owned: list[tuple[str, Any]]) -> Result:
+    from fmpy.sundials import N_VNew_Serial, SUNDenseMatrix, SUNLinSol_Dense, CVodeSetLinearSolver
+
+    c = cv.cv
+    rtol = scene.rtol or DEFAULT_RTOL
+    atol = scene.atol or DEFAULT_ATOL
+    t0, t_end = scene.start_time, scene.stop_time
+    nx = system.nx
     y, yout, abstol = (N_VNew_Serial(nx, sunctx) for _ in range(3))
+    owned += [("N_VDestroy", v) for v in (y, yout, abstol)]
     ya, youta, aa = cv.data(y), cv.data(yout), cv.data(abstol)
 
     def read_states(addr: int) -> None:
@@ -453,6 +479,7 @@ def _run(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: An
     else:
         f_rhs, f_root = cv.rhs_type(system.rhs), cv.root_type(system.roots)  # kept alive
     mem = c.CVodeCreate(c.CV_BDF, sunctx)
+    owned.append(("CVodeFree", mem))
     chk = _checker(system.failure)
     chk(cv.init(mem, f_rhs, t0, y), "CVodeInit")
     if csys is not None:
@@ -460,6 +487,7 @@ def _run(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: An
     chk(c.CVodeSVtolerances(mem, rtol, abstol), "CVodeSVtolerances")
     A = SUNDenseMatrix(nx, nx, sunctx)
     LS = SUNLinSol_Dense(y, A, sunctx)
+    owned += [("SUNMatDestroy", A), ("SUNLinSolFree", LS)]
     chk(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver")
     chk(c.CVodeSetMaxNumSteps(mem, MAX_STEPS), "CVodeSetMaxNumSteps")
     if system.nz:
@@ -529,8 +557,6 @@ def _run(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: An
             restart(t)                               # a state event
     wall, cpu = _time.perf_counter() - wall0, _time.thread_time() - cpu0
     count()
-    memp = c_void_p(mem)
-    c.CVodeFree(byref(memp))
     values = np.array(system.rec_v, dtype=float)
     if not np.all(np.isfinite(values)):
         raise MasterError(f"{scene.path}: a recorded variable is not finite")
