@@ -40,7 +40,7 @@ def test_package_connects_every_input(scene_and_ssp) -> None:
               for comp in system.find(f"{SSD}Elements")
               for c in comp.find(f"{SSD}Connectors") if c.get("kind") == "input"}
     assert inputs == {("pid", f"{v}[{i}]") for v in ("r", "y", "ydot") for i in (1, 2, 3)} | \
-        {("arm", f"tau_e[{i}]") for i in (1, 2, 3)}
+        {("arm", f"{v}[{i}]") for v in ("tau_e", "F_tip") for i in (1, 2, 3)}
     assert inputs <= ends
 
 

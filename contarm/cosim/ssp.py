@@ -22,7 +22,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from .master import MasterError, describe_fmu, run_scene
+from .master import OPTIONAL_INPUTS, MasterError, describe_fmu, run_scene
 from .scene import Scene
 
 NS = ('xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
@@ -35,6 +35,24 @@ def _system_input(var: str) -> str:
     return var.replace(".", "_").replace("[", "").replace("]", "")
 
 
+def _signals(scene: Scene) -> dict[str, Any]:
+    """The scene's input signals, and a zero for every optional input that the scene leaves
+    unconnected (the arm's F_tip): in the package every input is connected (fmpy's SSP
+    reader would wire a loose one to the previously looked-up source)."""
+    from .signals import Constant
+
+    out: dict[str, Any] = dict(scene.inputs)
+    for u in scene.units:
+        if u.fmu is None:
+            continue
+        for name, info in describe_fmu(u.fmu)[1].items():
+            full = f"{u.name}.{name}"
+            if info.causality == "input" and name.split("[")[0] in OPTIONAL_INPUTS and \
+                    full not in scene.inputs and full not in scene.connections:
+                out[full] = Constant(0.0)
+    return out
+
+
 def ssd_text(scene: Scene) -> str:
     """SystemStructure.ssd of a scene whose units are all FMUs."""
     for u in scene.units:
@@ -43,7 +61,8 @@ def ssd_text(scene: Scene) -> str:
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              f'<ssd:SystemStructureDescription {NS} version="1.0" name={quoteattr(scene.name)}>',
              f'  <ssd:System name={quoteattr(scene.name)}>', '    <ssd:Connectors>']
-    for var in scene.inputs:
+    signals = _signals(scene)
+    for var in signals:
         lines.append(f'      <ssd:Connector name="{_system_input(var)}" kind="input">'
                      '<ssc:Real/></ssd:Connector>')
     lines += ['    </ssd:Connectors>', '    <ssd:ParameterBindings>',
@@ -81,7 +100,7 @@ def ssd_text(scene: Scene) -> str:
                              f'kind="{info.causality}"><ssc:Real/></ssd:Connector>')
         lines += ['        </ssd:Connectors>', '      </ssd:Component>']
     lines += ['    </ssd:Elements>', '    <ssd:Connections>']
-    for var in scene.inputs:
+    for var in signals:
         unit, name = var.split(".", 1)
         lines.append(f'      <ssd:Connection startConnector="{_system_input(var)}" '
                      f'endElement={quoteattr(unit)} endConnector={quoteattr(name)}/>')
@@ -116,7 +135,7 @@ def run_ssp(scene: Scene, ssp: Path) -> dict[str, np.ndarray]:
 
     ssd = read_ssd(str(ssp))
     pset = ssd.system.parameterBindings[0].parameterValues[0]
-    signals = {_system_input(var): s.value for var, s in scene.inputs.items()}
+    signals = {_system_input(var): s.value for var, s in _signals(scene).items()}
     # fmpy advances time by repeated addition; stop half a step early so that it takes
     # exactly the scene's number of steps
     n = int(round((scene.stop_time - scene.start_time) / scene.step))
