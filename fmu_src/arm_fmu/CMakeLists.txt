@@ -57,7 +57,6 @@ limit events are located at each section's own <code>l_min[j]</code>, <code>l_ma
           DOCUMENTATION "${_gen}/index.html"
           LINK_LIBRARIES arm_core ${SUNDIALS_CVODE_LIBS}
           LICENSES ${SUNDIALS_LICENSE_FILES}
-          EXTERNAL_LIBRARIES "sundials_cvode ${SUNDIALS_VERSION_FOUND}"
           DEPENDS ${ARM_FMU_NAME}_generated "${CMAKE_CURRENT_SOURCE_DIR}/doc/index.html.in")
 endfunction()
 
