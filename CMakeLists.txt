@@ -104,3 +104,11 @@ add_custom_target(update_generated
 if(TARGET update_generated_modelica)
   add_dependencies(update_generated update_generated_modelica)
 endif()
+
+# the monolithic master's right-hand side in C (contarm/cosim/monolithic.py loads
+# build/lib/libcontarm_mono.so when present; without it the master runs its Python loop)
+add_library(contarm_mono SHARED fmu_src/mono/mono_system.c)
+target_include_directories(contarm_mono PRIVATE "${FMI_HEADERS_DIR}")
+set_target_properties(contarm_mono PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_SOURCE_DIR}/build/lib")
+target_compile_options(contarm_mono PRIVATE ${FMU_WARNINGS} -O2)

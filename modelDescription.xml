@@ -12,7 +12,72 @@
   generationTool="contarm gen_model_description"
   generationDateAndTime="2026-12-15T00:00:00Z"
   variableNamingConvention="structured"
-  numberOfEventIndicators="0">
+  numberOfEventIndicators="6">
+  <ModelExchange
+    modelIdentifier="ContinuumArm"
+    needsExecutionTool="false"
+    completedIntegratorStepNotNeeded="true"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="false"
+    canGetAndSetFMUstate="false"
+    canSerializeFMUstate="false"
+    providesDirectionalDerivative="false">
+    <SourceFiles>
+      <File name="fmu_common.c"/>
+      <File name="fmu_common_fmi2.c"/>
+      <File name="fmu_common_me.c"/>
+      <File name="fmu_vars.c"/>
+      <File name="fmu_state.c"/>
+      <File name="param_rows.c"/>
+      <File name="vars.c"/>
+      <File name="outputs.c"/>
+      <File name="integrator.c"/>
+      <File name="checks.c"/>
+      <File name="state.c"/>
+      <File name="fmi2_arm.c"/>
+      <File name="fmi2_arm_me.c"/>
+      <File name="params.c"/>
+      <File name="quadrature.c"/>
+      <File name="shape_functions.c"/>
+      <File name="kinematics.c"/>
+      <File name="inertia.c"/>
+      <File name="velocity_terms.c"/>
+      <File name="planar_slice.c"/>
+      <File name="potential.c"/>
+      <File name="fluid.c"/>
+      <File name="linalg.c"/>
+      <File name="dynamics.c"/>
+      <File name="chain.c"/>
+      <File name="chain_general.c"/>
+      <File name="chain_recursive.c"/>
+      <File name="chain_slice.c"/>
+      <File name="cvode.c"/>
+      <File name="cvode_io.c"/>
+      <File name="cvode_ls.c"/>
+      <File name="cvode_nls.c"/>
+      <File name="cvode_proj.c"/>
+      <File name="sundials_band.c"/>
+      <File name="sundials_context.c"/>
+      <File name="sundials_dense.c"/>
+      <File name="sundials_direct.c"/>
+      <File name="sundials_iterative.c"/>
+      <File name="sundials_linearsolver.c"/>
+      <File name="sundials_logger.c"/>
+      <File name="sundials_math.c"/>
+      <File name="sundials_matrix.c"/>
+      <File name="sundials_memory.c"/>
+      <File name="sundials_nonlinearsolver.c"/>
+      <File name="sundials_nvector.c"/>
+      <File name="sundials_nvector_senswrapper.c"/>
+      <File name="sundials_version.c"/>
+      <File name="nvector_serial.c"/>
+      <File name="sunmatrix_dense.c"/>
+      <File name="sunmatrix_band.c"/>
+      <File name="sunlinsol_dense.c"/>
+      <File name="sunnonlinsol_newton.c"/>
+      <File name="sunnonlinsol_fixedpoint.c"/>
+    </SourceFiles>
+  </ModelExchange>
   <CoSimulation
     modelIdentifier="ContinuumArm"
     needsExecutionTool="false"
@@ -28,6 +93,7 @@
     <SourceFiles>
       <File name="fmu_common.c"/>
       <File name="fmu_common_fmi2.c"/>
+      <File name="fmu_common_me.c"/>
       <File name="fmu_vars.c"/>
       <File name="fmu_state.c"/>
       <File name="param_rows.c"/>
@@ -37,6 +103,7 @@
       <File name="checks.c"/>
       <File name="state.c"/>
       <File name="fmi2_arm.c"/>
+      <File name="fmi2_arm_me.c"/>
       <File name="params.c"/>
       <File name="quadrature.c"/>
       <File name="shape_functions.c"/>
@@ -170,17 +237,17 @@
     <!-- 7 -->
     <ScalarVariable name="ldot[1]" valueReference="6" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" derivative="4" unit="m/s"/>
     </ScalarVariable>
     <!-- 8 -->
     <ScalarVariable name="ldot[2]" valueReference="7" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" derivative="5" unit="m/s"/>
     </ScalarVariable>
     <!-- 9 -->
     <ScalarVariable name="ldot[3]" valueReference="8" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" derivative="6" unit="m/s"/>
     </ScalarVariable>
     <!-- 10 -->
     <ScalarVariable name="phi" valueReference="9" description="bending angle (&gt;= 0)"
@@ -435,7 +502,7 @@
     <!-- 60 -->
     <ScalarVariable name="overstep" valueReference="59" description="CVODE may step past communication points and interpolate while the input is unchanged (off: it stops at each communication point)"
       causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="false"/>
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- 61 -->
     <ScalarVariable name="F_tip[1]" valueReference="60" description="external force on the tip point of the last section (base frame: x, y, z; generalised force (d p_tip/d l)^T F_tip)"
@@ -452,24 +519,47 @@
       causality="input" variability="continuous">
       <Real declaredType="Modelica.Units.SI.Force" unit="N" start="0"/>
     </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="lddot[1]" valueReference="63" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
+      causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Modelica.Units.SI.Acceleration" derivative="7" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 65 -->
+    <ScalarVariable name="lddot[2]" valueReference="64" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
+      causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Modelica.Units.SI.Acceleration" derivative="8" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 66 -->
+    <ScalarVariable name="lddot[3]" valueReference="65" description="extension acceleration of each actuator (der(ldot)) at the current state and input"
+      causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Modelica.Units.SI.Acceleration" derivative="9" unit="m/s2"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="4" dependencies=""/>
-      <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
+      <Unknown index="4" dependencies="4"/>
+      <Unknown index="5" dependencies="5"/>
+      <Unknown index="6" dependencies="6"/>
+      <Unknown index="7" dependencies="7"/>
+      <Unknown index="8" dependencies="8"/>
+      <Unknown index="9" dependencies="9"/>
+      <Unknown index="10" dependencies="4 5 6"/>
+      <Unknown index="11" dependencies="4 5 6"/>
+      <Unknown index="12" dependencies="4 5 6"/>
+      <Unknown index="13" dependencies="4 5 6"/>
+      <Unknown index="14" dependencies="4 5 6"/>
+      <Unknown index="15" dependencies="4 5 6"/>
+      <Unknown index="16" dependencies="4 5 6 7 8 9"/>
+      <Unknown index="17" dependencies="4 5 6"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="7" dependencies="7"/>
+      <Unknown index="8" dependencies="8"/>
+      <Unknown index="9" dependencies="9"/>
+      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 9 61 62 63"/>
+      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 9 61 62 63"/>
+      <Unknown index="66" dependencies="1 2 3 4 5 6 7 8 9 61 62 63"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="4" dependencies="48"/>
       <Unknown index="5" dependencies="49"/>
@@ -485,6 +575,9 @@
       <Unknown index="15"/>
       <Unknown index="16"/>
       <Unknown index="17"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

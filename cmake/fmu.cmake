@@ -1,4 +1,4 @@
-# add_fmu(): builds an FMI 2.0 Co-Simulation FMU for linux64 from C sources.
+# add_fmu(): builds an FMI 2.0 FMU (Co-Simulation and Model Exchange) for linux64 from C sources.
 #
 #   add_fmu(NAME JointPID
 #           SOURCES fmu_src/pid/pid_fmu.c ...          # the FMU's own .c files
@@ -8,8 +8,9 @@
 #           [LINK_LIBRARIES arm_core SUNDIALS::cvode_static ...]
 #           [DOCUMENTATION path/to/index.html]         # default: a stub page
 #           [LICENSES file ...]                        # into documentation/licenses/
-#           [DEPENDS target-or-file ...])              # the target that generates
+#           [DEPENDS target-or-file ...]               # the target that generates
 #                                                      # the XML, if it is generated
+#           [CO_SIMULATION_ONLY])                      # without the model-exchange glue
 #
 # Every FMU gets fmu_src/common/ (the shared FMI glue), the FMI headers of
 # fmpy (FMI_HEADERS_DIR), -std=c99 -Wall -Wextra -Wpedantic -Werror,
@@ -33,6 +34,7 @@
 
 set(FMU_COMMON_DIR "${CMAKE_SOURCE_DIR}/fmu_src/common")
 set(FMU_COMMON_SOURCES "${FMU_COMMON_DIR}/fmu_common.c" "${FMU_COMMON_DIR}/fmu_common_fmi2.c"
+    "${FMU_COMMON_DIR}/fmu_common_me.c"
     "${FMU_COMMON_DIR}/fmu_vars.c" "${FMU_COMMON_DIR}/fmu_state.c"
     "${FMU_COMMON_DIR}/param_rows.c")
 set(FMU_COMMON_HEADERS "${FMU_COMMON_DIR}/fmu_common.h" "${FMU_COMMON_DIR}/fmu_vars.h"
@@ -111,7 +113,7 @@ function(_fmu_abs out)
 endfunction()
 
 function(add_fmu)
-  cmake_parse_arguments(FMU "" "NAME;MODEL_DESCRIPTION;DOCUMENTATION"
+  cmake_parse_arguments(FMU "CO_SIMULATION_ONLY" "NAME;MODEL_DESCRIPTION;DOCUMENTATION"
     "SOURCES;HEADERS;INCLUDE_DIRS;LINK_LIBRARIES;LICENSES;DEPENDS" ${ARGN})
   if(NOT FMU_NAME AND FMU_UNPARSED_ARGUMENTS)  # add_fmu(JointPID SOURCES ...)
     list(POP_FRONT FMU_UNPARSED_ARGUMENTS FMU_NAME)
@@ -135,7 +137,11 @@ function(add_fmu)
   _fmu_abs(_own_sources ${FMU_SOURCES})
   _fmu_abs(_own_headers ${FMU_HEADERS})
   _fmu_abs(_incs ${FMU_INCLUDE_DIRS})
-  set(_all_sources ${FMU_COMMON_SOURCES} ${_own_sources})
+  set(_common_sources ${FMU_COMMON_SOURCES})
+  if(FMU_CO_SIMULATION_ONLY)  # no model exchange: no fmu_me_* hooks to call
+    list(REMOVE_ITEM _common_sources "${FMU_COMMON_DIR}/fmu_common_me.c")
+  endif()
+  set(_all_sources ${_common_sources} ${_own_sources})
   set(_all_headers ${FMU_COMMON_HEADERS} ${_own_headers})
 
   # in-tree libraries: their sources travel in sources/ and into the ASan build
@@ -285,15 +291,10 @@ function(add_fmu)
     set(_manifest "${CMAKE_BINARY_DIR}/fmu_doc/${FMU_NAME}/manifest${_variant}.txt")
     file(GENERATE OUTPUT "${_manifest}" CONTENT "${_m}")
 
-    # files made by custom commands are reached through the DEPENDS targets: listing
-    # them here too would run their rule once per FMU variant, in parallel
-    set(_file_deps)
-    foreach(_f IN LISTS FMU_MODEL_DESCRIPTION FMU_DOCUMENTATION)
-      get_source_file_property(_is_gen "${_f}" GENERATED)
-      if(NOT _is_gen)
-        list(APPEND _file_deps "${_f}")
-      endif()
-    endforeach()
+    # the generated files too, so that a changed modelDescription.xml repackages the FMU:
+    # their rule is copied into each variant's target, but DEPENDS names the target that
+    # generates them, which make finishes first, so that the copies find them up to date
+    set(_file_deps ${FMU_MODEL_DESCRIPTION} ${FMU_DOCUMENTATION})
     add_custom_command(OUTPUT "${_out}" ${_win_cmds}
       COMMAND "${CMAKE_COMMAND}" "-DMANIFEST=${_manifest}"
               "-DSTAGE=${CMAKE_BINARY_DIR}/fmu_stage/${FMU_NAME}${_variant}"

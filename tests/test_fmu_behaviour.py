@@ -225,8 +225,11 @@ def test_solvers_agree():
 
 def test_setup_experiment_tolerance_sets_rtol():
     steps = []
+    # overstep off: stopping at each point, the work grows with the tolerance; with overstep
+    # (the default) rtol 1e-4 takes more steps than 1e-8 here (error-test failures of the
+    # long steps past the points, docs/fmu.md)
     for tol in (1e-4, 1e-8):
-        a = Arm().init(tolerance=tol, rtol=0.5)  # rtol parameter is overridden
+        a = Arm().init(tolerance=tol, rtol=0.5, overstep=False)  # rtol is overridden
         water_scene(a, t_end=0.4)
         steps.append(a.get("n_steps"))
         assert a.get("n_rhs_evals") > a.get("n_steps") > 0
@@ -512,14 +515,13 @@ def test_null_arrays_are_errors_not_crashes(arm):
     assert "NULL vr with nvr = 1" in arm.log.text()
 
 
-def test_model_exchange_is_refused():
+def test_an_unknown_interface_is_refused():
+    """fmuType must be fmi2ModelExchange (0) or fmi2CoSimulation (1)."""
     from ctypes import byref
-    from fmpy.fmi2 import fmi2ModelExchange
     a = Arm("me")  # loads the library and keeps a logger alive
-    inst = a.fmu.fmi2Instantiate(b"me", fmi2ModelExchange, a.md.guid.encode(), b"",
-                                 byref(a._cb), 0, 0)
+    inst = a.fmu.fmi2Instantiate(b"me", 7, a.md.guid.encode(), b"", byref(a._cb), 0, 0)
     assert not inst
-    assert "only fmi2CoSimulation" in a.log.text()
+    assert "fmuType 7: only fmi2CoSimulation and fmi2ModelExchange" in a.log.text()
     a.free()
 
 

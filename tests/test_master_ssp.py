@@ -56,8 +56,8 @@ def test_package_connects_every_input_from_a_component(scene_and_ssp) -> None:
     ends = {(c.get("endElement"), c.get("endConnector")) for c in conns}
     inputs = {(name, c.get("name")) for name, comp in comps.items()
               for c in comp.find(f"{SSD}Connectors") if c.get("kind") == "input"}
-    assert inputs == {("pid", f"{v}[{i}]") for v in "ry" for i in (1, 2, 3)} | \
-        {("arm", f"tau_e[{i}]") for i in (1, 2, 3)}
+    assert inputs == {("pid", f"{v}[{i}]") for v in ("r", "y", "ydot") for i in (1, 2, 3)} | \
+        {("arm", f"tau_e[{i}]") for i in (1, 2, 3)}    # F_tip, loose, has no connector
     assert inputs <= ends
     # the parameters inside each component, one named set; the Boolean as an ssv:Boolean
     arm_set = comps["arm"].find(f"{SSD}ParameterBindings/{SSD}ParameterBinding/"

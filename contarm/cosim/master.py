@@ -179,6 +179,8 @@ for _i in range(N_CHANNELS):
     PID_VARIABLES[f"r[{_i + 1}]"] = VarInfo(f"r[{_i + 1}]", 1 + _i, "Real", "input", "m")
     PID_VARIABLES[f"y[{_i + 1}]"] = VarInfo(f"y[{_i + 1}]", 4 + _i, "Real", "input", "m")
     PID_VARIABLES[f"u[{_i + 1}]"] = VarInfo(f"u[{_i + 1}]", 7 + _i, "Real", "output", "N", True)
+    # the measured rate: an input of the FMU for its continuous law, unused by the sampled one
+    PID_VARIABLES[f"ydot[{_i + 1}]"] = VarInfo(f"ydot[{_i + 1}]", 17 + _i, "Real", "input", "m/s")
 
 
 class PythonPIDUnit:
@@ -209,13 +211,15 @@ class PythonPIDUnit:
                 r[vr - 1] = v
             elif 4 <= vr <= 6:
                 y[vr - 4] = v
+            elif 17 <= vr <= 19:
+                pass                    # ydot: the sampled law does not read it
             else:
                 raise MasterError(f"{self.name}: value reference {vr} is not an input")
         self.pid.set_inputs(r, y)
 
     def get_real(self, vrs: Sequence[int]) -> list[float]:
         u = self.pid.outputs()
-        vals = {**{1 + i: self.pid.r[i] for i in range(3)},
+        vals = {**{1 + i: self.pid.r[i] for i in range(3)}, **{17 + i: 0.0 for i in range(3)},
                 **{4 + i: self.pid.y[i] for i in range(3)}, **{7 + i: u[i] for i in range(3)}}
         return [vals[vr] for vr in vrs]
 
@@ -383,8 +387,13 @@ class Result:
     units: list[str]
     values: np.ndarray                       # (n_times, n_names)
     wall_time: float
-    steps: int
+    steps: int                               # communication steps (monolithic: CVODE's steps)
     halvings: int
+    events: int = 0                          # monolithic: state and time events
+    rhs_evals: int = 0                       # monolithic: right-hand sides of the whole system
+    cpu_time: float = 0.0                    # monolithic: the loop's thread CPU time [s]
+    event_times: np.ndarray | None = None    # monolithic: when, and the recorded variables
+    event_values: np.ndarray | None = None   # there (before the restart)
 
     def column(self, name: str) -> np.ndarray:
         return self.values[:, self.names.index(name)]
@@ -533,6 +542,12 @@ class _Runner:
 def run_scene(scene: Scene, progress: Callable[[float], None] | None = None,
               units: list[Any] | None = None) -> Result:
     """Run a scene; ``units`` may be given (tests inject Python units)."""
+    if scene.algorithm == "monolithic":
+        from .monolithic import run_monolithic
+
+        if units is not None:
+            raise MasterError("the monolithic master makes its own (model-exchange) units")
+        return run_monolithic(scene, progress)
     own = units is None
     if units is None:
         units = make_units(scene)

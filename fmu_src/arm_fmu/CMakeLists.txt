@@ -7,7 +7,7 @@
 # per FMU (it travels in the FMU's sources/).
 set(CONTARM_EXTRA_SECTIONS "" CACHE STRING
     "section counts (2..8) of further arm FMUs ContinuumArm<N>, besides 1 and 3")
-set(ARM_FMU_SOURCES vars.c outputs.c integrator.c checks.c state.c fmi2_arm.c)
+set(ARM_FMU_SOURCES vars.c outputs.c integrator.c checks.c state.c fmi2_arm.c fmi2_arm_me.c)
 set(ARM_FMU_HEADERS arm_fmu.h arm_fmu_sections.h integrator.h variables.h)
 
 function(arm_fmu nsec)

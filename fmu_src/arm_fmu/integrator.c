@@ -144,17 +144,22 @@ static int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *
     return 0;
 }
 
+void arm_integ_limit_indicators(const arm_chain *chain, const double y[ARM_INTEG_NY],
+                                double g[ARM_INTEG_NROOTS])
+{
+    int i;
+    for (i = 0; i < ARM_FMU_NQ; i++) {
+        const arm_params *p = &chain->section[i / 3].p;
+        g[2 * i] = y[i] - p->l_max;
+        g[2 * i + 1] = y[i] - p->l_min;
+    }
+}
+
 static int cvode_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data)
 {
     const arm_integ *integ = (const arm_integ *)user_data;
-    const double *l = N_VGetArrayPointer(y);
-    int i;
     (void)t;
-    for (i = 0; i < ARM_FMU_NQ; i++) {
-        const arm_params *p = &integ->chain->section[i / 3].p;
-        g[2 * i] = l[i] - p->l_max;
-        g[2 * i + 1] = l[i] - p->l_min;
-    }
+    arm_integ_limit_indicators(integ->chain, N_VGetArrayPointer(y), g);
     return 0;
 }
 

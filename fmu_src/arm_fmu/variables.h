@@ -94,7 +94,7 @@
       "RK4 steps per communication step (solver 2)")                                          \
     X(ctx, LIMIT_EVENTS, "limit_events", 1, BOOL, PARAMETER, 1, UNBOUNDED, UNBOUNDED, "", "", \
       "locate limit crossings by rootfinding and restart the solver there (CVODE)")           \
-    X(ctx, OVERSTEP, "overstep", 1, BOOL, PARAMETER, 0, UNBOUNDED, UNBOUNDED, "", "",         \
+    X(ctx, OVERSTEP, "overstep", 1, BOOL, PARAMETER, 1, UNBOUNDED, UNBOUNDED, "", "",         \
       "CVODE may step past communication points and interpolate while the input is "          \
       "unchanged (off: it stops at each communication point)")
 
@@ -105,6 +105,15 @@
                   "external force on the tip point of the last section (base " \
                   "frame: x, y, z; generalised force (d p_tip/d l)^T F_tip)")
 
+/* Model exchange: the derivative of the state ldot (the states are l and
+   ldot, der(l) = ldot; fmi2_arm_me.c). Last, so that every other value
+   reference stays as it was. */
+#define ARM_FMU_ME_VARS(X, ctx)                                                        \
+    X(ctx, LDDOT, "lddot", ARM_FMU_NQ, REAL, LOCAL, 0.0, UNBOUNDED, UNBOUNDED, "m/s2", \
+      "Acceleration",                                                                  \
+      "extension acceleration of each actuator (der(ldot)) at the current "            \
+      "state and input")
+
 /* A per-section row of the core's table (ARM_PARAMS_SECTION_TABLE) as an
    array parameter of ARM_FMU_NSEC elements, every element the default. */
 #define ARM_FMU_SECTION_PARAM(X_ctx, field, dims, type, def, lo, hi, unit, quantity, desc)         \
@@ -113,12 +122,12 @@
 
 /* Inputs and outputs, the core's parameters (one per row of
    ARM_PARAMS_TABLE: the per-section ones first), the FMU's own parameters,
-   the external load. */
+   the external load, model exchange's locals. */
 #define ARM_FMU_VARIABLES(X, ctx)                              \
     ARM_FMU_IO(X, ctx)                                         \
     ARM_PARAMS_SECTION_TABLE(ARM_FMU_SECTION_PARAM, (X, ctx))  \
     ARM_PARAMS_SHARED_TABLE(FMU_X_PARAM, (X, ctx, arm_params)) \
-    ARM_FMU_SETTINGS(X, ctx) ARM_FMU_LOADS(X, ctx)
+    ARM_FMU_SETTINGS(X, ctx) ARM_FMU_LOADS(X, ctx) ARM_FMU_ME_VARS(X, ctx)
 
 /* Value references: VR_<ID> for the first element of each row. */
 typedef enum { ARM_FMU_VARIABLES(FMU_X_VR, VR_) VR_COUNT } arm_fmu_vr;

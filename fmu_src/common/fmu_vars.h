@@ -13,8 +13,10 @@
  *           references are consecutive in table order.
  *   type    REAL, INT, BOOL, ENUM("...") as in param_rows.h (ENUM is an FMI
  *           Integer)
- *   role    INPUT, OUTPUT, OUTPUT_DISCRETE, LOCAL_DISCRETE, PARAMETER
- *           (causality, variability and initial, see FMU_ROLE_*)
+ *   role    INPUT, OUTPUT, OUTPUT_DISCRETE, LOCAL, LOCAL_DISCRETE, PARAMETER
+ *           (causality, variability and initial, see FMU_ROLE_*; LOCAL: a
+ *           calculated continuous variable, such as a model-exchange
+ *           derivative; LOCAL_DISCRETE: the solver statistics)
  *   start   an expression (i: the element index); ignored for outputs
  *   lo, hi, unit, quantity, description  as in param_rows.h
  *
@@ -34,13 +36,13 @@
 extern "C" {
 #endif
 
-#if defined(INPUT) || defined(OUTPUT) || defined(OUTPUT_DISCRETE) || defined(LOCAL_DISCRETE) || \
-    defined(PARAMETER)
+#if defined(INPUT) || defined(OUTPUT) || defined(OUTPUT_DISCRETE) || defined(LOCAL) || \
+    defined(LOCAL_DISCRETE) || defined(PARAMETER)
 #error "fmu_vars.h: a table role token is defined as a macro"
 #endif
 
 /* FMU_LOCAL: computed by the FMU like an output, readable, but not a signal
-   to connect (the solver statistics). */
+   to connect (model-exchange derivatives, solver statistics). */
 typedef enum { FMU_INPUT, FMU_OUTPUT, FMU_LOCAL, FMU_PARAMETER } fmu_causality;
 typedef enum { FMU_CONTINUOUS, FMU_DISCRETE, FMU_FIXED } fmu_variability;
 typedef enum { FMU_INITIAL_NONE, FMU_INITIAL_EXACT, FMU_INITIAL_CALCULATED } fmu_initial;
@@ -51,6 +53,7 @@ typedef enum { FMU_REAL, FMU_INTEGER, FMU_BOOLEAN } fmu_type;
 #define FMU_ROLE_OUTPUT_DISCRETE FMU_OUTPUT, FMU_DISCRETE, FMU_INITIAL_CALCULATED
 #define FMU_ROLE_LOCAL_DISCRETE  FMU_LOCAL, FMU_DISCRETE, FMU_INITIAL_CALCULATED
 #define FMU_ROLE_PARAMETER       FMU_PARAMETER, FMU_FIXED, FMU_INITIAL_EXACT
+#define FMU_ROLE_LOCAL           FMU_LOCAL, FMU_CONTINUOUS, FMU_INITIAL_CALCULATED
 
 /* One row: a variable of `count` elements. */
 typedef struct {

@@ -26,7 +26,7 @@ static const unit_def units[] = {
     {"s", 0, 0, 1, 0},      {"rad", 0, 0, 0, 1},      {"kg", 1, 0, 0, 0},
     {"kg/m3", 1, -3, 0, 0}, {"N", 1, 1, -2, 0},       {"N/m", 1, 0, -2, 0},
     {"N.s/m", 1, 0, -1, 0}, {"N/(m.s)", 1, 0, -3, 0}, {"N.m/rad", 1, 2, -2, -1},
-    {"J", 1, 2, -2, 0},     {"Hz", 0, 0, -1, 0},
+    {"J", 1, 2, -2, 0},     {"Hz", 0, 0, -1, 0},      {"m.s", 0, 1, 1, 0},
 };
 enum { N_UNITS = sizeof units / sizeof units[0] };
 
@@ -95,6 +95,38 @@ void fmu_md_add_dep(const fmu_md *md, char *buf, size_t size, fmi2ValueReference
     const size_t used = strlen(buf);
     if (used < size)
         snprintf(buf + used, size - used, "%s%d", used > 0 ? " " : "", fmu_md_index(md, vr));
+}
+
+void fmu_md_add_deps(const fmu_md *md, char *buf, size_t size, fmi2ValueReference vr, int count)
+{
+    int k;
+    for (k = 0; k < count; k++) fmu_md_add_dep(md, buf, size, vr + (fmi2ValueReference)k);
+}
+
+/* The state whose derivative vr is (its value reference in *state), or 0. */
+static int derivative_of(const fmu_md *md, fmi2ValueReference vr, fmi2ValueReference *state)
+{
+    int k;
+    for (k = 0; k < md->n_state_rows; k++) {
+        const fmu_md_states *r = &md->states[k];
+        if (vr >= r->der && vr - r->der < (fmi2ValueReference)r->count) {
+            *state = r->state + (vr - r->der);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* 1 if vr is a continuous state or a state derivative of model exchange. */
+static int state_or_derivative(const fmu_md *md, fmi2ValueReference vr)
+{
+    fmi2ValueReference state;
+    int k;
+    for (k = 0; k < md->n_state_rows; k++) {
+        const fmu_md_states *r = &md->states[k];
+        if (vr >= r->state && vr - r->state < (fmi2ValueReference)r->count) return 1;
+    }
+    return derivative_of(md, vr, &state);
 }
 
 static int unit_used(const fmu_md *md, const char *name)
@@ -337,8 +369,24 @@ static void write_header(FILE *f, const fmu_md *md)
     escaped(f, md->license);
     fprintf(f,
             "\"\n  generationTool=\"%s\"\n  generationDateAndTime=\"%s\"\n"
-            "  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"0\">\n",
-            md->generation_tool, md->generation_date);
+            "  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"%d\">\n",
+            md->generation_tool, md->generation_date,
+            md->n_state_rows > 0 ? md->n_event_indicators : 0);
+    if (md->n_state_rows > 0) {
+        fprintf(f,
+                "  <ModelExchange\n"
+                "    modelIdentifier=\"%s\"\n"
+                "    needsExecutionTool=\"false\"\n"
+                "    completedIntegratorStepNotNeeded=\"true\"\n"
+                "    canBeInstantiatedOnlyOncePerProcess=\"false\"\n"
+                "    canNotUseMemoryManagementFunctions=\"false\"\n"
+                "    canGetAndSetFMUstate=\"false\"\n"
+                "    canSerializeFMUstate=\"false\"\n"
+                "    providesDirectionalDerivative=\"false\">\n",
+                md->model_name);
+        write_source_files(f); /* the same binary: the same sources */
+        fputs("  </ModelExchange>\n", f);
+    }
     fprintf(f,
             "  <CoSimulation\n"
             "    modelIdentifier=\"%s\"\n"
@@ -427,9 +475,12 @@ static void write_variable(FILE *f, const fmu_md *md, const fmu_var *x, int elem
         enum_type_name(md, x, type, sizeof type);
         fprintf(f, ">\n      <Enumeration declaredType=\"%s\"", type);
     } else {
+        fmi2ValueReference state;
         fprintf(f, ">\n      <%s", fmu_type_name(fmu_var_type(x)));
         if (x->p.type == PROW_REAL && x->p.quantity[0] != '\0')
             fprintf(f, " declaredType=\"" SI_TYPE_PREFIX "%s\"", x->p.quantity);
+        if (derivative_of(md, vr, &state))
+            fprintf(f, " derivative=\"%d\"", fmu_md_index(md, state));
     }
     if (x->p.unit[0] != '\0') {
         fputs(" unit=\"", f);
@@ -451,9 +502,14 @@ static void write_unknowns(FILE *f, const fmu_md *md, int initial)
     int k, i;
     for (k = 0; k < t->n_vars; k++) {
         const fmu_var *x = &t->vars[k];
-        if (x->causality != FMU_OUTPUT) continue;
+        if (x->causality != FMU_OUTPUT && !(initial && x->causality == FMU_LOCAL)) continue;
         for (i = 0; i < x->p.count; i++) {
             const int index = fmu_md_index(md, x->vr + (fmi2ValueReference)i);
+            /* InitialUnknowns: of the calculated locals only the model-exchange
+               states and derivatives (FMI 2.0 section 2.2.8), not the statistics */
+            if (x->causality == FMU_LOCAL &&
+                !state_or_derivative(md, x->vr + (fmi2ValueReference)i))
+                continue;
             deps[0] = '\0';
             if (md->deps(md, x, i, initial, deps, sizeof deps))
                 fprintf(f, "      <Unknown index=\"%d\" dependencies=\"%s\"/>\n", index, deps);
@@ -461,6 +517,25 @@ static void write_unknowns(FILE *f, const fmu_md *md, int initial)
                 fprintf(f, "      <Unknown index=\"%d\"/>\n", index);
         }
     }
+}
+
+static void write_derivatives(FILE *f, const fmu_md *md)
+{
+    char deps[1024];
+    int k, i;
+    fputs("    <Derivatives>\n", f);
+    for (k = 0; k < md->n_state_rows; k++) {
+        const fmu_md_states *r = &md->states[k];
+        for (i = 0; i < r->count; i++) {
+            const int index = fmu_md_index(md, r->der + (fmi2ValueReference)i);
+            deps[0] = '\0';
+            if (md->der_deps != NULL && md->der_deps(md, r, i, deps, sizeof deps))
+                fprintf(f, "      <Unknown index=\"%d\" dependencies=\"%s\"/>\n", index, deps);
+            else
+                fprintf(f, "      <Unknown index=\"%d\"/>\n", index);
+        }
+    }
+    fputs("    </Derivatives>\n", f);
 }
 
 void fmu_md_write_xml(FILE *f, const fmu_md *md)
@@ -473,7 +548,9 @@ void fmu_md_write_xml(FILE *f, const fmu_md *md)
         for (i = 0; i < t->vars[k].p.count; i++) write_variable(f, md, &t->vars[k], i);
     fputs("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n", f);
     write_unknowns(f, md, 0);
-    fputs("    </Outputs>\n    <InitialUnknowns>\n", f);
+    fputs("    </Outputs>\n", f);
+    if (md->n_state_rows > 0) write_derivatives(f, md);
+    fputs("    <InitialUnknowns>\n", f);
     write_unknowns(f, md, 1);
     fputs("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n", f);
 }

@@ -13,7 +13,7 @@ fmu_generated(NAME Signal GENERATOR signal_gen_md SOURCES signal_gen_md.c signal
               signal_vars.c TEMPLATE doc/index.html.in PYTHON signal_params_table.py)
 set(_gen "${Signal_GENERATED}")
 
-add_fmu(NAME Signal
+add_fmu(NAME Signal CO_SIMULATION_ONLY
         SOURCES ${SIG_SOURCES}
         HEADERS ${SIG_HEADERS}
         MODEL_DESCRIPTION "${_gen}/modelDescription.xml"

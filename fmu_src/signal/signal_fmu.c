@@ -27,8 +27,13 @@ typedef struct {
 
 /* ---- the instance ---- */
 
-const fmu_kind fmu_model_kind = {SIG_MODEL_NAME, sizeof(sig_instance), SIG_GUID, &sig_fmu_table,
-                                 offsetof(sig_instance, v)};
+const fmu_kind fmu_model_kind = {SIG_MODEL_NAME,
+                                 sizeof(sig_instance),
+                                 SIG_GUID,
+                                 &sig_fmu_table,
+                                 offsetof(sig_instance, v),
+                                 0,
+                                 0};
 
 void fmu_model_reset(fmu_base *b)
 {
