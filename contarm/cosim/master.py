@@ -69,7 +69,7 @@ class Unit(Protocol):
     can_interpolate_inputs: bool
     can_get_set_state: bool
 
-    def setup(self, start: float, stop: float, parameters: dict[str, float | int | bool]
+    def setup(self, start: float, stop: float | None, parameters: dict[str, float | int | bool]
               ) -> None: ...
     def exit_init(self) -> None: ...
     def set_real(self, vrs: Sequence[int], values: Sequence[float]) -> None: ...
@@ -130,7 +130,7 @@ class FMUUnit:
             last = f": {self.fmu.log[-1]}" if self.fmu.log else ""
             raise MasterError(f"{self.name}: {what} returned {status.fmi_name}{last}")
 
-    def setup(self, start: float, stop: float, parameters: dict[str, float | int | bool]
+    def setup(self, start: float, stop: float | None, parameters: dict[str, float | int | bool]
               ) -> None:
         self._check(self.fmu.setup_experiment(start, stop), "fmi2SetupExperiment")
         self._check(self.fmu.set(parameters), "setting the parameters")
@@ -196,7 +196,7 @@ class PythonPIDUnit:
         self._saved: tuple[Any, ...] | None = None
         self._t = 0.0
 
-    def setup(self, start: float, stop: float, parameters: dict[str, float | int | bool]
+    def setup(self, start: float, stop: float | None, parameters: dict[str, float | int | bool]
               ) -> None:
         self.pid = JointPID(PIDParams(**parameters))  # type: ignore[arg-type]
         self._t = start
@@ -556,7 +556,8 @@ def run_scene(scene: Scene, progress: Callable[[float], None] | None = None,
         runner = _Runner(scene, plan)
         specs = {s.name: s for s in scene.units}
         for u in units:
-            u.setup(scene.start_time, scene.stop_time, specs[u.name].parameters)
+            u.setup(scene.start_time, scene.stop_time if scene.tell_stop_time else None,
+                    specs[u.name].parameters)
         runner.resolve(scene.start_time)
         for u in units:
             u.exit_init()

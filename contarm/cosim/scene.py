@@ -113,6 +113,9 @@ class Scene:
     start_time: float = 0.0
     rtol: float = 0.0                    # monolithic: CVODE's tolerances (0: the defaults)
     atol: float = 0.0
+    # fmi2SetupExperiment tells the FMUs the stop time (not a scene-file key: off only to
+    # repeat what the SSP tools do, which tell none)
+    tell_stop_time: bool = True
 
     def unit(self, name: str) -> UnitSpec:
         for u in self.units:

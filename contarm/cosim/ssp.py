@@ -178,10 +178,11 @@ def run_ecos(scene: Scene, ssp: Path, variables: list[str]) -> dict[str, np.ndar
 
 def master_as_ssp(scene: Scene, signal_fmu: Path | None = None) -> Any:
     """The master on the system the SSP holds (Signal units, the tools' delayed-Jacobi
-    schedule), every step recorded: its rows from the second on are the tools' rows."""
+    schedule, no stop time told to the FMUs: with overstep the arm's last internal step
+    depends on it), every step recorded: its rows from the second on are the tools' rows."""
     system = as_signal_units(scene, signal_fmu or paths.signal_fmu())
     return run_scene(dataclasses.replace(system, algorithm="delayed-jacobi", rollback=False,
-                                         record_every=1, record=tuple(
+                                         tell_stop_time=False, record_every=1, record=tuple(
                                              v for v in scene.record if v not in scene.inputs)))
 
 
