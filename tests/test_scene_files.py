@@ -211,3 +211,15 @@ def test_path_plots_and_end_times_are_checked(tmp_path: Path, extra: str, key: s
     sc = load_scene(write(tmp_path, good + extra.replace("end_time = 0.1", "end_time = 0.5")))
     assert (sc.metrics is None or sc.metrics.end_time == 0.5)
     assert all(p.x in (None, "arm.l[2]") for p in sc.plots)
+
+
+@pytest.mark.skipif(not HAVE_FMUS, reason="build the FMUs first: bash scripts/build.sh")
+@pytest.mark.parametrize("path", sorted(paths.scenarios_dir().glob("*.toml")),
+                         ids=lambda p: p.stem)
+def test_every_scene_file_fits_its_units(path: Path) -> None:
+    """Every scene the repository ships (run by run-all) names only variables its units have,
+    connects every input that is not optional, and is otherwise what the master accepts
+    before it instantiates anything."""
+    from contarm.cosim.master import check_scene, unit_tables
+    scene = load_scene(path)
+    check_scene(scene, unit_tables(scene)[1])

@@ -43,6 +43,14 @@ def _label(var: str) -> str:
     return name
 
 
+def _distinct_labels(variables: tuple[str, ...] | list[str]) -> list[str]:
+    """_label of each variable, with its unit's name where two units' variables would read
+    the same ('pid1.u[1]', 'pid2.u[1]' -> 'u_1 (pid1)', 'u_1 (pid2)')."""
+    labels = [_label(v) for v in variables]
+    return [f"{lab} ({v.split('.', 1)[0]})" if labels.count(lab) > 1 else lab
+            for v, lab in zip(variables, labels)]
+
+
 def plot_scene(scene: Scene, result: Result, path: Path) -> Path:
     n = len(scene.plots)
     if n == 0:
@@ -53,13 +61,13 @@ def plot_scene(scene: Scene, result: Result, path: Path) -> Path:
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, spec in zip(axes[:, 0], scene.plots):
         xs = result.column(spec.x) if spec.x else result.time
+        labels = list(spec.labels) if spec.labels else _distinct_labels(spec.variables)
         for j, var in enumerate(spec.variables):
-            label = spec.labels[j] if spec.labels else _label(var)
             ax.plot(xs, result.column(var), color=colors[j % len(colors)], lw=1.4,
-                    label=label)
-        for j, var in enumerate(spec.references):
+                    label=labels[j])
+        for var, label in zip(spec.references, _distinct_labels(spec.references)):
             ax.plot(xs, result.column(var), color="k", ls="--", lw=1.0,
-                    label=_label(var) + " (reference)")
+                    label=label + " (reference)")
         ax.set_ylabel(spec.ylabel)
         if spec.title:
             ax.set_title(spec.title, fontsize=10)

@@ -128,7 +128,9 @@ def main(argv: list[str] | None = None) -> int:
         jac = 18 * stats["n_jac_evals"] / stats["n_rhs_evals"]
         md_notes.append(f"{label}: the difference-quotient Jacobians take {jac:.0%} of the "
                         "right-hand sides.")
-    md += ["", "Wall time counts the waits of a shared machine; thread CPU time does not. "
+    md += ["", "Wall time: around each doStep; it counts the waits of a shared machine. "
+           "Thread CPU time (other runs): of the whole stepping loop, doStep and the host's "
+           "few calls that set the inputs; it does not count those waits. "
            + " ".join(md_notes), "", *memory_table(host)]
     print(md[-4], md[-1], sep="\n")
     if not args.no_twin:

@@ -118,7 +118,7 @@ int main(int argc, char **argv) {
     LOAD(fmi2Instantiate) LOAD(fmi2FreeInstance) LOAD(fmi2SetupExperiment)
     LOAD(fmi2EnterInitializationMode) LOAD(fmi2ExitInitializationMode) LOAD(fmi2DoStep)
     LOAD(fmi2SetReal) LOAD(fmi2GetReal) LOAD(fmi2SetBoolean)
-    for (r = 0; r < repeat; r++) {
+    for (r = 0; r < 2 * repeat; r++) { /* repeat runs timed by each clock */
         fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, guid, "", &cb, 0, 0);
         double total = 0, total_cpu = 0, f = 0;
         long a0 = 0;
@@ -128,6 +128,7 @@ int main(int argc, char **argv) {
         for (j = 0; j < n_par; j++) fmi2SetReal(c, &par[j].vr, 1, &par[j].a);
         fmi2EnterInitializationMode(c);
         if (fmi2ExitInitializationMode(c) != fmi2OK) return 1;
+        c0 = cpu();
         for (k = 0; k < steps; k++) {
             double t = k * h, t0;
             f = t >= t_step - 1e-12 ? force : 0.0;
@@ -137,16 +138,22 @@ int main(int argc, char **argv) {
                 fmi2SetReal(c, &in[j].vr, 1, &x);
             }
             if (k == 1) a0 = n_alloc;
-            t0 = now();
-            c0 = cpu();
-            if (fmi2DoStep(c, t, h, fmi2True) != fmi2OK) return 1;
-            total_cpu += cpu() - c0;
-            total += now() - t0;
+            /* wall time around each doStep in even runs; in odd runs the thread's CPU
+               time of the whole loop (its clock is a system call, too slow to read
+               around a microsecond step) */
+            if (r % 2 == 0) {
+                t0 = now();
+                if (fmi2DoStep(c, t, h, fmi2True) != fmi2OK) return 1;
+                total += now() - t0;
+            } else if (fmi2DoStep(c, t, h, fmi2True) != fmi2OK) {
+                return 1;
+            }
             fmi2GetReal(c, &vr_l1, 1, &l1);
         }
         if (r == 0) allocs_in_steps = n_alloc - a0;
-        if (total < best) best = total;
-        if (total_cpu < best_cpu) best_cpu = total_cpu;
+        if (r % 2 == 1) total_cpu = cpu() - c0;
+        if (r % 2 == 0 && total < best) best = total;
+        if (r % 2 == 1 && total_cpu < best_cpu) best_cpu = total_cpu;
         fmi2FreeInstance(c);
     }
     printf("{\"doStep_seconds\": %.9g, \"doStep_cpu_seconds\": %.9g, \"steps\": %d, \"l1_end\": %.17g, \"allocs_after_first_step\": %ld", best, best_cpu, steps, l1, allocs_in_steps);
