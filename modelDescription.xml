@@ -237,17 +237,17 @@
     <!-- 7 -->
     <ScalarVariable name="ldot[1]" valueReference="6" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Modelica.Units.SI.Velocity" derivative="4" unit="m/s"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" derivative="4" unit="m/s" nominal="0.44"/>
     </ScalarVariable>
     <!-- 8 -->
     <ScalarVariable name="ldot[2]" valueReference="7" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Modelica.Units.SI.Velocity" derivative="5" unit="m/s"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" derivative="5" unit="m/s" nominal="0.44"/>
     </ScalarVariable>
     <!-- 9 -->
     <ScalarVariable name="ldot[3]" valueReference="8" description="extension rate of each actuator"
       causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Modelica.Units.SI.Velocity" derivative="6" unit="m/s"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" derivative="6" unit="m/s" nominal="0.44"/>
     </ScalarVariable>
     <!-- 10 -->
     <ScalarVariable name="phi" valueReference="9" description="bending angle (&gt;= 0)"
@@ -457,17 +457,17 @@
     <!-- 51 -->
     <ScalarVariable name="ldot_start[1]" valueReference="50" description="initial ldot"
       causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s" nominal="0.44" start="0"/>
     </ScalarVariable>
     <!-- 52 -->
     <ScalarVariable name="ldot_start[2]" valueReference="51" description="initial ldot"
       causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s" nominal="0.44" start="0"/>
     </ScalarVariable>
     <!-- 53 -->
     <ScalarVariable name="ldot_start[3]" valueReference="52" description="initial ldot"
       causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s" start="0"/>
+      <Real declaredType="Modelica.Units.SI.Velocity" unit="m/s" nominal="0.44" start="0"/>
     </ScalarVariable>
     <!-- 54 -->
     <ScalarVariable name="solver" valueReference="53" description="integrator: 0 CVODE BDF, 1 CVODE Adams, 2 fixed-step RK4"

@@ -2,7 +2,9 @@
 # Installs what the project needs on a fresh Debian machine; does nothing that
 # is already done (idempotent). Run as root (or with the tools present).
 #   - apt: gcc, make, cmake, python3 with pip and venv, dpkg-dev (apt-get source),
-#     clang-format (the C style test), libtbb12 (ecospy's native library needs it)
+#     clang-format (the C style test), libtbb12 (ecospy's native library needs it),
+#     libclang1-14 where cargo is on the machine (the Rust fmi crate's bindgen step, for
+#     the docs/tools.md check in tests/test_docs_tools.py)
 #   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy hypothesis
 #     dask[distributed] pyarrow tqdm wheel rumoca (the Modelica checks), and this repository
 #     (pip install -e .)
@@ -26,6 +28,9 @@ command -v dpkg-source >/dev/null 2>&1 || missing+=(dpkg-dev)
 command -v xz >/dev/null 2>&1 || missing+=(xz-utils)
 command -v clang-format >/dev/null 2>&1 || missing+=(clang-format)
 ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12 ' || missing+=(libtbb12)
+if command -v cargo >/dev/null 2>&1 && ! compgen -G '/usr/lib/llvm-*/lib/libclang*.so*' >/dev/null; then
+    missing+=(libclang1-14)
+fi
 if [[ -z "$PYTHON" ]]; then missing+=(python3 python3-pip python3-venv); fi
 if [[ ${#missing[@]} -gt 0 ]]; then
     if ! command -v apt-get >/dev/null 2>&1 || [[ $(id -u) -ne 0 ]]; then

@@ -2,8 +2,8 @@
 same l[1] at 1 s as one another and as the contarm master, to 1e-9 m (issue 11, item 6)."""
 from __future__ import annotations
 
-import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -64,11 +64,12 @@ def test_every_tool_example_runs_and_agrees() -> None:
         assert abs(v - ref) < 1e-9, (name, v, ref)
 
 
-@pytest.mark.skipif(os.environ.get("CONTARM_RUST_FMI") != "1",
-                    reason="opt-in (CONTARM_RUST_FMI=1): builds the Rust fmi crate from crates.io")
+@pytest.mark.skipif(shutil.which("cargo") is None,
+                    reason="no cargo on this machine: the Rust fmi crate cannot be built")
 def test_rust_fmi_crate_runs_the_example() -> None:
-    """scripts/check_rust_fmi.sh: the docs/tools.md example with the Rust `fmi` crate agrees
-    with the contarm master to 1e-10 m and reads the `local` solver statistics."""
+    """scripts/check_rust_fmi.sh: the docs/tools.md example with the Rust `fmi` crate (built
+    from crates.io, about a minute the first time) agrees with the contarm master to 1e-10 m
+    and reads the `local` solver statistics."""
     r = subprocess.run(["bash", str(ROOT / "scripts" / "check_rust_fmi.sh")], cwd=str(ROOT),
                        capture_output=True, text=True, timeout=1200)
     assert r.returncode == 0, r.stderr[-2000:]

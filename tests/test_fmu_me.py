@@ -206,6 +206,33 @@ def test_arm_initial_states_nominals_and_indicators(arm: ME) -> None:
     assert z[4] < 0 and z[5] == pytest.approx(-0.02 - l_min)
 
 
+@pytest.mark.parametrize("fmu", [ARM_FMU, ARM3_FMU], ids=lambda p: p.stem)
+def test_declared_nominals_are_the_runtime_ones(fmu: Path) -> None:
+    """modelDescription.xml's nominal of each state (for the default parameters) is what
+    fmi2GetNominalsOfContinuousStates gives at those parameters, in the state order of
+    <Derivatives>; with a section's l_max changed the runtime one follows it."""
+    import fmpy
+    md = fmpy.read_model_description(str(fmu))
+    states = [d.variable.derivative for d in md.derivatives]
+    declared = np.array([float(v.nominal) for v in states])
+    a = ME(fmu, "nominals")
+    try:
+        a.init({})
+        got = a.vec(a.m.fmi2GetNominalsOfContinuousStates, len(states))
+        assert np.allclose(got, declared, rtol=1e-6, atol=0)
+        assert declared[0] == pytest.approx(0.044) and declared[-1] == pytest.approx(0.44)
+    finally:
+        a.close()
+    b = ME(fmu, "nominals2")
+    try:
+        key = "l_max" if fmu == ARM_FMU else "l_max[1]"
+        b.init({key: 0.03})
+        got = b.vec(b.m.fmi2GetNominalsOfContinuousStates, len(states))
+        assert got[0] == pytest.approx(0.03) and got[len(states) // 2] == pytest.approx(0.3)
+    finally:
+        b.close()
+
+
 def _on_grid(res: Any, grid: np.ndarray, name: str) -> np.ndarray:
     """A column at the grid times (after an event row, the value after it)."""
     t = res["time"]

@@ -44,6 +44,13 @@ enum { ARM_FMU_STALE_SHAPE = 1, ARM_FMU_STALE_ENERGY = 2 };
 /* Each section's parameters from the variable values (section 1 first). */
 void arm_fmu_params(const arm_instance *inst, arm_params p[ARM_FMU_NSEC]);
 
+/* The nominal magnitudes of an actuator's states (FMI's nominal: an importer
+   scales its absolute tolerances by them), from its section's parameters: the
+   stroke for l, the stroke per 0.1 s for ldot (the rates of the scenes, 0.05
+   to 2 m/s). modelDescription.xml gives them for the default parameters. */
+double arm_fmu_nominal_l(const arm_params *p);
+double arm_fmu_nominal_ldot(const arm_params *p);
+
 /* Validates every section's parameters, naming them as the variables are
    named ("l_max[2] = ...: ..." in an FMU of several sections), and fills
    *chain if they are valid. Returns the number of problems; msg as below. */

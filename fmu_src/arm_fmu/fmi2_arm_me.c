@@ -44,9 +44,7 @@ fmi2Status fmu_me_set_states(fmu_base *b, const char *fn, const double x[])
     return fmi2OK;
 }
 
-/* Nominal magnitudes: the stroke for l, the stroke per 0.1 s for ldot (the
-   rates of the scenes, 0.05 to 2 m/s). An importer scales its absolute
-   tolerances by them. */
+/* Nominal magnitudes: arm_fmu_nominal_l and _ldot of each actuator's section. */
 fmi2Status fmu_me_nominals(fmu_base *b, const char *fn, double x[])
 {
     arm_instance *inst = (arm_instance *)b;
@@ -55,9 +53,8 @@ fmi2Status fmu_me_nominals(fmu_base *b, const char *fn, double x[])
     if (st != fmi2OK) return st;
     for (i = 0; i < ARM_FMU_NQ; i++) {
         const arm_params *p = &inst->chain.section[i / 3].p; /* actuator i's section */
-        const double stroke = fmax(fmax(fabs(p->l_min), fabs(p->l_max)), 1e-3);
-        x[i] = stroke;
-        x[ARM_FMU_NQ + i] = stroke / 0.1;
+        x[i] = arm_fmu_nominal_l(p);
+        x[ARM_FMU_NQ + i] = arm_fmu_nominal_ldot(p);
     }
     return fmi2OK;
 }

@@ -65,15 +65,18 @@ static int der_dependencies(const fmu_md *md, const fmu_md_states *row, int elem
     return 1;
 }
 
-/* The states' scale for error control and scaling (FMI's nominal): the
-   stroke of an actuator between its default limits for l and l_start. */
+/* The states' scale for error control (FMI's nominal), for the default
+   parameters: arm_fmu_nominal_l for l and l_start, _ldot for ldot and
+   ldot_start (what fmi2GetNominalsOfContinuousStates gives for them). */
 static double nominal(const fmu_md *md, const fmu_var *x, int elem)
 {
     arm_params p;
     arm_params_default(&p);
     (void)md;
     (void)elem;
-    return x->vr == VR_L || x->vr == VR_L_START ? p.l_max - p.l_min : 0.0;
+    if (x->vr == VR_L || x->vr == VR_L_START) return arm_fmu_nominal_l(&p);
+    if (x->vr == VR_LDOT || x->vr == VR_LDOT_START) return arm_fmu_nominal_ldot(&p);
+    return 0.0;
 }
 
 /* The Python mirror: the core's rows, then the FMU's own parameters. */

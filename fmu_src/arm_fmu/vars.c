@@ -60,6 +60,16 @@ int arm_fmu_init_chain(const arm_params p[ARM_FMU_NSEC], arm_chain *chain, char 
     return arm_chain_init(chain, ARM_FMU_NSEC, p, msg, size);
 }
 
+double arm_fmu_nominal_l(const arm_params *p)
+{
+    return fmax(fmax(fabs(p->l_min), fabs(p->l_max)), 1e-3);
+}
+
+double arm_fmu_nominal_ldot(const arm_params *p)
+{
+    return arm_fmu_nominal_l(p) / 0.1;
+}
+
 int arm_fmu_check_solver(const arm_instance *inst, char *msg, size_t size)
 {
     prow_problems list;

@@ -451,10 +451,8 @@ static void write_bounds(FILE *f, const fmu_md *md, const fmu_var *x, int elem)
         fprintf(f, " max=\"%s\"", buf);
     }
     nominal = md->nominal != NULL && x->p.type == PROW_REAL ? md->nominal(md, x, elem) : 0.0;
-    if (nominal > 0) {
-        prow_format_real(nominal, buf, sizeof buf);
-        fprintf(f, " nominal=\"%s\"", buf);
-    }
+    if (nominal > 0) /* a magnitude: six digits say all of it */
+        fprintf(f, " nominal=\"%.6g\"", nominal);
 }
 
 static void write_variable(FILE *f, const fmu_md *md, const fmu_var *x, int elem)
