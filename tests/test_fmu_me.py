@@ -247,10 +247,11 @@ def _on_grid(res: Any, grid: np.ndarray, name: str) -> np.ndarray:
 def test_fmpy_model_exchange_agrees_with_co_simulation(water: bool) -> None:
     """fmpy's own ME simulation (its CVODE, the input step at 0.2 s as a time event) and the
     co-simulation interface (the arm's CVODE at rtol 1e-12) on the Fig. 5 scenes: the same
-    solution. fmpy's ME driver leaves a deviation of ~1e-8 m that does not shrink with its
-    tolerance (6e-9 m at rtol 1e-10 and 1e-12 alike; from t = 1 ms on, in its driver: the
-    monolithic master, test_monolithic_open_loop_converges_to_co_simulation, converges to
-    1e-12 m on the same FMU), so the bound is 2e-8 m against l ~ 0.03 m."""
+    solution. Up to the input step at 0.2 s they agree to 1e-11 m. From fmpy's time event at
+    the step on, its ME driver leaves a deviation of ~1e-8 m that does not shrink with its
+    tolerance (the same at rtol 1e-10 and 1e-12; the monolithic master,
+    test_monolithic_open_loop_converges_to_co_simulation, converges to 1e-12 m on the same
+    FMU), so the bound after the step is 2e-8 m against l ~ 0.03 m."""
     import fmpy
     sig = np.array([(0.0, 0.0), (0.2, 0.0), (0.2, 25.0), (1.0, 25.0)],
                    dtype=[("time", float), ("tau_e[1]", float)])
@@ -263,8 +264,10 @@ def test_fmpy_model_exchange_agrees_with_co_simulation(water: bool) -> None:
                            start_values={**common, "rtol": 1e-12, "atol": 1e-14},
                            output_interval=1e-3, output=out)
     grid = np.round(np.arange(0, 1001) * 1e-3, 12)
+    before = grid <= 0.2
     for name in out:
         a, b = _on_grid(me, grid, name), _on_grid(cs, grid, name)
+        assert np.max(np.abs(a - b)[before]) < 1e-11, name
         assert np.max(np.abs(a - b)) < 2e-8, name
     assert np.max(np.abs(_on_grid(cs, grid, "l[1]"))) > 0.02     # it moved
 
