@@ -30,6 +30,15 @@ NAMES = [n for n in ("ContinuumArm", "JointPID", "ContinuumArm3")
 MINGW = shutil.which("x86_64-w64-mingw32-gcc-win32") or shutil.which("x86_64-w64-mingw32-gcc")
 OBJDUMP = shutil.which("x86_64-w64-mingw32-objdump")
 WINE = shutil.which("wine") or shutil.which("wine64")
+# Wine's prefix lives outside the checkout: its drive Z: is a link to /, which tree walkers
+# that follow links (setuptools' file list in `pip install -e .`) would walk forever
+WINE_PREFIX = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "contarm" / "wine"
+
+
+def _wine_env() -> dict[str, str]:
+    """The environment of a Wine run; Wine makes the prefix itself, but not its parent."""
+    WINE_PREFIX.parent.mkdir(parents=True, exist_ok=True)
+    return dict(os.environ, WINEPREFIX=str(WINE_PREFIX), WINEDEBUG="-all")
 NO_MINGW = "MinGW-w64 not installed (apt-get install gcc-mingw-w64-x86-64; scripts/setup.sh does)"
 # the C runtime (msvcrt, or the UCRT and its api-ms-win-crt-* forwarders) and Windows itself
 ALLOWED_DLLS = {"kernel32.dll", "msvcrt.dll", "ucrtbase.dll", "user32.dll", "advapi32.dll"}
@@ -124,7 +133,7 @@ def test_fig5_water_under_wine_agrees_with_linux64(tmp_path: Path) -> None:
     items, recorded = _host_items("fig5_water", fmu)
     md = read_model_description(str(fmu))
     # a prefix of our own under build/ (the first start creates it, a few seconds)
-    env = dict(os.environ, WINEPREFIX=str(BUILD / "wine"), WINEDEBUG="-all")
+    env = _wine_env()
     run = subprocess.run([WINE, str(_host(tmp_path)), str(_dll(tmp_path, "ContinuumArm")), md.guid,
                           repr(sc.stop_time), repr(sc.step), *items],
                          capture_output=True, text=True, env=env, timeout=300)
@@ -195,7 +204,7 @@ def test_pid_under_wine_is_bit_identical_to_linux64(tmp_path: Path) -> None:
              f"u:{vr['r[2]']}:0:0.01:0.01", f"u:{vr['y[1]']}:0.03:0:0.015",
              f"u:{vr['r[3]']}:0:0:0", f"u:{vr['y[2]']}:0:0:0", f"u:{vr['y[3]']}:0:0:0",
              *[f"y:{vr[f'u[{i}]']}" for i in (1, 2, 3)]]
-    env = dict(os.environ, WINEPREFIX=str(BUILD / "wine"), WINEDEBUG="-all")
+    env = _wine_env()
     run = subprocess.run([WINE, str(_host(tmp_path)), str(_dll(tmp_path, "JointPID")), md.guid,
                           "0.1", "0.001", *items], capture_output=True, text=True, env=env,
                          timeout=300)

@@ -78,16 +78,18 @@ static int check_motion(const arm_params p[ARM_FMU_NSEC], const double y[ARM_INT
                         arm_fmu_vr l_vr, arm_fmu_vr ldot_vr, char *msg, size_t size, size_t *used)
 {
     int count = 0, i;
+    /* the names are formatted only for a problem: model exchange checks every
+       state it is given, at each derivative evaluation */
     for (i = 0; i < ARM_FMU_NQ; i++) {
-        char l_buf[64], ldot_buf[64], L0[64];
-        const char *l = name_of((arm_fmu_vr)(l_vr + i), l_buf);
-        const char *ldot = name_of((arm_fmu_vr)(ldot_vr + i), ldot_buf);
+        char l[64], ldot[64], L0[64];
         const double L0_i = p[i / 3].L0; /* of actuator i's section */
-        name_of((arm_fmu_vr)(VR_L0 + i / 3), L0);
         if (!isfinite(y[i])) {
-            add_line(msg, size, used, "%s = %g: not a finite number", l, y[i]);
+            add_line(msg, size, used, "%s = %g: not a finite number",
+                     name_of((arm_fmu_vr)(l_vr + i), l), y[i]);
             count++;
         } else if (!(L0_i + y[i] > 0)) {
+            name_of((arm_fmu_vr)(l_vr + i), l);
+            name_of((arm_fmu_vr)(VR_L0 + i / 3), L0);
             add_line(msg, size, used,
                      "%s = %g: %s + %s must be > 0 (%s = %g): an actuator of "
                      "positive length",
@@ -95,7 +97,8 @@ static int check_motion(const arm_params p[ARM_FMU_NSEC], const double y[ARM_INT
             count++;
         }
         if (!isfinite(y[ARM_FMU_NQ + i])) {
-            add_line(msg, size, used, "%s = %g: not a finite number", ldot, y[ARM_FMU_NQ + i]);
+            add_line(msg, size, used, "%s = %g: not a finite number",
+                     name_of((arm_fmu_vr)(ldot_vr + i), ldot), y[ARM_FMU_NQ + i]);
             count++;
         }
     }

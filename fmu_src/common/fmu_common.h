@@ -173,6 +173,11 @@ extern const fmu_kind fmu_model_kind;
 void fmu_model_reset(fmu_base *b);
 void fmu_model_release(fmu_base *b);
 
+/* The work of fmi2SetupExperiment for an FMU without a solver (JointPID,
+   Signal: no tolerance to take, nothing that ends at a stop time): the start
+   time, which must be finite. */
+fmi2Status fmu_setup_start_time(fmi2Component c, fmi2Real startTime);
+
 /* The state that fmi2ExitInitializationMode leaves the instance in: event
    mode in model exchange, stepComplete in co-simulation. */
 unsigned fmu_initialised_state(const fmu_base *b);

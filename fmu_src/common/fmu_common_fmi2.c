@@ -1,5 +1,6 @@
 /* fmu_common_fmi2.c -- the FMI 2.0 functions that are the same for every FMU
    built on fmu_common.h (instance struct starting with an fmu_base). */
+#include <math.h>
 #include <string.h>
 
 #include "fmu_common.h"
@@ -83,6 +84,14 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
         else
             FMU_BASE->log_mask &= ~mask;
     }
+    FMU_END();
+}
+
+fmi2Status fmu_setup_start_time(fmi2Component c, fmi2Real startTime)
+{
+    FMU_BEGIN(c, "fmi2SetupExperiment", FMU_MASK_SETUP_EXPERIMENT);
+    if (!isfinite(startTime)) FMU_FAIL(fmi2Error, "startTime = %g: not finite", startTime);
+    FMU_BASE->time = startTime;
     FMU_END();
 }
 

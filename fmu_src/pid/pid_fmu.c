@@ -6,7 +6,6 @@
  * byte layout (pid_state.c). The law is in pid_law.c; the FMI functions
  * common to every FMU in fmu_src/common/.
  */
-#include <math.h>
 #include <string.h>
 
 #include "fmu_state.h"
@@ -37,14 +36,11 @@ void fmu_model_release(fmu_base *b)
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
-    FMU_BEGIN(c, "fmi2SetupExperiment", FMU_MASK_SETUP_EXPERIMENT);
     (void)toleranceDefined;
     (void)tolerance;
     (void)stopTimeDefined;
     (void)stopTime;
-    if (!isfinite(startTime)) FMU_FAIL(fmi2Error, "startTime = %g: not finite", startTime);
-    FMU_BASE->time = startTime;
-    FMU_END();
+    return fmu_setup_start_time(c, startTime);
 }
 
 /* Validates the parameters in v and fills inst->p; logs each problem. */
