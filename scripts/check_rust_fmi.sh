@@ -10,8 +10,11 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 FMU="${1:-$ROOT/build/ContinuumArm.fmu}"
 command -v cargo >/dev/null || { echo "check_rust_fmi: no cargo" >&2; exit 2; }
 if [[ -z "${LIBCLANG_PATH:-}" ]]; then
-    lib=$(ls -d /usr/lib/llvm-*/lib 2>/dev/null | sort -V | tail -1 || true)
-    [[ -n "$lib" ]] && export LIBCLANG_PATH="$lib"
+    lib=$(bash "$ROOT/scripts/find_libclang.sh") || {
+        echo "check_rust_fmi: no libclang (scripts/setup.sh installs libclang1-14 where cargo is)" >&2
+        exit 2
+    }
+    export LIBCLANG_PATH="$lib"
 fi
 gcc_inc=$(gcc -print-file-name=include 2>/dev/null || true)
 if [[ -z "${BINDGEN_EXTRA_CLANG_ARGS:-}" && -f "$gcc_inc/stddef.h" ]]; then

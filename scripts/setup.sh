@@ -28,7 +28,8 @@ command -v dpkg-source >/dev/null 2>&1 || missing+=(dpkg-dev)
 command -v xz >/dev/null 2>&1 || missing+=(xz-utils)
 command -v clang-format >/dev/null 2>&1 || missing+=(clang-format)
 ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12 ' || missing+=(libtbb12)
-if command -v cargo >/dev/null 2>&1 && ! compgen -G '/usr/lib/llvm-*/lib/libclang*.so*' >/dev/null; then
+# libclang, not libclang-cpp (clang-format's dependency): the same probe as check_rust_fmi.sh
+if command -v cargo >/dev/null 2>&1 && ! bash "$ROOT/scripts/find_libclang.sh" >/dev/null; then
     missing+=(libclang1-14)
 fi
 if [[ -z "$PYTHON" ]]; then missing+=(python3 python3-pip python3-venv); fi

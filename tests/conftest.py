@@ -23,6 +23,30 @@ def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
     shutil.rmtree(RESULTS_SCRATCH, ignore_errors=True)
 
 
+# On CI (a fresh clone, set up by scripts/setup.sh alone) a skip means that setup did not
+# install something a test needs: it fails instead, so that a tool installed by hand on a
+# developer's machine cannot hide a missing install step (docs/testing.md). Skips that no
+# install can remove (the processor, a run that is itself the sanitizer run) say so by a
+# reason that starts with one of these words.
+SKIP_REASONS_ALLOWED_ON_CI = ("hardware:", "nested run:")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):  # type: ignore[type-arg]
+    outcome = yield
+    report = outcome.get_result()
+    if not report.skipped or os.environ.get("CI", "").lower() not in ("true", "1"):
+        return
+    if os.environ.get("CONTARM_ASAN") == "1" or os.environ.get("CONTARM_NESTED_PYTEST") == "1":
+        return  # a pytest run started by a test: its skips are the outer test's business
+    reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
+    reason = reason.removeprefix("Skipped: ")
+    if not reason.startswith(SKIP_REASONS_ALLOWED_ON_CI):
+        report.outcome = "failed"
+        report.longrepr = (f"skipped on CI ({reason}): scripts/setup.sh must install what every "
+                           "test needs on a fresh machine")
+
+
 # Hypothesis profiles (tests/test_fuzz_fmi.py scales its budgets from max_examples):
 # "ci", the default, about a minute of FMI fuzzing, the same examples every run;
 # "long" (--hypothesis-profile=long, scripts/fuzz.sh), random and long.

@@ -69,7 +69,7 @@ def run_pytest_under_asan(env: dict[str, str], *pytest_args: str,
                           timeout: float = 600) -> subprocess.CompletedProcess[str]:
     """`python -m pytest -q -p no:cacheprovider pytest_args...` in the repository with
     libasan preloaded and env added to the environment (which FMU to load)."""
-    full_env = dict(os.environ, LD_PRELOAD=libasan(),
+    full_env = dict(os.environ, LD_PRELOAD=libasan(), CONTARM_NESTED_PYTEST="1",
                     ASAN_OPTIONS="detect_leaks=0:halt_on_error=1:verify_asan_link_order=0",
                     **env)
     return subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",

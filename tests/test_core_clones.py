@@ -7,12 +7,27 @@ import ctypes as ct
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from contarm.model import core
 from contarm.model.params import KINEMATICS_MSF, ArmParams
 from conftest import random_states
 
 BASELINE = Path(__file__).resolve().parent.parent / "build" / "lib" / "libarm_core_baseline.so"
+
+
+def _cpu_has_avx2_fma() -> bool:
+    try:
+        flags = Path("/proc/cpuinfo").read_text().split()
+    except OSError:
+        return False
+    return "avx2" in flags and "fma" in flags
+
+
+# on a processor without AVX2 and FMA both loads run the baseline clone: nothing to compare
+pytestmark = pytest.mark.skipif(not _cpu_has_avx2_fma(),
+                                reason="hardware: no AVX2/FMA on this processor, both loads "
+                                       "would run the baseline clone")
 
 
 def qddots(lib: ct.CDLL, p: ArmParams, states) -> np.ndarray:
