@@ -2,8 +2,10 @@
 
 Verbs:
 
-- ``run SCENE.toml``: one scene: CSV, PNG and metrics.json into out/<scene>/;
-- ``run-all``: every scene of scenarios/, plus out/summary.md and docs/results/summary.md;
+- ``run SCENE.toml``: one scene: CSV, PNG and SVG, metrics.json into out/<scene>/ (a variant
+  with ``--set`` into out/<scene>+<unit.param>=<value>/);
+- ``run-all``: every scene of scenarios/, plus out/summary.md; only out/ is written unless
+  ``--update-docs`` (docs/results/summary.md and docs/figures/);
 - ``steps SCENE --steps ...``: a scene at several communication steps (stability, accuracy);
 - ``ssp SCENE``: the scene as an SSP package, run by fmpy's SSP simulator and by ecos, against
   the master;
@@ -94,7 +96,7 @@ def _run_all(args: argparse.Namespace) -> int:
     from .studies.scenes import run_all
 
     run_all(paths.scenarios_dir(args.scenarios), paths.out_dir(args.out), args.quiet,
-            args.python_pid, args.results)
+            args.python_pid, args.results, args.update_docs, args.figures)
     return 0
 
 
@@ -304,8 +306,14 @@ def parser() -> argparse.ArgumentParser:
     a = sub.add_parser("run-all", help="run every scene of a directory; summary.md")
     a.add_argument("--scenarios", type=Path, default=None,
                    help="directory of scene files (scenarios/)")
+    a.add_argument("--update-docs", action="store_true",
+                   help="also write docs/results/summary.md and copy the documentation's "
+                   "figures into docs/figures/ (without it, only out/ is written)")
     a.add_argument("--results", type=Path, default=None,
-                   help="directory of the measured tables (docs/results/)")
+                   help="write the summary table here (with --update-docs: instead of "
+                   "docs/results/)")
+    a.add_argument("--figures", type=Path, default=None,
+                   help="with --update-docs: where the figures go (docs/figures/)")
     a.set_defaults(func=_run_all)
     for p in (r, a):
         p.add_argument("--out", type=Path, default=None, help="output directory (out/)")

@@ -89,6 +89,8 @@ def test_nan_input_is_an_error_naming_it(pid_fmu_path: Path) -> None:
 
 @pytest.mark.parametrize("name,value,function,text", [
     ("T_f", -1.0, "fmi2ExitInitializationMode", "invalid parameter: T_f = -1: must be >= 0"),
+    ("Kp", -2e4, "fmi2ExitInitializationMode", "invalid parameter: Kp = -20000: must be >= 0"),
+    ("Ki", -1.0, "fmi2ExitInitializationMode", "invalid parameter: Ki = -1: must be >= 0"),
     ("u_min", 80.0, "fmi2ExitInitializationMode",
      "invalid parameter: u_min = 80: must be <= u_max = 50"),
     ("Kd", float("inf"), "fmi2SetReal", "Kd = inf: not a finite number"),

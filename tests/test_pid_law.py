@@ -151,15 +151,52 @@ def test_derivative_on_measurement_has_no_setpoint_kick(impl: str, pid_fmu_path:
         fmu.close()
 
 
+def _integral(c: JointPID | PIDFMU, i: int = 0) -> float:
+    """The integral state of channel i (the FMU shows it as the variable integral[i])."""
+    if isinstance(c, JointPID):
+        return c.integral[i]
+    return c.fmu.getReal([c.vr[f"integral[{i + 1}]"]])[0]
+
+
 @pytest.mark.parametrize("impl", ["python", "fmu"])
-def test_clamp_and_anti_windup(impl: str, pid_fmu_path: Path) -> None:
-    py, fmu = _both(pid_fmu_path)          # paper's gains, u in [0, 50]
+def test_plain_integral_winds_up_at_the_clamp(impl: str, pid_fmu_path: Path) -> None:
+    """The default law is eq. 23's: the integral runs on while the output is clamped, so
+    that once the error has shrunk the stored integral holds the output at the clamp."""
+    py, fmu = _both(pid_fmu_path)          # paper's gains, u in [0, 50], anti_windup false
+    c = py if impl == "python" else fmu
+    try:
+        c.set_inputs([0.031, 0.0, 0.0], [0.0, 0.0, 0.0])
+        assert c.outputs() == [50.0, 0.0, 0.0]         # 2e4*0.031 = 620 clamped to 50
+        for _ in range(100):
+            c.do_step(1e-3)                            # saturated, integrating all the same
+        assert _integral(c) == pytest.approx(0.1 * 0.031, rel=1e-12)
+        c.set_inputs([0.031, 0.0, 0.0], [0.031 - 1e-3, 0.0, 0.0])
+        # 2e4*1e-3 + 4e4*0.0031 + D, D = 100*(1e-3 - 0.031)/1e-3 = -3000 -> clamped to 0
+        assert c.outputs()[0] == 0.0
+        c.do_step(1e-3)
+        # e = 1e-3 and no D: 20 + 4e4*(0.0031 + 1e-6) = 144.04 -> still at the clamp (wound up)
+        assert c.outputs()[0] == 50.0
+        assert _integral(c) == pytest.approx(0.0031 + 1e-6, rel=1e-12)
+        # channel 2: e < 0 with u at u_min integrates below too
+        c.set_inputs([0.031, 0.0, 0.0], [0.031 - 1e-3, 0.01, 0.0])
+        c.do_step(1e-3)
+        assert _integral(c, 1) == pytest.approx(-1e-5, rel=1e-12)
+    finally:
+        fmu.close()
+
+
+@pytest.mark.parametrize("impl", ["python", "fmu"])
+def test_anti_windup_freezes_the_integral_at_the_clamp(impl: str, pid_fmu_path: Path) -> None:
+    """anti_windup = true: conditional integration, the integral stops while the output is
+    clamped and the error pushes further out, and goes on when the error turns inward."""
+    py, fmu = _both(pid_fmu_path, anti_windup=True)
     c = py if impl == "python" else fmu
     try:
         c.set_inputs([0.031, 0.0, 0.0], [0.0, 0.0, 0.0])
         assert c.outputs() == [50.0, 0.0, 0.0]         # 2e4*0.031 = 620 clamped to 50
         for _ in range(100):
             c.do_step(1e-3)                            # saturated outward: no integration
+        assert _integral(c) == 0.0
         c.set_inputs([0.031, 0.0, 0.0], [0.031 - 1e-3, 0.0, 0.0])
         # had it integrated, Ki*I = 4e4*0.1*0.031 = 124 N; without: 2e4*1e-3 + D
         # D = 100*(1e-3 - 0.031)/1e-3 = -3000 -> clamped to 0
@@ -177,13 +214,15 @@ def test_clamp_and_anti_windup(impl: str, pid_fmu_path: Path) -> None:
         c.do_step(1e-3)
         c.set_inputs([0.031, 0.0, 0.0], [0.031 - 1e-3, 0.0, 0.0])
         assert c.outputs()[1] == 0.0                   # I stayed 0, e = 0, D = 0
+        assert _integral(c, 1) == 0.0
     finally:
         fmu.close()
 
 
-@pytest.mark.parametrize("opts", [{}, {"T_f": 2e-4}, {"derivative_on_measurement": True},
+@pytest.mark.parametrize("opts", [{}, {"anti_windup": True}, {"T_f": 2e-4},
+                                  {"derivative_on_measurement": True},
                                   {"T_f": 1e-3, "derivative_on_measurement": True,
-                                   "u_min": -20.0}])
+                                   "u_min": -20.0, "anti_windup": True}])
 def test_fmu_equals_python_step_by_step(opts: dict, pid_fmu_path: Path) -> None:
     """Random inputs and variable steps: the C law and pid.py agree to round-off."""
     py, fmu = _both(pid_fmu_path, **opts)
@@ -218,3 +257,6 @@ def test_python_rejects_invalid_parameters() -> None:
         JointPID(PIDParams(u_min=60.0))
     with pytest.raises(ValueError, match="Kp = nan: must be a finite number"):
         JointPID(PIDParams(Kp=float("nan")))
+    for gain in ("Kp", "Ki", "Kd"):       # a negative gain is no PID of this plant
+        with pytest.raises(ValueError, match=f"{gain} = -1.0: must be >= 0"):
+            JointPID(PIDParams(**{gain: -1.0}))

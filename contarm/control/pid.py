@@ -9,10 +9,10 @@ steps h_k = t_{k+1} - t_k; the inputs r, y are sampled at t_k and *held* over [t
 
 - error ``e_k = r_k - y_k``; derivative signal ``v_k = e_k`` or, with
   ``derivative_on_measurement``, ``v_k = -y_k``;
-- integral state ``I`` (integral of e): exact for the held input, ``I_{k+1} = I_k + h_k*e_k``,
-  except while the output is saturated outward (anti-windup by conditional integration):
-  no integration when ``u_raw_k > u_max`` and ``Ki*e_k > 0``, or ``u_raw_k < u_min`` and
-  ``Ki*e_k < 0``;
+- integral state ``I`` (integral of e): exact for the held input, ``I_{k+1} = I_k + h_k*e_k``
+  (the paper's eq. 23: a plain integral). With ``anti_windup`` (off by default) the integral
+  stops while the output is saturated outward (conditional integration): no integration when
+  ``u_raw_k > u_max`` and ``Ki*e_k > 0``, or ``u_raw_k < u_min`` and ``Ki*e_k < 0``;
 - derivative term ``D_k``:
   - ``T_f == 0``: backward difference over the last communication step,
     ``D_k = Kd*(v_k - v_{k-1})/h_{k-1}``;
@@ -133,7 +133,8 @@ class JointPID:
         integral, x_filt, v_prev = list(self.integral), list(self.x_filt), list(self.v_prev)
         for i in range(N_CHANNELS):
             e, v, u_raw = self._channel(i)
-            windup = (u_raw > p.u_max and p.Ki * e > 0.0) or (u_raw < p.u_min and p.Ki * e < 0.0)
+            windup = p.anti_windup and ((u_raw > p.u_max and p.Ki * e > 0.0)
+                                        or (u_raw < p.u_min and p.Ki * e < 0.0))
             if not windup:
                 integral[i] += h * e
             if p.T_f > 0.0:

@@ -36,6 +36,7 @@ from typing import Any, Callable, Protocol, Sequence
 import numpy as np
 
 from ..control.pid import N_CHANNELS, JointPID, PIDParams
+from ..control.pid_vrs import PID_IO, PID_ME_VARS, pid_value_references
 from .fmu import FMU, Status
 from .scene import Scene
 
@@ -174,17 +175,21 @@ class FMUUnit:
 # --------------------------------------------------------------------------------------------
 # The Python twin of the JointPID FMU
 
+PID_VRS = pid_value_references()          # the FMU's layout, from the generated table
 PID_VARIABLES: dict[str, VarInfo] = {}
-for _i in range(N_CHANNELS):
-    PID_VARIABLES[f"r[{_i + 1}]"] = VarInfo(f"r[{_i + 1}]", 1 + _i, "Real", "input", "m")
-    PID_VARIABLES[f"y[{_i + 1}]"] = VarInfo(f"y[{_i + 1}]", 4 + _i, "Real", "input", "m")
-    PID_VARIABLES[f"u[{_i + 1}]"] = VarInfo(f"u[{_i + 1}]", 7 + _i, "Real", "output", "N", True)
-    # the measured rate: an input of the FMU for its continuous law, unused by the sampled one
-    PID_VARIABLES[f"ydot[{_i + 1}]"] = VarInfo(f"ydot[{_i + 1}]", 17 + _i, "Real", "input", "m/s")
+for _name, _causality, _unit in (*PID_IO, PID_ME_VARS[0]):
+    # ydot, the measured rate: an input of the FMU for its continuous law, unused by the
+    # sampled one
+    for _i in range(N_CHANNELS):
+        _n = f"{_name}[{_i + 1}]"
+        PID_VARIABLES[_n] = VarInfo(_n, PID_VRS[_n], "Real", _causality, _unit,
+                                    _causality == "output")
+_R, _Y, _U, _YDOT = ([PID_VRS[f"{n}[{i + 1}]"] for i in range(N_CHANNELS)]
+                     for n in ("r", "y", "u", "ydot"))
 
 
 class PythonPIDUnit:
-    """contarm.control.pid.JointPID behind the Unit interface (value references 1..9 as the FMU)."""
+    """contarm.control.pid.JointPID behind the Unit interface (the FMU's value references)."""
 
     can_interpolate_inputs = False
     can_get_set_state = True
@@ -207,11 +212,11 @@ class PythonPIDUnit:
     def set_real(self, vrs: Sequence[int], values: Sequence[float]) -> None:
         r, y = list(self.pid.r), list(self.pid.y)
         for vr, v in zip(vrs, values):
-            if 1 <= vr <= 3:
-                r[vr - 1] = v
-            elif 4 <= vr <= 6:
-                y[vr - 4] = v
-            elif 17 <= vr <= 19:
+            if vr in _R:
+                r[_R.index(vr)] = v
+            elif vr in _Y:
+                y[_Y.index(vr)] = v
+            elif vr in _YDOT:
                 pass                    # ydot: the sampled law does not read it
             else:
                 raise MasterError(f"{self.name}: value reference {vr} is not an input")
@@ -219,8 +224,8 @@ class PythonPIDUnit:
 
     def get_real(self, vrs: Sequence[int]) -> list[float]:
         u = self.pid.outputs()
-        vals = {**{1 + i: self.pid.r[i] for i in range(3)}, **{17 + i: 0.0 for i in range(3)},
-                **{4 + i: self.pid.y[i] for i in range(3)}, **{7 + i: u[i] for i in range(3)}}
+        vals = {**dict(zip(_R, self.pid.r)), **dict.fromkeys(_YDOT, 0.0),
+                **dict(zip(_Y, self.pid.y)), **dict(zip(_U, u))}
         return [vals[vr] for vr in vrs]
 
     def set_input_derivatives(self, vrs: Sequence[int], values: Sequence[float]) -> None:

@@ -38,8 +38,10 @@ recorded variables, the plots and the metrics. Layout (see ``scenarios/*.toml``)
     step_time = 0.2
     end_time = 2.0             # optional: the response ends here (a later step follows)
     variables = ["arm.l[1]", "arm.phi"]
-    [metrics.paper."arm.l[1]"] # the paper's numbers, for the summary
+    [metrics.paper."arm.l[1]"] # the numbers the paper's text states, for the summary
     overshoot = 25.66
+    [metrics.paper_plot."arm.l[1]"]  # the same read off its plot, where they disagree
+    overshoot = 26
 
 Every error is a ``SceneError`` that names the file, the key and what was expected.
 Checks against the FMUs' model descriptions (names, causality) are done by the master.
@@ -90,6 +92,8 @@ class MetricsSpec:
     variables: tuple[str, ...]
     paper: dict[str, dict[str, float]] = field(default_factory=dict)
     notes: dict[str, dict[str, str]] = field(default_factory=dict)   # one sentence per row
+    # the same metrics read off the paper's plots (where its text and plots disagree)
+    paper_plot: dict[str, dict[str, float]] = field(default_factory=dict)
     end_time: float | None = None      # the step's response ends here (a later step follows)
 
 
@@ -403,7 +407,8 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
     metrics: MetricsSpec | None = None
     if "metrics" in doc:
         md = ctx.table(doc["metrics"], "metrics")
-        ctx.keys(md, "metrics", ("step_time", "end_time", "variables", "paper", "notes"),
+        ctx.keys(md, "metrics", ("step_time", "end_time", "variables", "paper", "paper_plot",
+                                 "notes"),
                  ("step_time", "variables"))
         mvars = ctx.strings(md, "variables", "metrics.variables")
         for v in mvars:
@@ -411,12 +416,14 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
                 raise ctx.fail("metrics.variables", "variables listed in record.variables", v)
         paper: dict[str, dict[str, float]] = _per_metric(ctx, md, "paper", ctx.number)
         notes: dict[str, dict[str, str]] = _per_metric(ctx, md, "notes", ctx.string)
+        plot: dict[str, dict[str, float]] = _per_metric(ctx, md, "paper_plot", ctx.number)
         step_time = ctx.number(md, "step_time", "metrics.step_time")
         end_time = ctx.number(md, "end_time", "metrics.end_time", math.inf)
         if not end_time > step_time:
             raise ctx.fail("metrics.end_time", f"a time after step_time = {step_time:g}",
                            end_time)
         metrics = MetricsSpec(step_time=step_time, variables=mvars, paper=paper, notes=notes,
+                              paper_plot=plot,
                               end_time=None if math.isinf(end_time) else end_time)
 
     return Scene(path=path, name=ctx.string(doc, "name", "name", path.stem),

@@ -1,35 +1,71 @@
 """The paper's scenes: run scene files and write what each produces.
 
 For each scene, ``run_one`` writes into ``OUT/<scene>/``: ``<scene>.csv`` (time and the
-recorded variables, units in the header), ``<scene>.png`` (the figure), ``metrics.json``;
+recorded variables, units in the header), ``<scene>.png`` and ``.svg`` (the figure),
+``metrics.json``. A variant (parameters changed with ``--set``) goes to its own folder,
+``OUT/<scene>+<unit.param>=<value>.../``, titled by what changed and without the notes written
+for the scene file's run, so that it never overwrites the baseline or passes for it.
+
 ``run_all`` runs a directory of scene files and also writes ``OUT/summary.md`` (our numbers
-beside the paper's), ``OUT/fig5.png`` (air and water overlaid) and the summary as a measured
-table, docs/results/summary.md.
+beside the paper's) and ``OUT/fig5.png`` (air and water overlaid). Nothing outside OUT is
+written unless asked: ``update_docs`` (``run-all --update-docs``) writes the summary as a
+measured table, docs/results/summary.md, and copies the figures that the documentation shows
+into docs/figures/ (``results_dir`` alone writes only the table there).
 """
 from __future__ import annotations
 
+import dataclasses
 import json
+import shutil
 import sys
 from pathlib import Path
 from typing import Any
 
 from ..analysis.metrics import energy_drift, scene_metrics, summary_markdown
 from ..analysis.plots import plot_overlay, plot_scene
+from .. import paths
 from ..analysis.results import write_results
 from ..cosim.master import print_progress, run_scene
 from ..cosim.scene import SceneError, load_scene, with_parameters, with_python_pid
 
 
+# the figures of out/ that the documentation shows (docs/figures/), PNG and SVG each
+DOC_FIGURES = ("fig5.png", "fig7/fig7.png", "fig8/fig8.png", "fig9/fig9.png",
+               "arm3_scurve/arm3_scurve.png", "arm3_closed_loop/arm3_closed_loop.png")
+
+
+def _value(v: float | int | bool) -> str:
+    return str(v).lower() if isinstance(v, bool) else f"{v:g}"
+
+
+def variant_name(name: str, sets: dict[str, float | int | bool]) -> str:
+    """'fig5_air', {'arm.in_water': True} -> 'fig5_air+arm.in_water=true': the folder and the
+    name of a variant run."""
+    return "+".join([name, *(f"{k}={_value(v)}" for k, v in sets.items())])
+
+
+def variant(scene: Any, sets: dict[str, float | int | bool]) -> Any:
+    """The scene with the parameters changed, renamed and retitled by the change (a water run
+    of fig5_air is not "in air"), its notes dropped (they explain the scene file's run)."""
+    changed = with_parameters(scene, sets)
+    what = ", ".join(f"{k} = {_value(v)}" for k, v in sets.items())
+    title = f"{scene.name} with {what} (variant of the scene file)"
+    metrics = (None if scene.metrics is None
+               else dataclasses.replace(scene.metrics, notes={}))
+    return dataclasses.replace(changed, name=variant_name(scene.name, sets), title=title,
+                               metrics=metrics)
+
+
 def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool = False,
             sets: dict[str, float | int | bool] | None = None,
             keep: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Run a scene and write its CSV, PNG and metrics JSON; returns the metrics record
+    """Run a scene and write its CSV, figure and metrics JSON; returns the metrics record
     (and stores (scene, result) in ``keep`` under the scene's name when given)."""
     scene = load_scene(scene_path)
     if python_pid:
         scene = with_python_pid(scene)
     if sets:
-        scene = with_parameters(scene, sets)
+        scene = variant(scene, sets)
     if not quiet:
         print(f"[{scene.name}] {scene.title} (step {scene.step:g} s, stop {scene.stop_time:g} s, "
               f"{scene.algorithm})", file=sys.stderr)
@@ -38,8 +74,6 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
         keep[scene.name] = (scene, result)
     d = out / scene.name
     result.write_csv(d / f"{scene.name}.csv")
-    if scene.plots:
-        plot_scene(scene, result, d / f"{scene.name}.png")
     record: dict[str, Any] = {"scene": scene.name, "title": scene.title, "step": scene.step,
                               "stop_time": scene.stop_time, "algorithm": scene.algorithm,
                               "wall_time_s": result.wall_time, "steps": result.steps,
@@ -54,7 +88,11 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
         record["step_time"] = scene.metrics.step_time
         record["metrics"] = scene_metrics(result.time[keep_], cols, scene.metrics.step_time)
         record["paper"] = scene.metrics.paper
+        record["paper_plot"] = scene.metrics.paper_plot
         record["notes"] = scene.metrics.notes
+    if scene.plots:      # the paper's stated numbers are marked on the scene file's run only
+        plot_scene(scene, result, d / f"{scene.name}.png",
+                   None if sets else record["metrics"])
     if sets:
         record["parameters_set"] = sets
     (d / "metrics.json").write_text(json.dumps(record, indent=2) + "\n")
@@ -65,9 +103,12 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
 
 
 def run_all(scenarios: Path, out: Path, quiet: bool = False, python_pid: bool = False,
-            results_dir: Path | None = None) -> Path:
+            results_dir: Path | None = None, update_docs: bool = False,
+            figures_dir: Path | None = None) -> Path:
     """Every scene file of ``scenarios``; writes out/summary.md (our numbers beside the
-    paper's) and the same table as docs/results/summary.md (``results_dir``)."""
+    paper's). With ``update_docs``, also docs/results/summary.md (or ``results_dir``) and the
+    documentation's figures into docs/figures/ (or ``figures_dir``); with ``results_dir``
+    alone, only the table there."""
     files = sorted(scenarios.glob("*.toml"))
     if not files:
         raise SceneError(f"{scenarios}: no scene files (*.toml)")
@@ -88,9 +129,27 @@ def run_all(scenarios: Path, out: Path, quiet: bool = False, python_pid: bool = 
     path = out / "summary.md"
     text = summary_markdown(results)
     path.write_text(text)
-    title, _, body = text.partition("\n")
-    doc = write_results("summary", title.lstrip("# "), body, "python -m contarm run-all",
-                        results_dir)
+    if update_docs or results_dir is not None:
+        title, _, body = text.partition("\n")
+        doc = write_results("summary", title.lstrip("# "), body, "python -m contarm run-all "
+                            "--update-docs", results_dir)
+        if not quiet:
+            print(f"summary: {doc}", file=sys.stderr)
+    if update_docs:
+        copy_doc_figures(out, paths.figures_dir(figures_dir), quiet)
     if not quiet:
-        print(f"summary: {path} and {doc}", file=sys.stderr)
+        print(f"summary: {path}", file=sys.stderr)
     return path
+
+
+def copy_doc_figures(out: Path, figures: Path, quiet: bool = True) -> list[Path]:
+    """Copy DOC_FIGURES (PNG and SVG) that this run wrote from out/ into ``figures``."""
+    figures.mkdir(parents=True, exist_ok=True)
+    copied = []
+    for rel in DOC_FIGURES:
+        for src in (out / rel, (out / rel).with_suffix(".svg")):
+            if src.is_file():
+                copied.append(Path(shutil.copy2(src, figures / src.name)))
+    if not quiet:
+        print(f"figures: {len(copied)} files into {figures}", file=sys.stderr)
+    return copied

@@ -100,10 +100,12 @@ static int finite_terms(const terms *t, int i, char *msg, size_t size)
     return -1;
 }
 
-/* The anti-windup rule: the integral stops while the output is saturated
-   and the error pushes further out. */
+/* The anti-windup rule, only with anti_windup set (the paper's eq. 23
+   integrates plainly): the integral stops while the output is saturated and
+   the error pushes further out. */
 static int winding_up(const pid_params *p, const terms *t)
 {
+    if (!p->anti_windup) return 0;
     return (t->raw > p->u_max && p->Ki * t->e > 0.0) || (t->raw < p->u_min && p->Ki * t->e < 0.0);
 }
 

@@ -9,7 +9,8 @@
  *       T_f == 0: Kd*(v - v_prev)/h_prev            (backward difference)
  *       T_f  > 0: Kd/T_f*(v - x)                    (filter Kd*s/(T_f*s + 1))
  *   u_raw = Kp*e + Ki*I + D;  u = min(max(u_raw, u_min), u_max)
- *   step h: I += h*e unless saturated outward (u_raw > u_max and Ki*e > 0, or
+ *   step h: I += h*e (the paper's plain integral), except with anti_windup
+ *           while saturated outward (u_raw > u_max and Ki*e > 0, or
  *           u_raw < u_min and Ki*e < 0);  x = v + (x - v)*exp(-h/T_f)
  *           (x = v first, before the first step);  v_prev = v;  h_prev = h.
  *
@@ -44,7 +45,8 @@ typedef struct {
     int started;            /* 0 until the first step */
 } pid_state;
 
-/* The table's defaults: Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50], T_f 0, D on the error. */
+/* The table's defaults: Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50], T_f 0, D on the error,
+   plain integral (anti_windup 0). */
 void pid_params_default(pid_params *p);
 
 /* Checks the table's ranges, then u_min <= u_max and a finite filter gain
@@ -82,7 +84,7 @@ int pid_step(const pid_params *p, pid_state *s, const double r[PID_N], const dou
  *   T_f  > 0: D = Kd/T_f*(v - x),  dx/dt = (v - x)/T_f
  *   T_f == 0: D = -Kd*ydot (ydot: the measured rate; x unused, dx/dt = 0)
  *   u_raw = Kp*e + Ki*I + D;  u = min(max(u_raw, u_min), u_max)
- *   dI/dt = e unless saturated outward (the sampled law's rule)
+ *   dI/dt = e (with anti_windup: 0 while saturated outward, the sampled rule)
  *
  * Its right-hand side switches where u_raw crosses u_max or u_min and where
  * e changes sign (the rule's condition): the event indicators z = (u_raw -

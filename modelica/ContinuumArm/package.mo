@@ -16,7 +16,7 @@ section; <code>der(l) = ldot</code>, <code>der(ldot) = qddot(l, ldot, tau_e)</co
 (<a href=\"modelica://ContinuumArm.Functions\">Functions</a>).</li>
 <li><a href=\"modelica://ContinuumArm.Controllers.JointPID\">Controllers.JointPID</a>: the
 three-channel joint PID in plain Modelica: continuous time, filtered derivative, output clamp
-and the anti-windup rule of the JointPID FMU's law.</li>
+and the plain integral of eq. 23, with the JointPID FMU's optional anti-windup rule.</li>
 <li><a href=\"modelica://ContinuumArm.Examples\">Examples</a>: the Fig. 5 (open loop, water)
 and Fig. 7 (closed loop, water) scenes, and the PID on driven inputs.</li>
 </ul>

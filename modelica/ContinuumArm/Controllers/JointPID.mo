@@ -1,9 +1,9 @@
 within ContinuumArm.Controllers;
-block JointPID "Three-channel joint PID in continuous time: filtered derivative, output clamp, anti-windup"
-  parameter Real Kp(unit="N/m", quantity="TranslationalSpringConstant") = 2e4
+block JointPID "Three-channel joint PID in continuous time (eq. 23): filtered derivative, output clamp, optional anti-windup"
+  parameter Real Kp(unit="N/m", quantity="TranslationalSpringConstant", min=0.0) = 2e4
     "proportional gain";
-  parameter Real Ki(unit="N/(m.s)") = 4e4 "integral gain";
-  parameter Real Kd(unit="N.s/m", quantity="TranslationalDampingConstant") = 1e2
+  parameter Real Ki(unit="N/(m.s)", min=0.0) = 4e4 "integral gain";
+  parameter Real Kd(unit="N.s/m", quantity="TranslationalDampingConstant", min=0.0) = 1e2
     "derivative gain";
   parameter Real u_min(unit="N", quantity="Force") = 0.0 "lower output bound";
   parameter Real u_max(unit="N", quantity="Force") = 50.0 "upper output bound";
@@ -11,6 +11,8 @@ block JointPID "Three-channel joint PID in continuous time: filtered derivative,
     "derivative filter time constant (> 0)";
   parameter Boolean derivative_on_measurement = false
     "derivative acts on -y instead of the error";
+  parameter Boolean anti_windup = false
+    "integral frozen while the output is clamped outward (false: the plain integral of eq. 23)";
   Interfaces.LengthInput r[3] "reference of each actuator extension";
   Interfaces.LengthInput y[3] "measured actuator extension";
   Interfaces.ForceOutput u[3] "actuator force";
@@ -20,10 +22,11 @@ block JointPID "Three-channel joint PID in continuous time: filtered derivative,
   Real I[3](each unit="m.s", each start=0.0, each fixed=true) "integral of e";
   Real D[3](each unit="N") "derivative term";
   Real u_raw[3](each unit="N") "output before the clamp";
-  Boolean windup[3] "saturated outward: the integral stops";
+  Boolean windup[3] "anti_windup and saturated outward: the integral stops";
 initial equation
   x = v "no derivative kick at the start";
 equation
+  assert(Kp >= 0 and Ki >= 0 and Kd >= 0, "ContinuumArm.Controllers.JointPID: the gains must be >= 0");
   assert(u_min <= u_max, "ContinuumArm.Controllers.JointPID: u_min must be <= u_max");
   assert(T_f > 0, "ContinuumArm.Controllers.JointPID: T_f must be > 0 (a derivative of an input needs its filter in continuous time)");
   e = r - y;
@@ -32,7 +35,7 @@ equation
   D = Kd / T_f * (v - x);
   u_raw = Kp * e + Ki * I + D;
   for i in 1:3 loop
-    windup[i] = (u_raw[i] > u_max and Ki * e[i] > 0) or (u_raw[i] < u_min and Ki * e[i] < 0);
+    windup[i] = anti_windup and ((u_raw[i] > u_max and Ki * e[i] > 0) or (u_raw[i] < u_min and Ki * e[i] < 0));
     der(I[i]) = if windup[i] then 0.0 else e[i];
     u[i] = min(max(u_raw[i], u_min), u_max);
   end for;
@@ -42,8 +45,9 @@ the contarm repository) in continuous time, per channel:</p>
 <pre>  e = r - y;   v = if derivative_on_measurement then -y else e
   D = Kd/T_f (v - x),   der(x) = (v - x)/T_f,   x(0) = v(0)   (Kd s/(T_f s + 1) on v)
   u_raw = Kp e + Ki I + D;   u = min(max(u_raw, u_min), u_max)
-  der(I) = 0 while saturated outward (u_raw &gt; u_max and Ki e &gt; 0, or
-           u_raw &lt; u_min and Ki e &lt; 0), else e</pre>
+  der(I) = e   (the paper's plain integral), except with anti_windup = true:
+           0 while saturated outward (u_raw &gt; u_max and Ki e &gt; 0, or
+           u_raw &lt; u_min and Ki e &lt; 0)</pre>
 <p>The FMU samples: it holds r and y over each communication step, integrates I by
 <code>h e</code> (or not, by the same rule) and the filter exactly; as the step goes to zero
 its output tends to this block's (a test shows both, and an independent integration of the
