@@ -122,15 +122,15 @@ def test_mass_matrix_spd_and_Mdot_minus_2C_skew(core, p):
 
 def test_mass_eigenvalues_of_the_straight_arm(core):
     """Straight arm: the elongation mode (1,1,1)/sqrt(3) has v_z = xi sdot, so its
-    eigenvalue is m/9 exactly (6.5e-3 kg; docs/model.md section 7 says "about 3e-3",
-    half of it -- see docs/choices.md, B1); the two bending modes are equal, about 0.55 kg."""
+    eigenvalue is m/9 exactly (9.5e-3 kg with r_h = 5 mm; an earlier specification said
+    "about 3e-3" -- see docs/choices.md, B1); the two bending modes are equal, about 0.79 kg."""
     p = ArmParams()
     M = core.Arm(p).terms(np.zeros(3), np.zeros(3))["M"]
     ev, vec = np.linalg.eigh(M)
     m = p.m0 + p.rho_w * math.pi * p.r_h**2 * 3 * p.L0
     assert ev[0] == pytest.approx(m / 9, rel=1e-12)
     assert abs(abs(vec[:, 0] @ np.ones(3)) / math.sqrt(3) - 1) < 1e-12
-    assert ev[1] == pytest.approx(ev[2], rel=1e-12) and 0.3 < ev[1] < 0.7
+    assert ev[1] == pytest.approx(ev[2], rel=1e-12) and 0.6 < ev[1] < 1.0
 
 
 @pytest.mark.parametrize("p", MODES, ids=MODE_IDS)

@@ -301,13 +301,14 @@ def _reference_law(p: dict[str, Any], r: np.ndarray, y: np.ndarray, ydot: np.nda
     return out[3:6], out[6:9], dx
 
 
-@pytest.mark.parametrize("T_f, dom", [(0.0, False), (0.0, True), (2e-3, False), (2e-3, True)])
-def test_pid_continuous_law_is_the_reports(pid: ME, T_f: float, dom: bool) -> None:
+@pytest.mark.parametrize("T_f, dom, aw", [(0.0, False, False), (0.0, True, True),
+                                          (2e-3, False, True), (2e-3, True, False)])
+def test_pid_continuous_law_is_the_reports(pid: ME, T_f: float, dom: bool, aw: bool) -> None:
     """u, der(integral) and der(x_filt) of the FMU equal the reference's continuous law at
     random inputs and states (saturated and not, windup and not)."""
     from contarm.control.pid import PIDParams
-    p = PIDParams(T_f=T_f, derivative_on_measurement=dom).as_dict()
-    pid.init({"T_f": T_f, "derivative_on_measurement": dom}).to_ct()
+    p = PIDParams(T_f=T_f, derivative_on_measurement=dom, anti_windup=aw).as_dict()
+    pid.init({"T_f": T_f, "derivative_on_measurement": dom, "anti_windup": aw}).to_ct()
     rng = np.random.default_rng(7)
     for _ in range(40):
         r, y = rng.uniform(0, 0.04, 3), rng.uniform(0, 0.04, 3)
@@ -336,8 +337,16 @@ def test_pid_initial_states_follow_the_inputs(pid: ME) -> None:
     assert np.array_equal(pid.derivatives(), np.zeros(6))
 
 
-def test_pid_windup_stops_the_integral(pid: ME) -> None:
+def test_pid_plain_integral_runs_at_the_clamp(pid: ME) -> None:
+    """The default continuous law is eq. 23's: der(I) = e at the clamp too."""
     pid.init().to_ct()
+    pid.set({"r[1]": 0.03})                    # raw = Kp e = 600 N > u_max, e > 0
+    pid.set_states(np.zeros(6))
+    assert pid.derivatives()[0] == pytest.approx(0.03) and pid.get(["u[1]"]) == [50.0]
+
+
+def test_pid_windup_stops_the_integral(pid: ME) -> None:
+    pid.init({"anti_windup": True}).to_ct()
     pid.set({"r[1]": 0.03})                    # raw = Kp e = 600 N > u_max, e > 0
     pid.set_states(np.zeros(6))
     assert pid.derivatives()[0] == 0.0 and pid.get(["u[1]"]) == [50.0]

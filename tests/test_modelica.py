@@ -280,7 +280,8 @@ def test_rumoca_cannot_run_the_c_core(session: Any) -> None:
 # ---- Controllers.JointPID on driven inputs ----------------------------------------------------
 
 # Examples.JointPIDDriven: its parameters and inputs, written again here (an independent reading)
-PID: dict[str, float] = dict(Kp=2e4, Ki=4e4, Kd=1e2, u_min=0.0, u_max=50.0, T_f=2e-3)
+PID: dict[str, float] = dict(Kp=2e4, Ki=4e4, Kd=1e2, u_min=0.0, u_max=50.0, T_f=2e-3,
+                             anti_windup=True)
 T0, R1, A, W, T_END = 0.05, 0.031, 12.0, 40.0, 0.5
 
 
@@ -467,10 +468,8 @@ def test_fig7_continuous_loop_gives_the_sampled_scene(session: Any) -> None:
         l, ldot, x, integral = z[:3], z[3:6], z[6:9], z[9:]
         e = r1 * stepped - l
         u_raw = kp * e + ki * integral + kd / t_f * (e - x)
-        windup = ((u_raw > u_max) & (ki * e > 0)) | ((u_raw < u_min) & (ki * e < 0))
-        u = np.clip(u_raw, u_min, u_max)
-        return np.concatenate([ldot, arm.qddot(l, ldot, u), (e - x) / t_f,
-                               np.where(windup, 0.0, e)])
+        u = np.clip(u_raw, u_min, u_max)      # the paper's plain integral (eq. 23)
+        return np.concatenate([ldot, arm.qddot(l, ldot, u), (e - x) / t_f, e])
     z = integrate(rhs, np.zeros(12), 0.2, res.time)
     for i in range(3):
         assert np.abs(z[:, i] - res.column(f"arm.l[{i + 1}]")).max() < 5e-6

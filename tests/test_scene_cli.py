@@ -70,6 +70,7 @@ def test_run_and_run_all_write_their_files(tmp_path: Path) -> None:
     rows = (d / "fig5_water.csv").read_text().splitlines()
     assert len(rows) == 1 + 1001
     assert (d / "fig5_water.png").stat().st_size > 20000
+    assert (d / "fig5_water.svg").read_text().lstrip().startswith("<?xml")   # and a vector copy
     m = json.loads((d / "metrics.json").read_text())
     assert m["paper"]["arm.l[1]"]["overshoot"] == 6.9
     assert 0.0 < m["metrics"]["arm.l[1]"]["overshoot"] < 20.0
@@ -82,3 +83,66 @@ def test_run_and_run_all_write_their_files(tmp_path: Path) -> None:
     assert doc[0] == "# Our numbers beside the paper's" and doc[2].startswith("Measured ")
     assert "\n".join(doc[4:]).strip() == summary.split("\n", 1)[1].strip()
     shutil.rmtree(out)
+
+
+def _scene_dir(tmp_path: Path, names: tuple[str, ...]) -> Path:
+    """The named scene files, copied with their FMU paths made absolute."""
+    scen = tmp_path / "scenarios"
+    scen.mkdir(exist_ok=True)
+    for name in names:
+        text = paths.scene_file(name).read_text()
+        (scen / f"{name}.toml").write_text(text.replace('"../build/', f'"{paths.build_dir()}/'))
+    return scen
+
+
+def _git_state() -> tuple[str, dict[str, int]]:
+    """`git status --porcelain` of the checkout and the mtimes of docs/results and
+    docs/figures (a file rewritten with the same bytes would not show in git status)."""
+    status = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain"],
+                            capture_output=True, text=True, check=True).stdout
+    docs = {str(f): f.stat().st_mtime_ns for d in ("docs/results", "docs/figures")
+            for f in sorted((ROOT / d).iterdir())}
+    return status, docs
+
+
+@pytest.mark.skipif(not HAVE or ROOT is None or not (ROOT / ".git").exists(),
+                    reason="needs the built FMUs and a git checkout")
+def test_run_all_leaves_the_checkout_as_it_was(tmp_path: Path) -> None:
+    """The main job's command (run-all, no --update-docs) writes under its output folder
+    only: no tracked file changes, nothing in docs/results or docs/figures is rewritten."""
+    scen = _scene_dir(tmp_path, ("fig5_air", "fig5_water"))
+    before = _git_state()
+    r = subprocess.run([sys.executable, "-m", "contarm", "run-all", "--scenarios", str(scen),
+                        "--out", str(tmp_path / "out"), "--quiet"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert _git_state() == before
+    assert (tmp_path / "out" / "summary.md").is_file()
+
+
+@pytest.mark.skipif(not HAVE, reason="build the FMUs first: bash scripts/build.sh")
+def test_update_docs_writes_the_table_and_the_figures(tmp_path: Path) -> None:
+    scen = _scene_dir(tmp_path, ("fig5_air", "fig5_water"))
+    out, res, figs = tmp_path / "out", tmp_path / "results", tmp_path / "figures"
+    assert main(["run-all", "--scenarios", str(scen), "--out", str(out), "--quiet",
+                 "--update-docs", "--results", str(res), "--figures", str(figs)]) == 0
+    assert (res / "summary.md").read_text().startswith("# Our numbers beside the paper's")
+    assert sorted(f.name for f in figs.iterdir()) == ["fig5.png", "fig5.svg"]
+
+
+@pytest.mark.skipif(not HAVE, reason="build the FMUs first: bash scripts/build.sh")
+def test_a_variant_has_its_own_folder_title_and_no_notes(tmp_path: Path) -> None:
+    """A water run of fig5_air goes to out/fig5_air+arm.in_water=true/, is not titled "in
+    air" and does not carry the notes written for the air run."""
+    scen = _scene_dir(tmp_path, ("fig5_air",))
+    out = tmp_path / "out"
+    assert main(["run", str(scen / "fig5_air.toml"), "--set", "arm.in_water=true",
+                 "--out", str(out), "--quiet"]) == 0
+    assert not (out / "fig5_air").exists()                   # the baseline is not touched
+    d = out / "fig5_air+arm.in_water=true"
+    m = json.loads((d / "metrics.json").read_text())
+    assert "in air" not in m["title"] and "arm.in_water = true" in m["title"]
+    assert m["notes"] == {} and m["parameters_set"] == {"arm.in_water": True}
+    assert (d / "fig5_air+arm.in_water=true.png").is_file()
+    # the water run settles lower than the air run's about 0.0316 m (buoyancy)
+    assert m["metrics"]["arm.l[1]"]["final"] < 0.0313

@@ -187,6 +187,20 @@ def test_pid_model_description_is_the_rows() -> None:
     _no_parameter_after(svs, PID_PARAM_ROWS[-1].element_names()[-1])
 
 
+def test_python_pid_value_references_are_the_fmus() -> None:
+    """contarm.control.pid_vrs lays out the JointPID value references from the generated
+    table; they are the built FMU's, every variable, so that the Python twin of the FMU
+    (master.PythonPIDUnit) cannot drift when a parameter is added."""
+    from fmpy import read_model_description
+    from contarm.control.pid_vrs import pid_value_references
+    from contarm.cosim.master import PID_VARIABLES
+    md = read_model_description(str(build_pid_fmu()))
+    fmu = {v.name: v.valueReference for v in md.modelVariables}
+    assert pid_value_references() == fmu
+    for name, info in PID_VARIABLES.items():
+        assert info.vr == fmu[name], name
+
+
 def _doc_ranges(fmu: Path) -> dict[str, str]:
     with zipfile.ZipFile(fmu) as z:
         text = z.read("documentation/index.html").decode()

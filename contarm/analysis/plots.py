@@ -228,3 +228,22 @@ def plot_overlay(runs: dict[str, tuple[Scene, Result]], variables: list[list[str
     axes[-1, 0].set_xlim(first.time[0], first.time[-1])
     fig.suptitle(title, fontsize=11)
     return save_figure(fig, path)
+
+
+# the unit of a recorded variable, by its name without unit and index (docs/model.md section 9)
+UNITS = {"l": "m", "ldot": "m/s", "lddot": "m/s^2", "phi": "rad", "theta": "rad", "s": "m",
+         "p_tip": "m", "tau_e": "N", "F_tip": "N", "u": "N", "r": "m", "y": "m",
+         "ydot": "m/s", "E_kin": "J", "E_pot": "J"}
+
+
+def unit_of(var: str) -> str:
+    """'arm.l[1]' -> 'm', 'arm.phi' -> 'rad'; '' for a name without a known unit."""
+    name = var.split(".", 1)[-1].split("[", 1)[0]
+    return UNITS.get(name, "")
+
+
+def axis_label(var: str, what: str = "") -> str:
+    """'arm.l[1]' -> 'l1 [m]' (with ``what``: 'l1 steady state [m]'), for an axis."""
+    unit = unit_of(var)
+    text = _label(var) + (f" {what}" if what else "")
+    return f"{text} [{unit}]" if unit else text

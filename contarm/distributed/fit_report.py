@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.plots import plt, save_figure
+from ..analysis.plots import axis_label, plt, save_figure
 from .cluster import Executor
 from .fit import FitResult, Problem
 from .runner import OK
@@ -97,6 +97,7 @@ def plot_fit(res: FitResult, problem: Problem, executor: Executor, path: Path,
                   if t.scene == scene and t.variable == var]
         ax.set_title(f"{scene}: {var}" + (f" (target {', '.join(wanted)})" if wanted else ""),
                      fontsize=9)
+        ax.set_ylabel(axis_label(var))
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
     axes[-1, 0].set_xlabel("time [s]")

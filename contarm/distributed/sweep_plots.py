@@ -16,12 +16,29 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
-from ..analysis.plots import plt, save_figure
+from ..analysis.plots import plt, save_figure, unit_of
 from ..cosim.scene import Scene
 from .design import Design
 
 SHOWN = (("overshoot", "overshoot [%]"), ("rise_time", "rise time 10-90 % [s]"),
          ("settling_time", "settling time (2 %) [s]"), ("final", "steady state"))
+
+
+def _shown(var: str) -> tuple[tuple[str, str], ...]:
+    """SHOWN with the steady state's unit, that of the variable ('steady state [m]')."""
+    unit = unit_of(var)
+    return tuple((m, f"{label} [{unit}]" if m == "final" and unit else label)
+                 for m, label in SHOWN)
+
+
+def _param_label(name: str) -> str:
+    """'arm.C_n' -> 'arm.C_n', 'arm.d' -> 'arm.d [N.s/m]': a parameter with its table unit."""
+    from ..control.pid import PID_PARAM_ROWS
+    from ..model.params import ARM_FMU_SETTING_ROWS, ARM_PARAM_ROWS
+    param = name.split(".", 1)[-1].split("[", 1)[0]
+    rows = {r.name: r for r in (*ARM_PARAM_ROWS, *ARM_FMU_SETTING_ROWS, *PID_PARAM_ROWS)}
+    unit = rows[param].unit if param in rows else ""
+    return f"{name} [{unit}]" if unit else f"{name} [1]"
 
 
 def _slug(var: str) -> str:
@@ -59,7 +76,8 @@ def _against(table: pa.Table, params: dict[str, np.ndarray], ok: np.ndarray, var
     names = list(params)
     fig, axes = plt.subplots(len(SHOWN), len(names), squeeze=False, sharex="col",
                              figsize=(3.2 * len(names) + 1.0, 2.0 * len(SHOWN) + 0.8))
-    for i, (metric, label) in enumerate(SHOWN):
+    shown = _shown(var)
+    for i, (metric, label) in enumerate(shown):
         y = _column(table, f"{var}.{metric}")
         for j, name in enumerate(names):
             ax = axes[i, j]
@@ -70,8 +88,8 @@ def _against(table: pa.Table, params: dict[str, np.ndarray], ok: np.ndarray, var
             ax.grid(True, alpha=0.3)
             if j == 0:
                 ax.set_ylabel(label, fontsize=8)
-            if i == len(SHOWN) - 1:
-                ax.set_xlabel(name)
+            if i == len(shown) - 1:
+                ax.set_xlabel(_param_label(name))
     return fig
 
 
@@ -79,7 +97,7 @@ def _heat_maps(table: pa.Table, design: Design, var: str) -> plt.Figure:
     (nx, ny), (ax_x, ax_y) = design.names, design.axes
     runs = table.column("run").to_numpy()
     fig, axes = plt.subplots(2, 2, figsize=(9.0, 7.0), squeeze=False)
-    for ax, (metric, label) in zip(axes.ravel(), SHOWN):
+    for ax, (metric, label) in zip(axes.ravel(), _shown(var)):
         z = np.full(len(design.rows), np.nan)
         z[runs] = _column(table, f"{var}.{metric}")        # NaN where a run failed
         grid = z.reshape(len(ax_x), len(ax_y))      # the last axis varies fastest
@@ -88,8 +106,8 @@ def _heat_maps(table: pa.Table, design: Design, var: str) -> plt.Figure:
                              shading="flat", cmap="viridis")
         ax.set_xticks(np.arange(len(ys)) + 0.5, [f"{v:g}" for v in ys], fontsize=7)
         ax.set_yticks(np.arange(len(xs)) + 0.5, [f"{v:g}" for v in xs], fontsize=7)
-        ax.set_xlabel(ny)
-        ax.set_ylabel(nx)
+        ax.set_xlabel(_param_label(ny))
+        ax.set_ylabel(_param_label(nx))
         ax.set_title(label, fontsize=9)
         fig.colorbar(mesh, ax=ax)
     return fig

@@ -1,23 +1,29 @@
-"""The fluid coefficients calibrated to the paper: ``python -m contarm calibration``.
+"""The bore radius and the fluid coefficients calibrated to the paper:
+``python -m contarm calibration``.
 
-The paper does not list its fluid coefficients; docs/model.md fixes C_n = 1.2, C_f = 0.02 and
-C_top = 1.17, and our Fig. 5 water overshoot of l1 is then 2.8 % against the paper's 6.9 %.
-This study
+The paper gives neither the actuators' bore radius ``r_h`` (which sets the water they carry,
+so the mass) nor its fluid coefficients. docs/model.md fixes r_h = 5 mm, C_n = 1.2,
+C_f = 0.02, C_top = 1.17. This study fits them again, r_h among the free parameters, with the
+bounds of the ContinuumArm parameter table, to two sets of numbers of the paper's Fig. 5 (the
+air and the water scene together):
 
-1. fits the coefficients to the paper's Fig. 5 water numbers (``contarm.distributed.fit``):
-   (A) C_n, C_f, C_top to both overshoots (l1 6.9 %, phi 4.34 %, each +-0.1), (B) the same and
-   the damping d, (C) C_n alone to l1's overshoot, (D) C_n alone to phi's; and compares the
-   other numbers the paper quotes (rise 0.12 s, settling 0.4 s) and the steady states;
-2. sweeps C_n, C_top and d (and runs the air scene) for the ratio of phi's overshoot to
-   l1's, which decides whether both overshoots can be met at once;
-3. runs Fig. 7 (the closed loop) with the coefficients of (A) and (C), against the paper's
-   zero overshoot, 0.06 s rise and 0.1 s settling;
-4. checks the fit itself on synthetic data: a series of the model at known C_n and d (or
-   C_n, C_f and C_top) plus Gaussian noise is fitted back, and the 95 % intervals' coverage
-   is counted over ``--seeds`` noise draws.
+(a) the numbers its text states: the overshoots of l1 (25.66 % air, 6.9 % water) and of phi
+    (21.34 %, 4.34 %). Fit A moves r_h, C_n, C_f, C_top to all four, A2 r_h and C_n to the two
+    of l1, A3 to the two of phi. A grid over r_h, C_n and C_top measures the ratio of phi's
+    overshoot to l1's, and the report derives why it stays above 1 in this model, while the
+    text's ratio is below 1 in both media: the four numbers cannot be met together;
+(b) the numbers read off its plotted curves, which carry no such contradiction: the steady
+    states of l1 (about 0.0316 m in air, 0.0310 m in water) and the plotted overshoots (l1
+    about 26 % and 5 %, phi about 34 % and 7 %), each with the error of reading a plot. Fit B
+    moves r_h and C_n to all of them, B2 r_h alone to the two steady states.
 
-Writes docs/results/calibration.md and docs/figures/calibration.png (``--figures``); the
-intermediate files go to out/calibration/.
+Then it runs Fig. 7 (the closed loop) at the defaults and at fits A and B against the paper's
+zero overshoot, 0.06 s rise and 0.1 s settling, and checks the fit itself on synthetic data: a
+series of the model at known parameters plus Gaussian noise is fitted back, and the 95 %
+intervals' coverage is counted over ``--seeds`` noise draws.
+
+Writes docs/results/calibration.md and docs/figures/calibration.png (and .svg; ``--figures``);
+the intermediate files go to out/calibration/.
 """
 from __future__ import annotations
 
@@ -29,7 +35,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from .. import paths
-from ..analysis.plots import plt, save_figure
+from ..analysis.plots import PAPER_STYLE, axis_label, plt, save_figure
 from ..analysis.results import command_line, command_parser, write_results
 from ..cosim.scene import Scene, load_scene
 from ..distributed.cluster import Executor, open_executor
@@ -38,31 +44,60 @@ from ..distributed.fit import FitResult, Problem, fit, parse_target, synthetic
 from ..distributed.fit_report import fit_markdown
 from ..distributed.sweep import read_results, sweep
 
-COEFFS = ("arm.C_n", "arm.C_f", "arm.C_top", "arm.d")
-L1_OS, PHI_OS = "arm.l[1].overshoot=6.9±0.1", "arm.phi.overshoot=4.34±0.1"
+AIR, WATER = "fig5_air", "fig5_water"
+COEFFS = ("arm.r_h", "arm.C_n", "arm.C_f", "arm.C_top", "arm.d")
+DEFAULTS = (0.005, 1.2, 0.02, 1.17, 15.0)
+# (a) the paper's text (section IV-D); sigma 0.1 %-points: stated to two decimals
+TEXT = {AIR: {"arm.l[1].overshoot": 25.66, "arm.phi.overshoot": 21.34},
+        WATER: {"arm.l[1].overshoot": 6.9, "arm.phi.overshoot": 4.34}}
+TEXT_SIGMA = 0.1
+# (b) read off the paper's plotted Fig. 5 (docs/model.md section 8): value, reading error
+PLOT = {AIR: {"arm.l[1].final": (0.0316, 5e-4), "arm.l[1].overshoot": (26.0, 2.0),
+              "arm.phi.overshoot": (34.0, 3.0)},
+        WATER: {"arm.l[1].final": (0.0310, 5e-4), "arm.l[1].overshoot": (5.0, 1.0),
+                "arm.phi.overshoot": (7.0, 1.5)}}
+
+
+def _text(scene: str, key: str) -> str:
+    return f"{scene}:{key}={TEXT[scene][key]}±{TEXT_SIGMA}"
+
+
+def _plot(scene: str, key: str) -> str:
+    v, s = PLOT[scene][key]
+    return f"{scene}:{key}={v}±{s}"
+
+
+L1, PHI, FINAL = "arm.l[1].overshoot", "arm.phi.overshoot", "arm.l[1].final"
 FITS: tuple[tuple[str, str, tuple[str, ...], tuple[str, ...]], ...] = (
-    ("A", "C_n, C_f, C_top to both overshoots", COEFFS[:3], (L1_OS, PHI_OS)),
-    ("B", "C_n, C_f, C_top, d to both overshoots", COEFFS, (L1_OS, PHI_OS)),
-    ("C", "C_n to l1's overshoot", COEFFS[:1], (L1_OS,)),
-    ("D", "C_n to phi's overshoot", COEFFS[:1], (PHI_OS,)),
+    ("A", "(a) r_h, C_n, C_f, C_top to the text's four overshoots", COEFFS[:4],
+     (_text(AIR, L1), _text(AIR, PHI), _text(WATER, L1), _text(WATER, PHI))),
+    ("A2", "(a) r_h, C_n to the text's l1 overshoots", COEFFS[:2],
+     (_text(AIR, L1), _text(WATER, L1))),
+    ("A3", "(a) r_h, C_n to the text's phi overshoots", COEFFS[:2],
+     (_text(AIR, PHI), _text(WATER, PHI))),
+    ("B", "(b) r_h, C_n to the plotted steady states and overshoots", COEFFS[:2],
+     tuple(_plot(s, k) for s in (AIR, WATER) for k in (FINAL, L1, PHI))),
+    ("B2", "(b) r_h to the plotted steady states", COEFFS[:1],
+     (_plot(AIR, FINAL), _plot(WATER, FINAL))),
 )
-PAPER_FIG5 = {"arm.l[1].overshoot": 6.9, "arm.phi.overshoot": 4.34, "arm.l[1].rise_time": 0.12,
-              "arm.l[1].settling_time": 0.4}
 PAPER_FIG7 = {"arm.l[1].overshoot": 0.0, "arm.l[1].rise_time": 0.06,
               "arm.l[1].settling_time": 0.1}
+SHOWN_METRICS = ("arm.l[1].overshoot", "arm.phi.overshoot", "arm.l[1].final", "arm.phi.final",
+                 "arm.l[1].peak", "arm.l[1].rise_time")
 NOISE = {"arm.l[1]": 2e-4, "arm.l[2]": 2e-4, "arm.l[3]": 2e-4, "arm.phi": 5e-3}
-RECOVER = ({"arm.C_n": 0.8, "arm.d": 12.0}, {"arm.C_n": 0.8, "arm.C_f": 0.05, "arm.C_top": 0.5})
+RECOVER = ({"arm.r_h": 0.004, "arm.C_n": 0.8},
+           {"arm.C_n": 0.8, "arm.C_f": 0.05, "arm.C_top": 0.5})
 
 
 def _say(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
 
-def paper_fits(scene: Scene, ex: Executor) -> dict[str, tuple[FitResult, Problem]]:
+def paper_fits(scenes: dict[str, Scene], ex: Executor) -> dict[str, tuple[FitResult, Problem]]:
     out = {}
     for key, what, names, targets in FITS:
-        problem = Problem.build(list(names), {scene.name: scene},
-                                [parse_target(t, scene.name) for t in targets], [])
+        problem = Problem.build(list(names), scenes,
+                                [parse_target(t, WATER) for t in targets], [])
         res = fit(problem, ex)
         _say(f"fit {key} ({what}): " + ", ".join(f"{n} = {v:.4g}"
                                                for n, v in zip(names, res.x)))
@@ -70,12 +105,9 @@ def paper_fits(scene: Scene, ex: Executor) -> dict[str, tuple[FitResult, Problem
     return out
 
 
-def coefficients(fits: dict[str, tuple[FitResult, Problem]], scene: Scene
-                 ) -> dict[str, dict[str, float]]:
-    """'default' and each fit: the values of all four coefficients."""
-    arm = scene.unit("arm").parameters
-    default = {n: float(arm.get(n.split(".")[1], v)) for n, v in
-               zip(COEFFS, (1.2, 0.02, 1.17, 15.0))}
+def coefficients(fits: dict[str, tuple[FitResult, Problem]]) -> dict[str, dict[str, float]]:
+    """'default' and each fit: the values of every coefficient."""
+    default = dict(zip(COEFFS, DEFAULTS))
     sets = {"default": default}
     for key, (res, _) in fits.items():
         sets[key] = {**default, **{n: float(v) for n, v in zip(res.names, res.x)}}
@@ -89,18 +121,22 @@ def runs_at(ex: Executor, scene: Scene, sets: dict[str, dict[str, float]],
     return dict(zip(sets, rows))
 
 
-def ratio_sweep(scene: Scene, air: Scene, ex: Executor, out: Path) -> tuple[float, float, float]:
-    """(smallest, largest) phi/l1 overshoot ratio in water over the grid, and in air."""
-    design = grid(["arm.C_n=0:2:5", "arm.C_top=0,1.17", "arm.d=5,15"])
-    (out / "ratio.parquet").unlink(missing_ok=True)      # measure afresh, never resume
-    res = sweep(scene, design, out / "ratio.parquet", ex, progress=False, plots=True)
-    t = read_results(res.path)
-    l1 = np.asarray(t.column("arm.l[1].overshoot").to_numpy(), dtype=float)
-    phi = np.asarray(t.column("arm.phi.overshoot").to_numpy(), dtype=float)
-    ratio = phi / l1
-    air_row = ex.run([(ex.spec(air), {})])[0]
-    return float(np.nanmin(ratio)), float(np.nanmax(ratio)), \
-        air_row["arm.phi.overshoot"] / air_row["arm.l[1].overshoot"]
+def ratio_sweep(water: Scene, air: Scene, ex: Executor, out: Path
+                ) -> tuple[tuple[float, float], tuple[float, float]]:
+    """((smallest, largest) phi/l1 overshoot ratio in water over a grid of r_h, C_n, C_top),
+    (the same in air over r_h, where the fluid does not act)."""
+    found = []
+    for scene, axes in ((water, ["arm.r_h=0.0025:0.0075:3", "arm.C_n=0:2:5",
+                                 "arm.C_top=0,1.17"]),
+                        (air, ["arm.r_h=0.0025:0.0075:5"])):
+        path = out / f"ratio_{scene.name}.parquet"
+        path.unlink(missing_ok=True)                     # measure afresh, never resume
+        res = sweep(scene, grid(axes), path, ex, progress=False, plots=True)
+        t = read_results(res.path)
+        l1 = np.asarray(t.column("arm.l[1].overshoot").to_numpy(), dtype=float)
+        phi = np.asarray(t.column("arm.phi.overshoot").to_numpy(), dtype=float)
+        found.append((float(np.nanmin(phi / l1)), float(np.nanmax(phi / l1))))
+    return found[0], found[1]
 
 
 def recovery(scene: Scene, ex: Executor, truth: dict[str, float], seed: int
@@ -111,46 +147,58 @@ def recovery(scene: Scene, ex: Executor, truth: dict[str, float], seed: int
     return fit(problem, ex), problem
 
 
-def _metric_table(rows: dict[str, dict[str, Any]], sets: dict[str, dict[str, float]],
-                  paper: dict[str, float], extra: Sequence[str]) -> list[str]:
-    cols = list(paper) + [c for c in extra if c not in paper]
-    head = "| coefficients | " + " | ".join(n.split(".")[1] for n in COEFFS) + " | " + \
-        " | ".join(f"{c.replace('arm.', '')}" + (f" (paper {paper[c]:g})" if c in paper else "")
-                   for c in cols) + " |"
-    lines = [head, "|---|" + "---|" * (len(COEFFS) + len(cols))]
-    for key, row in rows.items():
-        vals = " | ".join(f"{sets[key][n]:.4g}" for n in COEFFS)
-        ms = " | ".join(f"{row.get(c, float('nan')):.4g}" for c in cols)
-        lines.append(f"| {key} | {vals} | {ms} |")
+def _fmt(name: str, v: float) -> str:
+    return f"{v * 1e3:.3g} mm" if name == "arm.r_h" else f"{v:.4g}"
+
+
+def _metric_table(rows: dict[str, dict[str, dict[str, Any]]],
+                  sets: dict[str, dict[str, float]], metrics: Sequence[str]) -> list[str]:
+    """One row per coefficient set and scene: the coefficients, then the metrics."""
+    head = ("| coefficients | scene | " + " | ".join(n.split(".")[1] for n in COEFFS) + " | "
+            + " | ".join(m.replace("arm.", "") for m in metrics) + " |")
+    lines = [head, "|---|---|" + "---|" * (len(COEFFS) + len(metrics))]
+    for key in sets:
+        for scene, by_set in rows.items():
+            vals = " | ".join(_fmt(n, sets[key][n]) for n in COEFFS)
+            ms = " | ".join(f"{by_set[key].get(m, float('nan')):.4g}" for m in metrics)
+            lines.append(f"| {key} | {scene} | {vals} | {ms} |")
     return lines
 
 
-def plot(fig5: dict[str, dict[str, Any]], fig7: dict[str, dict[str, Any]], path: Path) -> Path:
-    fig, axes = plt.subplots(4, 1, figsize=(6.4, 10.4))
-    panels = ((fig5, "arm.l[1]", "Fig. 5 water: l1 [m]", 6.9),
-              (fig5, "arm.phi", "Fig. 5 water: phi [rad]", 4.34),
-              (fig7, "arm.l[1]", "Fig. 7 (closed loop): l1 [m]", None),
-              (fig7, "arm.phi", "Fig. 7 (closed loop): phi [rad]", None))
-    for ax, (rows, var, title, paper_os) in zip(axes, panels):
+def plot(fig5: dict[str, dict[str, dict[str, Any]]], fig7: dict[str, dict[str, Any]],
+         path: Path) -> Path:
+    """Fig. 5 air and water (l1, phi) and Fig. 7 at the defaults and at fits A and B, with
+    the peaks the paper's text and its plots imply."""
+    fig, axes = plt.subplots(3, 2, figsize=(9.6, 8.4), sharex=True)
+    panels = [(fig5[AIR], AIR, "arm.l[1]"), (fig5[AIR], AIR, "arm.phi"),
+              (fig5[WATER], WATER, "arm.l[1]"), (fig5[WATER], WATER, "arm.phi"),
+              (fig7, "fig7", "arm.l[1]"), (fig7, "fig7", "arm.phi")]
+    for ax, (rows, scene, var) in zip(axes.ravel(), panels):
         for k, (key, row) in enumerate(rows.items()):
-            ax.plot(row["series.time"], row[f"series.{var}"], lw=1.2, ls="-" if k else "--",
-                    label=key if key == "default" else f"fit {key}")
-        if paper_os is not None:
-            row = rows["default"]
-            a, b = row[f"{var}.initial"], row[f"{var}.final"]
-            ax.axhline(a + (b - a) * (1 + paper_os / 100), color="k", ls=":", lw=0.9,
-                       label=f"paper's peak ({paper_os:g} % over the final value)")
-        elif var == "arm.l[1]":
-            ref = rows["default"].get("series.pid.r[1]")
-            if ref is not None:
-                ax.plot(rows["default"]["series.time"], ref, color="k", ls=":", lw=0.9,
-                        label="reference r1")
-        ax.set_title(title, fontsize=9)
+            ax.plot(row["series.time"], row[f"series.{var}"], lw=1.2,
+                    ls=("-", "--", "-.")[k % 3],
+                    label="default (r_h 5 mm)" if key == "default" else f"fit {key}")
+        metric = f"{var}.overshoot"
+        row = rows["default"]
+        a, b = row[f"{var}.initial"], row[f"{var}.final"]
+        if scene in TEXT:
+            os_text, (os_plot, _) = TEXT[scene][metric], PLOT[scene][metric]
+            ax.axhline(b + (b - a) * os_text / 100, **PAPER_STYLE,
+                       label=f"paper (text): overshoot {os_text:g} %")
+            ax.axhline(b + (b - a) * os_plot / 100, color="0.55", lw=0.8, ls="--",
+                       label=f"paper (plot): overshoot about {os_plot:g} %")
+        elif var == "arm.l[1]" and row.get("series.pid.r[1]") is not None:
+            ax.plot(row["series.time"], row["series.pid.r[1]"], color="k", ls=":", lw=0.9,
+                    label="reference r1")
+        ax.set_title(scene, fontsize=9)
+        ax.set_ylabel(axis_label(var))
         ax.set_xlim(0.15, 1.0)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
-    axes[-1].set_xlabel("time [s]")
-    fig.suptitle("Fluid coefficients fitted to the paper's Fig. 5 water overshoots", fontsize=10)
+        ax.legend(fontsize=6)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle("Bore radius and fluid coefficients fitted to the paper's Fig. 5 "
+                 "(the paper's text and plots disagree on phi)", fontsize=10)
     return save_figure(fig, path)
 
 
@@ -165,106 +213,123 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--seeds", type=int, default=20, help="noise draws for the coverage (20)")
     a = ap.parse_args(argv)
     out = paths.out_dir(a.out) if a.out else paths.out_dir() / "calibration"
-    scene = load_scene(paths.scene_file("fig5_water"))
-    air = load_scene(paths.scene_file("fig5_air"))
+    water = load_scene(paths.scene_file(WATER))
+    air = load_scene(paths.scene_file(AIR))
     fig7 = load_scene(paths.scene_file("fig7"))
+    scenes = {AIR: air, WATER: water}
     with open_executor(a.workers, a.scheduler) as ex:
         _say(f"calibration on {ex.description}")
-        fits = paper_fits(scene, ex)
-        sets = coefficients(fits, scene)
-        fig5_rows = runs_at(ex, scene, sets, series=True)
-        lo, hi, air_ratio = ratio_sweep(scene, air, ex, out)
-        shown = {k: sets[k] for k in ("default", "A", "C")}
+        fits = paper_fits(scenes, ex)
+        sets = coefficients(fits)
+        fig5_rows = {n: runs_at(ex, s, sets, series=True) for n, s in scenes.items()}
+        water_ratio, air_ratio = ratio_sweep(water, air, ex, out)
+        shown = {k: sets[k] for k in ("default", "A", "B")}
         fig7_rows = runs_at(ex, fig7, shown, series=True)
         _say("fig7 done")
-        rec = [recovery(scene, ex, truth, seed=0) for truth in RECOVER]
+        rec = [recovery(water, ex, truth, seed=0) for truth in RECOVER]
         inside = np.zeros(len(RECOVER[0]), dtype=int)
         for seed in range(a.seeds):
-            r, _ = recovery(dataclasses.replace(scene, stop_time=0.5), ex, RECOVER[0],
+            r, _ = recovery(dataclasses.replace(water, stop_time=0.5), ex, RECOVER[0],
                             seed=100 + seed)
             truth = np.array(list(RECOVER[0].values()))
             inside += (r.ci_low <= truth) & (truth <= r.ci_high)
         _say("recovery done")
-        png = plot({k: fig5_rows[k] for k in shown}, fig7_rows, paths.figures_dir(a.figures)
-                   / "calibration.png")
-    body = report(fits, sets, fig5_rows, fig7_rows, (lo, hi, air_ratio), rec, inside, a.seeds,
-                  png)
-    path = write_results("calibration", "The fluid coefficients fitted to the paper", body,
-                         command_line("calibration", argv), a.results)
+        png = plot({n: {k: rows[k] for k in shown} for n, rows in fig5_rows.items()},
+                   fig7_rows, paths.figures_dir(a.figures) / "calibration.png")
+    body = report(fits, sets, fig5_rows, fig7_rows, (water_ratio, air_ratio), rec, inside,
+                  a.seeds, png)
+    path = write_results("calibration", "The bore radius and the fluid coefficients fitted "
+                         "to the paper", body, command_line("calibration", argv), a.results)
     print(body)
     print(f"written: {path}, {png}")
     return 0
 
 
+def _met(res: FitResult) -> bool:
+    return all(abs(r) <= 2.0 for r in res.residuals)
+
+
+DERIVATION = (
+    "Why the text's four overshoots cannot be met together. For a bend away from actuator 1 "
+    "the constant-curvature geometry gives l1 = e + r phi exactly, with e = s - L0 the "
+    "elongation of the backbone (the mean of l1, l2, l3). After the step, the elongation mode "
+    "is overdamped (the fastest, lightest mode of the section, m/9 against the bending pair; "
+    "docs/model.md section 7): e rises to its final value e_f without passing it, e(t) <= e_f. "
+    "At l1's peak therefore l1_peak <= e_f + r phi_peak, and with l1_f = e_f + r phi_f,\n\n"
+    "    overshoot(l1) = (l1_peak - l1_f)/l1_f <= r (phi_peak - phi_f)/(e_f + r phi_f)\n"
+    "                  = overshoot(phi) * r phi_f/(e_f + r phi_f) < overshoot(phi),\n\n"
+    "since e_f > 0 (the step lengthens the section). Any dissipative fluid law, any bore "
+    "radius and any damping leave this so: phi overshoots more than l1. The paper's text has "
+    "it the other way round in both media (21.34 % < 25.66 % in air, 4.34 % < 6.9 % in "
+    "water), its plots the model's way (about 34 % > 26 %, 7 % > 5 %). The grid below "
+    "measures the ratio.")
+
+
 def report(fits: dict[str, tuple[FitResult, Problem]], sets: dict[str, dict[str, float]],
-           fig5: dict[str, dict[str, Any]], fig7: dict[str, dict[str, Any]],
-           ratios: tuple[float, float, float], rec: list[tuple[FitResult, Problem]],
-           inside: np.ndarray, seeds: int, png: Path) -> str:
-    lo, hi, air_ratio = ratios
-    a_res = fits["A"][0]
-    both = all(abs(r) <= 2.0 for r in a_res.residuals)
-    source = ", ".join(sorted(set(fits["B"][0].bound_source)))
-    lines = ["The paper does not list its fluid coefficients; docs/model.md fixes C_n = 1.2, "
-             "C_f = 0.02, C_top = 1.17. The fits below (`contarm.distributed.fit`, "
-             "scipy's least_squares, finite-difference Jacobian columns run in parallel; "
-             f"bounds of C_n, C_f, C_top and d from {source}) move them to the paper's "
-             "Fig. 5 water numbers, each target with an uncertainty of 0.1 %-points.", "",
-             "## Fits to Fig. 5 in water", "",
+           fig5: dict[str, dict[str, dict[str, Any]]], fig7: dict[str, dict[str, Any]],
+           ratios: tuple[tuple[float, float], tuple[float, float]],
+           rec: list[tuple[FitResult, Problem]], inside: np.ndarray, seeds: int,
+           png: Path) -> str:
+    (wlo, whi), (alo, ahi) = ratios
+    source = ", ".join(sorted(set(fits["A"][0].bound_source)))
+    lines = ["The paper gives neither the bore radius r_h of the actuators nor its fluid "
+             "coefficients; docs/model.md fixes r_h = 5 mm, C_n = 1.2, C_f = 0.02, "
+             "C_top = 1.17. The fits below (`contarm.distributed.fit`, scipy's least_squares, "
+             "finite-difference Jacobian columns run in parallel; bounds from "
+             f"{source}) move them to (a) the numbers the paper's text states for Fig. 5 "
+             f"(the overshoots, each with an uncertainty of {TEXT_SIGMA:g} %-points) and (b) "
+             "the numbers read off its plotted Fig. 5 curves (steady states and overshoots, "
+             "each with the error of reading a plot). The paper's text and plots disagree "
+             "on phi: the text's phi overshoots are smaller than l1's, the plotted ones "
+             "larger (docs/model.md section 8). The peak times of the plots are not "
+             "available here as numbers, so no fit uses them. Air and water are fitted "
+             "together: r_h acts in both, the fluid coefficients in water only. A target "
+             "counts as met within 2 sigma.", "",
+             "## The fits", "",
              "| fit | what | result |", "|---|---|---|"]
     for key, what, _, _ in FITS:
         res, _ = fits[key]
-        ok = all(abs(r) <= 2.0 for r in res.residuals)
         lines.append(f"| {key} | {what} | " + ", ".join(
-            f"{n.split('.')[1]} = {v:.4g}" for n, v in zip(res.names, res.x))
-            + f"; {'met' if ok else 'not met'} (residuals "
+            f"{n.split('.')[1]} = {_fmt(n, v)}" for n, v in zip(res.names, res.x))
+            + f"; {'met' if _met(res) else 'not met'} (residuals "
             + ", ".join(f"{r:+.2g} sigma" for r in res.residuals) + ") |")
-    lines += ["", "Each fit's numbers (the runs at its coefficients):", ""]
-    lines += _metric_table(fig5, sets, PAPER_FIG5, ["arm.l[1].final", "arm.phi.final"])
-    lines += ["", "Fit A in detail:", "", fit_markdown(*fits["A"]), ""]
-    sv = a_res.singular_values
-    same_finals = all(len({f"{row[k]:.4g}" for row in fig5.values()}) == 1
-                      for k in ("arm.l[1].final", "arm.phi.final"))
-    further = all(abs(fig5["C"][k] - p) > abs(fig5["default"][k] - p)
-                  for k, p in (("arm.l[1].rise_time", 0.12), ("arm.l[1].settling_time", 0.4)))
-    lines += ["## Whether both overshoots can be met", "",
-              f"Over a grid of C_n (0 to 2), C_top (0, 1.17) and d (5, 15 N s/m) in water, "
-              f"phi overshoots {lo:.2f} to {hi:.2f} times as much as l1; in air (no fluid) "
-              f"{air_ratio:.2f} times. The paper's ratio is {4.34 / 6.9:.2f} in water "
-              f"(4.34 / 6.9) and {21.34 / 25.66:.2f} in air (21.34 / 25.66). "
-              + ("Fit A meets both numbers." if both else
-                 "The fluid coefficients and the damping scale both overshoots together, so "
-                 "no choice of them meets both of the paper's numbers: fit A is the "
-                 "least-squares compromise (l1 too low, phi too high). Its Jacobian's "
-                 "singular values are " + ", ".join(f"{v:.3g}" for v in sv) + ": the "
-                 "coefficients act as about one 'amount of drag', and C_n, C_f and C_top "
-                 "are not identified separately by two overshoots."), "",
-              "What does fit: C_n alone meets either overshoot (fits C and D), but not both. "
-              + ("The steady states (l[1].final, phi.final) are the same in every row to "
-                 "four digits: once the arm has settled, drag and damping do not act (in "
-                 "air they differ, by the buoyancy). " if same_finals else "")
-              + ("The paper's open-loop rise (0.12 s) and settling (0.4 s) move further "
-                 "off as the drag is lowered to raise l1's overshoot (fit C): less drag, "
-                 "faster rise and earlier settling." if further else ""), "",
-              "## The same coefficients in Fig. 7", ""]
-    lines += _metric_table(fig7, sets, PAPER_FIG7, ["arm.phi.overshoot"])
-    c, dflt = fig7["C"], fig7["default"]
-
-    def way(key: str, paper: float) -> str:
-        return "towards" if abs(c[key] - paper) < abs(dflt[key] - paper) else "away from"
-
-    lines += ["", f"With the coefficients of fit C (l1's open-loop overshoot as the paper's), "
-              f"the closed loop's rise time changes by "
-              f"{(c['arm.l[1].rise_time'] - dflt['arm.l[1].rise_time']) * 1e3:+.1f} ms "
-              f"({way('arm.l[1].rise_time', 0.06)} the paper's 0.06 s) and its settling time "
-              f"by {(c['arm.l[1].settling_time'] - dflt['arm.l[1].settling_time']) * 1e3:+.1f}"
-              f" ms ({way('arm.l[1].settling_time', 0.1)} its 0.1 s); l1 still does not "
-              "overshoot. The closed loop is dominated by the controller (u1 at its 50 N "
-              "bound, then the integral term), so the coefficients move it by a few "
-              "milliseconds only."
-              + (f" But phi now overshoots ({c['arm.phi.overshoot']:.2f} %), as in the "
-                 "paper's Fig. 7, where the default coefficients give no phi overshoot."
-                 if c["arm.phi.overshoot"] > 0.1 and dflt["arm.phi.overshoot"] <= 0.1
-                 else ""), "", f"![calibration](../figures/{png.name})", "",
+    lines += ["", "The runs at each fit's values:", ""]
+    lines += _metric_table(fig5, sets, SHOWN_METRICS)
+    for key in ("A", "B"):
+        lines += ["", f"Fit {key} in detail (standard errors and 95 % intervals from the "
+                  "Jacobian at the solution):", "", fit_markdown(*fits[key]), ""]
+    moved = {n: (fits["B"][0].x[j], fits["B"][0].ci_low[j], fits["B"][0].ci_high[j])
+             for j, n in enumerate(fits["B"][0].names)}
+    rh, lo, hi = moved["arm.r_h"]
+    inside_default = lo <= 0.005 <= hi
+    lines += ["## (a) The text's numbers cannot be met together", "", DERIVATION, "",
+              f"Measured: over r_h from 2.5 to 7.5 mm, C_n from 0 to 2 and C_top of 0 and "
+              f"1.17 in water, phi overshoots {wlo:.2f} to {whi:.2f} times as much as l1; in "
+              f"air (no fluid), over r_h from 2.5 to 7.5 mm, {alo:.2f} to {ahi:.2f} times. "
+              f"The text's ratio is {4.34 / 6.9:.2f} in water and {21.34 / 25.66:.2f} in air. "
+              + ("So fit A cannot meet all four: it is the least-squares compromise, l1 too "
+                 "low where phi is too high. " if not _met(fits["A"][0]) else
+                 "Fit A meets all four nonetheless (against the derivation: check it). ")
+              + f"Either pair alone is {'met' if _met(fits['A2'][0]) else 'not met'} for "
+              f"l1 (A2) and {'met' if _met(fits['A3'][0]) else 'not met'} for phi (A3), at "
+              "values of r_h and C_n that then miss the other pair.", "",
+              "## (b) The plotted curves", "",
+              f"Fit B moves r_h to {rh * 1e3:.3g} mm (95 % interval {lo * 1e3:.3g} .. "
+              f"{hi * 1e3:.3g} mm) and C_n to {moved['arm.C_n'][0]:.3g} (interval "
+              f"{moved['arm.C_n'][1]:.3g} .. {moved['arm.C_n'][2]:.3g}); the targets are "
+              f"{'met' if _met(fits['B'][0]) else 'not all met'}. The default 5 mm is "
+              f"{'inside' if inside_default else 'outside'} r_h's interval. Fit B2 (the two "
+              f"steady states alone, where the fluid does not act) gives r_h = "
+              f"{fits['B2'][0].x[0] * 1e3:.3g} mm: the steady states in air and in water "
+              "differ by the buoyancy and by the weight of the water in the actuators, so "
+              "they measure the bore directly.", "",
+              "## The same values in Fig. 7", ""]
+    lines += _metric_table({"fig7": fig7}, {k: sets[k] for k in fig7},
+                           list(PAPER_FIG7) + ["arm.phi.overshoot"])
+    lines += ["", "The paper's Fig. 7: zero length overshoot, rise time 0.06 s, settling time "
+              "0.1 s. The closed loop is dominated by the controller (u1 at its 50 N bound at "
+              "first, then the integral term), so the fitted values move it little.",
+              "", f"![calibration](../figures/{png.name})", "",
               "## Recovery of known parameters", "",
               "Synthetic data: the Fig. 5 water scene run with known parameters, l[1..3] and "
               f"phi sampled every 4 ms with Gaussian noise (l: {NOISE['arm.l[1]']:g} m, phi: "

@@ -25,8 +25,8 @@ Fig. 7 closed loop (PID Kp 2e4, Ki 4e4, Kd 1e2, u in [0, 50] N, r1 steps to 0.03
   ``u = clip(Kp e + Ki I + Kd de/dt, u_min, u_max)``, ``e = r - l``, ``de/dt = -ldot``
   (r is piecewise constant; the impulse of the step's derivative acts, in the sampled law,
   during one sample only and is clipped at u_max, so it vanishes in the limit),
-  ``dI/dt = e`` except while saturated outward (u_raw > u_max and Ki e > 0, or u_raw < u_min
-  and Ki e < 0); with a filter T_f > 0: ``D = Kd/T_f (v - x)``, ``dx/dt = (v - x)/T_f``.
+  ``dI/dt = e`` (the paper's plain integral; with ``anti_windup``: 0 while saturated outward,
+  u_raw > u_max and Ki e > 0, or u_raw < u_min and Ki e < 0); with a filter T_f > 0: ``D = Kd/T_f (v - x)``, ``dx/dt = (v - x)/T_f``.
   This is the reference against which the co-simulation's *coupling* error is measured; the
   distance sampled(h) - continuous is that error at h, of first order in h.
   A second, independent way for it: the same ODE with the numpy twin's right-hand side
@@ -194,6 +194,7 @@ def closed_loop_rhs(qddot: Callable[[np.ndarray, np.ndarray, np.ndarray], np.nda
     Kp, Ki, Kd = pid["Kp"], pid["Ki"], pid["Kd"]
     u_min, u_max, T_f = pid["u_min"], pid["u_max"], pid["T_f"]
     dom = pid["derivative_on_measurement"]
+    anti_windup = bool(pid["anti_windup"])
 
     def f(t: float, y: np.ndarray) -> np.ndarray:
         q, qd, I = y[:3], y[3:6], y[6:9]
@@ -208,7 +209,7 @@ def closed_loop_rhs(qddot: Callable[[np.ndarray, np.ndarray, np.ndarray], np.nda
             dx = None
         raw = Kp * e + Ki * I + D
         u = np.clip(raw, u_min, u_max)
-        windup = ((raw > u_max) & (Ki * e > 0)) | ((raw < u_min) & (Ki * e < 0))
+        windup = (((raw > u_max) & (Ki * e > 0)) | ((raw < u_min) & (Ki * e < 0))) & anti_windup
         dI = np.where(windup, 0.0, e)
         parts = [qd, qddot(q, qd, u), dI]
         if dx is not None:

@@ -1,6 +1,7 @@
 within ContinuumArm.Examples;
 model Fig7 "Fig. 7: closed-loop step of r1 to 0.031 m at 0.2 s, in water"
-  Controllers.JointPID pid(Kp=2e4, Ki=4e4, Kd=1e2, u_min=0.0, u_max=50.0, T_f=1e-5)
+  Controllers.JointPID pid(Kp=2e4, Ki=4e4, Kd=1e2, u_min=0.0, u_max=50.0, T_f=1e-5,
+    anti_windup=false)
     "the scene's gains; T_f of the scene's communication step";
   Components.Section arm(d=15.0, in_water=true) "Table I, in water";
 equation

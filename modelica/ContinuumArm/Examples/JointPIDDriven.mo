@@ -4,7 +4,8 @@ model JointPIDDriven "The PID on driven inputs: a reference step and a measured 
   parameter Real r1(unit="m") = 0.031 "reference after the step";
   parameter Real a(unit="1/s") = 12.0 "decay rate of the measured response";
   parameter Real w(unit="rad/s") = 40.0 "frequency of the measured response";
-  Controllers.JointPID pid(T_f=2e-3) "FMU defaults, a 2 ms derivative filter";
+  Controllers.JointPID pid(T_f=2e-3, anti_windup=true)
+    "FMU defaults, a 2 ms derivative filter, the optional anti-windup (to exercise its rule)";
 protected
   Real tau(unit="s") = max(time - t0, 0.0) "time since the step";
 equation
