@@ -347,7 +347,7 @@
     <!-- 29 -->
     <ScalarVariable name="r_h" valueReference="28" description="actuator bore radius (water inside the actuators)"
       causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Modelica.Units.SI.Length" unit="m" min="0" start="0.0025"/>
+      <Real declaredType="Modelica.Units.SI.Length" unit="m" min="0" start="0.005"/>
     </ScalarVariable>
     <!-- 30 -->
     <ScalarVariable name="k1" valueReference="29" description="actuator stiffness inside the limits"

@@ -248,10 +248,11 @@ def test_fmpy_model_exchange_agrees_with_co_simulation(water: bool) -> None:
     """fmpy's own ME simulation (its CVODE, the input step at 0.2 s as a time event) and the
     co-simulation interface (the arm's CVODE at rtol 1e-12) on the Fig. 5 scenes: the same
     solution. Up to the input step at 0.2 s they agree to 1e-11 m. From fmpy's time event at
-    the step on, its ME driver leaves a deviation of ~1e-8 m that does not shrink with its
+    the step on, its ME driver leaves a deviation of 1e-8 to 4e-8 m (3.5e-8 m measured in air
+    with r_h = 5 mm, whose heavier arm swings further) that does not shrink with its
     tolerance (the same at rtol 1e-10 and 1e-12; the monolithic master,
     test_monolithic_open_loop_converges_to_co_simulation, converges to 1e-12 m on the same
-    FMU), so the bound after the step is 2e-8 m against l ~ 0.03 m."""
+    FMU), so the bound after the step is 5e-8 m against l ~ 0.03 m."""
     import fmpy
     sig = np.array([(0.0, 0.0), (0.2, 0.0), (0.2, 25.0), (1.0, 25.0)],
                    dtype=[("time", float), ("tau_e[1]", float)])
@@ -268,7 +269,7 @@ def test_fmpy_model_exchange_agrees_with_co_simulation(water: bool) -> None:
     for name in out:
         a, b = _on_grid(me, grid, name), _on_grid(cs, grid, name)
         assert np.max(np.abs(a - b)[before]) < 1e-11, name
-        assert np.max(np.abs(a - b)) < 2e-8, name
+        assert np.max(np.abs(a - b)) < 5e-8, name
     assert np.max(np.abs(_on_grid(cs, grid, "l[1]"))) > 0.02     # it moved
 
 
@@ -334,7 +335,9 @@ def test_pid_initial_states_follow_the_inputs(pid: ME) -> None:
     pid.init({"T_f": 1e-3, "derivative_on_measurement": True}, inputs={"y[2]": 0.01})
     assert np.array_equal(pid.states(), [0, 0, 0, 0, -0.01, 0])
     pid.to_ct()
-    assert np.array_equal(pid.derivatives(), np.zeros(6))
+    # the filter at rest; the plain integral of eq. 23 runs on e = -0.01 although u_2 is
+    # clamped at u_min = 0
+    assert np.array_equal(pid.derivatives(), [0, -0.01, 0, 0, 0, 0])
 
 
 def test_pid_plain_integral_runs_at_the_clamp(pid: ME) -> None:

@@ -147,9 +147,11 @@ def test_state_get_set_and_serialise(pid_fmu_path: Path) -> None:
         f.t = t0
         assert _run(f, 30, 20) == ref                      # bit-identical continuation
         blob = f.fmu.serializeFMUstate(state)
-        # header (magic and 4 uint32), FMI state, time, the 31 values (by value reference,
-        # from 1), integral, v_prev, x_filt, h_prev, started
-        assert len(blob) == 4 + 4 * 4 + 4 + 8 + 8 * 32 + 8 * 10 + 4
+        # header (magic and 4 uint32), FMI state, time, the values (by value reference,
+        # from 1, slot 0 unused), integral, v_prev, x_filt, h_prev, started
+        from contarm.control.pid_vrs import pid_value_references
+        slots = 1 + len(pid_value_references())
+        assert len(blob) == 4 + 4 * 4 + 4 + 8 + 8 * slots + 8 * 10 + 4
         state2 = f.fmu.deSerializeFMUstate(blob)
         f.fmu.setFMUstate(state2)
         f.t = t0

@@ -25,6 +25,7 @@ from typing import Any
 import pytest
 from fmpy.fmi1 import FMICallException
 
+from contarm.control.pid_vrs import pid_value_references
 from contarm.control.pid import JointPID, PIDParams
 from contarm.cosim.fmu import FMU, Status
 from test_fmu_helpers import Arm
@@ -36,12 +37,15 @@ status_of = FMU.call  # the status of one FMU2Slave call
 U = [f"u[{i}]" for i in (1, 2, 3)]
 
 # The serialised JointPID state (fmu_src/pid/pid_state.c): the common header (magic and four
-# uint32), uint32 FMI state, double time, double v[32] by value reference (the 17 of
-# co-simulation, then model exchange's ydot and the law's states and rates), then the law's
-# state: double integral[3], v_prev[3], x_filt[3], h_prev, int32 started.
-AT = {"state": 20, "time": 24, "v": 32, "integral": 288, "v_prev": 312, "x_filt": 336,
-      "h_prev": 360, "started": 368}
-SIZE = 372
+# uint32), uint32 FMI state, double time, double v[1 + n] by value reference (slot 0 unused;
+# the n variables of the FMU's table: co-simulation's, then model exchange's ydot and the
+# law's states and rates), then the law's state: double integral[3], v_prev[3], x_filt[3],
+# h_prev, int32 started. n comes from the generated table, so a new parameter moves the
+# offsets as it moves the FMU's.
+_V = 8 * (1 + len(pid_value_references()))
+AT = {"state": 20, "time": 24, "v": 32, "integral": 32 + _V, "v_prev": 56 + _V,
+      "x_filt": 80 + _V, "h_prev": 104 + _V, "started": 112 + _V}
+SIZE = 116 + _V
 STEP_COMPLETE, STEP_FAILED, FATAL = 4, 8, 64
 
 

@@ -62,7 +62,9 @@ def test_the_paper_scenes_load(name: str) -> None:
             assert r1.value(0.5) == pytest.approx(0.023) and sc.inputs["pid.r[2]"].value(0.5) == 0
     else:
         tau = sc.inputs["arm.tau_e[1]"]
-        assert (tau.value(0.1999), tau.value(0.2)) == (0.0, 25.0)
+        # 25 N for Fig. 5 (stated); 20 N for Fig. 4 (docs/model.md section 8)
+        force = 20.0 if name.startswith("fig4") else 25.0
+        assert (tau.value(0.1999), tau.value(0.2)) == (0.0, force)
         assert "arm.tau_e[2]" in sc.inputs and "arm.tau_e[3]" in sc.inputs
 
 

@@ -13,15 +13,15 @@ from ..param_rows import ParamRow
 # the fields of pid_params (the C law's), in table order
 PID_PARAM_ROWS: tuple[ParamRow, ...] = (
     ParamRow(name="Kp", ctype="double", count=1, kind="real", default=20000.0,
-             lo=None, lo_inclusive=False, hi=None, hi_inclusive=False, items=(),
+             lo=0.0, lo_inclusive=True, hi=None, hi_inclusive=False, items=(),
              unit="N/m", quantity="TranslationalSpringConstant",
              description="proportional gain"),
     ParamRow(name="Ki", ctype="double", count=1, kind="real", default=40000.0,
-             lo=None, lo_inclusive=False, hi=None, hi_inclusive=False, items=(),
+             lo=0.0, lo_inclusive=True, hi=None, hi_inclusive=False, items=(),
              unit="N/(m.s)", quantity="",
              description="integral gain"),
     ParamRow(name="Kd", ctype="double", count=1, kind="real", default=100.0,
-             lo=None, lo_inclusive=False, hi=None, hi_inclusive=False, items=(),
+             lo=0.0, lo_inclusive=True, hi=None, hi_inclusive=False, items=(),
              unit="N.s/m", quantity="TranslationalDampingConstant",
              description="derivative gain"),
     ParamRow(name="u_min", ctype="double", count=1, kind="real", default=0.0,
@@ -40,6 +40,10 @@ PID_PARAM_ROWS: tuple[ParamRow, ...] = (
              lo=None, lo_inclusive=False, hi=None, hi_inclusive=False, items=(),
              unit="", quantity="",
              description="derivative acts on -y instead of the error"),
+    ParamRow(name="anti_windup", ctype="int", count=1, kind="boolean", default=False,
+             lo=None, lo_inclusive=False, hi=None, hi_inclusive=False, items=(),
+             unit="", quantity="",
+             description="integral frozen while the output is clamped outward (false: the plain integral of eq. 23)"),
 )
 
 
@@ -54,3 +58,4 @@ class PIDParamsFields:
     u_max: float = 50.0  # [N] upper output bound
     T_f: float = 0.0  # [s] derivative filter time constant (0 = no filter: backward difference)
     derivative_on_measurement: bool = False  # derivative acts on -y instead of the error
+    anti_windup: bool = False  # integral frozen while the output is clamped outward (false: the plain integral of eq. 23)

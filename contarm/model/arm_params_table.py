@@ -32,7 +32,7 @@ ARM_PARAM_ROWS: tuple[ParamRow, ...] = (
              lo=0.0, lo_inclusive=False, hi=None, hi_inclusive=False, items=(),
              unit="kg", quantity="Mass",
              description="construction mass"),
-    ParamRow(name="r_h", ctype="double", count=1, kind="real", default=0.0025,
+    ParamRow(name="r_h", ctype="double", count=1, kind="real", default=0.005,
              lo=0.0, lo_inclusive=True, hi=None, hi_inclusive=False, items=(),
              unit="m", quantity="Length",
              description="actuator bore radius (water inside the actuators)"),
@@ -152,7 +152,7 @@ class ArmParamsFields:
     l_min: float = 0.0  # [m] lower mechanical limit of each l[i]
     l_max: float = 0.044  # [m] upper mechanical limit of each l[i]
     m0: float = 0.05  # [kg] construction mass
-    r_h: float = 0.0025  # [m] actuator bore radius (water inside the actuators)
+    r_h: float = 0.005  # [m] actuator bore radius (water inside the actuators)
     k1: float = 700.0  # [N/m] actuator stiffness inside the limits
     k2: float = 1000000.0  # [N/m] actuator stiffness beyond the limits
     K_b: float = 0.1  # [N.m/rad] bending stiffness

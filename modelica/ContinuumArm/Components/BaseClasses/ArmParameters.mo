@@ -12,7 +12,7 @@ partial model ArmParameters "The parameters of one section: the rows of the C co
     "upper mechanical limit of each l[i]";
   parameter Real m0(unit="kg", quantity="Mass", min=0.0) = 0.05
     "construction mass (> 0)";
-  parameter Real r_h(unit="m", quantity="Length", min=0.0) = 0.0025
+  parameter Real r_h(unit="m", quantity="Length", min=0.0) = 0.005
     "actuator bore radius (water inside the actuators) (>= 0)";
   parameter Real k1(unit="N/m", quantity="TranslationalSpringConstant", min=0.0) = 700.0
     "actuator stiffness inside the limits (>= 0)";
@@ -61,7 +61,7 @@ partial model ArmParameters "The parameters of one section: the rows of the C co
 <tr><td>l_min</td><td>m</td><td>0.0</td><td></td><td>lower mechanical limit of each l[i]</td></tr>
 <tr><td>l_max</td><td>m</td><td>0.044</td><td></td><td>upper mechanical limit of each l[i]</td></tr>
 <tr><td>m0</td><td>kg</td><td>0.05</td><td>&gt; 0</td><td>construction mass</td></tr>
-<tr><td>r_h</td><td>m</td><td>0.0025</td><td>&gt;= 0</td><td>actuator bore radius (water inside the actuators)</td></tr>
+<tr><td>r_h</td><td>m</td><td>0.005</td><td>&gt;= 0</td><td>actuator bore radius (water inside the actuators)</td></tr>
 <tr><td>k1</td><td>N/m</td><td>700.0</td><td>&gt;= 0</td><td>actuator stiffness inside the limits</td></tr>
 <tr><td>k2</td><td>N/m</td><td>1000000.0</td><td>&gt;= 0</td><td>actuator stiffness beyond the limits</td></tr>
 <tr><td>K_b</td><td>N.m/rad</td><td>0.1</td><td>&gt;= 0</td><td>bending stiffness</td></tr>
