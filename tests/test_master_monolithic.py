@@ -35,7 +35,11 @@ def test_fig7_agrees_with_the_continuous_reference(continuous_fig7: dict) -> Non
     el, ep = R.errors(np.round(res.time, 12), L, R.phi_of(R.WATER, L), continuous_fig7)
     assert el < 1e-8 and ep < 1e-6
     assert res.event_times is not None
-    assert res.event_times[0] == 0.2                     # the step of r1: a time event
+    # the step of r1: a time event. (Before it, with r_h = 5 mm, the arm released at l = 0
+    # settles onto its lower limit just below, about -7e-8 m in water, and e = r - l changes
+    # sign: state events of the e indicator, hence not the first event.)
+    early = [t for t in res.event_times if t < 0.2]
+    assert 0.2 in list(res.event_times) and all(t < 0.01 for t in early)
     u1 = res.event_values[:, res.names.index("pid.u[1]")]
     leave = [k for k, t in enumerate(res.event_times) if 0.2 < t < 0.3]
     assert leave and abs(u1[leave[0]] - 50.0) < 1e-6      # u_raw = u_max there
