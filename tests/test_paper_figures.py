@@ -66,3 +66,35 @@ def test_fig4b_steps_by_20_n(fig5: dict) -> None:
     m = metrics("fig4b")["arm.l[1]"]
     ratio = m.final / fig5["air"]["arm.l[1]"].final
     assert ratio == pytest.approx(20.0 / 25.0, abs=0.03)
+
+
+def _closed_loop(name: str, anti_windup: bool) -> Any:
+    """A closed-loop scene through the monolithic master (the paper's continuous PID)."""
+    scene = with_parameters(load_scene(paths.scene_file(name)), {"pid.anti_windup": anti_windup})
+    return run_scene(scene)
+
+
+def test_fig8_returns_to_zero_with_the_plain_integral() -> None:
+    """Fig. 8 with eq. 23's plain integral: once r drops to 0 at 1 s, the integral that the
+    ramp built is unwound while u sits at 0, and l returns to 0 (onto its lower limit) within
+    about 0.1 s with no force, as the paper plots it. With anti-windup the frozen integral
+    keeps a tail of about half a millimetre held by some 0.4 N."""
+    res = _closed_loop("fig8_monolithic", False)
+    late = res.time >= 1.2
+    assert abs(res.column("arm.l[1]")[late]).max() < 1e-6
+    assert res.column("pid.u[1]")[late].max() == 0.0
+    aw = _closed_loop("fig8_monolithic", True)
+    end = aw.time >= 1.4 - 1e-9
+    assert 3e-4 < aw.column("arm.l[1]")[end][0] < 1e-3
+    assert 0.2 < aw.column("pid.u[1]")[end][0] < 1.0
+
+
+def test_fig7_has_no_length_overshoot_and_phi_overshoots() -> None:
+    """Fig. 7 (section V): zero length overshoot; the bending overshoots from the passive
+    extension of l2 and l3."""
+    res = _closed_loop("fig7_monolithic", False)
+    l1 = step_metrics(res.time, res.column("arm.l[1]"), 0.2)
+    phi = step_metrics(res.time, res.column("arm.phi"), 0.2)
+    assert l1.overshoot == 0.0 and l1.final == pytest.approx(0.031, abs=2e-4)
+    assert phi.overshoot > 1.0
+    assert res.column("pid.u[1]").max() == pytest.approx(50.0)    # saturated at first
