@@ -10,6 +10,7 @@ time, steady state) are thin grey lines labelled "paper (text)".
 """
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -196,7 +197,8 @@ def plot_scene(scene: Scene, result: Result, path: Path,
     if not paths:
         axes[-1, 0].set_xlabel("time [s]")
         axes[-1, 0].set_xlim(result.time[0], result.time[-1])
-    fig.suptitle(scene.title or scene.name, fontsize=11)
+    # a variant's title names every changed setting: wrapped, so that it fits the figure
+    fig.suptitle(textwrap.fill(scene.title or scene.name, 80), fontsize=11)
     return save_figure(fig, path)
 
 
