@@ -245,6 +245,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0
 
 
+def _elongation_damping_ratio(r_h: float) -> float:
+    """d/(2 sqrt(k1 m/9)) of the straight arm's elongation mode (Table I with the bore r_h;
+    m = m0 + 3 rho_w pi r_h^2 L0, docs/model.md sections 3 and 7)."""
+    from ..model.params import ArmParams
+    p = ArmParams(r_h=r_h)
+    m = p.m0 + 3 * p.rho_w * np.pi * r_h ** 2 * p.L0
+    return float(p.d / (2 * np.sqrt(p.k1 * m / 9)))
+
+
 def _met(res: FitResult) -> bool:
     return all(abs(r) <= 2.0 for r in res.residuals)
 
@@ -253,13 +262,16 @@ DERIVATION = (
     "Why the text's four overshoots cannot be met together. For a bend away from actuator 1 "
     "the constant-curvature geometry gives l1 = e + r phi exactly, with e = s - L0 the "
     "elongation of the backbone (the mean of l1, l2, l3). After the step, the elongation mode "
-    "is overdamped (the fastest, lightest mode of the section, m/9 against the bending pair; "
-    "docs/model.md section 7): e rises to its final value e_f without passing it, e(t) <= e_f. "
+    "is overdamped: its mass is m/9 (docs/model.md section 7), its stiffness k1 and its "
+    "damping d, a damping ratio d/(2 sqrt(k1 m/9)) = {zeta_lo:.2g} to {zeta_hi:.2g} for r_h "
+    "from 7.5 to 2.5 mm (the fluid only adds to it), so e rises to its final value e_f "
+    "without passing it, e(t) <= e_f (as far as the modes decouple; the grid below measures "
+    "the result). "
     "At l1's peak therefore l1_peak <= e_f + r phi_peak, and with l1_f = e_f + r phi_f,\n\n"
     "    overshoot(l1) = (l1_peak - l1_f)/l1_f <= r (phi_peak - phi_f)/(e_f + r phi_f)\n"
     "                  = overshoot(phi) * r phi_f/(e_f + r phi_f) < overshoot(phi),\n\n"
-    "since e_f > 0 (the step lengthens the section). Any dissipative fluid law, any bore "
-    "radius and any damping leave this so: phi overshoots more than l1. The paper's text has "
+    "since e_f > 0 (the step lengthens the section). No fluid law that dissipates and no bore "
+    "radius in that range changes this: phi overshoots more than l1. The paper's text has "
     "it the other way round in both media (21.34 % < 25.66 % in air, 4.34 % < 6.9 % in "
     "water), its plots the model's way (about 34 % > 26 %, 7 % > 5 %). The grid below "
     "measures the ratio.")
@@ -302,7 +314,9 @@ def report(fits: dict[str, tuple[FitResult, Problem]], sets: dict[str, dict[str,
              for j, n in enumerate(fits["B"][0].names)}
     rh, lo, hi = moved["arm.r_h"]
     inside_default = lo <= 0.005 <= hi
-    lines += ["## (a) The text's numbers cannot be met together", "", DERIVATION, "",
+    zeta = [_elongation_damping_ratio(r_h) for r_h in (0.0075, 0.0025)]
+    lines += ["## (a) The text's numbers cannot be met together", "",
+              DERIVATION.format(zeta_lo=zeta[0], zeta_hi=zeta[1]), "",
               f"Measured: over r_h from 2.5 to 7.5 mm, C_n from 0 to 2 and C_top of 0 and "
               f"1.17 in water, phi overshoots {wlo:.2f} to {whi:.2f} times as much as l1; in "
               f"air (no fluid), over r_h from 2.5 to 7.5 mm, {alo:.2f} to {ahi:.2f} times. "
