@@ -13,8 +13,8 @@ Verbs:
   CSV rows) on a Dask cluster, one Parquet row each, plus summary plots;
 - ``fit SCENE --out DIR``: least-squares calibration of parameters to target metrics or a
   measured series, the Jacobian's columns run in parallel;
-- ``calibration``: the fit of the fluid coefficients to the paper's Fig. 5 water numbers
-  (docs/results/calibration.md);
+- ``calibration``: the fit of the bore radius and the fluid coefficients to the paper's Fig. 5
+  numbers, its text's and its plots' (docs/results/calibration.md);
 - ``interfaces``: cost and error of each interface and master (co-simulation with the sampled
   PID, model exchange with the monolithic master) on Fig. 7 and Fig. 5 water
   (docs/results/interfaces.md);
@@ -52,8 +52,8 @@ DELEGATED: dict[str, tuple[str, str]] = {
             "(docs/results/msf_convergence.md)"),
     "interfaces": ("contarm.studies.interfaces", "cost and error of each interface and master "
                    "on Fig. 7 and Fig. 5 water (docs/results/interfaces.md)"),
-    "calibration": ("contarm.studies.calibration", "the fluid coefficients fitted to the "
-                    "paper's Fig. 5 water numbers (docs/results/calibration.md)"),
+    "calibration": ("contarm.studies.calibration", "the bore radius and the fluid "
+                    "coefficients fitted to the paper's Fig. 5 (docs/results/calibration.md)"),
     "arm3": ("contarm.studies.arm3", "accuracy and stability of the three-section arm "
              "(docs/results/arm3_accuracy.md)"),
 }

@@ -43,7 +43,7 @@
     X(ctx, l_max, , REAL, 0.044, UNBOUNDED, UNBOUNDED, "m", "Length",                     \
       "upper mechanical limit of each l[i]")                                              \
     X(ctx, m0, , REAL, 0.05, GT(0), UNBOUNDED, "kg", "Mass", "construction mass")         \
-    X(ctx, r_h, , REAL, 0.005, GE(0),  UNBOUNDED, "m", "Length",                          \
+    X(ctx, r_h, , REAL, 0.005, GE(0), UNBOUNDED, "m", "Length",                           \
       "actuator bore radius (water inside the actuators)")                                \
     X(ctx, k1, , REAL, 700.0, GE(0), UNBOUNDED, "N/m", "TranslationalSpringConstant",     \
       "actuator stiffness inside the limits")                                             \
