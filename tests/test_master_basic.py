@@ -9,8 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from contarm.cosim.master import (DiscardError, MasterError, PythonPIDUnit, VarInfo, check_scene,
-                            run_scene)
+from contarm.cosim.master import run_scene
+from contarm.cosim.plan import check_scene
+from contarm.cosim.python_pid import PythonPIDUnit
+from contarm.cosim.units import DiscardError, MasterError, VarInfo
 from contarm.control.pid import JointPID, PIDParams
 from contarm.cosim.scene import parse_scene
 

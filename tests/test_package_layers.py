@@ -124,3 +124,49 @@ def test_the_checker_catches_each_kind_of_import() -> None:
     init = PACKAGE / "cosim" / "__init__.py"
     assert violations(init, "from ..studies import report\n")
     assert violations(init, "from .master import run_scene\n") == []
+
+
+# Inside cosim, the two masters sit side by side on the shared modules, and only the facade
+# ``master`` (run_scene) knows both: a fixed-step change cannot reach the monolithic master
+# through a hidden import, nor the other way round.
+COSIM_MASTERS = {"fixed_step": "monolithic", "monolithic": "fixed_step"}
+COSIM_SHARED = ("units", "plan", "result", "python_pid", "scene", "signals", "fmu")
+
+
+def cosim_modules_imported(path: Path, source: str | None = None) -> set[str]:
+    """The cosim modules that a cosim file imports (by module name, e.g. 'plan')."""
+    text = path.read_text() if source is None else source
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, ast.ImportFrom):
+            if node.level == 1 and node.module:
+                found.add(node.module.split(".")[0])
+            elif node.level == 1:
+                found.update(a.name for a in node.names)
+            elif node.module and node.module.startswith("contarm.cosim."):
+                found.add(node.module.split(".")[2])
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.startswith("contarm.cosim."):
+                    found.add(alias.name.split(".")[2])
+    return found
+
+
+@pytest.mark.parametrize("master", sorted(COSIM_MASTERS))
+def test_neither_master_imports_the_other(master: str) -> None:
+    path = PACKAGE / "cosim" / f"{master}.py"
+    assert COSIM_MASTERS[master] not in cosim_modules_imported(path)
+    assert "master" not in cosim_modules_imported(path)
+
+
+@pytest.mark.parametrize("shared", COSIM_SHARED)
+def test_shared_cosim_modules_import_no_master(shared: str) -> None:
+    path = PACKAGE / "cosim" / f"{shared}.py"
+    assert not cosim_modules_imported(path) & {"master", "fixed_step", "monolithic"}
+
+
+def test_the_master_rule_can_fail() -> None:
+    path = PACKAGE / "cosim" / "fixed_step.py"
+    for line in ("from .monolithic import run_monolithic", "from . import monolithic",
+                 "def f():\n    from contarm.cosim.monolithic import MEUnit"):
+        assert "monolithic" in cosim_modules_imported(path, line + "\n"), line

@@ -220,6 +220,6 @@ def test_every_scene_file_fits_its_units(path: Path) -> None:
     """Every scene the repository ships (run by run-all) names only variables its units have,
     connects every input that is not optional, and is otherwise what the master accepts
     before it instantiates anything."""
-    from contarm.cosim.master import check_scene, unit_tables
+    from contarm.cosim.plan import check_scene, unit_tables
     scene = load_scene(path)
     check_scene(scene, unit_tables(scene)[1])

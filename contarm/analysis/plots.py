@@ -10,7 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ..cosim.master import Result  # noqa: E402
+from ..cosim.result import Result  # noqa: E402
 from ..cosim.scene import Scene  # noqa: E402
 
 

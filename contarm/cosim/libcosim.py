@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from . import signals as sig
-from .master import MasterError, describe_fmu
+from .units import MasterError, describe_fmu
 from .scene import Scene
 
 NS = 1_000_000_000

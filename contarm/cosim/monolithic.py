@@ -7,7 +7,7 @@ At each right-hand side f(t, x):
 
 1. every unit gets the time and its slice of x (fmi2SetTime, fmi2SetContinuousStates);
 2. the inputs are resolved in the feedthrough order of the co-simulation master
-   (``master._plan``): a unit's inputs are set from the signals at t and from the outputs of
+   (``plan.make_plan``): a unit's inputs are set from the signals at t and from the outputs of
    their sources, and a source whose outputs depend on its inputs is resolved before it;
 3. every unit gives its derivatives (fmi2GetDerivatives); an fmi2Discard (the arm outside
    its model) makes CVODE retry a smaller step.
@@ -38,7 +38,9 @@ import numpy as np
 
 from . import signals as sig
 from .fmu import FMU
-from .master import (MasterError, Result, VarInfo, _plan, check_scene, unit_tables)
+from .plan import Plan, check_scene, make_plan, unit_tables
+from .result import Result
+from .units import MasterError, VarInfo
 from .scene import Scene
 
 DEFAULT_RTOL = 1e-8
@@ -101,7 +103,7 @@ class MEUnit:
             last = f": {self.fmu.log[-1]}" if self.fmu.log else ""
             raise MasterError(f"{self.name}: {what} returned status {status}{last}")
 
-    # the Unit interface of master._plan / check_scene
+    # the Unit interface of plan.make_plan / check_scene
     def get_real(self, vrs: Sequence[int]) -> list[float]:
         vr = (c_uint * len(vrs))(*vrs)
         out = (c_double * len(vrs))()
@@ -261,6 +263,12 @@ class _CSystem:
             self.ptr = None
 
 
+def bind_free(f: Any) -> Any:
+    """A SUNDIALS destructor taking one pointer."""
+    f.argtypes, f.restype = [c_void_p], None
+    return f
+
+
 class _CVode:
     """The ctypes handles of fmpy's bundled SUNDIALS 7 that this master uses."""
 
@@ -289,14 +297,76 @@ class _CVode:
         self.init = bind("CVodeInit", [c_void_p, self.rhs_type, c_double, c_void_p])
         self.root_init = bind("CVodeRootInit", [c_void_p, c_int, self.root_type])
         core = libraries.sundials_core
-        self.free: dict[str, Any] = {}
-        for name in ("N_VDestroy", "SUNMatDestroy", "SUNLinSolFree", "SUNContext_Free"):
-            f = getattr(core, name)
-            f.argtypes, f.restype = [c_void_p], None
-            self.free[name] = f
+        self.n_vdestroy, self.sunmat_destroy, self.sunlinsol_free, self.context_free = (
+            bind_free(getattr(core, name)) for name in
+            ("N_VDestroy", "SUNMatDestroy", "SUNLinSolFree", "SUNContext_Free"))
         nv = libraries.sundials_nvecserial
         self.data = getattr(nv, "N_VGetArrayPointer_Serial")
         self.data.argtypes, self.data.restype = [c_void_p], c_void_p
+
+
+class CVodeSolver:
+    """Owns the SUNDIALS objects of one run: the context, the state, output and tolerance
+    vectors, CVODE's memory, the dense matrix and its linear solver. ``close`` (or leaving the
+    ``with`` block, also after an error) frees each one that was made, in reverse order."""
+
+    def __init__(self, cv: _CVode, nx: int) -> None:
+        from fmpy.sundials import SUN_COMM_NULL, N_VNew_Serial, SUNContext, SUNContext_Create
+
+        self.cv, self.nx = cv, nx
+        self.mem: Any = None
+        self.matrix: Any = None
+        self.linear_solver: Any = None
+        self.vectors: list[Any] = []
+        self.context: Any = SUNContext()
+        if SUNContext_Create(SUN_COMM_NULL, byref(self.context)) != 0:
+            self.context = None
+            raise MasterError("SUNContext_Create failed")
+        try:
+            self.vectors = [N_VNew_Serial(nx, self.context) for _ in range(3)]
+        except BaseException:
+            self.close()
+            raise
+        self.y, self.yout, self.abstol = self.vectors
+
+    def create_bdf(self) -> Any:
+        """CVODE's memory for BDF (Newton iteration is its default)."""
+        self.mem = self.cv.cv.CVodeCreate(self.cv.cv.CV_BDF, self.context)
+        if not self.mem:
+            raise MasterError("CVodeCreate failed")
+        return self.mem
+
+    def attach_dense_solver(self) -> int:
+        """A dense matrix and linear solver (difference-quotient Jacobian) on the memory."""
+        from fmpy.sundials import CVodeSetLinearSolver, SUNDenseMatrix, SUNLinSol_Dense
+
+        self.matrix = SUNDenseMatrix(self.nx, self.nx, self.context)
+        self.linear_solver = SUNLinSol_Dense(self.y, self.matrix, self.context)
+        return int(CVodeSetLinearSolver(self.mem, self.linear_solver, self.matrix))
+
+    def close(self) -> None:
+        cv = self.cv
+        if self.linear_solver is not None:
+            cv.sunlinsol_free(self.linear_solver)
+            self.linear_solver = None
+        if self.matrix is not None:
+            cv.sunmat_destroy(self.matrix)
+            self.matrix = None
+        if self.mem is not None:
+            cv.cv.CVodeFree(byref(c_void_p(self.mem)))
+            self.mem = None
+        for v in reversed(self.vectors):
+            cv.n_vdestroy(v)
+        self.vectors = []
+        if self.context is not None:
+            cv.context_free(ctypes.addressof(self.context))
+            self.context = None
+
+    def __enter__(self) -> CVodeSolver:
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
 
 
 class _System:
@@ -403,7 +473,7 @@ def run_monolithic(scene: Scene, progress: Callable[[float], None] | None = None
 def _integrate(scene: Scene, units: list[MEUnit],
                progress: Callable[[float], None] | None) -> Result:
     cv = _CVode()
-    plan = _plan(scene, units)
+    plan = make_plan(scene, units)
     wiring = [_Wiring(units[i], plan.input_vrs[i], plan.signals[i], plan.wires[i], units)
               for i in range(len(units))]
     system = _System(units, [wiring[i] for i in plan.resolve_order], plan, cv.data)
@@ -420,8 +490,6 @@ def _integrate(scene: Scene, units: list[MEUnit],
 
 def _run(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: Any, cv: _CVode,
          progress: Callable[[float], None] | None) -> Result:
-    from fmpy.sundials import SUN_COMM_NULL, SUNContext, SUNContext_Create
-
     rtol = scene.rtol or DEFAULT_RTOL
     specs = {s.name: s for s in scene.units}
     t0, t_end = scene.start_time, scene.stop_time
@@ -435,34 +503,18 @@ def _run(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: An
         u.check(int(u.fmu.exit_initialization()), "fmi2ExitInitializationMode")
     _event_iteration(units)
 
-    nx = system.nx
-    sunctx = SUNContext()
-    if SUNContext_Create(SUN_COMM_NULL, byref(sunctx)) != 0:
-        raise MasterError("SUNContext_Create failed")
-    owned: list[tuple[str, Any]] = []     # freed in reverse order, also after an error
-    try:
-        return _solve(scene, units, plan, system, csys, cv, progress, sunctx, owned)
-    finally:
-        for name, obj in reversed(owned):
-            if name == "CVodeFree":
-                cv.cv.CVodeFree(byref(c_void_p(obj)))
-            else:
-                cv.free[name](obj)
-        cv.free["SUNContext_Free"](ctypes.addressof(sunctx))
+    with CVodeSolver(cv, system.nx) as solver:
+        return _solve(scene, units, plan, system, csys, cv, progress, solver)
 
 
 def _solve(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: Any,
-           cv: _CVode, progress: Callable[[float], None] | None, sunctx: Any,
-           owned: list[tuple[str, Any]]) -> Result:
-    from fmpy.sundials import N_VNew_Serial, SUNDenseMatrix, SUNLinSol_Dense, CVodeSetLinearSolver
-
+           cv: _CVode, progress: Callable[[float], None] | None, solver: CVodeSolver) -> Result:
     c = cv.cv
     rtol = scene.rtol or DEFAULT_RTOL
     atol = scene.atol or DEFAULT_ATOL
     t0, t_end = scene.start_time, scene.stop_time
     nx = system.nx
-    y, yout, abstol = (N_VNew_Serial(nx, sunctx) for _ in range(3))
-    owned += [("N_VDestroy", v) for v in (y, yout, abstol)]
+    y, yout, abstol = solver.y, solver.yout, solver.abstol
     ya, youta, aa = cv.data(y), cv.data(yout), cv.data(abstol)
 
     def read_states(addr: int) -> None:
@@ -478,17 +530,13 @@ def _solve(scene: Scene, units: list[MEUnit], plan: Any, system: _System, csys: 
         system.load = csys.load  # type: ignore[method-assign]
     else:
         f_rhs, f_root = cv.rhs_type(system.rhs), cv.root_type(system.roots)  # kept alive
-    mem = c.CVodeCreate(c.CV_BDF, sunctx)
-    owned.append(("CVodeFree", mem))
+    mem = solver.create_bdf()
     chk = _checker(system.failure)
     chk(cv.init(mem, f_rhs, t0, y), "CVodeInit")
     if csys is not None:
         chk(cv.set_user_data(mem, csys.ptr), "CVodeSetUserData")
     chk(c.CVodeSVtolerances(mem, rtol, abstol), "CVodeSVtolerances")
-    A = SUNDenseMatrix(nx, nx, sunctx)
-    LS = SUNLinSol_Dense(y, A, sunctx)
-    owned += [("SUNMatDestroy", A), ("SUNLinSolFree", LS)]
-    chk(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver")
+    chk(solver.attach_dense_solver(), "CVodeSetLinearSolver")
     chk(c.CVodeSetMaxNumSteps(mem, MAX_STEPS), "CVodeSetMaxNumSteps")
     if system.nz:
         chk(cv.root_init(mem, system.nz, f_root), "CVodeRootInit")

@@ -13,7 +13,7 @@ import math
 from pathlib import Path
 
 from . import signals as sig
-from .master import MasterError
+from .units import MasterError
 from .scene import Scene, UnitSpec
 from .signal_params_table import SIGNAL_PARAM_ROWS
 

@@ -28,7 +28,8 @@ from typing import Any
 import numpy as np
 
 from .. import paths
-from .master import OPTIONAL_INPUTS, MasterError, describe_fmu, run_scene
+from .master import run_scene
+from .units import OPTIONAL_INPUTS, MasterError, describe_fmu
 from .scene import Scene
 from .signal_source import as_signal_units
 

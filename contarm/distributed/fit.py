@@ -38,7 +38,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..control.pid import PID_PARAM_ROWS
-from ..cosim.master import describe_fmu
+from ..cosim.units import describe_fmu
 from ..cosim.scene import Scene
 from ..model import params as model_params
 from ..param_rows import ParamRow

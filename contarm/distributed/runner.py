@@ -33,8 +33,11 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..analysis.metrics import StepMetrics, scene_metrics
-from ..cosim.master import (FMUUnit, MasterError, PythonPIDUnit, Result, VarInfo, check_scene,
-                            describe_fmu, run_scene, unit_tables)
+from ..cosim.master import run_scene
+from ..cosim.plan import check_scene, unit_tables
+from ..cosim.python_pid import PythonPIDUnit
+from ..cosim.result import Result
+from ..cosim.units import FMUUnit, MasterError, VarInfo, describe_fmu
 from ..cosim.scene import Scene, SceneError, with_parameters
 
 Value = float | int | bool

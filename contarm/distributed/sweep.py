@@ -36,7 +36,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ..cosim.master import check_scene, unit_tables
+from ..cosim.plan import check_scene, unit_tables
 from ..cosim.scene import Scene, with_parameters
 from .cluster import Batch, Executor
 from .design import Design
