@@ -1,6 +1,6 @@
 # contarm: the continuum-arm FMUs.
-#   cmake -S . -B build/cmake -DSUNDIALS_DIR=... | -DSUNDIALS_SOURCE=...
-#   cmake --build build/cmake -j2      -> build/ContinuumArm.fmu (build/JointPID.fmu)
+#   cmake -S . -B build -DSUNDIALS_DIR=... | -DSUNDIALS_SOURCE=...
+#   cmake --build build -j2      -> build/ContinuumArm.fmu (build/JointPID.fmu)
 # scripts/build.sh does all of it on a fresh machine.
 cmake_minimum_required(VERSION 3.16)
 project(contarm LANGUAGES C)
@@ -41,12 +41,13 @@ configure_file("${CMAKE_SOURCE_DIR}/LICENSE" "${CMAKE_BINARY_DIR}/licenses/conta
                COPYONLY)
 set(CONTARM_LICENSE_FILE "${CMAKE_BINARY_DIR}/licenses/contarm-LICENSE.txt")
 
-set(FMU_OUTPUT_DIR "${CMAKE_SOURCE_DIR}/build" CACHE PATH "where the .fmu files land")
+set(FMU_OUTPUT_DIR "${CMAKE_BINARY_DIR}" CACHE PATH "where the .fmu files land")
 option(FMU_ASAN_VARIANTS "also build AddressSanitizer FMUs into build/asan/" ON)
 
 # FMI 2.0 headers: from the installed fmpy package, not from a copy.
+# Python: the FMI headers' location below, the reference results, the sympy generators
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
 if(NOT FMI_HEADERS_DIR)
-  find_package(Python3 COMPONENTS Interpreter REQUIRED)
   execute_process(
     COMMAND "${Python3_EXECUTABLE}" -c
             "import os, fmpy; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))"
@@ -87,9 +88,10 @@ foreach(_fmu IN LISTS _fmus)
   fmu_reference(${_fmu})
 endforeach()
 
-# cmake --build build/cmake --target update_generated: copies the generated
+# cmake --build build --target update_generated: copies the generated
 # files that are committed (tests compare them with fresh output) over their
-# copies in the source tree, after a table changed.
+# copies in the source tree, after a table changed, and reruns the sympy
+# generators of the core (docs/generated.md lists every generated file).
 set(_gen "${CMAKE_BINARY_DIR}/generated")
 add_custom_target(update_generated
   COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/ContinuumArm/modelDescription.xml"
@@ -100,6 +102,9 @@ add_custom_target(update_generated
           "${CMAKE_SOURCE_DIR}/contarm/control/pid_params_table.py"
   COMMAND "${CMAKE_COMMAND}" -E copy "${_gen}/Signal/signal_params_table.py"
           "${CMAKE_SOURCE_DIR}/contarm/cosim/signal_params_table.py"
+  # the core's symbolic kernels (sympy): each script rewrites its C file
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/scripts/gen_planar_slice.py"
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/scripts/gen_chain_slice.py"
   DEPENDS ContinuumArm_generated JointPID_generated Signal_generated VERBATIM)
 if(TARGET update_generated_modelica)
   add_dependencies(update_generated update_generated_modelica)
@@ -107,8 +112,10 @@ endif()
 
 # the monolithic master's right-hand side in C (contarm/cosim/monolithic.py loads
 # build/lib/libcontarm_mono.so when present; without it the master runs its Python loop)
-add_library(contarm_mono SHARED fmu_src/mono/mono_system.c)
-target_include_directories(contarm_mono PRIVATE "${FMI_HEADERS_DIR}")
+# with the Signal FMU's law: one C implementation of the signal forms
+add_library(contarm_mono SHARED fmu_src/mono/mono_system.c fmu_src/signal/signal_law.c
+            fmu_src/rows/param_rows.c)
+target_include_directories(contarm_mono PRIVATE "${FMI_HEADERS_DIR}" fmu_src/signal fmu_src/rows)
 set_target_properties(contarm_mono PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_SOURCE_DIR}/build/lib")
+    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 target_compile_options(contarm_mono PRIVATE ${FMU_WARNINGS} -O2)

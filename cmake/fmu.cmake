@@ -33,18 +33,20 @@
 # libasan).
 
 set(FMU_COMMON_DIR "${CMAKE_SOURCE_DIR}/fmu_src/common")
+# the parameter rows (plain C, shared with the dynamics core and the PID law)
+set(FMU_ROWS_DIR "${CMAKE_SOURCE_DIR}/fmu_src/rows")
 set(FMU_COMMON_SOURCES "${FMU_COMMON_DIR}/fmu_common.c" "${FMU_COMMON_DIR}/fmu_common_fmi2.c"
     "${FMU_COMMON_DIR}/fmu_common_me.c"
     "${FMU_COMMON_DIR}/fmu_vars.c" "${FMU_COMMON_DIR}/fmu_state.c"
-    "${FMU_COMMON_DIR}/param_rows.c")
+    "${FMU_ROWS_DIR}/param_rows.c")
 set(FMU_COMMON_HEADERS "${FMU_COMMON_DIR}/fmu_common.h" "${FMU_COMMON_DIR}/fmu_vars.h"
-    "${FMU_COMMON_DIR}/fmu_state.h" "${FMU_COMMON_DIR}/param_rows.h")
+    "${FMU_COMMON_DIR}/fmu_state.h" "${FMU_ROWS_DIR}/param_rows.h")
 # Build-time writers of modelDescription.xml, documentation and Python mirrors
 # from the variable tables (not part of any FMU).
 set(FMU_WRITER_SOURCES "${FMU_COMMON_DIR}/generator.c" "${FMU_COMMON_DIR}/md_writer.c"
     "${FMU_COMMON_DIR}/py_writer.c"
     "${FMU_COMMON_DIR}/fmu_common.c" "${FMU_COMMON_DIR}/fmu_vars.c"
-    "${FMU_COMMON_DIR}/param_rows.c")
+    "${FMU_ROWS_DIR}/param_rows.c")
 set(FMU_WARNINGS -Wall -Wextra -Wpedantic -Werror)
 set(FMU_CMAKE_DIR "${CMAKE_CURRENT_LIST_DIR}")
 include("${CMAKE_CURRENT_LIST_DIR}/win64.cmake")
@@ -52,7 +54,7 @@ include("${CMAKE_CURRENT_LIST_DIR}/win64.cmake")
 # fmu_generated(NAME JointPID GENERATOR pid_gen_md SOURCES pid_gen_md.c ...
 #               [LINK_LIBRARIES ...] TEMPLATE doc/index.html.in PYTHON pid_params_table.py)
 # builds the generator program (its sources plus the shared writers) into
-# build/cmake/bin/ and runs it into build/cmake/generated/NAME/: modelDescription.xml,
+# build/bin/ and runs it into build/generated/NAME/: modelDescription.xml,
 # index.html (from TEMPLATE) and the Python rows PYTHON. Defines the target
 # NAME_generated and sets NAME_GENERATED (that directory) in the caller's scope.
 function(fmu_generated)
@@ -63,7 +65,7 @@ function(fmu_generated)
   endif()
   set_property(GLOBAL PROPERTY FMU_SOURCE_LIST_${G_NAME} "${_list_c}")
   add_executable(${G_GENERATOR} ${G_SOURCES} ${FMU_WRITER_SOURCES} "${_list_c}")
-  target_include_directories(${G_GENERATOR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FMU_COMMON_DIR}
+  target_include_directories(${G_GENERATOR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FMU_COMMON_DIR} ${FMU_ROWS_DIR}
                              ${FMI_HEADERS_DIR})
   target_compile_options(${G_GENERATOR} PRIVATE ${FMU_WARNINGS})
   target_compile_definitions(${G_GENERATOR} PRIVATE CONTARM_VERSION="${CONTARM_VERSION}"
@@ -227,7 +229,7 @@ function(add_fmu)
       set(_w_sundials SUNDIALS)
     endif()
     fmu_win64_dll(${FMU_NAME} _dll ${_w_sundials} SOURCES ${_all_sources}
-                  INCLUDE_DIRS ${FMU_COMMON_DIR} ${FMI_HEADERS_DIR} ${_incs} ${_tree_incs}
+                  INCLUDE_DIRS ${FMU_COMMON_DIR} ${FMU_ROWS_DIR} ${FMI_HEADERS_DIR} ${_incs} ${_tree_incs}
                   LIBS ${_tree_libs})
   endif()
 
@@ -257,7 +259,7 @@ function(add_fmu)
       set(_win_deps)
     endif()
     add_library(${_tgt} MODULE ${_srcs})
-    target_include_directories(${_tgt} PRIVATE ${FMU_COMMON_DIR} ${FMI_HEADERS_DIR} ${_incs}
+    target_include_directories(${_tgt} PRIVATE ${FMU_COMMON_DIR} ${FMU_ROWS_DIR} ${FMI_HEADERS_DIR} ${_incs}
                                ${_tree_incs})
     target_compile_options(${_tgt} PRIVATE ${FMU_WARNINGS} ${_extra_c})
     target_link_libraries(${_tgt} PRIVATE ${_links} m)

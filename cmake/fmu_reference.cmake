@@ -1,7 +1,7 @@
 # fmu_reference(NAME): after build/NAME.fmu is packaged, runs it over its default experiment
 # (python -m contarm.cosim.fmu_reference, with fmpy) and adds the result to the FMU as
 # documentation/reference.csv and documentation/reference.svg; the same files land in
-# build/cmake/reference/. Reruns whenever the FMU is packaged again. Skipped, with a message,
+# build/reference/. Reruns whenever the FMU is packaged again. Skipped, with a message,
 # where Python has no fmpy or matplotlib (the FMU is then built without its reference).
 
 find_package(Python3 COMPONENTS Interpreter)

@@ -13,7 +13,7 @@ if(FMU_WIN64)
     message(WARNING "binaries/win64 skipped: no x86_64-w64-mingw32-gcc "
                     "(apt-get install gcc-mingw-w64-x86-64), or give -DFMU_WIN64=OFF")
   else()
-    set(SUNDIALS_WIN64_PREFIX "${CMAKE_BINARY_DIR}/deps/sundials-win64")
+    set(SUNDIALS_WIN64_PREFIX "${CMAKE_BINARY_DIR}/sundials-win64")
     if(SUNDIALS_TARBALL AND NOT EXISTS "${SUNDIALS_WIN64_PREFIX}/lib/cmake/sundials/SUNDIALSConfig.cmake")
       message(STATUS "cross-building SUNDIALS for win64 from ${SUNDIALS_TARBALL}")
       execute_process(COMMAND "${CMAKE_COMMAND}" "-DSUNDIALS_SOURCE=${SUNDIALS_TARBALL}"

@@ -20,7 +20,7 @@ fi
 if ! command -v wine >/dev/null 2>&1; then
     echo "build: no Wine (apt-get install wine64 wine): tests/test_fmu_win64.py will skip its run" >&2
 fi
-cmake -S "$ROOT" -B "$ROOT/build/cmake" -DSUNDIALS_DIR="$SUNDIALS_CONFIG_DIR" \
+cmake -S "$ROOT" -B "$ROOT/build" -DSUNDIALS_DIR="$SUNDIALS_CONFIG_DIR" \
       ${SUNDIALS_SOURCE:+-DSUNDIALS_SOURCE="$SUNDIALS_SOURCE"} \
       -DPython3_EXECUTABLE="$PYTHON" -DFMU_WIN64=$win64 "$@" >/dev/null
-cmake --build "$ROOT/build/cmake" -j2
+cmake --build "$ROOT/build" -j2

@@ -112,9 +112,9 @@ def measure(order: int, L0: float, evals: int) -> str:
         exe = work / "msf_precompute"
         sources = [str(ROOT / "bench" / "msf_precompute.c"), str(work / "integrals.c"),
                    str(work / "jacobians.c"), *map(str, sorted(core.glob("*.c"))),
-                   str(ROOT / "fmu_src" / "common" / "param_rows.c")]
+                   str(ROOT / "fmu_src" / "rows" / "param_rows.c")]
         subprocess.run(["gcc", "-std=c99", "-O3", "-fno-math-errno", "-flto", f"-I{core}",
-                        f"-I{ROOT / 'fmu_src' / 'common'}", *sources, "-lm", "-o", str(exe)],
+                        f"-I{ROOT / 'fmu_src' / 'rows'}", *sources, "-lm", "-o", str(exe)],
                        check=True)
         return subprocess.run([str(exe), str(evals), str(order), repr(L0)], check=True,
                               capture_output=True, text=True).stdout

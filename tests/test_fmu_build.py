@@ -17,14 +17,14 @@ from test_fmu_helpers import ROOT
 
 FMU = ROOT / "build" / "ContinuumArm.fmu"
 CANONICAL = ROOT / "modelDescription.xml"
-GENERATED = ROOT / "build" / "cmake" / "generated" / "ContinuumArm" / "modelDescription.xml"
-GENERATOR = ROOT / "build" / "cmake" / "bin" / "gen_model_description"
+GENERATED = ROOT / "build" / "generated" / "ContinuumArm" / "modelDescription.xml"
+GENERATOR = ROOT / "build" / "bin" / "gen_model_description"
 FMU3 = ROOT / "build" / "ContinuumArm3.fmu"
 BOTH = pytest.mark.parametrize("fmu", [FMU, FMU3], ids=lambda p: p.stem)
 
 
 def _so(fmu: Path) -> Path:
-    return ROOT / "build" / "cmake" / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
+    return ROOT / "build" / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
 
 
 # docs/model.md section 9, ContinuumArm: name -> (causality, type, unit)
@@ -121,7 +121,7 @@ def test_canonical_model_description_equals_the_generated_one(tmp_path):
     fresh = tmp_path / "md.xml"
     subprocess.run([str(GENERATOR), "xml", str(fresh)], check=True)
     canonical = CANONICAL.read_bytes()
-    assert fresh.read_bytes() == canonical, "regenerate: build/cmake/bin/gen_model_description xml modelDescription.xml"
+    assert fresh.read_bytes() == canonical, "regenerate: build/bin/gen_model_description xml modelDescription.xml"
     assert GENERATED.read_bytes() == canonical
     with zipfile.ZipFile(FMU) as z:
         assert z.read("modelDescription.xml") == canonical

@@ -19,8 +19,8 @@ from test_fmu_helpers import ROOT
 
 FMUS = {"ContinuumArm": ROOT / "build" / "ContinuumArm.fmu",
         "JointPID": ROOT / "build" / "JointPID.fmu"}
-GENERATORS = {"ContinuumArm": ROOT / "build" / "cmake" / "bin" / "gen_model_description",
-              "JointPID": ROOT / "build" / "cmake" / "bin" / "pid_gen_md"}
+GENERATORS = {"ContinuumArm": ROOT / "build" / "bin" / "gen_model_description",
+              "JointPID": ROOT / "build" / "bin" / "pid_gen_md"}
 PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
 LICENSE = (ROOT / "LICENSE").read_bytes()
 

@@ -115,3 +115,65 @@ def test_the_c_right_hand_side_is_the_python_one(monkeypatch: pytest.MonkeyPatch
     slow = run_scene(sc)
     assert np.array_equal(fast.values, slow.values) and fast.steps == slow.steps
     assert np.array_equal(fast.event_times, slow.event_times)
+
+
+def test_every_signal_form_runs_in_the_c_right_hand_side(monkeypatch: pytest.MonkeyPatch) -> None:
+    """mono_system.c evaluates signals with the Signal FMU's law (signal_law.c) from the
+    Signal FMU's parameters, so a table and a sum of sines run in C too, bit for bit as the
+    Python loop with contarm/cosim/signals.py."""
+    from contarm.cosim import monolithic
+    from contarm.cosim.plan import make_plan
+
+    doc = {"name": "signals", "stop_time": 0.3, "step": 1e-3, "algorithm": "monolithic",
+           "units": {"arm": {"fmu": str(ROOT / "build" / "ContinuumArm.fmu"),
+                             "parameters": {"in_water": True}}},
+           "inputs": {"arm.tau_e[1]": {"type": "table", "times": [0.0, 0.05, 0.12],
+                                       "values": [0.0, 12.0, 4.0]},
+                      "arm.tau_e[2]": {"type": "sines", "offset": 3.0, "amplitudes": [2.0],
+                                       "frequencies": [7.0], "phases": [0.3]},
+                      "arm.tau_e[3]": {"type": "ramp", "t0": 0.1, "t1": 0.2, "slope": 40.0}},
+           "record": {"variables": ["arm.l[1]", "arm.l[2]", "arm.l[3]", "arm.tau_e[1]",
+                                    "arm.tau_e[2]", "arm.tau_e[3]"]}}
+    sc = parse_scene(doc, SCENES / "signals.toml")
+    plan = make_plan(sc, [_Described(sc)])
+    assert monolithic._CSystem.usable(plan)
+    fast = run_scene(sc)
+    monkeypatch.setenv("CONTARM_MONO_PYTHON", "1")
+    slow = run_scene(sc)
+    assert np.array_equal(fast.values, slow.values) and fast.steps == slow.steps
+    assert fast.column("arm.tau_e[1]")[60] == 12.0 and fast.column("arm.tau_e[1]")[200] == 4.0
+
+
+class _Described:
+    """The arm's variable table behind the Unit interface, for planning without an instance."""
+
+    def __init__(self, sc) -> None:
+        from contarm.cosim.plan import unit_tables
+
+        self.name = "arm"
+        self.variables = unit_tables(sc)[1]["arm"]
+
+
+def test_the_c_system_refuses_an_unknown_signal_parameter() -> None:
+    import ctypes
+
+    from contarm.cosim import monolithic
+
+    lib = monolithic._mono_library()
+    system = lib.mono_new(1, None)
+    try:
+        fns = (ctypes.c_void_p * 6)()
+        vr = (ctypes.c_uint * 1)(1)
+        assert lib.mono_set_unit(system, 0, fns, None, 0, 0, 1, vr) == 0
+
+        def add(**params: float) -> int:
+            names = (ctypes.c_char_p * len(params))(*[k.encode() for k in params])
+            values = (ctypes.c_double * len(params))(*params.values())
+            return lib.mono_add_signal(system, 0, 0, len(params), names, values)
+        assert add(kind=1.0, t0=0.1, after=2.0) == 0
+        assert add(kind=1.0, t_zero=0.1) == -1              # no such parameter
+        assert add(kind=9.0) == -1                          # outside the table's range
+        assert lib.mono_add_signal(system, 0, 0, 1, (ctypes.c_char_p * 1)(b"times[0]"),
+                                   (ctypes.c_double * 1)(1.0)) == -1   # 1-based elements
+    finally:
+        lib.mono_free(system)

@@ -34,7 +34,7 @@ from contarm.model.params import ARM_PARAM_ROWS, ArmParams
 ROOT = Path(__file__).resolve().parents[1]
 LIB = ROOT / "modelica" / "ContinuumArm"
 RESOURCES = LIB / "Resources"
-GEN = ROOT / "build" / "cmake" / "bin" / "gen_modelica"
+GEN = ROOT / "build" / "bin" / "gen_modelica"
 CTEST = ROOT / "build" / "bin" / "contarm_modelica_ctest"
 ARCHIVE = RESOURCES / "Library" / "linux64" / "libcontarm_modelica.a"
 
@@ -136,7 +136,7 @@ def test_generated_files_are_current(tmp_path: Path, what: str, committed: Path)
     fresh = tmp_path / committed.name
     subprocess.run([str(GEN), what, str(fresh)], check=True)
     assert fresh.read_bytes() == committed.read_bytes(), \
-        "regenerate: cmake --build build/cmake --target update_generated"
+        "regenerate: cmake --build build --target update_generated"
 
 
 def packed_expression() -> list[str]:

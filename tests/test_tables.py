@@ -33,7 +33,7 @@ from test_fmu_helpers import Arm
 from test_pid_law import PIDFMU, build_pid_fmu
 
 ROOT = Path(__file__).resolve().parents[1]
-BIN = ROOT / "build" / "cmake" / "bin"
+BIN = ROOT / "build" / "bin"
 ARM_FMU = ROOT / "build" / "ContinuumArm.fmu"
 
 GENERATED = [
@@ -60,7 +60,7 @@ def test_generated_python_rows_are_current(tmp_path: Path, generator: Path,
     fresh = tmp_path / committed.name
     subprocess.run([str(generator), "python", str(fresh)], check=True)
     assert fresh.read_bytes() == committed.read_bytes(), \
-        "regenerate: cmake --build build/cmake --target update_generated"
+        "regenerate: cmake --build build --target update_generated"
 
 
 def test_ctypes_struct_has_the_c_layout() -> None:

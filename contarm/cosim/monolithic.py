@@ -42,6 +42,7 @@ from .plan import Plan, check_scene, make_plan, unit_tables
 from .result import Result
 from .units import MasterError, VarInfo
 from .scene import Scene
+from .signal_source import fmu_parameters
 
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-8      # times each state's nominal value
@@ -194,22 +195,20 @@ def _mono_library() -> Any:
     lib.mono_set_unit.argtypes = [c_void_p, c_size_t, c_void_p, c_void_p, c_size_t, c_size_t,
                                   c_size_t, c_void_p]
     lib.mono_add_wire.argtypes = [c_void_p, c_size_t, c_size_t, c_size_t, c_size_t, c_void_p]
-    lib.mono_add_signal.argtypes = [c_void_p, c_size_t, c_size_t, c_int, c_void_p]
+    lib.mono_add_signal.argtypes = [c_void_p, c_size_t, c_size_t, c_size_t, c_void_p, c_void_p]
     lib.mono_set_order.argtypes = [c_void_p, c_void_p]
     lib.mono_load.argtypes = [c_void_p, c_double, c_void_p]
     lib.mono_last_status.argtypes = [c_void_p]
     return lib
 
 
-def _c_signal(s: Any) -> tuple[int, list[float]] | None:
-    """(kind, parameters) of a signal that mono_system.c evaluates, else None."""
-    if isinstance(s, sig.Constant):
-        return 0, [-math.inf, s.level, s.level, 0.0, 0.0, 0.0]
-    if isinstance(s, sig.Step):
-        return 0, [s.t0, s.before, s.after, 0.0, 0.0, 0.0]
-    if isinstance(s, sig.Ramp):
-        return 1, [s.slope, s.t0, s.t1, s.offset, s.after or 0.0, float(s.after is not None)]
-    return None
+def _c_signal(s: Any) -> dict[str, float | int | bool] | None:
+    """The Signal FMU's parameters of a signal, which mono_system.c evaluates with the Signal
+    FMU's law (signal_law.c); None for a signal with no such form."""
+    try:
+        return fmu_parameters(s)
+    except MasterError:
+        return None
 
 
 class _CSystem:
@@ -235,8 +234,11 @@ class _CSystem:
                 self._ok(lib.mono_add_wire(self.ptr, k, w.idx[0], w.src, len(w.src_vrs),
                                            src_vr), "mono_add_wire")
             for pos, s in plan.signals[k]:
-                kind, par = _c_signal(s)  # type: ignore[misc]
-                self._ok(lib.mono_add_signal(self.ptr, k, pos, kind, (c_double * 6)(*par)),
+                par = _c_signal(s)
+                assert par is not None             # usable(plan) said so
+                names = (ctypes.c_char_p * len(par))(*[n.encode() for n in par])
+                values = (c_double * len(par))(*[float(v) for v in par.values()])
+                self._ok(lib.mono_add_signal(self.ptr, k, pos, len(par), names, values),
                          "mono_add_signal")
         self._ok(lib.mono_set_order(self.ptr, (c_size_t * len(units))(*plan.resolve_order)),
                  "mono_set_order")

@@ -59,7 +59,7 @@ add_executable(contarm_modelica_ctest ${CMAKE_SOURCE_DIR}/tests/c/test_contarm_m
                contarm_modelica.c ${MO_CORE_SOURCES})
 target_include_directories(contarm_modelica_ctest PRIVATE ${MO_INCLUDE_DIR} ${MO_CORE_INCLUDES})
 set_target_properties(contarm_modelica_ctest PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/build/bin)
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_options(contarm_modelica_ctest PRIVATE ${MO_CORE_OPTIONS}
     -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 target_link_options(contarm_modelica_ctest PRIVATE -fsanitize=address,undefined)

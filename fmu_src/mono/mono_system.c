@@ -21,8 +21,7 @@ typedef struct {
 
 typedef struct {
     size_t unit, pos;
-    int kind;
-    double p[6];
+    sig_params p;
 } signal;
 
 struct mono_system {
@@ -120,17 +119,48 @@ int mono_add_wire(mono_system *s, size_t dst, size_t pos, size_t src, size_t n,
     return 0;
 }
 
-int mono_add_signal(mono_system *s, size_t k, size_t pos, int kind, const double p[6])
+/* The row of sig_params named by "name" or "name[k]" (elem: k - 1), or NULL. */
+static const prow *signal_row(const char *name, int *elem)
 {
-    signal *g = (signal *)realloc(s->signals, (s->n_signals + 1) * sizeof *g);
+    const char *bracket = strchr(name, '[');
+    size_t len = bracket != NULL ? (size_t)(bracket - name) : strlen(name);
+    int r;
+    *elem = 0;
+    if (bracket != NULL) {
+        char *end = NULL;
+        const long k = strtol(bracket + 1, &end, 10);
+        if (end == NULL || *end != ']' || end[1] != '\0' || k < 1) return NULL;
+        *elem = (int)(k - 1);
+    }
+    for (r = 0; r < SIG_PARAMS_NROWS; r++) {
+        const prow *row = &sig_params_rows[r];
+        if (strlen(row->name) == len && strncmp(row->name, name, len) == 0)
+            return *elem < row->count && (bracket != NULL) == (row->count > 1) ? row : NULL;
+    }
+    return NULL;
+}
+
+int mono_add_signal(mono_system *s, size_t k, size_t pos, size_t n, const char *const *names,
+                    const double *values)
+{
+    sig_params p;
+    signal *g;
+    size_t j;
+    if (k >= s->n_units || pos >= s->units[k].n_in) return -1;
+    sig_params_default(&p);
+    for (j = 0; j < n; j++) {
+        int elem;
+        const prow *row = signal_row(names[j], &elem);
+        if (row == NULL) return -1;
+        prow_set(&p, row, elem, values[j]);
+    }
+    if (sig_params_validate(&p, NULL, 0) != 0) return -1;
+    g = (signal *)realloc(s->signals, (s->n_signals + 1) * sizeof *g);
     if (g == NULL) return -1;
     s->signals = g;
-    if (k >= s->n_units || pos >= s->units[k].n_in || (kind != MONO_STEP && kind != MONO_RAMP))
-        return -1;
     g[s->n_signals].unit = k;
     g[s->n_signals].pos = pos;
-    g[s->n_signals].kind = kind;
-    memcpy(g[s->n_signals].p, p, sizeof g[s->n_signals].p);
+    g[s->n_signals].p = p;
     s->n_signals++;
     return 0;
 }
@@ -144,16 +174,6 @@ int mono_set_order(mono_system *s, const size_t *order)
     return 0;
 }
 
-/* The value of a signal at t: the expressions of contarm/cosim/signals.py,
-   in the same order (Step: right-continuous; Ramp: offset + slope (t - t0)). */
-static double signal_value(const signal *g, double t)
-{
-    const double *p = g->p;
-    if (g->kind == MONO_STEP) return t >= p[0] ? p[2] : p[1];
-    if (t < p[1]) return p[3];
-    if (t >= p[2]) return p[5] != 0.0 ? p[4] : p[3] + p[0] * (p[2] - p[1]);
-    return p[3] + p[0] * (t - p[1]);
-}
 
 #define WORST(st, call)             \
     do {                            \
@@ -176,7 +196,7 @@ int mono_load(mono_system *s, double t, const double *x)
         if (u->n_in == 0) continue;
         for (j = 0; j < s->n_signals; j++)
             if (s->signals[j].unit == k)
-                u->in_val[s->signals[j].pos] = signal_value(&s->signals[j], t);
+                u->in_val[s->signals[j].pos] = sig_value(&s->signals[j].p, t);
         for (j = 0; j < s->n_wires; j++) {
             const wire *w = &s->wires[j];
             if (w->dst != k) continue;

@@ -8,8 +8,9 @@
  * into its loaded library), its instance, its numbers of states and event
  * indicators and its driven inputs (value references); the wires (a
  * destination unit's inputs from a position on, filled by one fmi2GetReal of
- * a source unit); the input signals of the kinds it can evaluate here
- * (constant, step, ramp); the order in which the units' inputs are resolved
+ * a source unit); the input signals, given by the Signal FMU's parameters and
+ * evaluated by its law (fmu_src/signal/signal_law.h: one implementation of
+ * the signal forms in C); the order in which the units' inputs are resolved
  * (the feedthrough order). Loading a state x at time t sets every unit's time
  * and states, then resolves the inputs in that order (signals, wires, one
  * fmi2SetReal per unit). The right-hand side then reads every unit's
@@ -26,6 +27,7 @@
 #include <stddef.h>
 
 #include "fmi2Functions.h"
+#include "signal_law.h"
 
 typedef struct mono_system mono_system;
 
@@ -38,8 +40,6 @@ typedef struct {
     fmi2GetRealTYPE *get_real;
     fmi2SetRealTYPE *set_real;
 } mono_fmu_functions;
-
-enum { MONO_STEP = 0, MONO_RAMP = 1 };
 
 /* A system of n_units units (NULL if out of memory), and its release. */
 mono_system *mono_new(size_t n_units, double *(*array_of)(void *n_vector));
@@ -54,10 +54,12 @@ int mono_set_unit(mono_system *s, size_t k, const mono_fmu_functions *f, fmi2Com
 int mono_add_wire(mono_system *s, size_t dst, size_t pos, size_t src, size_t n,
                   const fmi2ValueReference *src_vr);
 
-/* Input pos of unit k: a constant (kind MONO_STEP with t0 = -inf), a step
-   (p = t0, before, after: after from t0 on) or a ramp (p = slope, t0, t1,
-   offset, after, has_after: contarm.cosim.signals.Ramp). */
-int mono_add_signal(mono_system *s, size_t k, size_t pos, int kind, const double p[6]);
+/* Input pos of unit k: the signal that the Signal FMU computes with the n
+   parameters names[j] = values[j] ("kind", "t0", "times[2]", ...; the others
+   keep their defaults). 0, or -1 (bad k, unknown name, invalid parameters,
+   out of memory). */
+int mono_add_signal(mono_system *s, size_t k, size_t pos, size_t n, const char *const *names,
+                    const double *values);
 
 /* The order in which the units' inputs are resolved (n = n_units indices). */
 int mono_set_order(mono_system *s, const size_t *order);
