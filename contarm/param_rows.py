@@ -1,4 +1,4 @@
-"""One row of a C parameter table (``fmu_src/common/param_rows.h``), as the generated modules
+"""One row of a C parameter table (``fmu_src/rows/param_rows.h``), as the generated modules
 ``contarm/model/arm_params_table.py`` and ``contarm/control/pid_params_table.py`` list them.
 Imports nothing of the package (like ``paths``): every layer may use it.
 

@@ -61,6 +61,10 @@ int arm_fmu_init_chain(const arm_params p[ARM_FMU_NSEC], arm_chain *chain, char 
    "name = value: reason" lines into msg. */
 int arm_fmu_check_solver(const arm_instance *inst, char *msg, size_t size);
 
+/* The FMU's name of per-section parameter base of actuator i's section: "L0"
+   in ContinuumArm, "L0[2]" in an arm of several (arm_integ_name_fn). */
+void arm_fmu_section_param_name(const char *base, int actuator, char *buf, size_t size);
+
 /* Recomputes every output from the integrator state; 0, or -1 if not finite. */
 int arm_fmu_update_outputs(arm_instance *inst);
 /* Copies l, ldot from the integrator state and marks the other outputs stale. */
@@ -70,13 +74,25 @@ int arm_fmu_outputs_needed(arm_fmu_vr vr);
 /* Computes the stale groups among `groups`; 0, or -1 if an output is not finite. */
 int arm_fmu_refresh_outputs(arm_instance *inst, int groups);
 
-/* Model exchange (fmi2_arm_me.c): dx/dt = (ldot, qddot) at the current
-   state and input into dx (and lddot into v); fmi2Discard if an actuator
-   has no length. */
+/* dx/dt = (ldot, qddot) at the current state and input into dx (and lddot
+   into v); fmi2Discard if an actuator has no length (outputs.c; for model
+   exchange and the getters). */
 fmi2Status arm_fmu_derivatives(arm_instance *inst, const char *fn, double dx[ARM_INTEG_NY]);
 /* The outputs in initialisation mode, from the values set so far: checks
-   them, fills the model, sets the start state (fmi2_arm.c). */
+   them, fills the model, sets the start state (outputs.c). */
 fmi2Status arm_fmu_init_mode_outputs(arm_instance *inst, const char *fn);
+/* The model and state to answer from (outputs.c): in initialisation mode
+   those of the values set so far (checked first), later the initialised
+   ones; fmi2Error if the FMU was never initialised. */
+fmi2Status arm_fmu_ready(arm_instance *inst, const char *fn);
+
+/* checks.c: each "name = value: reason" line of msg logged as
+   "<fn>: <what>: <line>"; the start state (l_start, ldot_start); every
+   parameter, the solver settings and the start values validated, the model
+   (inst->chain) filled, each problem logged. */
+void arm_fmu_log_lines(const arm_instance *inst, const char *fn, const char *what, const char *msg);
+void arm_fmu_initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]);
+fmi2Status arm_fmu_check_params(arm_instance *inst, const char *fn);
 
 /* The contents of an FMU state: what fmi2GetFMUstate saves of an instance
    and fmi2SetFMUstate gives back (not the callbacks, not the model, which

@@ -8,6 +8,8 @@
 
 #include "arm_fmu.h"
 
+enum { CHECK_MSG_SIZE = 2048 };
+
 /* Appends one printf-formatted line to msg (truncated at size). */
 static void add_line(char *msg, size_t size, size_t *used, const char *fmt, ...) FMU_PRINTF(4, 5);
 static void add_line(char *msg, size_t size, size_t *used, const char *fmt, ...)
@@ -213,4 +215,53 @@ int arm_fmu_check_saved(const arm_fmu_saved *s, char *msg, size_t size)
     count += check_times(s, msg, size, &used);
     if (arm_fmu_saved_initialised(s)) count += check_last_input(&s->integ, msg, size, &used);
     return count;
+}
+
+void arm_fmu_section_param_name(const char *base, int actuator, char *buf, size_t size)
+{
+    if (ARM_FMU_NSEC > 1)
+        snprintf(buf, size, "%s[%d]", base, actuator / 3 + 1);
+    else
+        snprintf(buf, size, "%s", base);
+}
+
+/* Logs each "name = value: reason" line of msg as "<fn>: <what>: <line>". */
+void arm_fmu_log_lines(const arm_instance *inst, const char *fn, const char *what, const char *msg)
+{
+    char prefix[64];
+    snprintf(prefix, sizeof prefix, "%s: ", what);
+    fmu_log_lines(&inst->base, fn, prefix, msg);
+}
+
+/* The start state: l_start, ldot_start. */
+void arm_fmu_initial_state(const arm_instance *inst, double y[ARM_INTEG_NY])
+{
+    int i;
+    for (i = 0; i < ARM_FMU_NQ; i++) {
+        y[i] = inst->v[VR_L_START + i];
+        y[ARM_FMU_NQ + i] = inst->v[VR_LDOT_START + i];
+    }
+}
+
+/* Validates all parameters, the solver settings and the start values, and
+   fills inst->chain; logs each problem. */
+fmi2Status arm_fmu_check_params(arm_instance *inst, const char *fn)
+{
+    char msg[CHECK_MSG_SIZE];
+    arm_params p[ARM_FMU_NSEC];
+    double y0[ARM_INTEG_NY];
+    int bad;
+    arm_fmu_params(inst, p);
+    bad = arm_fmu_init_chain(p, &inst->chain, msg, sizeof msg);
+    if (bad != 0) arm_fmu_log_lines(inst, fn, "invalid parameter", msg);
+    if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
+        arm_fmu_log_lines(inst, fn, "invalid parameter", msg);
+        bad = 1;
+    }
+    arm_fmu_initial_state(inst, y0);
+    if (bad == 0 && arm_fmu_check_motion(p, y0, VR_L_START, VR_LDOT_START, msg, sizeof msg) != 0) {
+        arm_fmu_log_lines(inst, fn, "invalid parameter", msg);
+        bad = 1;
+    }
+    return bad ? fmi2Error : fmi2OK;
 }

@@ -17,19 +17,7 @@ static void integ_log(void *ctx, int level, const char *msg)
         fmu_log(&inst->base, fmi2Warning, FMU_LOG_SOLVER, "%s", msg);
 }
 
-/* Logs each "name = value: reason" line of msg as "<fn>: <what>: <line>". */
-static void log_lines(const arm_instance *inst, const char *fn, const char *what, const char *msg)
-{
-    char prefix[64];
-    snprintf(prefix, sizeof prefix, "%s: ", what);
-    fmu_log_lines(&inst->base, fn, prefix, msg);
-}
-
 /* ---- the instance (fmi2Instantiate, fmi2Reset, fmi2FreeInstance: fmu_common_fmi2.c) ---- */
-
-const fmu_kind fmu_model_kind = {ARM_FMU_MODEL_NAME, sizeof(arm_instance),      ARM_FMU_GUID,
-                                 &arm_fmu_table,     offsetof(arm_instance, v), ARM_INTEG_NY,
-                                 ARM_INTEG_NROOTS};
 
 void fmu_model_reset(fmu_base *b)
 {
@@ -45,21 +33,22 @@ void fmu_model_reset(fmu_base *b)
     inst->base.time = 0.0;
 }
 
-void fmu_model_release(fmu_base *b)
+static void release(fmu_base *b)
 {
     arm_integ_free(&((arm_instance *)b)->integ);
 }
 
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
-                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
+/* fmi2SetupExperiment (fmu_common_fmi2.c): the tolerance, start and stop time, checked. */
+static fmi2Status setup_experiment(fmu_base *b, const char *fn, fmi2Boolean toleranceDefined,
+                                   fmi2Real tolerance, fmi2Real startTime,
+                                   fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
-    FMU_BEGIN(c, "fmi2SetupExperiment", FMU_MASK_SETUP_EXPERIMENT);
-    arm_instance *inst = (arm_instance *)c;
+    arm_instance *inst = (arm_instance *)b;
     char msg[MSG_SIZE];
     if (arm_fmu_check_experiment(toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime,
                                  msg, sizeof msg) != 0) {
-        log_lines(inst, FMU_FN, "invalid argument", msg);
-        FMU_CHECK(fmi2Error);
+        arm_fmu_log_lines(inst, fn, "invalid argument", msg);
+        return fmi2Error;
     }
     inst->tolerance_defined = toleranceDefined ? 1 : 0;
     inst->tolerance = tolerance;
@@ -67,61 +56,36 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     inst->stop_time_defined = stopTimeDefined ? 1 : 0;
     inst->stop_time = stopTime;
     inst->base.time = startTime;
-    FMU_END();
+    return fmi2OK;
 }
 
-static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY])
+/* fmi2Terminate (fmu_common_fmi2.c): the solver's statistics to the log. */
+static void terminate(fmu_base *b)
 {
-    int i;
-    for (i = 0; i < ARM_FMU_NQ; i++) {
-        y[i] = inst->v[VR_L_START + i];
-        y[ARM_FMU_NQ + i] = inst->v[VR_LDOT_START + i];
-    }
+    arm_integ_stats st = arm_integ_get_stats(&((arm_instance *)b)->integ);
+    fmu_log(b, fmi2OK, FMU_LOG_SOLVER,
+            "statistics at t = %g: %ld steps, %ld RHS evaluations, %ld Jacobians, "
+            "%ld error-test failures, %ld restarts, %ld limit events",
+            b->time, st.steps, st.rhs_evals, st.jac_evals, st.err_test_fails, st.restarts,
+            st.roots);
 }
 
-/* Validates all parameters, the solver settings and the start values, and
-   fills inst->chain; logs each problem. */
-static fmi2Status check_params(arm_instance *inst, const char *fn)
-{
-    char msg[MSG_SIZE];
-    arm_params p[ARM_FMU_NSEC];
-    double y0[ARM_INTEG_NY];
-    int bad;
-    arm_fmu_params(inst, p);
-    bad = arm_fmu_init_chain(p, &inst->chain, msg, sizeof msg);
-    if (bad != 0) log_lines(inst, fn, "invalid parameter", msg);
-    if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, "invalid parameter", msg);
-        bad = 1;
-    }
-    initial_state(inst, y0);
-    if (bad == 0 && arm_fmu_check_motion(p, y0, VR_L_START, VR_LDOT_START, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, "invalid parameter", msg);
-        bad = 1;
-    }
-    return bad ? fmi2Error : fmi2OK;
-}
+const fmu_kind fmu_model_kind = {.model_name = ARM_FMU_MODEL_NAME,
+                                 .size = sizeof(arm_instance),
+                                 .guid = ARM_FMU_GUID,
+                                 .vars = &arm_fmu_table,
+                                 .v_offset = offsetof(arm_instance, v),
+                                 .n_states = ARM_INTEG_NY,
+                                 .n_event_indicators = ARM_INTEG_NROOTS,
+                                 .setup_experiment = setup_experiment,
+                                 .terminate = terminate,
+                                 .release = release};
 
 /* The input variables: tau_e, then F_tip. */
 static void input_values(const arm_instance *inst, double u[ARM_FMU_NU])
 {
     int i;
     for (i = 0; i < ARM_FMU_NU; i++) u[i] = inst->v[arm_fmu_input_vr(i)];
-}
-
-/* Outputs during initialisation mode: from the start values. */
-fmi2Status arm_fmu_init_mode_outputs(arm_instance *inst, const char *fn)
-{
-    double y0[ARM_INTEG_NY];
-    fmi2Status st = check_params(inst, fn);
-    if (st != fmi2OK) return st;
-    initial_state(inst, y0);
-    arm_integ_set_state(&inst->integ, inst->start_time, y0); /* not created yet */
-    if (arm_fmu_update_outputs(inst) != 0) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs at the start values");
-        return fmi2Error;
-    }
-    return fmi2OK;
 }
 
 /* The integrator's settings from the (validated) parameters. */
@@ -138,6 +102,7 @@ static void integ_config(const arm_instance *inst, arm_integ_config *cfg)
     cfg->t_stop_defined = inst->stop_time_defined;
     cfg->t_stop = inst->stop_time;
     cfg->t_origin = inst->start_time;
+    cfg->param_name = arm_fmu_section_param_name;
 }
 
 /* (Re)creates the integrator at (t0, y0) with the current input
@@ -162,8 +127,8 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     arm_instance *inst = (arm_instance *)c;
     double y0[ARM_INTEG_NY];
     arm_integ_config cfg;
-    FMU_CHECK(check_params(inst, FMU_FN));
-    initial_state(inst, y0);
+    FMU_CHECK(arm_fmu_check_params(inst, FMU_FN));
+    arm_fmu_initial_state(inst, y0);
     integ_config(inst, &cfg);
     /* model exchange: the importer integrates (fmi2_arm_me.c) */
     if (FMU_BASE->type == fmi2ModelExchange) cfg.solver = ARM_SOLVER_RK4;
@@ -175,19 +140,6 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS,
             "initialised at t = %g: solver %d, rtol %g, atol %g, in_water %d", inst->start_time,
             (int)cfg.solver, cfg.rtol, cfg.atol, inst->chain.section[0].p.in_water);
-    FMU_END();
-}
-
-fmi2Status fmi2Terminate(fmi2Component c)
-{
-    FMU_BEGIN(c, "fmi2Terminate", FMU_MASK_TERMINATE);
-    arm_integ_stats st = arm_integ_get_stats(&((arm_instance *)c)->integ);
-    fmu_log(FMU_BASE, fmi2OK, FMU_LOG_SOLVER,
-            "statistics at t = %g: %ld steps, %ld RHS evaluations, %ld Jacobians, "
-            "%ld error-test failures, %ld restarts, %ld limit events",
-            FMU_BASE->time, st.steps, st.rhs_evals, st.jac_evals, st.err_test_fails, st.restarts,
-            st.roots);
-    FMU_BASE->state = FMU_ST_TERMINATED;
     FMU_END();
 }
 
@@ -349,16 +301,16 @@ static fmi2Status check_saved(const arm_instance *inst, const char *fn, const ar
     arm_params p[ARM_FMU_NSEC];
     arm_instance tmp = *inst; /* only for the checks that read an instance */
     if (arm_fmu_check_saved(s, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, "invalid saved state", msg);
+        arm_fmu_log_lines(inst, fn, "invalid saved state", msg);
         return fmi2Error;
     }
     if (!arm_fmu_saved_initialised(s)) return fmi2OK;
     load(&tmp, s);
     memset(&tmp.integ, 0, sizeof tmp.integ); /* never run: holds the state for the outputs */
-    if (check_params(&tmp, fn) != fmi2OK) return fmi2Error;
+    if (arm_fmu_check_params(&tmp, fn) != fmi2OK) return fmi2Error;
     arm_fmu_params(&tmp, p);
     if (arm_fmu_check_motion(p, s->integ.y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, "invalid saved state", msg);
+        arm_fmu_log_lines(inst, fn, "invalid saved state", msg);
         return fmi2Error;
     }
     arm_integ_set_state(&tmp.integ, s->time, s->integ.y);

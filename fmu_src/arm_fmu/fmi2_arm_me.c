@@ -9,27 +9,16 @@
    never advanced; it only holds the state (and the model) that the outputs
    are computed from (outputs.c), as in co-simulation. */
 #include <math.h>
-#include <stdio.h>
 
 #include "arm_fmu.h"
 
 enum { MSG_SIZE = 1024 };
 
-/* The model and state to answer from: in initialisation mode those of the
-   values set so far (checked first), later the initialised ones. */
-static fmi2Status ready(arm_instance *inst, const char *fn)
-{
-    if (inst->base.state == FMU_ST_INIT_MODE) return arm_fmu_init_mode_outputs(inst, fn);
-    if (inst->integ.chain != NULL) return fmi2OK;
-    fmu_log_status(&inst->base, fmi2Error, fn, "the FMU was never initialised");
-    return fmi2Error;
-}
-
 fmi2Status fmu_me_get_states(fmu_base *b, const char *fn, double x[])
 {
     arm_instance *inst = (arm_instance *)b;
     int i;
-    const fmi2Status st = ready(inst, fn);
+    const fmi2Status st = arm_fmu_ready(inst, fn);
     if (st != fmi2OK) return st;
     for (i = 0; i < ARM_INTEG_NY; i++) x[i] = inst->integ.y[i];
     return fmi2OK;
@@ -49,44 +38,12 @@ fmi2Status fmu_me_nominals(fmu_base *b, const char *fn, double x[])
 {
     arm_instance *inst = (arm_instance *)b;
     int i;
-    const fmi2Status st = ready(inst, fn);
+    const fmi2Status st = arm_fmu_ready(inst, fn);
     if (st != fmi2OK) return st;
     for (i = 0; i < ARM_FMU_NQ; i++) {
         const arm_params *p = &inst->chain.section[i / 3].p; /* actuator i's section */
         x[i] = arm_fmu_nominal_l(p);
         x[ARM_FMU_NQ + i] = arm_fmu_nominal_ldot(p);
-    }
-    return fmi2OK;
-}
-
-fmi2Status arm_fmu_derivatives(arm_instance *inst, const char *fn, double dx[ARM_INTEG_NY])
-{
-    char msg[MSG_SIZE];
-    const double *y = inst->integ.y;
-    arm_params p[ARM_FMU_NSEC];
-    double u[ARM_FMU_NU];
-    int i;
-    const fmi2Status st = ready(inst, fn);
-    if (st != fmi2OK) return st;
-    /* finite (the setters' rule) and L0 + l_i > 0: the model ends at zero length */
-    arm_fmu_params(inst, p);
-    if (arm_fmu_check_motion(p, y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
-        fmu_log_lines(&inst->base, fn, "outside the model at the current states: ", msg);
-        return fmi2Discard;
-    }
-    for (i = 0; i < ARM_FMU_NU; i++) u[i] = inst->v[arm_fmu_input_vr(i)]; /* tau_e, F_tip */
-    for (i = 0; i < ARM_FMU_NQ; i++) dx[i] = y[ARM_FMU_NQ + i];
-    if (arm_chain_qddot(&inst->chain, y, y + ARM_FMU_NQ, u, u + ARM_FMU_NQ, dx + ARM_FMU_NQ) != 0) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "the core failed at t = %.17g", inst->base.time);
-        return fmi2Error;
-    }
-    for (i = 0; i < ARM_FMU_NQ; i++) {
-        if (!isfinite(dx[ARM_FMU_NQ + i])) {
-            fmu_log_status(&inst->base, fmi2Error, fn, "lddot[%d] = %g at t = %.17g: not finite",
-                           i + 1, dx[ARM_FMU_NQ + i], inst->base.time);
-            return fmi2Error;
-        }
-        inst->v[VR_LDDOT + i] = dx[ARM_FMU_NQ + i];
     }
     return fmi2OK;
 }
@@ -99,7 +56,7 @@ fmi2Status fmu_me_derivatives(fmu_base *b, const char *fn, double dx[])
 fmi2Status fmu_me_indicators(fmu_base *b, const char *fn, double z[])
 {
     arm_instance *inst = (arm_instance *)b;
-    const fmi2Status st = ready(inst, fn);
+    const fmi2Status st = arm_fmu_ready(inst, fn);
     if (st != fmi2OK) return st;
     arm_integ_limit_indicators(&inst->chain, inst->integ.y, z);
     return fmi2OK;

@@ -68,14 +68,23 @@ static int state_physical(const arm_integ *integ, const double y[ARM_INTEG_NY])
     return unphysical_actuator(integ, y) < 0;
 }
 
+/* The FMU's name of parameter base of actuator i's section (cfg.param_name). */
+static void param_name(const arm_integ *integ, const char *base, int i, char *buf, size_t size)
+{
+    if (integ->cfg.param_name != NULL)
+        integ->cfg.param_name(base, i, buf, size);
+    else
+        snprintf(buf, size, "%s", base);
+}
+
 /* "actuator <i> compressed to zero length ..." into integ->msg if y is not
    physical; 1 then, else 0. */
 static int report_unphysical(arm_integ *integ, double t, const double y[ARM_INTEG_NY])
 {
     const int i = unphysical_actuator(integ, y);
-    char L0[16] = "L0";
+    char L0[16];
     if (i < 0) return 0;
-    if (ARM_FMU_NSEC > 1) snprintf(L0, sizeof L0, "L0[%d]", i / 3 + 1);
+    param_name(integ, "L0", i, L0, sizeof L0);
     snprintf(integ->msg, sizeof integ->msg,
              "actuator %d compressed to zero length (%s + l[%d] = %g m) at t = %.17g: the model "
              "ends there",
@@ -608,8 +617,7 @@ static arm_integ_result advance_cvode(arm_integ *integ, double t_end)
                 char limit[16];
                 if (roots[k] == 0) continue;
                 /* the limit of actuator k / 2's section: l_max[j] in an arm of several */
-                snprintf(limit, sizeof limit, "%s", k % 2 == 0 ? "l_max" : "l_min");
-                if (ARM_FMU_NSEC > 1) snprintf(limit + 5, sizeof limit - 5, "[%d]", k / 6 + 1);
+                param_name(integ, k % 2 == 0 ? "l_max" : "l_min", k / 2, limit, sizeof limit);
                 used += (size_t)snprintf(buf + used, sizeof buf - used, " l[%d] %s %s", k / 2 + 1,
                                          roots[k] > 0 ? "rises through" : "falls through", limit);
             }

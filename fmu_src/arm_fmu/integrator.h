@@ -28,6 +28,8 @@
 #ifndef ARM_FMU_INTEGRATOR_H
 #define ARM_FMU_INTEGRATOR_H
 
+#include <stddef.h>
+
 #include "arm_fmu_sections.h"
 #include "chain.h"
 
@@ -55,6 +57,11 @@ typedef enum {
 /* Called for limit events and solver messages; level 0 info, 1 warning. */
 typedef void (*arm_integ_log_fn)(void *ctx, int level, const char *msg);
 
+/* The FMU's name of the per-section parameter `base` ("L0", "l_max", "l_min")
+   of actuator i's section ("L0", or "L0[2]" in an arm of several), for the
+   solver's messages: the solver layer does not know the FMU's names. */
+typedef void (*arm_integ_name_fn)(const char *base, int actuator, char *buf, size_t size);
+
 typedef struct {
     long steps, rhs_evals, jac_evals, err_test_fails, restarts, roots;
 } arm_integ_stats;
@@ -73,7 +80,8 @@ typedef struct {
     int overstep;       /* CVODE may step past t_end and interpolate */
     int t_stop_defined; /* the experiment's stop time, never passed */
     double t_stop;
-    double t_origin; /* the experiment's start time: CVODE's time is t - t_origin */
+    double t_origin;              /* the experiment's start time: CVODE's time is t - t_origin */
+    arm_integ_name_fn param_name; /* NULL: the bare base name */
 } arm_integ_config;
 
 /* Everything an FMU state needs to continue a run: the time, the state, the

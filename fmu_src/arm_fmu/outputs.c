@@ -1,8 +1,12 @@
 /* outputs.c -- the FMU's outputs from the integrator state and the core:
-   l and ldot after every step, the others on demand. */
+   l and ldot after every step, the others on demand; the outputs in
+   initialisation mode; the state derivatives (model exchange, lddot). Below
+   both fmi2_arm.c and fmi2_arm_me.c, which call it and not each other. */
 #include <math.h>
 
 #include "arm_fmu.h"
+
+enum { MSG_SIZE = 1024 };
 
 void arm_fmu_update_state_outputs(arm_instance *inst)
 {
@@ -58,4 +62,62 @@ int arm_fmu_update_outputs(arm_instance *inst)
 {
     arm_fmu_update_state_outputs(inst);
     return arm_fmu_refresh_outputs(inst, ARM_FMU_STALE_SHAPE | ARM_FMU_STALE_ENERGY);
+}
+
+/* The model and state to answer from: in initialisation mode those of the
+   values set so far (checked first), later the initialised ones. */
+fmi2Status arm_fmu_ready(arm_instance *inst, const char *fn)
+{
+    if (inst->base.state == FMU_ST_INIT_MODE) return arm_fmu_init_mode_outputs(inst, fn);
+    if (inst->integ.chain != NULL) return fmi2OK;
+    fmu_log_status(&inst->base, fmi2Error, fn, "the FMU was never initialised");
+    return fmi2Error;
+}
+
+/* Outputs during initialisation mode: from the start values. */
+fmi2Status arm_fmu_init_mode_outputs(arm_instance *inst, const char *fn)
+{
+    double y0[ARM_INTEG_NY];
+    fmi2Status st = arm_fmu_check_params(inst, fn);
+    if (st != fmi2OK) return st;
+    arm_fmu_initial_state(inst, y0);
+    arm_integ_set_state(&inst->integ, inst->start_time, y0); /* not created yet */
+    if (arm_fmu_update_outputs(inst) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs at the start values");
+        return fmi2Error;
+    }
+    return fmi2OK;
+}
+
+/* dx/dt = (ldot, qddot) at the current state and input (arm_fmu.h). */
+fmi2Status arm_fmu_derivatives(arm_instance *inst, const char *fn, double dx[ARM_INTEG_NY])
+{
+    char msg[MSG_SIZE];
+    const double *y = inst->integ.y;
+    arm_params p[ARM_FMU_NSEC];
+    double u[ARM_FMU_NU];
+    int i;
+    const fmi2Status st = arm_fmu_ready(inst, fn);
+    if (st != fmi2OK) return st;
+    /* finite (the setters' rule) and L0 + l_i > 0: the model ends at zero length */
+    arm_fmu_params(inst, p);
+    if (arm_fmu_check_motion(p, y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
+        fmu_log_lines(&inst->base, fn, "outside the model at the current states: ", msg);
+        return fmi2Discard;
+    }
+    for (i = 0; i < ARM_FMU_NU; i++) u[i] = inst->v[arm_fmu_input_vr(i)]; /* tau_e, F_tip */
+    for (i = 0; i < ARM_FMU_NQ; i++) dx[i] = y[ARM_FMU_NQ + i];
+    if (arm_chain_qddot(&inst->chain, y, y + ARM_FMU_NQ, u, u + ARM_FMU_NQ, dx + ARM_FMU_NQ) != 0) {
+        fmu_log_status(&inst->base, fmi2Error, fn, "the core failed at t = %.17g", inst->base.time);
+        return fmi2Error;
+    }
+    for (i = 0; i < ARM_FMU_NQ; i++) {
+        if (!isfinite(dx[ARM_FMU_NQ + i])) {
+            fmu_log_status(&inst->base, fmi2Error, fn, "lddot[%d] = %g at t = %.17g: not finite",
+                           i + 1, dx[ARM_FMU_NQ + i], inst->base.time);
+            return fmi2Error;
+        }
+        inst->v[VR_LDDOT + i] = dx[ARM_FMU_NQ + i];
+    }
+    return fmi2OK;
 }

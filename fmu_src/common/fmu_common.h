@@ -144,6 +144,20 @@ typedef struct {
     /* model exchange (fmu_common_me.c): the numbers of continuous states and
        event indicators; 0 states: co-simulation only */
     size_t n_states, n_event_indicators;
+    /* Optional hooks of an FMU with a solver (NULL: the glue's default, for
+       the solver-free FMUs):
+         setup_experiment  fmi2SetupExperiment's checks and settings (default:
+                           the start time, which must be finite; no tolerance
+                           to take, nothing that ends at a stop time)
+         terminate         before fmi2Terminate's change of state (e.g. the
+                           solver statistics to the log)
+         release           frees what the instance holds (fmi2FreeInstance;
+                           default: nothing beyond the instance itself) */
+    fmi2Status (*setup_experiment)(fmu_base *b, const char *fn, fmi2Boolean tolerance_defined,
+                                   fmi2Real tolerance, fmi2Real start_time,
+                                   fmi2Boolean stop_time_defined, fmi2Real stop_time);
+    void (*terminate)(fmu_base *b);
+    void (*release)(fmu_base *b);
 } fmu_kind;
 
 /*
@@ -162,21 +176,14 @@ void *fmu_instance_new(const fmu_kind *kind, fmi2String instance_name, fmi2Type 
    instance that starts with it (with the host's callbacks). */
 void fmu_instance_free(fmu_base *b);
 
-/* Provided by each FMU, for fmi2Instantiate, fmi2Reset and fmi2FreeInstance
-   of fmu_common_fmi2.c:
-     fmu_model_kind     its fmu_kind
+/* Provided by each FMU, for fmi2Instantiate, fmi2Reset, fmi2SetupExperiment,
+   fmi2Terminate and fmi2FreeInstance of fmu_common_fmi2.c:
+     fmu_model_kind     its fmu_kind (with its optional hooks)
      fmu_model_reset    the start values of everything (the base's time
                         too), releasing what the instance holds (called on
-                        a zeroed instance by fmi2Instantiate, then by fmi2Reset)
-     fmu_model_release  frees what the instance holds (fmi2FreeInstance) */
+                        a zeroed instance by fmi2Instantiate, then by fmi2Reset) */
 extern const fmu_kind fmu_model_kind;
 void fmu_model_reset(fmu_base *b);
-void fmu_model_release(fmu_base *b);
-
-/* The work of fmi2SetupExperiment for an FMU without a solver (JointPID,
-   Signal: no tolerance to take, nothing that ends at a stop time): the start
-   time, which must be finite. */
-fmi2Status fmu_setup_start_time(fmi2Component c, fmi2Real startTime);
 
 /* The state that fmi2ExitInitializationMode leaves the instance in: event
    mode in model exchange, stepComplete in co-simulation. */
@@ -311,9 +318,9 @@ void fmu_buf_get(fmu_buf *buf, void *dst, size_t n);
 /*
  * FMI functions defined once in fmu_common_fmi2.c for every FMU:
  *   fmi2GetTypesPlatform, fmi2GetVersion, fmi2SetDebugLogging,
- *   fmi2Instantiate, fmi2FreeInstance, fmi2Reset (through the FMU's
- *   fmu_model_kind, fmu_model_reset, fmu_model_release),
- *   fmi2EnterInitializationMode,
+ *   fmi2Instantiate, fmi2FreeInstance, fmi2Reset, fmi2SetupExperiment,
+ *   fmi2Terminate (through the FMU's fmu_model_kind and its hooks, and
+ *   fmu_model_reset), fmi2EnterInitializationMode,
  *   fmi2GetString, fmi2SetString (no String variables: any vr is unknown),
  *   fmi2GetDirectionalDerivative, fmi2GetRealOutputDerivatives (not provided:
  *   fmi2Error),

@@ -17,7 +17,7 @@ const char *fmi2GetVersion(void)
     return fmi2Version;
 }
 
-/* ---- the instance: the FMU's fmu_model_kind, fmu_model_reset, fmu_model_release ---- */
+/* ---- the instance: the FMU's fmu_model_kind (and its hooks), fmu_model_reset ---- */
 
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
                               fmi2String fmuResourceLocation,
@@ -42,7 +42,7 @@ void fmi2FreeInstance(fmi2Component c)
     if (fmu_check_state(b, "fmi2FreeInstance", FMU_MASK_FREE_INSTANCE) != 0 &&
         b->state != FMU_ST_FATAL)
         return;
-    fmu_model_release(b);
+    if (fmu_model_kind.release != NULL) fmu_model_kind.release(b);
     fmu_instance_free(b);
 }
 
@@ -87,11 +87,25 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
     FMU_END();
 }
 
-fmi2Status fmu_setup_start_time(fmi2Component c, fmi2Real startTime)
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
     FMU_BEGIN(c, "fmi2SetupExperiment", FMU_MASK_SETUP_EXPERIMENT);
-    if (!isfinite(startTime)) FMU_FAIL(fmi2Error, "startTime = %g: not finite", startTime);
-    FMU_BASE->time = startTime;
+    if (fmu_model_kind.setup_experiment != NULL) {
+        FMU_CHECK(fmu_model_kind.setup_experiment(FMU_BASE, FMU_FN, toleranceDefined, tolerance,
+                                                  startTime, stopTimeDefined, stopTime));
+    } else {
+        if (!isfinite(startTime)) FMU_FAIL(fmi2Error, "startTime = %g: not finite", startTime);
+        FMU_BASE->time = startTime;
+    }
+    FMU_END();
+}
+
+fmi2Status fmi2Terminate(fmi2Component c)
+{
+    FMU_BEGIN(c, "fmi2Terminate", FMU_MASK_TERMINATE);
+    if (fmu_model_kind.terminate != NULL) fmu_model_kind.terminate(FMU_BASE);
+    FMU_BASE->state = FMU_ST_TERMINATED;
     FMU_END();
 }
 

@@ -174,7 +174,6 @@ int mono_set_order(mono_system *s, const size_t *order)
     return 0;
 }
 
-
 #define WORST(st, call)             \
     do {                            \
         const int s_ = (int)(call); \

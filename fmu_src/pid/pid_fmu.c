@@ -13,11 +13,16 @@
 
 enum { MSG_SIZE = 1024 };
 
-/* ---- the instance (fmi2Instantiate, fmi2Reset, fmi2FreeInstance: fmu_common_fmi2.c) ---- */
+/* ---- the instance (fmi2Instantiate, fmi2Reset, fmi2SetupExperiment, fmi2Terminate,
+   fmi2FreeInstance: fmu_common_fmi2.c; no solver, so none of its hooks) ---- */
 
-const fmu_kind fmu_model_kind = {PID_MODEL_NAME, sizeof(pid_instance),      PID_GUID,
-                                 &pid_fmu_table, offsetof(pid_instance, v), 2 * PID_N,
-                                 PID_CT_NZ};
+const fmu_kind fmu_model_kind = {.model_name = PID_MODEL_NAME,
+                                 .size = sizeof(pid_instance),
+                                 .guid = PID_GUID,
+                                 .vars = &pid_fmu_table,
+                                 .v_offset = offsetof(pid_instance, v),
+                                 .n_states = 2 * PID_N,
+                                 .n_event_indicators = PID_CT_NZ};
 
 void fmu_model_reset(fmu_base *b)
 {
@@ -26,21 +31,6 @@ void fmu_model_reset(fmu_base *b)
     pid_params_default(&inst->p);
     pid_state_reset(&inst->s);
     inst->base.time = 0.0;
-}
-
-void fmu_model_release(fmu_base *b)
-{
-    (void)b; /* the instance holds nothing beyond itself */
-}
-
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
-                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
-{
-    (void)toleranceDefined;
-    (void)tolerance;
-    (void)stopTimeDefined;
-    (void)stopTime;
-    return fmu_setup_start_time(c, startTime);
 }
 
 /* Validates the parameters in v and fills inst->p; logs each problem. */
@@ -62,13 +52,6 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     if (FMU_BASE->type == fmi2ModelExchange) pid_fmu_me_start(inst, &inst->p);
     FMU_BASE->state = fmu_initialised_state(FMU_BASE);
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS, "initialised at t = %g", FMU_BASE->time);
-    FMU_END();
-}
-
-fmi2Status fmi2Terminate(fmi2Component c)
-{
-    FMU_BEGIN(c, "fmi2Terminate", FMU_MASK_TERMINATE);
-    FMU_BASE->state = FMU_ST_TERMINATED;
     FMU_END();
 }
 

@@ -27,13 +27,12 @@ typedef struct {
 
 /* ---- the instance ---- */
 
-const fmu_kind fmu_model_kind = {SIG_MODEL_NAME,
-                                 sizeof(sig_instance),
-                                 SIG_GUID,
-                                 &sig_fmu_table,
-                                 offsetof(sig_instance, v),
-                                 0,
-                                 0};
+/* co-simulation only (no states), no solver (no hooks) */
+const fmu_kind fmu_model_kind = {.model_name = SIG_MODEL_NAME,
+                                 .size = sizeof(sig_instance),
+                                 .guid = SIG_GUID,
+                                 .vars = &sig_fmu_table,
+                                 .v_offset = offsetof(sig_instance, v)};
 
 void fmu_model_reset(fmu_base *b)
 {
@@ -41,21 +40,6 @@ void fmu_model_reset(fmu_base *b)
     sig_fmu_start_values(inst->v);
     sig_params_default(&inst->p);
     inst->base.time = 0.0;
-}
-
-void fmu_model_release(fmu_base *b)
-{
-    (void)b; /* the instance holds nothing beyond itself */
-}
-
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
-                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
-{
-    (void)toleranceDefined;
-    (void)tolerance;
-    (void)stopTimeDefined;
-    (void)stopTime;
-    return fmu_setup_start_time(c, startTime);
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
@@ -71,13 +55,6 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     FMU_BASE->state = FMU_ST_STEP_COMPLETE;
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS, "initialised at t = %g: kind %d", FMU_BASE->time,
             inst->p.kind);
-    FMU_END();
-}
-
-fmi2Status fmi2Terminate(fmi2Component c)
-{
-    FMU_BEGIN(c, "fmi2Terminate", FMU_MASK_TERMINATE);
-    FMU_BASE->state = FMU_ST_TERMINATED;
     FMU_END();
 }
 
