@@ -33,7 +33,7 @@ from test_fmu_helpers import Arm
 from test_pid_law import PIDFMU, build_pid_fmu
 
 ROOT = Path(__file__).resolve().parents[1]
-BIN = ROOT / "build" / "cmake" / "bin"
+BIN = ROOT / "build" / "bin"
 ARM_FMU = ROOT / "build" / "ContinuumArm.fmu"
 
 GENERATED = [
@@ -60,7 +60,7 @@ def test_generated_python_rows_are_current(tmp_path: Path, generator: Path,
     fresh = tmp_path / committed.name
     subprocess.run([str(generator), "python", str(fresh)], check=True)
     assert fresh.read_bytes() == committed.read_bytes(), \
-        "regenerate: cmake --build build/cmake --target update_generated"
+        "regenerate: cmake --build build --target update_generated"
 
 
 def test_ctypes_struct_has_the_c_layout() -> None:
@@ -190,10 +190,10 @@ def test_pid_model_description_is_the_rows() -> None:
 def test_python_pid_value_references_are_the_fmus() -> None:
     """contarm.control.pid_vrs lays out the JointPID value references from the generated
     table; they are the built FMU's, every variable, so that the Python twin of the FMU
-    (master.PythonPIDUnit) cannot drift when a parameter is added."""
+    (python_pid.PythonPIDUnit) cannot drift when a parameter is added."""
     from fmpy import read_model_description
     from contarm.control.pid_vrs import pid_value_references
-    from contarm.cosim.master import PID_VARIABLES
+    from contarm.cosim.python_pid import PID_VARIABLES
     md = read_model_description(str(build_pid_fmu()))
     fmu = {v.name: v.valueReference for v in md.modelVariables}
     assert pid_value_references() == fmu

@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.legend_handler import HandlerTuple  # noqa: E402
 
-from ..cosim.master import Result  # noqa: E402
+from ..cosim.result import Result  # noqa: E402
 from ..cosim.scene import Scene  # noqa: E402
 
 DPI = 200
