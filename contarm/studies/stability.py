@@ -435,7 +435,7 @@ def plot(lin: dict[str, Any], bis: dict[str, Any], path: Path) -> Path:
                  "(nonlinear)", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=6)
-    return save_figure(fig, path, dpi=110)
+    return save_figure(fig, path)
 
 
 def run_all(log: Any = print, fast: bool = False) -> dict[str, Any]:

@@ -308,7 +308,7 @@ def plot(points: list[Point], path: Path, title: str) -> Path:
         ax.grid(True, which="both", alpha=0.3)
     axes[0 if by_step else 2].legend(fontsize=7, loc="lower left" if not by_step else "best")
     fig.suptitle(title, fontsize=11)
-    return save_figure(fig, path, dpi=110)
+    return save_figure(fig, path)
 
 
 def table(points: list[Point]) -> str:
