@@ -526,9 +526,11 @@ def test_an_unknown_interface_is_refused():
 
 
 def test_rk4_unstable_step_is_a_discard():
-    """RK4 with one sub-step per 1 ms is beyond its stability limit (modes near 0.2 ms):
-    the state grows until it is not finite, and the FMU says so with fmi2Discard."""
-    a = Arm().init(in_water=True, solver=2, rk4_substeps=1)
+    """RK4 with one sub-step per 1 ms is beyond its stability limit for the lighter arm of a
+    2.5 mm bore (its fast elongation mode, (m/9)/d = 0.44 ms): the state grows until it is
+    not finite, and the FMU says so with fmi2Discard. (With the default 5 mm bore that mode's
+    0.63 ms lies just inside RK4's limit at 1 ms.)"""
+    a = Arm().init(in_water=True, solver=2, rk4_substeps=1, r_h=0.0025)
     with pytest.raises(FMICallException) as e:
         water_scene(a, t_end=1.0)
     assert e.value.status == DISCARD
