@@ -27,7 +27,9 @@ def test_errors_fall_with_the_tolerance(ref):
 
 
 def test_rk4_instability_is_reported(ref):
-    p = W._fig5_point("RK4", "1 substep", 1, {"solver": 2, "rk4_substeps": 1}, 1e-3, ref, 1)
+    # one RK4 step per 10 ms: far beyond the limit of the 0.63 ms elongation mode (with the
+    # default 5 mm bore one step per 1 ms is just inside it)
+    p = W._fig5_point("RK4", "1 substep", 1, {"solver": 2, "rk4_substeps": 1}, 1e-2, ref, 1)
     assert math.isinf(p.err_l) and "unstable" in p.note
 
 
