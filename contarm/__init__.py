@@ -1,4 +1,4 @@
-"""contarm: simulation of a variable-length continuum arm section (Godage et al. 2011).
+"""contarm: simulation of a variable-length continuum arm of one or more sections (Godage 2011).
 
 The library, in layers (each imports only from the ones above it):
 

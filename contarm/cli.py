@@ -291,8 +291,8 @@ def _delegate(module: str) -> Callable[[argparse.Namespace], int]:
 
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m contarm", description="FMI simulation units "
-                                 "of a continuum arm section: the paper's scenes, the "
-                                 "accuracy and stability report, the benchmarks.",
+                                 "of a continuum arm of one or more sections: the paper's "
+                                 "scenes, the accuracy and stability report, the benchmarks.",
                                  epilog="`python -m contarm VERB --help` tells each verb's "
                                  "options.")
     sub = ap.add_subparsers(dest="cmd", required=True, metavar="VERB")
@@ -332,7 +332,7 @@ def parser() -> argparse.ArgumentParser:
     for verb, (module, text) in DELEGATED.items():
         d = sub.add_parser(verb, help=text, add_help=False)
         d.set_defaults(func=_delegate(module), delegated=True)
-    b = sub.add_parser("bench", help="benchmarks: bench core, bench chain, bench fmu, bench sweep")
+    b = sub.add_parser("bench", help="benchmarks: " + ", ".join(f"bench {n}" for n in BENCHES))
     bsub = b.add_subparsers(dest="bench", required=True, metavar="BENCH")
     for name, (module, text) in BENCHES.items():
         d = bsub.add_parser(name, help=text, add_help=False)
