@@ -5,7 +5,7 @@
 #     clang-format (the C style test), libtbb12 (ecospy's native library needs it),
 #     libclang1-14 where cargo is on the machine (the Rust fmi crate's bindgen step, for
 #     the docs/tools.md check in tests/test_docs_tools.py)
-#   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy hypothesis
+#   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy hypothesis mypy
 #     dask[distributed] pyarrow tqdm wheel rumoca (the Modelica checks), and this repository
 #     (pip install -e .)
 #   - SUNDIALS CVODE (static, PIC) into build/deps/sundials, from Debian's
@@ -85,9 +85,9 @@ if ! "$PYTHON" -m pip --version >/dev/null 2>&1; then
     "$PYTHON" -m ensurepip --upgrade >/dev/null 2>&1 || {
         apt-get update -qq && apt-get install -y -qq --no-install-recommends python3-pip >&2; }
 fi
-if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy, ecospy, wheel, hypothesis, dask.distributed, pyarrow, tqdm, rumoca" 2>/dev/null; then
-    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy wheel hypothesis dask[distributed] pyarrow tqdm rumoca"
-    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy wheel hypothesis "dask[distributed]" pyarrow tqdm "rumoca>=0.10.2,<0.11" >&2
+if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy, ecospy, wheel, hypothesis, dask.distributed, pyarrow, tqdm, rumoca, mypy" 2>/dev/null; then
+    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy wheel hypothesis dask[distributed] pyarrow tqdm rumoca mypy"
+    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy wheel hypothesis "dask[distributed]" pyarrow tqdm "rumoca>=0.10.2,<0.11" mypy >&2
 fi
 here_pkg=$(cd / && "$PYTHON" -c "import contarm, os; print(os.path.dirname(os.path.dirname(os.path.abspath(contarm.__file__))))" 2>/dev/null || true)
 if [[ "$here_pkg" != "$ROOT" ]] || ! "$PYTHON" -m pip show contarm >/dev/null 2>&1; then

@@ -1,16 +1,16 @@
-"""Shared fixtures: the C core's binding, and random states of the arm."""
+"""Shared fixtures (the C core's binding, the build directory, a Dask cluster) and the suite's
+rules (skips on CI, Hypothesis profiles). Helpers that tests import are in tests/support/."""
 from __future__ import annotations
 
 import os
 import shutil
 import tempfile
+from pathlib import Path
 
-import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
-from contarm.model.params import ArmParams
-from contarm.model.twin import bend_offsets as _bend
+from support import build
 
 # the measured tables (and figures) that commands write go to a scratch directory, never docs/
 # (the environment reaches the subprocesses of the command-line tests too)
@@ -65,32 +65,10 @@ def core():
     return core_module
 
 
-def random_states(n: int, seed: int = 1, p: ArmParams = ArmParams()) -> list[tuple[np.ndarray, np.ndarray]]:
-    """(q, qdot) inside and beyond the limits, plus the special configurations
-    of the core issue: exactly straight, near-straight (phi ~ 1e-9, 1e-5) and
-    maximum bending (phi >= 3.2)."""
-    rng = np.random.default_rng(seed)
-    span = p.l_max - p.l_min
-    states = []
-    for i in range(n):
-        kind = i % 6
-        qdot = rng.normal(scale=0.3, size=3)
-        if kind == 0:      # inside the limits
-            q = rng.uniform(p.l_min, p.l_max, size=3)
-        elif kind == 1:    # beyond them
-            q = rng.uniform(p.l_min - 0.3 * span, p.l_max + 0.3 * span, size=3)
-        elif kind == 2:    # exactly straight
-            q = np.full(3, rng.uniform(p.l_min, p.l_max))
-        elif kind == 3:    # near-straight, phi ~ 1e-9 or 1e-5
-            phi = 1e-9 if i % 12 == 3 else 1e-5
-            q = np.full(3, rng.uniform(p.l_min, p.l_max)) + _bend(p, phi, rng.uniform(-np.pi, np.pi))
-        elif kind == 4:    # maximum bending: one actuator at l_max or beyond
-            q = np.zeros(3)
-            q[rng.integers(3)] = p.l_max * rng.uniform(1.0, 1.05)
-        else:              # strongly bent, phi >= 3.2, any plane
-            q = np.full(3, 0.015) + _bend(p, rng.uniform(3.2, 3.5), rng.uniform(-np.pi, np.pi))
-        states.append((q, qdot))
-    return states
+@pytest.fixture(scope="session")
+def build_dir() -> Path:
+    """The build directory (build/, or $CONTARM_BUILD_DIR): tests/support/build.py's BUILD."""
+    return build.BUILD
 
 
 @pytest.fixture(scope="session")
@@ -103,18 +81,3 @@ def dask_executor():
     from contarm.distributed.cluster import open_executor
     with open_executor(workers=2) as ex:
         yield ex
-
-
-def rk4(f, q, qdot, h, steps, each):
-    """Integrates qddot = f(q, qdot) with an elementwise RK4, calling each(q) after every step
-    (scipy's solvers combine stages through BLAS, whose kernels may round
-    the components differently and break a symmetry by an ulp on their own)."""
-    for _ in range(steps):
-        k1q, k1v = qdot, f(q, qdot)
-        k2q, k2v = qdot + 0.5 * h * k1v, f(q + 0.5 * h * k1q, qdot + 0.5 * h * k1v)
-        k3q, k3v = qdot + 0.5 * h * k2v, f(q + 0.5 * h * k2q, qdot + 0.5 * h * k2v)
-        k4q, k4v = qdot + h * k3v, f(q + h * k3q, qdot + h * k3v)
-        q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
-        qdot = qdot + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        each(q)
-    return q, qdot

@@ -3,11 +3,12 @@ tests when an FMU is missing (so that one can run pytest on part of the
 tree); this test makes sure the full suite never passes on such skips."""
 from __future__ import annotations
 
-from pathlib import Path
 
 import pytest
 
-BUILD = Path(__file__).resolve().parent.parent / "build"
+from support import build
+
+BUILD = build.BUILD
 PRODUCTS = ["ContinuumArm.fmu", "JointPID.fmu", "Signal.fmu", "asan/ContinuumArm.fmu",
             "asan/JointPID.fmu", "lib/libarm_core.so", "lib/libarm_core_baseline.so",
             "bin/arm_core_ctest", "bin/arm_core_bench"]

@@ -11,29 +11,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from contarm.model.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams
-from conftest import _bend, random_states, rk4
+from support.states import SIDEWAYS, bend, chain_states, random_states, rk4, sections
 
 WATER = ArmParams(in_water=True)
-SIDEWAYS = (3.0, -1.5, -9.0)   # gravity with a component across the base axis
-
-
-def sections(n: int, p: ArmParams = ArmParams()) -> list[ArmParams]:
-    """n sections that differ in every per-section field, tapering towards the tip."""
-    return [p.with_(L0=0.15 - 0.015 * j, r=0.009 - 0.0008 * j, m0=0.05 - 0.006 * j,
-                    r_h=0.0025 - 0.0002 * j, k1=700.0 + 60 * j, k2=1e6 * (1 + 0.1 * j),
-                    K_b=0.1 + 0.02 * j, d=15.0 - j, l_max=0.044 - 0.002 * j)
-            for j in range(n)]
-
-
-def chain_states(ps: list[ArmParams], count: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Per section the special states of conftest.random_states (inside and beyond the
-    limits, straight, near-straight, phi >= 3.2), mixed across sections."""
-    per = [random_states(count, seed=seed + 7 * j, p=p) for j, p in enumerate(ps)]
-    return [(np.concatenate([s[(i + 2 * j) % count][0] for j, s in enumerate(per)]),
-             np.concatenate([s[(i + 2 * j) % count][1] for j, s in enumerate(per)]))
-            for i in range(count)]
-
-
 def rel(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.abs(np.asarray(a) - b).max() / (np.abs(b).max() + 1e-300))
 
@@ -360,7 +340,7 @@ def test_chain_tip_is_the_product_of_section_tips(core):
     ch = core.Chain(ps)
     _, p = ch.tip_pose(np.full(6, 0.01))
     assert p == pytest.approx([0, 0, ps[0].L0 + ps[1].L0 + 0.02], abs=1e-15)
-    q1, q2 = 0.02 + _bend(ps[0], 0.8, 0.4), 0.01 + _bend(ps[1], 1.3, -2.0)
+    q1, q2 = 0.02 + bend(ps[0], 0.8, 0.4), 0.01 + bend(ps[1], 1.3, -2.0)
     R1, p1 = core.Arm(ps[0]).pose(q1, 1.0)
     R2, p2 = core.Arm(ps[1]).pose(q2, 1.0)
     R, p = ch.tip_pose(np.concatenate([q1, q2]))

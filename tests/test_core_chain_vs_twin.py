@@ -10,7 +10,7 @@ import pytest
 
 from contarm.model import chain_twin
 from contarm.model.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams
-from test_core_chain import SIDEWAYS, chain_states, sections
+from support.states import SIDEWAYS, chain_states, sections
 
 WATER = ArmParams(in_water=True)
 # each N gets 1000 states, spread over these parameter sets

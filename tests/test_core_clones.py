@@ -11,9 +11,10 @@ import pytest
 
 from contarm.model import core
 from contarm.model.params import KINEMATICS_MSF, ArmParams
-from conftest import random_states
+from support import build
+from support.states import random_states
 
-BASELINE = Path(__file__).resolve().parent.parent / "build" / "lib" / "libarm_core_baseline.so"
+BASELINE = build.LIB / "libarm_core_baseline.so"
 
 
 def _cpu_has_avx2_fma() -> bool:

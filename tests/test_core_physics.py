@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from contarm.model.params import KINEMATICS_EXACT, KINEMATICS_MSF, ArmParams
-from conftest import _bend, random_states, rk4
+from contarm.model.params import KINEMATICS_MSF, ArmParams
+from support.states import bend, random_states, rk4
 
 WATER = ArmParams(in_water=True)
 MODES = [ArmParams(), ArmParams(kinematics=KINEMATICS_MSF), WATER.with_(added_mass=True)]
@@ -254,7 +254,7 @@ def test_series_and_closed_form_meet_continuously(core):
     h = 1e-7
 
     def second_differences(phi0: float, theta: float, xi: float | None) -> dict[str, float]:
-        qs = [_bend(p, phi0 + k * h, theta) + 0.01 for k in (-1, 0, 1)]
+        qs = [bend(p, phi0 + k * h, theta) + 0.01 for k in (-1, 0, 1)]
         if xi is not None:
             vals = {"R": [arm.pose(q, xi)[0] for q in qs], "J": [arm.body_jacobian(q, xi) for q in qs]}
         else:
@@ -277,7 +277,7 @@ def test_straight_and_near_straight_are_regular(core):
     qdot = np.array([0.1, -0.05, 0.02])
     t0 = arm.terms(base, qdot, with_dM=True)
     for phi in (1e-12, 1e-9, 1e-6):
-        t = arm.terms(base + _bend(ArmParams(), phi, 1.0), qdot, with_dM=True)
+        t = arm.terms(base + bend(ArmParams(), phi, 1.0), qdot, with_dM=True)
         for key in ("M", "Cqdot", "G", "dM"):
             assert np.all(np.isfinite(t[key]))
             assert np.abs(t[key] - t0[key]).max() <= 1e2 * phi * np.abs(t0[key]).max() + 1e-13

@@ -4,11 +4,12 @@ access, leak or undefined behaviour aborts them with a non-zero status."""
 from __future__ import annotations
 
 import subprocess
-from pathlib import Path
 
 import pytest
 
-BIN = Path(__file__).resolve().parent.parent / "build" / "bin"
+from support import build
+
+BIN = build.BIN
 
 
 @pytest.mark.parametrize("name", ["arm_core_ctest", "arm_chain_ctest"])

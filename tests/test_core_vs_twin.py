@@ -9,7 +9,7 @@ import pytest
 
 from contarm.model import twin
 from contarm.model.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams
-from conftest import random_states
+from support.states import random_states
 
 TOL = 1e-10
 

@@ -25,7 +25,7 @@ from fmpy.fmi2 import fmi2Error
 
 from contarm.model import chain_twin
 from contarm.model.params import ArmParams
-from test_fmu_helpers import FMU3_PATH, FMU_PATH, UNDER_ASAN, Arm, model
+from support.fmu_helpers import FMU3_PATH, FMU_PATH, UNDER_ASAN, Arm, model
 
 N = 3
 NQ = 3 * N

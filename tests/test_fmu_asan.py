@@ -13,9 +13,10 @@ from pathlib import Path
 import pytest
 
 from fmu_host import ROOT, run_asan_host, run_pytest_under_asan
+from support import build
 
-ASAN_FMU = ROOT / "build" / "asan" / "ContinuumArm.fmu"
-ASAN_FMU3 = ROOT / "build" / "asan" / "ContinuumArm3.fmu"
+ASAN_FMU = build.fmu("ContinuumArm", asan=True)
+ASAN_FMU3 = build.fmu("ContinuumArm3", asan=True)
 
 HOST_MAIN = r"""
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
@@ -123,7 +124,7 @@ def test_model_exchange_tests_pass_against_the_asan_builds():
     """tests/test_fmu_me.py (the FMUs' model exchange: state machine, bad states and
     lengths, derivatives, events) against the sanitizer builds of all three FMUs."""
     r = run_pytest_under_asan({"CONTARM_FMU": str(ASAN_FMU), "CONTARM_FMU3": str(ASAN_FMU3),
-                               "CONTARM_PID_FMU": str(ROOT / "build" / "asan" / "JointPID.fmu"),
+                               "CONTARM_PID_FMU": str(build.fmu("JointPID", asan=True)),
                                "CONTARM_ASAN": "1"},
                               str(ROOT / "tests" / "test_fmu_me.py"))
     assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])

@@ -6,14 +6,14 @@ This file also runs against the AddressSanitizer build of the FMU
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Discard, fmi2Error, fmi2LastSuccessfulTime, fmi2Terminated
 
-from test_fmu_helpers import OUTPUTS, ROOT, STATE, UNDER_ASAN, Arm, model, water_scene
+from support.build import ROOT, TEST_CACHE
+from support.fmu_helpers import OUTPUTS, STATE, UNDER_ASAN, Arm, model, water_scene
 
 ERROR = fmi2Error
 DISCARD = fmi2Discard
@@ -40,7 +40,7 @@ def _twin_water(t: np.ndarray) -> np.ndarray:
     import hashlib
     key = hashlib.sha1(b"".join((ROOT / "contarm" / "model" / f).read_bytes()
                                 for f in ("twin.py", "params.py"))).hexdigest()[:12]
-    cache = ROOT / "build" / "test_cache" / f"twin_water_radau_1e-10_{key}.npy"
+    cache = TEST_CACHE / f"twin_water_radau_1e-10_{key}.npy"
     if cache.exists():
         Y = np.load(cache)
         if Y.shape == (len(t), 6):

@@ -13,18 +13,19 @@ from pathlib import Path
 
 import pytest
 
-from test_fmu_helpers import ROOT
+from support import build
+from support.build import ROOT
 
-FMU = ROOT / "build" / "ContinuumArm.fmu"
+FMU = build.fmu("ContinuumArm")
 CANONICAL = ROOT / "modelDescription.xml"
-GENERATED = ROOT / "build" / "cmake" / "generated" / "ContinuumArm" / "modelDescription.xml"
-GENERATOR = ROOT / "build" / "cmake" / "bin" / "gen_model_description"
-FMU3 = ROOT / "build" / "ContinuumArm3.fmu"
+GENERATED = build.CMAKE / "generated" / "ContinuumArm" / "modelDescription.xml"
+GENERATOR = build.CMAKE_BIN / "gen_model_description"
+FMU3 = build.fmu("ContinuumArm3")
 BOTH = pytest.mark.parametrize("fmu", [FMU, FMU3], ids=lambda p: p.stem)
 
 
 def _so(fmu: Path) -> Path:
-    return ROOT / "build" / "cmake" / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
+    return build.CMAKE / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
 
 
 # docs/model.md section 9, ContinuumArm: name -> (causality, type, unit)

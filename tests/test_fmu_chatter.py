@@ -7,14 +7,15 @@ it stopped at stays finite and on the limit."""
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2Discard, fmi2LastSuccessfulTime
 
-FMU = Path(__file__).resolve().parent.parent / "build" / "ContinuumArm.fmu"
+from support import build
+
+FMU = build.fmu("ContinuumArm")
 
 
 @pytest.mark.parametrize("force", [50.0, 500.0])

@@ -25,7 +25,7 @@ from fmpy.fmi2 import fmi2LastSuccessfulTime
 
 from contarm.cosim.fmu import FMU, Status
 from fmu_host import ROOT, run_pytest_under_asan
-from test_fmu_helpers import FMU_PATH, OUTPUTS, STATE, UNDER_ASAN, Arm
+from support.fmu_helpers import FMU_PATH, OUTPUTS, STATE, UNDER_ASAN, Arm
 
 DISCARD, ERROR = Status.DISCARD, Status.ERROR
 status_of = FMU.call  # the status of one FMU2Slave call
@@ -320,8 +320,8 @@ def test_large_start_time_survives_a_state_round_trip():
 
 @pytest.mark.slow
 @pytest.mark.skipif(UNDER_ASAN, reason="this is the run under the sanitizer")
-def test_hardening_tests_pass_against_the_asan_build():
-    asan_fmu = ROOT / "build" / "asan" / "ContinuumArm.fmu"
+def test_hardening_tests_pass_against_the_asan_build(build_dir):
+    asan_fmu = build_dir / "asan" / "ContinuumArm.fmu"
     assert asan_fmu.exists() and FMU_PATH != asan_fmu
     r = run_pytest_under_asan({"CONTARM_FMU": str(asan_fmu), "CONTARM_ASAN": "1"},
                               str(ROOT / "tests" / "test_fmu_hardening.py"))

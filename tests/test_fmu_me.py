@@ -21,11 +21,12 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Discard, fmi2Error, fmi2EventInfo
 
 from contarm.cosim.fmu import FMU
+from support import build
 
 ROOT = Path(__file__).resolve().parents[1]
-ARM_FMU = Path(os.environ.get("CONTARM_FMU", ROOT / "build" / "ContinuumArm.fmu"))
-PID_FMU = Path(os.environ.get("CONTARM_PID_FMU", ROOT / "build" / "JointPID.fmu"))
-ARM3_FMU = Path(os.environ.get("CONTARM_FMU3", ROOT / "build" / "ContinuumArm3.fmu"))
+ARM_FMU = Path(os.environ.get("CONTARM_FMU", build.fmu("ContinuumArm")))
+PID_FMU = Path(os.environ.get("CONTARM_PID_FMU", build.fmu("JointPID")))
+ARM3_FMU = Path(os.environ.get("CONTARM_FMU3", build.fmu("ContinuumArm3")))
 UNDER_ASAN = os.environ.get("CONTARM_ASAN") == "1"
 WATER = {"in_water": True, "d": 15.0}
 

@@ -15,12 +15,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from test_fmu_helpers import ROOT
+from support import build
+from support.build import ROOT
 
-FMUS = {"ContinuumArm": ROOT / "build" / "ContinuumArm.fmu",
-        "JointPID": ROOT / "build" / "JointPID.fmu"}
-GENERATORS = {"ContinuumArm": ROOT / "build" / "cmake" / "bin" / "gen_model_description",
-              "JointPID": ROOT / "build" / "cmake" / "bin" / "pid_gen_md"}
+FMUS = {"ContinuumArm": build.fmu("ContinuumArm"), "JointPID": build.fmu("JointPID")}
+GENERATORS = {"ContinuumArm": build.CMAKE_BIN / "gen_model_description",
+              "JointPID": build.CMAKE_BIN / "pid_gen_md"}
 PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
 LICENSE = (ROOT / "LICENSE").read_bytes()
 

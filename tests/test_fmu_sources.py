@@ -20,9 +20,10 @@ import pytest
 from contarm import paths
 from contarm.cosim.master import run_scene
 from contarm.cosim.scene import load_scene
+from support import build
 
 ROOT = Path(__file__).resolve().parents[1]
-BUILD = ROOT / "build"
+BUILD = build.BUILD
 # the FMUs of the build; ContinuumArm3 (issue 9) joins when it is built
 NAMES = [n for n in ("ContinuumArm", "JointPID", "ContinuumArm3")
          if n != "ContinuumArm3" or (BUILD / f"{n}.fmu").is_file()]

@@ -22,9 +22,10 @@ from contarm import paths
 from contarm.cosim import signals
 from contarm.cosim.master import run_scene
 from contarm.cosim.scene import load_scene
+from support import build
 
 ROOT = Path(__file__).resolve().parents[1]
-BUILD = ROOT / "build"
+BUILD = build.BUILD
 NAMES = [n for n in ("ContinuumArm", "JointPID", "ContinuumArm3")
          if n != "ContinuumArm3" or (BUILD / f"{n}.fmu").is_file()]
 MINGW = shutil.which("x86_64-w64-mingw32-gcc-win32") or shutil.which("x86_64-w64-mingw32-gcc")

@@ -90,10 +90,10 @@ def test_python_units_are_refused() -> None:
         run_scene(sc)
 
 
-def test_tolerances_belong_to_the_monolithic_master(tmp_path: Path) -> None:
+def test_tolerances_belong_to_the_monolithic_master(tmp_path: Path, build_dir: Path) -> None:
     doc = {"stop_time": 1.0, "step": 1e-3, "rtol": 1e-6,
            "record": {"variables": ["arm.l[1]"]},
-           "units": {"arm": {"fmu": str(ROOT / "build" / "ContinuumArm.fmu")}}}
+           "units": {"arm": {"fmu": str(build_dir / "ContinuumArm.fmu")}}}
     with pytest.raises(SceneError, match="only the monolithic master"):
         parse_scene(doc, tmp_path / "s.toml")
     with pytest.raises(SceneError, match=r"a number in \(0, 1\)"):

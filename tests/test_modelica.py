@@ -30,12 +30,13 @@ from contarm.cosim.master import run_scene
 from contarm.cosim.scene import load_scene
 from contarm.model import core
 from contarm.model.params import ARM_PARAM_ROWS, ArmParams
+from support import build
 
 ROOT = Path(__file__).resolve().parents[1]
 LIB = ROOT / "modelica" / "ContinuumArm"
 RESOURCES = LIB / "Resources"
-GEN = ROOT / "build" / "cmake" / "bin" / "gen_modelica"
-CTEST = ROOT / "build" / "bin" / "contarm_modelica_ctest"
+GEN = build.CMAKE_BIN / "gen_modelica"
+CTEST = build.BIN / "contarm_modelica_ctest"
 ARCHIVE = RESOURCES / "Library" / "linux64" / "libcontarm_modelica.a"
 
 # every class definition of a file: (prefixes, kind, name)

@@ -8,8 +8,9 @@ from pathlib import Path
 import pytest
 
 from fmu_host import ROOT, run_asan_host, run_pytest_under_asan
+from support import build
 
-ASAN_FMU = ROOT / "build" / "asan" / "JointPID.fmu"
+ASAN_FMU = build.fmu("JointPID", asan=True)
 pytestmark = pytest.mark.skipif(not ASAN_FMU.is_file(),
                                 reason="build the sanitizer FMUs first: bash scripts/build.sh")
 

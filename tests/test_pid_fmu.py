@@ -14,7 +14,7 @@ from fmpy.fmi1 import FMICallException
 
 from contarm.control.pid import PID_PARAM_ROWS
 from contarm.cosim.fmu import Status
-from test_pid_law import PIDFMU, build_pid_fmu
+from support.pid_fmu import PIDFMU, build_pid_fmu, drive
 
 
 @pytest.fixture(scope="module")
@@ -125,25 +125,16 @@ def test_wrong_calls_are_errors(pid_fmu_path: Path,
         f.close()
 
 
-def _run(f: PIDFMU, n: int, k0: int = 0) -> list[list[float]]:
-    out = []
-    for k in range(k0, k0 + n):
-        f.set_inputs([0.031, 0.01, 0.0], [0.03 - 1e-3 * (k % 7), 0.009 + 1e-4 * k, 0.0])
-        out.append(f.outputs())
-        f.do_step(1e-4)
-    return out
-
-
 def test_state_get_set_and_serialise(pid_fmu_path: Path) -> None:
     f = PIDFMU(pid_fmu_path, {"T_f": 1e-3})
     try:
-        _run(f, 20)
+        drive(f, 20)
         state = f.fmu.getFMUstate()
         t0 = f.t
-        ref = _run(f, 30, 20)
+        ref = drive(f, 30, 20)
         f.fmu.setFMUstate(state)
         f.t = t0
-        assert _run(f, 30, 20) == ref                      # bit-identical continuation
+        assert drive(f, 30, 20) == ref                      # bit-identical continuation
         blob = f.fmu.serializeFMUstate(state)
         # header (magic and 4 uint32), FMI state, time, the 31 values (by value reference,
         # from 1), integral, v_prev, x_filt, h_prev, started
@@ -151,7 +142,7 @@ def test_state_get_set_and_serialise(pid_fmu_path: Path) -> None:
         state2 = f.fmu.deSerializeFMUstate(blob)
         f.fmu.setFMUstate(state2)
         f.t = t0
-        assert _run(f, 30, 20) == ref
+        assert drive(f, 30, 20) == ref
         bad = bytearray(blob)
         bad[0] ^= 0xFF
         with pytest.raises(FMICallException):

@@ -27,9 +27,8 @@ from fmpy.fmi1 import FMICallException
 
 from contarm.control.pid import JointPID, PIDParams
 from contarm.cosim.fmu import FMU, Status
-from test_fmu_helpers import Arm
-from test_pid_fmu import _run as _drive  # n steps of 1e-4 with varying inputs; u before each
-from test_pid_law import PIDFMU, build_pid_fmu
+from support.fmu_helpers import Arm
+from support.pid_fmu import PIDFMU, build_pid_fmu, drive as _drive
 
 OK, ERROR = Status.OK, Status.ERROR
 status_of = FMU.call  # the status of one FMU2Slave call

@@ -22,10 +22,11 @@ from contarm.cosim import signals as sig
 from contarm.cosim.signal_source import fmu_parameters
 
 from fmu_host import ROOT, run_pytest_under_asan
+from support import build
 
 # $CONTARM_SIGNAL_FMU: the FMU under test (the sanitizer build, from the last test here)
 FMU = Path(os.environ.get("CONTARM_SIGNAL_FMU") or paths.signal_fmu(check=False))
-ASAN_FMU = ROOT / "build" / "asan" / "Signal.fmu"
+ASAN_FMU = build.fmu("Signal", asan=True)
 pytestmark = pytest.mark.skipif(not FMU.is_file(), reason="build the FMUs first: bash scripts/build.sh")
 
 SIGNALS: dict[str, sig.Signal] = {

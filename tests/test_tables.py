@@ -29,12 +29,13 @@ from contarm.control.pid import PID_PARAM_ROWS, PIDParams
 from contarm.cosim.signal_params_table import SIGNAL_PARAM_ROWS
 from contarm.model import core
 from contarm.model.params import ARM_FMU_SETTING_ROWS, ARM_PARAM_ROWS, ArmParams, ParamRow
-from test_fmu_helpers import Arm
-from test_pid_law import PIDFMU, build_pid_fmu
+from support import build
+from support.fmu_helpers import Arm
+from support.pid_fmu import PIDFMU, build_pid_fmu
 
 ROOT = Path(__file__).resolve().parents[1]
-BIN = ROOT / "build" / "cmake" / "bin"
-ARM_FMU = ROOT / "build" / "ContinuumArm.fmu"
+BIN = build.CMAKE_BIN
+ARM_FMU = build.fmu("ContinuumArm")
 
 GENERATED = [
     (BIN / "gen_model_description", ROOT / "contarm" / "model" / "arm_params_table.py"),
@@ -175,7 +176,7 @@ def test_arm3_model_description_is_the_rows() -> None:
         if row.name in ("l_start", "ldot_start"):
             return dataclasses.replace(row, count=3 * n, default=(0.0,) * (3 * n))
         return row
-    svs = _model_variables(ROOT / "build" / "ContinuumArm3.fmu")
+    svs = _model_variables(build.fmu("ContinuumArm3"))
     _check_parameters(svs, [widened(r) for r in list(ARM_PARAM_ROWS) +
                             list(ARM_FMU_SETTING_ROWS)])
     assert [r.name for r in ARM_PARAM_ROWS[:len(PER_SECTION)]] == list(PER_SECTION)

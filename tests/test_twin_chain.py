@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from conftest import random_states
+from support.states import random_states
 from contarm.model import chain_twin as ct
 from contarm.model import twin
 from contarm.model.params import KINEMATICS_MSF, LIMIT_PAPER, ArmParams

@@ -17,11 +17,11 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy import calloc, free
+from support import build
 
-ROOT = Path(__file__).resolve().parents[1]
-FMU_PATH = Path(os.environ.get("CONTARM_FMU", ROOT / "build" / "ContinuumArm.fmu"))
+FMU_PATH = Path(os.environ.get("CONTARM_FMU", build.fmu("ContinuumArm")))
 # the three-section FMU (tests/test_fmu_arm3.py; its sanitizer run points it at build/asan/)
-FMU3_PATH = Path(os.environ.get("CONTARM_FMU3", ROOT / "build" / "ContinuumArm3.fmu"))
+FMU3_PATH = Path(os.environ.get("CONTARM_FMU3", build.fmu("ContinuumArm3")))
 UNDER_ASAN = os.environ.get("CONTARM_ASAN", "") == "1"
 
 _unzipped: dict[str, tuple[Any, str]] = {}
