@@ -64,6 +64,7 @@ def test_every_tool_example_runs_and_agrees() -> None:
         assert abs(v - ref) < 1e-9, (name, v, ref)
 
 
+@pytest.mark.slow   # a cargo build: the longest test of the suite
 @pytest.mark.skipif(shutil.which("cargo") is None,
                     reason="no cargo on this machine: the Rust fmi crate cannot be built")
 def test_rust_fmi_crate_runs_the_example() -> None:

@@ -389,10 +389,14 @@ def test_step_before_initialisation_is_an_error(arm):
 
 def test_step_after_terminate_is_an_error(arm):
     arm.init()
+    arm.set(tau_e_1=25.0)
     arm.step(1e-3)
+    state = arm.reals(STATE)
+    assert state[0] > 0.0   # the step moved the arm
     arm.fmu.terminate()
     fails(ERROR, arm.fmu.doStep, 1e-3, 1e-3)
-    assert arm.get("l[1]") == arm.get("l[1]")  # getters still work
+    assert "fmi2DoStep: illegal call sequence (state terminated)" in arm.log.text()
+    assert arm.reals(STATE) == state   # the getters still work, on the state at termination
 
 
 @pytest.mark.parametrize("t", [0.0, 2e-3, -1.0, math.nan])
@@ -461,8 +465,15 @@ def test_wrong_guid_gives_no_instance():
 
 
 def test_directional_derivatives_and_output_derivatives_are_not_provided(arm):
+    cs = arm.md.coSimulation
+    assert not cs.providesDirectionalDerivative and cs.maxOutputDerivativeOrder == 0
     arm.init()
     fails(ERROR, arm.fmu.getDirectionalDerivative, [arm.vr("l[1]")], [arm.vr("tau_e[1]")], [1.0])
+    assert "not provided (providesDirectionalDerivative is false)" in arm.log.text()
+    arm.fmu.reset()
+    arm.init()
+    fails(ERROR, arm.fmu.getRealOutputDerivatives, [arm.vr("l[1]")], [1])
+    assert "not provided (maxOutputDerivativeOrder is 0)" in arm.log.text()
 
 
 def test_overstep_interpolates_and_takes_fewer_steps():

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -160,16 +162,21 @@ def test_msf_is_taylor_polynomial() -> None:
 
 
 def test_model_md_claim_at_lmax() -> None:
-    """docs/model.md section 2: order 8 at l1 = l_max alone (reported, loosely checked)."""
+    """docs/model.md section 2: the order-8 msf at l1 = l_max alone; each number the page gives
+    is the computed one rounded to the digits the page shows."""
+    text = " ".join((Path(__file__).resolve().parents[1] / "docs" / "model.md").read_text().split())
+    claim = re.search(r"\\approx ([\d.]+)\$ rad\) the order-8 polynomial misses the tip's rotation by "
+                      r"about ([\d.]+) in the entries of \$R\$ and its position by about ([\d.]+) mm, "
+                      r"and \$\\Phi_R\^T\\Phi_R\$ differs from \$I\$ by about ([\d.]+)", text)
+    assert claim, "the sentence of docs/model.md section 2 changed: update this test with it"
     q = np.array([P.l_max, 0.0, 0.0])
     Re, pe = twin.pose(P, q, 1.0)
     Rm, pm = twin.pose(P.with_(kinematics=KINEMATICS_MSF, msf_order=8), q, 1.0)
-    dR = np.abs(Rm - Re).max()
-    dp = float(np.linalg.norm(pm - pe))
-    dO = np.abs(Rm.T @ Rm - np.eye(3)).max()
-    print(f"\nphi = {twin.shape(P, q)[1]:.4f} rad; max|dR| = {dR:.4f}, |dp| = {dp * 1e3:.3f} mm,"
-          f" max|Phi_R^T Phi_R - I| = {dO:.4f}")
-    assert 0.01 < dR < 1.0 and 1e-4 < dp < 1e-2 and 1e-3 < dO < 0.3
+    computed = (twin.shape(P, q)[1], np.abs(Rm - Re).max(), 1e3 * float(np.linalg.norm(pm - pe)),
+                np.abs(Rm.T @ Rm - np.eye(3)).max())
+    for said, value in zip(claim.groups(), computed):
+        digits = len(said.partition(".")[2])
+        assert f"{value:.{digits}f}" == said, (said, value)
 
 
 def test_relabelling_rotates_pose() -> None:
