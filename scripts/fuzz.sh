@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The long FMI fuzzing run (issue 13): the fuzz tests of tests/test_fuzz_fmi.py with the
+# The long FMI fuzzing run (docs/fmu.md, "Fuzzing"): the fuzz tests of tests/test_fuzz_fmi.py with the
 # Hypothesis profile "long" (random sequences; EXAMPLES per fuzz test before the file's
 # scaling, default 20000), then its summary into docs/results/fuzz.md (or
 # $CONTARM_RESULTS_DIR/fuzz.md): date, machine, commit, sequences, calls, statuses seen,

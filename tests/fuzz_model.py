@@ -40,7 +40,7 @@ Invariants (each violation names its kind):
   invalid-params-ok   JointPID: ExitInitializationMode accepted parameters that the law's
                       own rules reject
 
-Known defects (issue 13): classify() names the defect a violation is an instance of;
+Known defects (DEFECTS): classify() names the defect a violation is an instance of;
 OPEN lists the defects not fixed yet. tolerate=OPEN makes the model put up with D6 (the
 state is kept after an "illegal call sequence" error), so that the fuzzer still checks
 everything else.
@@ -54,7 +54,7 @@ from typing import Any
 
 from fuzz_runner import FMU
 
-# Defects of issue 13 (and F<n>, found by the fuzzer) that are not fixed yet. Remove an
+# Defects of DEFECTS (D<n> from a review, F<n> found by the fuzzer) not fixed yet. Remove an
 # id when its fix lands: the
 # targeted test of that defect (tests/test_fuzz_fmi.py) then runs as a normal test and
 # the fuzzer stops tolerating it.
@@ -68,7 +68,7 @@ DEFECTS = {
     "D5": "ContinuumArm: time, inputs and state of a restored state are not checked",
     "D6": "both: an illegal call sequence error leaves the instance usable",
     "D7": "ContinuumArm: l_start with L0 + l_start <= 0 initialises",
-    # found by this fuzzer (not in issue 13)
+    # found by this fuzzer (not by the review)
     "F1": "ContinuumArm: L0 + l > 0 is not enforced while integrating (states with a "
           "negative actuator length are accepted and returned with OK)",
 }

@@ -1,5 +1,5 @@
 """docs/tools.md: the Python examples for fmpy, libcosim and ecos run as printed, and give the
-same l[1] at 1 s as one another and as the contarm master, to 1e-9 m (issue 11, item 6)."""
+same l[1] at 1 s as one another and as the contarm master, to 1e-9 m."""
 from __future__ import annotations
 
 import re

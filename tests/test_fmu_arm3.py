@@ -1,5 +1,5 @@
 """The three-section FMU ContinuumArm3 (docs/model.md section 10) and the external tip load
-F_tip of both arm FMUs, through fmpy (issue 9, items 4 and 8).
+F_tip of both arm FMUs, through fmpy (docs/fmu.md, "ContinuumArm3" and "External tip load").
 
 - the interface of section 10 (arrays per section, the shared parameters as scalars);
 - validation that names the element (``r[2]``, ``l_min[3] ... l_max[3]``), bad values;
@@ -352,7 +352,7 @@ def test_hanging_payload_rests_at_the_static_balance(n):
         assert np.abs(y[:3 * n] - q_eq).max() < 1e-10, (y[:3 * n], q_eq)
 
 
-# ---------------------------------------------------------------- accuracy (issue 9, item 7)
+# ------------------------------------------------------- accuracy (results/arm3_accuracy.md)
 
 @pytest.mark.slow
 @pytest.mark.skipif(UNDER_ASAN, reason="accuracy is checked on the release build")

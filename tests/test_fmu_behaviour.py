@@ -1,4 +1,4 @@
-"""Behaviour of the ContinuumArm FMU through fmpy (issue 3, items 4-7).
+"""Behaviour of the ContinuumArm FMU through fmpy (docs/fmu.md, "ContinuumArm").
 
 This file also runs against the AddressSanitizer build of the FMU
 (tests/test_fmu_asan.py starts it with CONTARM_FMU=build/asan/ContinuumArm.fmu).

@@ -1,4 +1,4 @@
-"""The ContinuumArm FMU as an artefact (issue 3, items 1-3): validation, exported
+"""The ContinuumArm FMU as an artefact (docs/fmu.md, "Binary"): validation, exported
 symbols, linked libraries, modelDescription.xml against the C variable table and
 docs/model.md, documentation and licences (the rebuild from sources/ alone:
 tests/test_fmu_sources.py). The three-section ContinuumArm3, made of the same sources,

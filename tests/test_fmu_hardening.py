@@ -1,4 +1,5 @@
-"""The ContinuumArm FMU against degenerate steps and bad states (issue 13).
+"""The ContinuumArm FMU against degenerate steps and bad states (the defects D<n> and F<n> of
+tests/fuzz_model.py's DEFECTS).
 
 - D2: a first CVODE step that underflows (h = 0) must not pass for a completed step;
 - D3: no getter returns a non-finite value with fmi2OK, also after a failed initialisation;

@@ -1,4 +1,4 @@
-"""Model Exchange of both FMUs (issue 10): the arm's derivatives are the core's, fmpy's own
+"""Model Exchange of the FMUs (docs/fmu.md): the arm's derivatives are the core's, fmpy's own
 model-exchange simulation of the arm agrees with its co-simulation, the limit crossings are
 event indicators that a solver locates, the PID's continuous law is the reference's, and the
 FMI 2.0 state machine of model exchange holds (illegal calls and bad input: fmi2Error and a

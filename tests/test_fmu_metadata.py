@@ -1,4 +1,4 @@
-"""What users and tools read from both FMUs besides the variables (issue 11, item 3): author,
+"""What users and tools read from the FMUs besides the variables (docs/tools.md): author,
 version (pyproject.toml's, the one source), copyright and licence (the repository's LICENSE,
 shipped in every FMU), a reproducible generationDateAndTime, display units, the solver
 statistics as local variables, described log categories."""

@@ -1,4 +1,4 @@
-"""Every FMU rebuilds from its archive alone, the FMI 2.0 way (issue 11, item 1): the
+"""Every FMU rebuilds from its archive alone, the FMI 2.0 way (docs/fmu.md, "Rebuilding"): the
 binaries are removed, fmpy's own builder (`fmpy compile`, which reads <SourceFiles> of
 modelDescription.xml and puts only sources/ and the FMI headers on the include path)
 compiles a new one, and the rebuilt FMUs give bit-identical results on the Fig. 5 and
@@ -24,7 +24,7 @@ from support import build
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = build.BUILD
-# the FMUs of the build; ContinuumArm3 (issue 9) joins when it is built
+# the FMUs of the build; ContinuumArm3 joins when it is built
 NAMES = [n for n in ("ContinuumArm", "JointPID", "ContinuumArm3")
          if n != "ContinuumArm3" or (BUILD / f"{n}.fmu").is_file()]
 ARMS = [n for n in NAMES if n.startswith("ContinuumArm")]

@@ -1,4 +1,4 @@
-"""The FMUs' Windows binaries (issue 11, item 2): binaries/win64/NAME.dll, cross-compiled with
+"""The FMUs' Windows binaries (docs/fmu.md): binaries/win64/NAME.dll, cross-compiled with
 MinGW-w64, export the fmi2 functions only and need only Windows' own DLLs and the C runtime;
 the arm's DLL, loaded with LoadLibrary by a C host built with the same toolchain
 (tests/win/fmu_host.c) and run under Wine, gives the Fig. 5 water scene of linux64 to 1e-9 m.

@@ -1,4 +1,4 @@
-"""Property-based fuzzing of both FMUs through the FMI 2.0 Co-Simulation API (issue 13).
+"""Property-based fuzzing of the FMUs through the FMI 2.0 Co-Simulation API (docs/fmu.md).
 
 Hypothesis generates call sequences over every fmi2 function (tests/fuzz_strategies.py):
 instantiate with good and bad arguments, setup, initialisation, Set/Get of every type with
@@ -17,7 +17,7 @@ about a minute for both FMUs and their AddressSanitizer builds, deterministic;
 "long" (scripts/fuzz.sh, or --hypothesis-profile=long) is random and much longer, and
 scripts/fuzz.sh writes its summary to docs/results/fuzz.md.
 
-Known defects: fuzz_model.OPEN lists the defects of issue 13 that are not fixed yet.
+Known defects: fuzz_model.OPEN lists the defects of fuzz_model.DEFECTS not fixed yet.
 The fuzz tests tolerate them (and count them); test_known_defect reproduces each one
 deterministically and is xfail(strict) while it is open. When a fix lands, remove its id
 from OPEN: its test then must pass, and the fuzzer stops tolerating it.

@@ -1,4 +1,4 @@
-"""The Fig. 7 closed loop as an SSP package that other tools run (issue 11, item 4): fmpy's SSP
+"""The Fig. 7 closed loop as an SSP package that other tools run (docs/scenes.md): fmpy's SSP
 simulator and ecos (ecospy) load it and give the same result, bit for bit, and both equal the
 master on the same system (Signal units for the reference inputs) under the same schedule
 (delayed Jacobi); the Boolean parameter reaches the FMUs in both."""

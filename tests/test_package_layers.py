@@ -106,7 +106,7 @@ def test_imports_follow_the_layers(path: Path) -> None:
 
 
 def test_library_never_imports_studies_or_bench() -> None:
-    """The rule of the issue, over the whole library at once."""
+    """The library (LIBRARY) never imports what is built on it, over all its files at once."""
     for f in FILES:
         if layer_of(f) in LIBRARY:
             assert not {t for t, _ in imported_layers(f.read_text(), f)} & {

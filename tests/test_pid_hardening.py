@@ -1,4 +1,5 @@
-"""JointPID and the shared FMI glue against bad states, overflow and illegal calls (issue 13).
+"""JointPID and the shared FMI glue against bad states, overflow and illegal calls (the
+defects of tests/fuzz_model.py's DEFECTS).
 
 - D1: a restored JointPID state is checked as the setters and the initialisation check what
   they take in (every value of its type, the parameters by the law's rules once initialised, a
@@ -213,7 +214,7 @@ def test_overflow_in_the_law_is_an_error_not_a_clamp_value(pid, r, y, text):
 
 
 def test_integral_cannot_latch(pid_fmu_path):
-    """Issue 13's sequence: r = 1e308, y = -1e308 for two steps drove the integral to +inf
+    """D4's sequence: r = 1e308, y = -1e308 for two steps drove the integral to +inf
     (through a NaN derivative, with fmi2OK), and u then stayed at u_max for any error."""
     f = PIDFMU(pid_fmu_path)
     try:

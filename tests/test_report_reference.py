@@ -1,4 +1,4 @@
-"""Reference solutions (issue 5, item 1), on shortened horizons so that the test stays fast.
+"""Reference solutions (docs/report.md), on shortened horizons so that the test stays fast.
 
 The full references (1 s, rtol 1e-12) are `python -m contarm reference`."""
 from __future__ import annotations

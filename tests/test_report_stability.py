@@ -1,4 +1,4 @@
-"""Stability study (issue 5, item 3): the linearised boundary predicts the nonlinear one."""
+"""Stability study (docs/report.md): the linearised boundary predicts the nonlinear one."""
 from __future__ import annotations
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""Work-precision machinery (issue 5, item 2) on a few cheap points."""
+"""Work-precision machinery (docs/report.md) on a few cheap points."""
 from __future__ import annotations
 
 import math

@@ -1,8 +1,8 @@
-"""The three-section scenes as model-level problems (issue 9): the arm's sections, start state,
-input and its steps read from a scene file of ContinuumArm3 (scenarios/arm3_scurve.toml), a
-Radau reference of it with the numpy twin's or the C core's right-hand side, and the scene
-through the master with the arm's parameters changed. Used by ``python -m contarm arm3``
-(contarm/studies/arm3.py), ``bench arm3`` and the tests.
+"""The three-section scenes as model-level problems (docs/model.md section 10): the sections,
+start state, input and its steps read from a scene file of ContinuumArm3
+(scenarios/arm3_scurve.toml), a Radau reference of it with the numpy twin's or the C core's
+right-hand side, and the scene through the master with the arm's parameters changed. Used by
+``python -m contarm arm3`` (contarm/studies/arm3.py), ``bench arm3`` and the tests.
 """
 from __future__ import annotations
 

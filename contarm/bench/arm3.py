@@ -1,4 +1,4 @@
-"""Benchmark of the three-section FMU ContinuumArm3 (issue 9, item 5).
+"""Benchmark of the three-section FMU ContinuumArm3 (docs/fmu.md, "Benchmark").
 
     python -m contarm bench arm3 [--repeat 5] [--no-twin]
 
@@ -13,7 +13,8 @@ sections 1 and 3 up to 18 N, of section 2 down to 6 N), 1 s, communication step 
       largest rtol whose max error in l is no worse than the FMU's, both against the FMU at
       rtol 1e-12;
   (d) heap bytes per instance and allocations inside doStep.
-The target of issue 9 is 300 times real time (50 times the 6-8x of the T-RO 2019 model).
+The target for the three-section FMU is 300 times real time (50 times the 6-8x of the T-RO
+2019 model).
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Benchmark of the ContinuumArm FMU on the Fig. 5 water scene (issue 3, item 8).
+"""Benchmark of the ContinuumArm FMU on the Fig. 5 water scene (docs/fmu.md, "Benchmark").
 
     python -m contarm bench fmu [--fmu build/ContinuumArm.fmu] [--repeat 5] [--no-twin]
 

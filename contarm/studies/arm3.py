@@ -1,4 +1,4 @@
-"""Accuracy and stability of the three-section arm (issue 9, item 7).
+"""Accuracy and stability of the three-section arm (docs/results/arm3_accuracy.md).
 
     python -m contarm arm3 [--twin-stop 0.5] [--fast]
 

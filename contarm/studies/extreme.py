@@ -1,4 +1,4 @@
-"""The stiff and extreme suite (issue 5, item 4): every case through the ContinuumArm FMU.
+"""The stiff and extreme suite (docs/report.md): every case through the ContinuumArm FMU.
 
 Each case runs in its own Python subprocess (``python -m contarm.studies.extreme --case
 NAME``), so a crash of the FMU (a signal) is caught and reported as FAIL, and a hang is cut by

@@ -1,4 +1,4 @@
-"""Which interface and master for which job (issue 10, item 5): cost and error of each on the
+"""Which interface and master for which job (docs/interfaces.md): cost and error of each on the
 paper's scenes, measured.
 
     python -m contarm interfaces [--repeat 3]     -> docs/results/interfaces.md

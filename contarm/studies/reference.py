@@ -1,4 +1,5 @@
-"""Reference solutions of the Fig. 5 water scene and the Fig. 7 closed loop (issue 5, item 1).
+"""Reference solutions of the Fig. 5 water scene and the Fig. 7 closed loop
+(docs/report.md, "Reference solutions").
 
 Each reference is computed two independent ways and the two are compared on the 1 ms grid.
 

@@ -1,4 +1,4 @@
-"""The accuracy and stability report (issue 5): one command regenerates all of it.
+"""The accuracy and stability report (docs/report.md): one command regenerates all of it.
 
     python -m contarm report            # everything (about 30-60 min on 2 shared cores)
     python -m contarm report --fast     # a quick pass: extreme fast subset, 1 run per point,

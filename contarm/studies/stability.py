@@ -1,4 +1,4 @@
-"""Stability of the coupled Fig. 7 loop (issue 5, item 3).
+"""Stability of the coupled Fig. 7 loop (docs/report.md, "Stability").
 
 1. Largest stable communication step per master variant, by bisection on h (h = 1/N s, N
    whole, so that 1 s is a whole number of steps) with a divergence criterion on the nonlinear

@@ -1,4 +1,4 @@
-"""Work-precision report (issue 5, item 2): error against wall time, per scene.
+"""Work-precision report (docs/report.md): error against wall time, per scene.
 
 Error: the max over the 1 ms grid of |l - l_ref| (all three actuators) [m] and of
 |phi - phi_ref| [rad]; for communication steps above 1 ms, over the grid points that the run
