@@ -6,26 +6,21 @@ from __future__ import annotations
 
 import math
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Iterator
 
 import pytest
-from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave
 
-from contarm import paths
 from contarm.cosim import signals as sig
 from contarm.cosim.signal_source import fmu_parameters
 
 from fmu_host import ROOT, run_pytest_under_asan
 from support import build
+from support.signal_fmu import FMU, SignalFMU
 
-# $CONTARM_SIGNAL_FMU: the FMU under test (the sanitizer build, from the last test here)
-FMU = Path(os.environ.get("CONTARM_SIGNAL_FMU") or paths.signal_fmu(check=False))
 ASAN_FMU = build.fmu("Signal", asan=True)
 pytestmark = pytest.mark.skipif(not FMU.is_file(), reason="build the FMUs first: bash scripts/build.sh")
 
@@ -40,36 +35,6 @@ SIGNALS: dict[str, sig.Signal] = {
                        phases=(0.0, 0.3, -1.2), offset=0.02),
     "sines-no-phase": sig.Sines(amplitudes=(2.0,), frequencies=(0.25,)),
 }
-
-
-class SignalFMU:
-    def __init__(self, params: dict[str, Any], start: float = 0.0, logging: bool = False) -> None:
-        self.md = read_model_description(str(FMU))
-        self.vr = {v.name: v for v in self.md.modelVariables}
-        self.dir = extract(str(FMU))
-        self.messages: list[str] = []
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                             modelIdentifier="Signal", instanceName="sig")
-        self.fmu.instantiate(loggingOn=logging)
-        self.fmu.setupExperiment(startTime=start)
-        for name, value in params.items():
-            v = self.vr[name]
-            if v.type == "Real":
-                self.fmu.setReal([v.valueReference], [float(value)])
-            elif v.type == "Boolean":
-                self.fmu.setBoolean([v.valueReference], [bool(value)])
-            else:
-                self.fmu.setInteger([v.valueReference], [int(value)])
-        self.fmu.enterInitializationMode()
-        self.fmu.exitInitializationMode()
-
-    def y(self) -> float:
-        return float(self.fmu.getReal([self.vr["y"].valueReference])[0])
-
-    def close(self) -> None:
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-        shutil.rmtree(self.dir, ignore_errors=True)
 
 
 def _times() -> Iterator[tuple[float, float]]:
@@ -116,7 +81,7 @@ def test_invalid_parameters_are_refused_with_a_message() -> None:
     with pytest.raises(FMICallException):
         SignalFMU({"kind": 5})
     r = subprocess.run([sys.executable, "-c", (
-        "import sys; sys.path.insert(0, 'tests'); from test_signal_fmu import SignalFMU\n"
+        "import sys; sys.path.insert(0, 'tests'); from support.signal_fmu import SignalFMU\n"
         "SignalFMU({'kind': 3, 'n_points': 2, 'times[1]': 1.0, 'times[2]': 1.0}, logging=True)")],
         capture_output=True, text=True, cwd=str(Path(__file__).resolve().parents[1]))
     assert "times[2] = 1: must be > times[1] = 1" in r.stdout + r.stderr
