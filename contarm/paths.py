@@ -104,7 +104,8 @@ def signal_fmu(build: str | Path | None = None, check: bool = True) -> Path:
 
 
 def have_fmus(build: str | Path | None = None) -> bool:
-    """Both FMUs are built (False also when no build directory can be found)."""
+    """The arm and PID FMUs that the scenes need are built (False also when no build directory
+    can be found)."""
     try:
         return arm_fmu(build, check=False).is_file() and pid_fmu(build, check=False).is_file()
     except MissingFileError:
