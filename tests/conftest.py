@@ -10,8 +10,6 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, settings
 
-from support import build
-
 # the measured tables (and figures) that commands write go to a scratch directory, never docs/
 # (the environment reaches the subprocesses of the command-line tests too)
 RESULTS_SCRATCH = tempfile.mkdtemp(prefix="contarm_results_")
@@ -68,7 +66,8 @@ def core():
 @pytest.fixture(scope="session")
 def build_dir() -> Path:
     """The build directory (build/, or $CONTARM_BUILD_DIR): tests/support/build.py's BUILD."""
-    return build.BUILD
+    from support import build   # here, not at the top: tests/test_fresh_machine.py copies
+    return build.BUILD          # this file alone to run the CI rule
 
 
 @pytest.fixture(scope="session")
