@@ -139,12 +139,13 @@ def test_the_command_line_has_the_verbs_and_benches_of_its_tables() -> None:
 def test_the_help_lists_every_verb_and_every_bench() -> None:
     top = cli.parser().format_help()
     for verb in VERBS:
-        assert re.search(rf"^\s+{re.escape(verb)}\b", top, re.M), f"--help lacks {verb}"
+        assert re.search(rf"^\s+{re.escape(verb)}(\s|$)", top, re.M), f"--help lacks {verb}"
     bench_line = re.search(r"^\s+bench\s+(.*(?:\n\s{10,}.*)*)", top, re.M)
     assert bench_line, top
+    bench_help = " ".join(bench_line.group(1).split())   # as one line, however argparse wraps
     for name in BENCHES:
-        assert f"bench {name}" in bench_line.group(1), f"the help of bench lacks bench {name}"
-        assert re.search(rf"^\s+{name}\b", VERBS["bench"].format_help(), re.M)
+        assert f"bench {name}" in bench_help, f"the help of bench lacks bench {name}"
+        assert re.search(rf"^\s+{name}(\s|$)", VERBS["bench"].format_help(), re.M)
 
 
 @pytest.mark.parametrize("where", ["README.md", "contarm/cli.py"])
