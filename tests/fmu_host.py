@@ -1,5 +1,5 @@
-"""Helpers of the sanitizer tests of both FMUs (tests/test_fmu_asan.py and
-tests/test_pid_asan.py; no tests here).
+"""Helpers of the sanitizer tests of the FMUs (tests/test_fmu_asan.py, tests/test_pid_asan.py,
+tests/test_signal_fmu.py and the hardening tests; no tests here).
 
 - run_asan_host: builds a small C host (HOST_PREAMBLE + the test's main) with
   -fsanitize=address and runs it against the FMU's linux64 binary with

@@ -1,13 +1,14 @@
 """One declaration per parameter: every layer agrees with the C tables.
 
 The tables are fmu_src/arm/arm_params_table.h (the core's parameters), fmu_src/arm_fmu/
-variables.h (the FMU's own parameters) and fmu_src/pid/pid_params_table.h (the PID's). The
-build writes the Python rows from them (contarm/model/arm_params_table.py,
-contarm/control/pid_params_table.py, committed); these tests check that the committed rows are
-what the tables give now, and that the C struct (through the core library), both
-modelDescription.xml files, both documentation pages, the Python records and the validation
-(the core's, both FMUs', the Python PID's) say what the rows say: names, order, types, units,
-quantities, defaults, ranges and descriptions.
+variables.h (the arm FMU's own parameters), fmu_src/pid/pid_params_table.h (the PID's) and
+fmu_src/signal/signal_params_table.h (the Signal FMU's). The build writes the Python rows from
+them (contarm/*/*_params_table.py, committed); these tests check that the committed rows are
+what the tables give now, and that the C struct (through the core library), the
+modelDescription.xml files of ContinuumArm, ContinuumArm3 and JointPID, both documentation
+pages, the Python records and the validation (the core's, the arm FMU's and JointPID's, the
+Python PID's) say what the rows say: names, order, types, units, quantities, defaults, ranges
+and descriptions.
 """
 from __future__ import annotations
 
