@@ -44,7 +44,7 @@ def test_case(case):
     if r["status"] == Status.OK:
         assert math.isfinite(r["l_max"]) and math.isfinite(r["l_min"])
     else:   # a clean stop: the FMU said why in its log
-        assert any(w.startswith(("clean fmi2Discard", "5 seeds: ")) for w in r["why"]), r["why"]
+        assert any("clean fmi2Discard" in w for w in r["why"]), r["why"]
     if case.expect.startswith("drift<"):
         assert r["drift_ok"], r["why"]
 
