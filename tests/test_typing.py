@@ -1,7 +1,7 @@
 """The package is typed: ``python -m mypy contarm`` reports no issues (the README says so).
 
 mypy's settings are pyproject.toml's ``[tool.mypy]``; its cache lives in the build directory,
-so that a second run checks only what changed (about 40 s cold on two busy cores).
+so that a second run checks only what changed.
 """
 from __future__ import annotations
 
