@@ -26,6 +26,7 @@ from fmpy.fmi2 import fmi2Error
 from contarm.model import chain_twin
 from contarm.model.params import ArmParams
 from support.fmu_helpers import FMU3_PATH, FMU_PATH, UNDER_ASAN, Arm, model
+from support.fmu_state import all_values, patched
 
 N = 3
 NQ = 3 * N
@@ -423,19 +424,18 @@ def test_bad_restored_state_is_an_error_and_changes_nothing(arm3, field, value, 
     """As tests/test_fmu_hardening.py does for ContinuumArm: a corrupted state is refused,
     naming the element, and the instance is as it was."""
     from contarm.cosim.fmu import FMU
-    from test_fmu_hardening import _all_values, _patched
     arm3.init(in_water=True)
     arm3.set(**s_curve_inputs())
     run(arm3, 20)
     good = arm3.fmu.getFMUstate()
     data = bytes(arm3.fmu.serializeFMUstate(good))
-    bad = arm3.fmu.deSerializeFMUstate(_patched(data, arm3, field, value, index, nq=NQ))
+    bad = arm3.fmu.deSerializeFMUstate(patched(data, arm3, field, value, index, nq=NQ))
     t0 = arm3.time
     ahead = run(arm3, 10)
-    before = _all_values(arm3)
+    before = all_values(arm3)
     n_log = len(arm3.log.records)
     assert FMU.call(arm3.fmu.setFMUstate, bad) == fmi2Error
-    assert _all_values(arm3) == before
+    assert all_values(arm3) == before
     text = "\n".join(m for _, _, m in arm3.log.records[n_log:])
     assert "fmi2SetFMUstate" in text and named in text, text
     arm3.fmu.setFMUstate(good)

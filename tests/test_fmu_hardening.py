@@ -16,7 +16,6 @@ This file also runs against the AddressSanitizer build (the last test starts it 
 from __future__ import annotations
 
 import math
-import struct
 from typing import Any
 
 import numpy as np
@@ -27,6 +26,7 @@ from fmpy.fmi2 import fmi2LastSuccessfulTime
 from contarm.cosim.fmu import FMU, Status
 from fmu_host import ROOT, run_pytest_under_asan
 from support.fmu_helpers import FMU_PATH, OUTPUTS, STATE, UNDER_ASAN, Arm
+from support.fmu_state import all_values as _all_values, patched as _patched
 
 DISCARD, ERROR = Status.DISCARD, Status.ERROR
 status_of = FMU.call  # the status of one FMU2Slave call
@@ -95,47 +95,6 @@ def test_failed_initialisation_leaves_no_non_finite_value_behind_ok(arm):
 
 
 # ------------------------------------------------------------ D5: restored states
-
-def _layout(count: int, nq: int = 3) -> dict[str, tuple[int, str]]:
-    """Offset and struct format of each field of a serialised state (the byte layout of
-    fmu_src/arm_fmu/state.c, native little-endian), for `count` variables and nq actuators:
-    the inputs are tau_e[1..nq] and F_tip[1..3]."""
-    nu = nq + 3
-    fields = [("magic", "4s"), ("version", "I"), ("bom", "I"), ("size", "I"), ("count", "I"),
-              ("fmu_state", "I"), ("time", "d"), ("v", f"{count}d"), ("dtau_next", f"{nu}d"),
-              ("tolerance_defined", "i"), ("tolerance", "d"), ("start_time", "d"),
-              ("stop_time_defined", "i"), ("stop_time", "d"), ("t", "d"), ("y", f"{2 * nq}d"),
-              ("tau", f"{nu}d"), ("dtau", f"{nu}d"), ("t_tau", "d"), ("stats", "6q")]
-    out, pos = {}, 0
-    for name, fmt in fields:
-        out[name] = (pos, fmt)
-        pos += struct.calcsize("<" + fmt)
-    out["end"] = (pos, "")
-    return out
-
-
-def _patched(data: bytes, arm: Arm, field: str, value: float, index: int | str = 0,
-             nq: int = 3) -> bytes:
-    count = struct.unpack_from("<I", data, 16)[0]
-    layout = _layout(count, nq)
-    assert layout["end"][0] == len(data)  # the layout above is the FMU's
-    pos, fmt = layout[field]
-    if isinstance(index, str):  # a variable's name: its value reference is its index in v
-        index = arm.vr(index)
-    scalar = fmt[-1]
-    pos += index * struct.calcsize("<" + scalar)
-    out = bytearray(data)
-    struct.pack_into("<" + scalar, out, pos, value)
-    return bytes(out)
-
-
-def _all_values(arm: Arm) -> tuple[list[float], list[int], list[bool]]:
-    by_type: dict[str, list[int]] = {"Real": [], "Integer": [], "Boolean": []}
-    for v in arm.md.modelVariables:  # an Enumeration is got as an Integer
-        by_type[v.type.replace("Enumeration", "Integer")].append(int(v.valueReference))
-    return (list(arm.fmu.getReal(by_type["Real"])), list(arm.fmu.getInteger(by_type["Integer"])),
-            list(arm.fmu.getBoolean(by_type["Boolean"])))
-
 
 def _continue(arm: Arm, t: float, n: int = 20) -> np.ndarray:
     rows = []
