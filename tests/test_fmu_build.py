@@ -18,14 +18,14 @@ from support.build import ROOT
 
 FMU = build.fmu("ContinuumArm")
 CANONICAL = ROOT / "modelDescription.xml"
-GENERATED = build.CMAKE / "generated" / "ContinuumArm" / "modelDescription.xml"
-GENERATOR = build.CMAKE_BIN / "gen_model_description"
+GENERATED = build.BUILD / "generated" / "ContinuumArm" / "modelDescription.xml"
+GENERATOR = build.BIN / "gen_model_description"
 FMU3 = build.fmu("ContinuumArm3")
 BOTH = pytest.mark.parametrize("fmu", [FMU, FMU3], ids=lambda p: p.stem)
 
 
 def _so(fmu: Path) -> Path:
-    return build.CMAKE / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
+    return build.BUILD / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
 
 
 # docs/model.md section 9, ContinuumArm: name -> (causality, type, unit)
@@ -122,7 +122,7 @@ def test_canonical_model_description_equals_the_generated_one(tmp_path):
     fresh = tmp_path / "md.xml"
     subprocess.run([str(GENERATOR), "xml", str(fresh)], check=True)
     canonical = CANONICAL.read_bytes()
-    assert fresh.read_bytes() == canonical, "regenerate: build/cmake/bin/gen_model_description xml modelDescription.xml"
+    assert fresh.read_bytes() == canonical, "regenerate: build/bin/gen_model_description xml modelDescription.xml"
     assert GENERATED.read_bytes() == canonical
     with zipfile.ZipFile(FMU) as z:
         assert z.read("modelDescription.xml") == canonical

@@ -19,8 +19,8 @@ from support import build
 from support.build import ROOT
 
 FMUS = {"ContinuumArm": build.fmu("ContinuumArm"), "JointPID": build.fmu("JointPID")}
-GENERATORS = {"ContinuumArm": build.CMAKE_BIN / "gen_model_description",
-              "JointPID": build.CMAKE_BIN / "pid_gen_md"}
+GENERATORS = {"ContinuumArm": build.BIN / "gen_model_description",
+              "JointPID": build.BIN / "pid_gen_md"}
 PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
 LICENSE = (ROOT / "LICENSE").read_bytes()
 

@@ -35,7 +35,7 @@ from support import build
 ROOT = Path(__file__).resolve().parents[1]
 LIB = ROOT / "modelica" / "ContinuumArm"
 RESOURCES = LIB / "Resources"
-GEN = build.CMAKE_BIN / "gen_modelica"
+GEN = build.BIN / "gen_modelica"
 CTEST = build.BIN / "contarm_modelica_ctest"
 ARCHIVE = RESOURCES / "Library" / "linux64" / "libcontarm_modelica.a"
 
@@ -137,7 +137,7 @@ def test_generated_files_are_current(tmp_path: Path, what: str, committed: Path)
     fresh = tmp_path / committed.name
     subprocess.run([str(GEN), what, str(fresh)], check=True)
     assert fresh.read_bytes() == committed.read_bytes(), \
-        "regenerate: cmake --build build/cmake --target update_generated"
+        "regenerate: cmake --build build --target update_generated"
 
 
 def packed_expression() -> list[str]:

@@ -14,9 +14,7 @@ from contarm import paths
 ROOT = Path(__file__).resolve().parents[2]
 BUILD = paths.build_dir()
 ASAN = BUILD / "asan"                    # the AddressSanitizer builds of the FMUs
-CMAKE = BUILD / "cmake"                  # CMake's build tree
-CMAKE_BIN = CMAKE / "bin"                # its generator programs
-BIN = BUILD / "bin"                      # test and benchmark programs
+BIN = BUILD / "bin"                      # generators, test and benchmark programs
 LIB = BUILD / "lib"                      # the core's shared libraries
 TEST_CACHE = BUILD / "test_cache"        # slow reference solutions the tests keep
 
