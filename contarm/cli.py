@@ -19,6 +19,8 @@ Verbs:
 - ``report``: the accuracy and stability report (all stages, or ``--only ...``);
 - ``reference``, ``extreme``, ``workprecision``, ``stability``, ``msf``: one stage of it;
 - ``arm3``: accuracy and stability of the three-section arm (docs/results/arm3_accuracy.md);
+- ``animate OUT_DIR``, ``view OUT_DIR``: an MP4 and GIF, or one self-contained HTML 3D viewer,
+  of a run's arm; ``gallery``: one picture per scene (docs/gallery.md);
 - ``bench core``, ``bench chain``, ``bench fmu``, ``bench arm3``, ``bench sweep``: the benchmarks
   (docs/results/bench_*.md).
 
@@ -54,6 +56,11 @@ DELEGATED: dict[str, tuple[str, str]] = {
                     "paper's Fig. 5 water numbers (docs/results/calibration.md)"),
     "arm3": ("contarm.studies.arm3", "accuracy and stability of the three-section arm "
              "(docs/results/arm3_accuracy.md)"),
+    "animate": ("contarm.viz.animate", "an MP4 and a GIF of the arm from a run's directory"),
+    "view": ("contarm.viz.viewer", "one self-contained HTML file: the arm in 3D with a time "
+             "slider, beside the time series"),
+    "gallery": ("contarm.viz.gallery", "one picture per scene and the README's GIF "
+                "(docs/gallery.md with --update-docs)"),
 }
 BENCHES: dict[str, tuple[str, str]] = {
     "core": ("contarm.bench.core", "ns per qddot evaluation, C core against the numpy twin"),
@@ -85,8 +92,12 @@ def parse_sets(items: list[str]) -> dict[str, float | int | bool]:
 def _run(args: argparse.Namespace) -> int:
     from .studies.scenes import run_one
 
-    run_one(args.scene, paths.out_dir(args.out), args.quiet, args.python_pid,
-            parse_sets(args.set))
+    out = paths.out_dir(args.out)
+    record = run_one(args.scene, out, args.quiet, args.python_pid, parse_sets(args.set),
+                     plot=not args.no_plot)
+    if args.animate:
+        from .viz.animate import main as animate
+        return animate([str(out / record["scene"]), "--speed", str(args.speed)])
     return 0
 
 
@@ -300,6 +311,11 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("scene", type=Path, help="a scene file, e.g. scenarios/fig7.toml")
     r.add_argument("--set", action="append", default=[], metavar="UNIT.PARAM=VALUE",
                    help="change a unit parameter, e.g. --set arm.C_n=0.6 (repeatable)")
+    r.add_argument("--no-plot", action="store_true", help="no figure (matplotlib not loaded)")
+    r.add_argument("--animate", action="store_true", help="also an MP4 and a GIF of the arm "
+                   "(python -m contarm animate OUT_DIR)")
+    r.add_argument("--speed", type=float, default=1.0, help="with --animate: simulated "
+                   "seconds per second of video (1: real time)")
     r.set_defaults(func=_run)
     a = sub.add_parser("run-all", help="run every scene of a directory; summary.md")
     a.add_argument("--scenarios", type=Path, default=None,

@@ -3,10 +3,12 @@
 # is already done (idempotent). Run as root (or with the tools present).
 #   - apt: gcc, make, cmake, python3 with pip and venv, dpkg-dev (apt-get source),
 #     clang-format (the C style test), libtbb12 (ecospy's native library needs it),
+#     ffmpeg (the MP4 of `python -m contarm animate`), chromium (the viewer's browser test),
 #     libclang1-14 where cargo is on the machine (the Rust fmi crate's bindgen step, for
 #     the docs/tools.md check in tests/test_docs_tools.py)
 #   - pip: fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy hypothesis
-#     dask[distributed] pyarrow tqdm wheel rumoca (the Modelica checks), and this repository
+#     dask[distributed] pyarrow tqdm wheel rumoca (the Modelica checks), plotly (the viewer
+#     embeds its plotly.js), pillow (the GIFs; matplotlib's dependency), and this repository
 #     (pip install -e .)
 #   - SUNDIALS CVODE (static, PIC) into build/deps/sundials, from Debian's
 #     source package (scripts/fetch_sundials.sh), unless SUNDIALS_DIR is given
@@ -28,6 +30,8 @@ command -v dpkg-source >/dev/null 2>&1 || missing+=(dpkg-dev)
 command -v xz >/dev/null 2>&1 || missing+=(xz-utils)
 command -v clang-format >/dev/null 2>&1 || missing+=(clang-format)
 ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12 ' || missing+=(libtbb12)
+command -v ffmpeg >/dev/null 2>&1 || missing+=(ffmpeg)
+command -v chromium >/dev/null 2>&1 || missing+=(chromium)
 # libclang, not libclang-cpp (clang-format's dependency): the same probe as check_rust_fmi.sh
 if command -v cargo >/dev/null 2>&1 && ! bash "$ROOT/scripts/find_libclang.sh" >/dev/null; then
     missing+=(libclang1-14)
@@ -85,9 +89,9 @@ if ! "$PYTHON" -m pip --version >/dev/null 2>&1; then
     "$PYTHON" -m ensurepip --upgrade >/dev/null 2>&1 || {
         apt-get update -qq && apt-get install -y -qq --no-install-recommends python3-pip >&2; }
 fi
-if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy, ecospy, wheel, hypothesis, dask.distributed, pyarrow, tqdm, rumoca" 2>/dev/null; then
-    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy wheel hypothesis dask[distributed] pyarrow tqdm rumoca"
-    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy wheel hypothesis "dask[distributed]" pyarrow tqdm "rumoca>=0.10.2,<0.11" >&2
+if ! "$PYTHON" -c "import fmpy, numpy, scipy, matplotlib, pytest, sympy, libcosimpy, ecospy, wheel, hypothesis, dask.distributed, pyarrow, tqdm, rumoca, plotly, PIL" 2>/dev/null; then
+    log "pip install fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy wheel hypothesis dask[distributed] pyarrow tqdm rumoca plotly pillow"
+    "$PYTHON" -m pip install -q fmpy numpy scipy matplotlib pytest sympy libcosimpy ecospy wheel hypothesis "dask[distributed]" pyarrow tqdm "rumoca>=0.10.2,<0.11" plotly pillow >&2
 fi
 here_pkg=$(cd / && "$PYTHON" -c "import contarm, os; print(os.path.dirname(os.path.dirname(os.path.abspath(contarm.__file__))))" 2>/dev/null || true)
 if [[ "$here_pkg" != "$ROOT" ]] || ! "$PYTHON" -m pip show contarm >/dev/null 2>&1; then

@@ -82,6 +82,8 @@ def plot_scene(scene: Scene, result: Result, path: Path) -> Path:
     if not paths:
         axes[-1, 0].set_xlabel("time [s]")
         axes[-1, 0].set_xlim(result.time[0], result.time[-1])
+    from ..viz.snapshots import add_shape_panel
+    add_shape_panel(fig, scene, result)             # the arm's shape beside the series
     fig.suptitle(scene.title or scene.name, fontsize=11)
     return save_figure(fig, path)
 

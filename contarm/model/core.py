@@ -323,6 +323,20 @@ class Chain:
         lib().arm_chain_pose(ct.byref(self._chain), self._vec(q), self._section(j), xi, R, p)
         return np.array(R[:]).reshape(3, 3), np.array(p[:])
 
+    def poses(self, q: Any, j: int, xis: Any) -> tuple[np.ndarray, np.ndarray]:
+        """World (R, p) of the slices at every xi of ``xis`` of section j: (P, 3, 3), (P, 3)
+        (one arm_chain_pose call each, the buffers made once)."""
+        xs = np.asarray(xis, dtype=float).ravel()
+        R, p = (ct.c_double * 9)(), _D3()
+        qc, k = self._vec(q), self._section(j)
+        Rs, ps = np.empty((xs.size, 3, 3)), np.empty((xs.size, 3))
+        f = lib().arm_chain_pose
+        for m, xi in enumerate(xs):
+            f(ct.byref(self._chain), qc, k, float(xi), R, p)
+            Rs[m] = np.reshape(R[:], (3, 3))
+            ps[m] = p[:]
+        return Rs, ps
+
     def tip_pose(self, q: Any) -> tuple[np.ndarray, np.ndarray]:
         R, p = (ct.c_double * 9)(), _D3()
         lib().arm_chain_tip_pose(ct.byref(self._chain), self._vec(q), R, p)

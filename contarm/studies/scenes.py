@@ -14,18 +14,20 @@ from pathlib import Path
 from typing import Any
 
 from ..analysis.metrics import energy_drift, scene_metrics, summary_markdown
-from ..analysis.plots import plot_overlay, plot_scene
 from ..analysis.results import write_results
 from ..cosim.master import print_progress, run_scene
 from ..cosim.scene import SceneError, load_scene, with_parameters, with_python_pid
+from ..viz.record import with_shape_record, write_arm_json
 
 
 def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool = False,
             sets: dict[str, float | int | bool] | None = None,
-            keep: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Run a scene and write its CSV, PNG and metrics JSON; returns the metrics record
-    (and stores (scene, result) in ``keep`` under the scene's name when given)."""
-    scene = load_scene(scene_path)
+            keep: dict[str, Any] | None = None, plot: bool = True) -> dict[str, Any]:
+    """Run a scene and write its CSV, PNG (unless not ``plot``: then no matplotlib),
+    arm.json (the arm's parameters for pictures of its shape: contarm/viz) and metrics JSON;
+    returns the metrics record (and stores (scene, result) in ``keep`` under the scene's
+    name when given)."""
+    scene = with_shape_record(load_scene(scene_path))
     if python_pid:
         scene = with_python_pid(scene)
     if sets:
@@ -38,7 +40,9 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
         keep[scene.name] = (scene, result)
     d = out / scene.name
     result.write_csv(d / f"{scene.name}.csv")
-    if scene.plots:
+    write_arm_json(scene, d)
+    if scene.plots and plot:
+        from ..analysis.plots import plot_scene
         plot_scene(scene, result, d / f"{scene.name}.png")
     record: dict[str, Any] = {"scene": scene.name, "title": scene.title, "step": scene.step,
                               "stop_time": scene.stop_time, "algorithm": scene.algorithm,
@@ -80,6 +84,7 @@ def run_all(scenarios: Path, out: Path, quiet: bool = False, python_pid: bool = 
         results[rec["scene"]] = rec
     out.mkdir(parents=True, exist_ok=True)
     if "fig5_air" in kept and "fig5_water" in kept:     # the paper's Fig. 5 overlays both
+        from ..analysis.plots import plot_overlay
         plot_overlay({"air": kept["fig5_air"], "water": kept["fig5_water"]},
                      [["arm.l[1]", "arm.l[2]", "arm.l[3]"], ["arm.phi"]],
                      ["length change [m]", "bending angle phi [rad]"],

@@ -1,6 +1,7 @@
 /* outputs.c -- the FMU's outputs from the integrator state and the core:
    l and ldot after every step, the others on demand. */
 #include <math.h>
+#include <string.h>
 
 #include "arm_fmu.h"
 
@@ -17,6 +18,7 @@ void arm_fmu_update_state_outputs(arm_instance *inst)
 int arm_fmu_outputs_needed(arm_fmu_vr vr)
 {
     if (vr >= VR_PHI && vr <= VR_P_TIP_LAST_) return ARM_FMU_STALE_SHAPE;
+    if (vr >= VR_P_END && vr <= VR_P_END_LAST_) return ARM_FMU_STALE_SHAPE;
     if (vr >= VR_N_STEPS && vr <= VR_N_ROOTS) return ARM_FMU_STALE_SHAPE;
     if (vr == VR_E_KIN || vr == VR_E_POT) return ARM_FMU_STALE_ENERGY;
     return 0;
@@ -35,6 +37,13 @@ int arm_fmu_refresh_outputs(arm_instance *inst, int groups)
         for (i = 0; i < 3; i++) v[VR_P_TIP + i] = p[i];
         for (i = 0; i < ARM_FMU_NSEC; i++) {
             const arm_shape shape = arm_chain_shape(&inst->chain, q, i);
+            /* the end plate of section i: its slice at xi = 1 (the last is p_tip) */
+            if (i == ARM_FMU_NSEC - 1) {
+                memcpy(&v[VR_P_END + 3 * i], p, sizeof p);
+            } else {
+                double Rj[9];
+                arm_chain_pose(&inst->chain, q, i, 1.0, Rj, &v[VR_P_END + 3 * i]);
+            }
             v[VR_PHI + i] = shape.phi;
             v[VR_THETA + i] = shape.theta;
             v[VR_S + i] = shape.s;
@@ -50,6 +59,8 @@ int arm_fmu_refresh_outputs(arm_instance *inst, int groups)
     }
     inst->stale &= ~groups;
     for (i = VR_L; i <= VR_E_POT; i++)
+        if (!isfinite(v[i])) return -1;
+    for (i = VR_P_END; i <= VR_P_END_LAST_; i++)
         if (!isfinite(v[i])) return -1;
     return 0;
 }

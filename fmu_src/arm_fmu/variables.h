@@ -48,9 +48,13 @@
 #if ARM_FMU_NSEC == 1
 #define ARM_FMU_PER_SECTION(desc) desc
 #define ARM_FMU_TIP_DESC          "tip position (base frame: x, y, z)"
+#define ARM_FMU_END_DESC          "centre of the end plate (base frame: x, y, z; equals p_tip)"
 #else
 #define ARM_FMU_PER_SECTION(desc) desc " (one per section, section 1 at the base)"
 #define ARM_FMU_TIP_DESC          "tip position of the last section (base frame: x, y, z)"
+#define ARM_FMU_END_DESC                                                     \
+    "centre of each section's end plate (base frame: x, y, z; section j at " \
+    "3 (j - 1) + 1 .. 3 j; the last one equals p_tip)"
 #endif
 
 /* Inputs and outputs (actuator i of section j is element 3 (j - 1) + i). An
@@ -114,6 +118,11 @@
       "extension acceleration of each actuator (der(ldot)) at the current "            \
       "state and input")
 
+/* The shape outputs (docs/model.md section 11): the centre of each section's
+   end plate. Last, so that every other value reference stays as it was. */
+#define ARM_FMU_SHAPE_OUTPUTS(X, ctx) \
+    FMU_X_REAL_IO(X, ctx, OUTPUT, P_END, "p_end", 3 * ARM_FMU_NSEC, "m", "Length", ARM_FMU_END_DESC)
+
 /* A per-section row of the core's table (ARM_PARAMS_SECTION_TABLE) as an
    array parameter of ARM_FMU_NSEC elements, every element the default. */
 #define ARM_FMU_SECTION_PARAM(X_ctx, field, dims, type, def, lo, hi, unit, quantity, desc)         \
@@ -122,12 +131,13 @@
 
 /* Inputs and outputs, the core's parameters (one per row of
    ARM_PARAMS_TABLE: the per-section ones first), the FMU's own parameters,
-   the external load, model exchange's locals. */
+   the external load, model exchange's locals, the shape outputs. */
 #define ARM_FMU_VARIABLES(X, ctx)                              \
     ARM_FMU_IO(X, ctx)                                         \
     ARM_PARAMS_SECTION_TABLE(ARM_FMU_SECTION_PARAM, (X, ctx))  \
     ARM_PARAMS_SHARED_TABLE(FMU_X_PARAM, (X, ctx, arm_params)) \
-    ARM_FMU_SETTINGS(X, ctx) ARM_FMU_LOADS(X, ctx) ARM_FMU_ME_VARS(X, ctx)
+    ARM_FMU_SETTINGS(X, ctx)                                   \
+    ARM_FMU_LOADS(X, ctx) ARM_FMU_ME_VARS(X, ctx) ARM_FMU_SHAPE_OUTPUTS(X, ctx)
 
 /* Value references: VR_<ID> for the first element of each row. */
 typedef enum { ARM_FMU_VARIABLES(FMU_X_VR, VR_) VR_COUNT } arm_fmu_vr;
