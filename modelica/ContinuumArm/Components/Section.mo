@@ -13,6 +13,7 @@ model Section "One variable-length continuum arm section: actuator forces in, le
   Interfaces.RealOutput theta(unit="rad", quantity="Angle") "bending-plane angle (0 when straight)";
   Interfaces.LengthOutput s "neutral-axis length";
   Interfaces.LengthOutput p_tip[3] "tip position (base frame: x, y, z)";
+  Interfaces.LengthOutput p_end[3] "centre of the end plate (base frame: x, y, z; equals p_tip)";
   Interfaces.RealOutput E_kin(unit="J", quantity="Energy") "kinetic energy";
   Interfaces.RealOutput E_pot(unit="J", quantity="Energy")
     "potential energy: gravity and buoyancy, bending, elastic";
@@ -23,6 +24,7 @@ equation
   der(ldot) = Functions.qddot(packed, l, ldot, tau_e);
   {s, phi, theta} = Functions.shape(packed, l);
   p_tip = Functions.tipPosition(packed, l);
+  p_end = p_tip;
   {E_kin, E_pot} = Functions.energy(packed, l, ldot);
   annotation(Documentation(info="<html>
 <p>The joint space is <code>q = l</code>, the extensions of the three actuators from their
@@ -30,7 +32,8 @@ length <code>L0</code>; the state is <code>(l, ldot)</code> and the equation of 
 <pre>  M(l) der(ldot) + C(l, ldot) ldot + D_F ldot + G(l) = tau_e + tau_D(l, ldot)</pre>
 <p>is solved for <code>der(ldot)</code> by the C core
 (<a href=\"modelica://ContinuumArm.Functions.qddot\">Functions.qddot</a>); the outputs are
-the core's shape, tip position and energies. The parameters, with their names, units,
+the core's shape, tip position (and <code>p_end</code>, the end plate's centre: the
+same point, as in the FMU) and energies. The parameters, with their names, units,
 defaults (Table I of the paper, in air) and ranges, are those of the core's table
 (<a href=\"modelica://ContinuumArm.Components.BaseClasses.ArmParameters\">ArmParameters</a>),
 the same as the ContinuumArm FMU's; <code>l_start</code> and <code>ldot_start</code> are the
