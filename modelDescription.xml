@@ -534,6 +534,21 @@
       causality="local" variability="continuous" initial="calculated">
       <Real declaredType="Modelica.Units.SI.Acceleration" derivative="9" unit="m/s2"/>
     </ScalarVariable>
+    <!-- 67 -->
+    <ScalarVariable name="p_end[1]" valueReference="66" description="centre of the end plate (base frame: x, y, z; equals p_tip)"
+      causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Modelica.Units.SI.Length" unit="m"/>
+    </ScalarVariable>
+    <!-- 68 -->
+    <ScalarVariable name="p_end[2]" valueReference="67" description="centre of the end plate (base frame: x, y, z; equals p_tip)"
+      causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Modelica.Units.SI.Length" unit="m"/>
+    </ScalarVariable>
+    <!-- 69 -->
+    <ScalarVariable name="p_end[3]" valueReference="68" description="centre of the end plate (base frame: x, y, z; equals p_tip)"
+      causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Modelica.Units.SI.Length" unit="m"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -551,6 +566,9 @@
       <Unknown index="15" dependencies="4 5 6"/>
       <Unknown index="16" dependencies="4 5 6 7 8 9"/>
       <Unknown index="17" dependencies="4 5 6"/>
+      <Unknown index="67" dependencies="4 5 6"/>
+      <Unknown index="68" dependencies="4 5 6"/>
+      <Unknown index="69" dependencies="4 5 6"/>
     </Outputs>
     <Derivatives>
       <Unknown index="7" dependencies="7"/>
@@ -578,6 +596,9 @@
       <Unknown index="64"/>
       <Unknown index="65"/>
       <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -48,11 +48,12 @@ def screenshot(url: str, path: Path) -> np.ndarray:
 
 
 @pytest.fixture(scope="module", params=["arm3_scurve", "fig5_air"])
-def page(request, tmp_path_factory) -> tuple[Path, int]:
+def page(request, tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess[str]]:
+    """The viewer of a short run, and Chromium's DOM of it opened at t = 0.5 s."""
     _, _, d = scene_run(request.param)
     run = load_run(d)
     html = write_viewer(run, tmp_path_factory.mktemp("view") / f"{run.scene}.html", fps=10)
-    return html, len(run.time)
+    return html, browse(html.as_uri() + "#t=0.5", "--dump-dom")
 
 
 def test_the_file_is_self_contained(page) -> None:
@@ -63,8 +64,7 @@ def test_the_file_is_self_contained(page) -> None:
 
 
 def test_chromium_loads_it_without_errors(page) -> None:
-    html, _ = page
-    r = browse(html.as_uri() + "#t=0.5", "--dump-dom")
+    html, r = page
     dom = r.stdout
     assert 'data-status="ready"' in dom, (dom[-3000:], r.stderr[-3000:])
     errors = re.search(r'<pre id="errors">(.*?)</pre>', dom, re.S)
@@ -74,8 +74,8 @@ def test_chromium_loads_it_without_errors(page) -> None:
 
 
 def test_the_3d_view_shows_the_arm_and_follows_the_slider(page, tmp_path) -> None:
-    html, _ = page
-    dom = browse(html.as_uri(), "--dump-dom").stdout
+    html, r = page
+    dom = r.stdout
     left, top, width, height = map(int, re.search(r'data-arm-rect="([\d,]+)"', dom).group(1)
                                    .split(","))
     assert width > 300 and height > 300

@@ -90,10 +90,10 @@ class Scene2D3D:
         self.actuators = [[self._line(SECTION_COLORS[j % 8], 0.8, "-", alpha=0.6)
                            for _ in range(3)] for j in range(self.n)]
         self.rims = [self._line("k", 1.2, "-") for _ in range(self.n + 1)]
-        self.stamp = (ax.text2D if three else ax.text)(0.02, 0.95, "", transform=ax.transAxes,
-                                                     fontsize=11, family="monospace")
-        ax.set_title(run.title or run.scene, fontsize=10)
-        ax.legend(fontsize=7, loc="upper right")
+        self.stamp = self.fig.text(0.02, 0.965, "", fontsize=11, family="monospace",
+                                   va="top")
+        ax.set_title(run.title or run.scene, fontsize=9, loc="right")
+        ax.legend(fontsize=7, loc="lower right" if not three else "upper right")
         self.fig.tight_layout()
 
     def _limits(self, lo: FloatArray, hi: FloatArray) -> None:
@@ -113,9 +113,18 @@ class Scene2D3D:
             b = self._p(box)
             (x0, z0), (x1, z1) = b.min(axis=0), b.max(axis=0)
             m = 0.05 * max(x1 - x0, z1 - z0)
-            ax.set_xlim(x0 - m, x1 + m)
-            ax.set_ylim(z0 - m, z1 + m)
-            ax.set_aspect("equal", adjustable="datalim")
+            x0, x1, z0, z1 = x0 - m, x1 + m, z0 - m, z1 + m
+            w, h = self.fig.get_size_inches()
+            want = 0.9 * w / h                  # widen the narrow side: the arm fills the frame
+            if (x1 - x0) < want * (z1 - z0):
+                c, half = (x0 + x1) / 2, want * (z1 - z0) / 2
+                x0, x1 = c - half, c + half
+            elif (z1 - z0) * want < (x1 - x0):
+                c, half = (z0 + z1) / 2, (x1 - x0) / want / 2
+                z0, z1 = c - half, c + half
+            ax.set_xlim(x0, x1)
+            ax.set_ylim(z0, z1)
+            ax.set_aspect("equal", adjustable="box")
             ax.grid(True, alpha=0.3)
             ax.set_xlabel("x [m]" if abs(self.u[0]) > 1 - 1e-9 else "horizontal [m]")
             ax.set_ylabel("z [m]")
@@ -178,7 +187,7 @@ def write_mp4(images: Sequence[NDArray[np.uint8]], fps: float, path: Path) -> Pa
 def write_gif(images: Sequence[NDArray[np.uint8]], fps: float, path: Path) -> Path:
     from PIL import Image
 
-    frames = [Image.fromarray(im).quantize(colors=64, method=Image.Quantize.MEDIANCUT)
+    frames = [Image.fromarray(im).quantize(colors=128, method=Image.Quantize.FASTOCTREE)
               for im in images]
     frames[0].save(path, save_all=True, append_images=frames[1:], loop=0,
                    duration=max(20, int(round(1000 / fps))), optimize=True)
