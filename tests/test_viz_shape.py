@@ -113,7 +113,7 @@ def test_p_end_of_the_fmus_is_the_shape_of_the_recorded_l(core, n: int, kind: st
     assert np.abs(sh.tip - p_tip).max() <= scale
     assert np.array_equal(p_end[:, -3:], p_tip)      # p_end of section N is p_tip
     if n == 3:                                        # the sections' ends differ
-        assert np.abs(p_end[:, 0:3] - p_end[:, 3:6]).min() > 0.05
+        assert np.linalg.norm(p_end[:, 0:3] - p_end[:, 3:6], axis=1).min() > 0.15
 
 
 def test_bending_plane() -> None:
