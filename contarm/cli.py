@@ -21,7 +21,8 @@ Verbs:
 - ``arm3``: accuracy and stability of the three-section arm (docs/results/arm3_accuracy.md);
 - ``animate OUT_DIR``, ``view OUT_DIR``: an MP4 and GIF, or one self-contained HTML 3D viewer,
   of a run's arm; ``gallery``: one picture per scene (docs/gallery.md);
-- ``bench core``, ``bench chain``, ``bench fmu``, ``bench arm3``, ``bench sweep``: the benchmarks
+- ``bench core``, ``bench chain``, ``bench fmu``, ``bench arm3``, ``bench sweep``, ``bench viz``: the
+  benchmarks
   (docs/results/bench_*.md).
 
 Every verb has ``--help``. The built FMUs and programs are found through contarm.paths
@@ -70,6 +71,8 @@ BENCHES: dict[str, tuple[str, str]] = {
              "three-section FMU, beside the numpy twin"),
     "sweep": ("contarm.bench.sweep", "throughput of a Fig. 5 water sweep on 1, 2 and all "
               "workers, overhead per run"),
+    "viz": ("contarm.viz.bench", "render times of the shape figure, the animation and the "
+            "viewer on 1 s scenes (docs/results/viz.md)"),
 }
 
 

@@ -81,7 +81,7 @@ def test_interface_is_that_of_section_10():
     assert md3.guid != md1.guid
     for names, causality in ((("tau_e", NQ), ("F_tip", 3)), "input"), \
                             ((("l", NQ), ("ldot", NQ), ("phi", N), ("theta", N), ("s", N),
-                              ("p_tip", 3)), "output"), \
+                              ("p_tip", 3), ("p_end", NQ)), "output"), \
                             ((("l_start", NQ), ("ldot_start", NQ)), "parameter"):
         for base, count in names:
             assert base not in v
@@ -94,9 +94,18 @@ def test_interface_is_that_of_section_10():
     for f in ("rho_w", "in_water", "C_n", "kinematics", "n_quad", "E_kin", "E_pot"):
         assert f in v  # shared parameters and the energies: scalars
     assert all(v[f"F_tip[{k}]"].start in ("0", "0.0", 0.0) for k in (1, 2, 3))
-    # the one-section FMU keeps its scalars and gains only F_tip
+    # the one-section FMU keeps its scalars and gains F_tip and p_end
     v1 = {x.name for x in md1.modelVariables}
-    assert {"k1", "phi", "l[3]", "F_tip[1]", "F_tip[3]"} <= v1 and "l[4]" not in v1
+    assert {"k1", "phi", "l[3]", "F_tip[1]", "F_tip[3]", "p_end[3]"} <= v1 and "l[4]" not in v1
+    assert "p_end[4]" not in v1
+    # p_end (model.md section 11) in metres, appended: the value references before it unchanged
+    v1x = {x.name: x for x in md1.modelVariables}
+    for md, vs, count in ((md3, v, NQ), (md1, v1x, 3)):
+        ends = [vs[f"p_end[{k}]"] for k in range(1, count + 1)]
+        assert all(x.unit == "m" and x.type == "Real" for x in ends)
+        assert min(x.valueReference for x in ends) > max(x.valueReference for x in
+                                                         md.modelVariables
+                                                         if not x.name.startswith("p_end"))
 
 
 # ---------------------------------------------------------------- bad input
@@ -156,6 +165,11 @@ def test_outputs_follow_from_the_state(arm3):
         assert out[f"phi[{j + 1}]"] == pytest.approx(phi, rel=1e-12)
         assert out[f"theta[{j + 1}]"] == pytest.approx(theta, rel=1e-12)
     assert np.allclose([out[n] for n in TIP], chain_twin.tip_position(ps, q), rtol=0, atol=1e-13)
+    ends = arm3.reals([f"p_end[{k}]" for k in range(1, NQ + 1)])
+    for j in range(N):                       # each section's end plate: its slice at xi = 1
+        _, p_end = chain_twin.chain_pose(ps, q, j + 1, 1.0)
+        assert np.abs(np.array(ends[3 * j:3 * j + 3]) - p_end).max() < 1e-13
+    assert ends[-3:] == [out[n] for n in TIP]
     E_kin, E_pot = chain_twin.energy(ps, q, qdot)
     assert out["E_kin"] == pytest.approx(E_kin, rel=1e-10)
     assert out["E_pot"] == pytest.approx(E_pot, rel=1e-10, abs=1e-13)

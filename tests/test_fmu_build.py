@@ -196,7 +196,7 @@ def test_model_structure():
     assert out_deps[names.index("l[2]") + 1] == str(names.index("l[2]") + 1)
     init = {int(u.get("index")): u.get("dependencies") for u in ms.find("InitialUnknowns")}
     lddot = [names.index(f"lddot[{i}]") + 1 for i in (1, 2, 3)]
-    assert sorted(init) == outputs + lddot   # and model exchange's derivatives
+    assert sorted(init) == sorted(outputs + lddot)   # and model exchange's derivatives
     assert names[int(init[names.index("l[2]") + 1]) - 1] == "l_start[2]"
     assert names[int(init[names.index("ldot[3]") + 1]) - 1] == "ldot_start[3]"
     cats = [c.get("name") for c in root.find("LogCategories")]

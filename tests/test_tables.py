@@ -143,22 +143,24 @@ def _check_parameters(svs: list[ET.Element], rows: list[ParamRow]) -> None:
 
 
 def _no_parameter_after(svs: list[ET.Element], last: str) -> None:
-    """The table's parameters are all of them: after the last only model exchange's
-    variables follow (inputs and calculated locals)."""
+    """The table's parameters are all of them: after the last only inputs, calculated locals
+    (model exchange's) and outputs appended later (the arm's p_end) follow."""
     names = [sv.get("name") for sv in svs]
     rest = svs[names.index(last) + 1:]
-    assert all(sv.get("causality") in ("input", "local") for sv in rest)
+    assert all(sv.get("causality") in ("input", "local", "output") for sv in rest)
 
 
 def test_arm_model_description_is_the_rows() -> None:
     svs = _model_variables(ARM_FMU)
     _check_parameters(svs, list(ARM_PARAM_ROWS) + list(ARM_FMU_SETTING_ROWS))
     # the settings close the parameters; the external load F_tip (inputs) follows them, then
-    # model exchange's locals
+    # model exchange's locals, then the end plates p_end (outputs)
     _no_parameter_after(svs, ARM_FMU_SETTING_ROWS[-1].element_names()[-1])
     names = [sv.get("name") for sv in svs]
     last = names.index(ARM_FMU_SETTING_ROWS[-1].element_names()[-1])
     assert names[last + 1:last + 4] == ["F_tip[1]", "F_tip[2]", "F_tip[3]"]
+    assert names[-3:] == ["p_end[1]", "p_end[2]", "p_end[3]"]
+    assert [sv.get("causality") for sv in svs[-3:]] == ["output"] * 3
 
 
 def test_arm3_model_description_is_the_rows() -> None:
