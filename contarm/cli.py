@@ -71,7 +71,7 @@ BENCHES: dict[str, tuple[str, str]] = {
              "three-section FMU, beside the numpy twin"),
     "sweep": ("contarm.bench.sweep", "throughput of a Fig. 5 water sweep on 1, 2 and all "
               "workers, overhead per run"),
-    "viz": ("contarm.viz.bench", "render times of the shape figure, the animation and the "
+    "viz": ("contarm.bench.viz", "render times of the shape figure, the animation and the "
             "viewer on 1 s scenes (docs/results/viz.md)"),
 }
 

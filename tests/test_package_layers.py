@@ -10,7 +10,10 @@ relative, is read with ``ast`` and mapped to the layer it lands in. From the bot
   each other;
 - ``cosim`` (FMU wrapper, scenes, master, SSP, libcosim) adds ``control`` (the Python PID
   unit); it does not know the model's Python side;
-- ``analysis`` (metrics, plots, measured tables) adds ``model`` and ``cosim``;
+- ``viz`` (the arm's shape, its pictures, animations and viewer) adds ``model`` and
+  ``cosim``;
+- ``analysis`` (metrics, plots, measured tables) adds ``model``, ``cosim`` and ``viz`` (the
+  shape panel of a scene figure);
 - ``distributed`` (sweeps and fits on Dask) uses the library;
 - ``studies`` and ``bench`` use the library and ``distributed``, never each other; ``cli``,
   ``__main__`` and ``__init__`` sit on top (``__init__`` re-exports the library only).
@@ -30,16 +33,19 @@ ALLOWED: dict[str, set[str]] = {
     "model": {"paths", "param_rows"},
     "control": {"paths", "param_rows"},
     "cosim": {"paths", "param_rows", "control"},
-    "analysis": {"paths", "param_rows", "model", "control", "cosim"},
-    "distributed": {"paths", "param_rows", "model", "control", "cosim", "analysis"},
-    "studies": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed"},
-    "bench": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed"},
+    "viz": {"paths", "param_rows", "model", "control", "cosim"},
+    "analysis": {"paths", "param_rows", "model", "control", "cosim", "viz"},
+    "distributed": {"paths", "param_rows", "model", "control", "cosim", "analysis", "viz"},
+    "studies": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed",
+                "viz"},
+    "bench": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed",
+              "viz"},
     "cli": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed",
-            "studies", "bench"},
+            "studies", "bench", "viz"},
     "__main__": {"cli"},
     "__init__": {"paths", "param_rows", "model", "control", "cosim", "analysis"},
 }
-LIBRARY = ("paths", "param_rows", "model", "control", "cosim", "analysis")
+LIBRARY = ("paths", "param_rows", "model", "control", "cosim", "viz", "analysis")
 
 
 def layer_of(path: Path) -> str:

@@ -26,7 +26,7 @@ def test_help() -> None:
     assert listed == VERBS
     assert set(DELEGATED) >= {"report", "reference", "extreme", "workprecision", "stability",
                               "msf", "calibration", "arm3"}
-    assert set(BENCHES) == {"core", "chain", "fmu", "arm3", "sweep"}
+    assert set(BENCHES) == {"core", "chain", "fmu", "arm3", "sweep", "viz"}
 
 
 @pytest.mark.parametrize("verb", VERBS[:-1] + [f"bench {b}" for b in BENCHES])

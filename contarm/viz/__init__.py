@@ -8,7 +8,8 @@
 - ``snapshots``: the shape panel of a scene figure (matplotlib);
 - ``animate``: MP4 and GIF of a run (``python -m contarm animate OUT_DIR``);
 - ``viewer``: one self-contained HTML file with the arm in 3D (``python -m contarm view``);
-- ``gallery``: one picture per scene and the README's GIF (``python -m contarm gallery``).
+- ``gallery``: one picture per scene and the README's GIF (``python -m contarm gallery``);
+  the render times: ``python -m contarm bench viz`` (contarm/bench/viz.py).
 
 Nothing here is imported by the simulation itself unless a picture is asked for.
 """

@@ -69,7 +69,7 @@ class Scene2D3D:
         self.u = bending_plane(np.concatenate([p.reshape(-1, 3) for p in pts]))
         self.fig = plt.figure(figsize=size, dpi=dpi)
         three = self.u is None
-        self.ax = self.fig.add_subplot(111, **({"projection": "3d"} if three else {}))
+        self.ax: Any = self.fig.add_subplot(111, **({"projection": "3d"} if three else {}))
         self.fr, self.n = fr, fr.shape.n_sections
         lo, hi = fr.shape.bounds()
         for extra in (fr.tip, None if fr.reference is None else fr.reference.backbone,

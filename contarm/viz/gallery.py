@@ -17,6 +17,7 @@ from typing import Sequence
 
 
 from .. import paths
+from .record import with_shape_record, write_arm_json
 from .rundata import Run, RunDataError, load_run
 from .snapshots import N_SNAPSHOTS, draw_snapshots, snapshot_times
 from .shape import arm_shape, bending_plane
@@ -53,16 +54,21 @@ def picture(run: Run, path: Path) -> Path:
 
 
 def ensure_run(scene_file: Path, out: Path, quiet: bool) -> Run:
-    """The run of a scene in out/<scene>/, run now (CSV, arm.json; no figure) if missing."""
+    """The run of a scene in out/<scene>/, run now if missing (its CSV and arm.json, as
+    ``python -m contarm run --no-plot`` writes them)."""
+    from ..cosim.master import print_progress, run_scene
     from ..cosim.scene import load_scene
-    from ..studies.scenes import run_one
 
-    name = load_scene(scene_file).name
+    scene = with_shape_record(load_scene(scene_file))
     try:
-        return load_run(out / name)
+        return load_run(out / scene.name)
     except RunDataError:
-        run_one(scene_file, out, quiet, plot=False)
-        return load_run(out / name)
+        if not quiet:
+            print(f"[{scene.name}] running (no run in {out})", file=sys.stderr)
+        result = run_scene(scene, progress=None if quiet else print_progress(scene.name))
+        result.write_csv(out / scene.name / f"{scene.name}.csv")
+        write_arm_json(scene, out / scene.name)
+        return load_run(out / scene.name)
 
 
 def markdown(entries: list[tuple[str, str, str]]) -> str:

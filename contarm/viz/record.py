@@ -135,6 +135,7 @@ def write_arm_json(scene: Scene, directory: Path) -> Path | None:
 def read_arm_json(directory: Path) -> dict[str, Any]:
     """The record write_arm_json wrote, its sections as ArmParams."""
     data: dict[str, Any] = json.loads((directory / ARM_JSON).read_text())
-    data["sections"] = [ArmParams(**{k: tuple(v) if isinstance(v, list) else v
-                                     for k, v in d.items()}) for d in data["sections"]]
+    fields: list[dict[str, Any]] = [{k: tuple(v) if isinstance(v, list) else v
+                                     for k, v in d.items()} for d in data["sections"]]
+    data["sections"] = [ArmParams(**f) for f in fields]
     return data

@@ -35,10 +35,10 @@ def measure(scratch: Path, repeat: int) -> list[dict[str, Any]]:
     from ..analysis.plots import plot_scene
     from ..cosim.master import run_scene
     from ..cosim.scene import load_scene
-    from .animate import animate
-    from .record import with_shape_record, write_arm_json
-    from .rundata import load_run
-    from .viewer import write_viewer
+    from ..viz.animate import animate
+    from ..viz.record import with_shape_record, write_arm_json
+    from ..viz.rundata import load_run
+    from ..viz.viewer import write_viewer
 
     rows = []
     for name in SCENES:
