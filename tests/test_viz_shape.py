@@ -131,3 +131,24 @@ def test_shape_rejects_wrong_sizes(core) -> None:
         arm_shape([ArmParams()] * 3, np.zeros(3))
     with pytest.raises(ValueError, match="at least 2"):
         arm_shape([ArmParams()], np.zeros(3), n_points=1)
+
+
+def test_p_end_in_the_ssp_and_modelica_layers() -> None:
+    """The SSP package lists the arm's outputs from its modelDescription.xml: p_end[1..9] of
+    ContinuumArm3 among them; the Modelica Section outputs p_end[3], its tip."""
+    import re
+    import xml.etree.ElementTree as ET
+
+    from contarm import paths
+    from contarm.cosim.scene import load_scene
+    from contarm.cosim.ssp import ssd_text
+
+    root = ET.fromstring(ssd_text(load_scene(paths.scene_file("arm3_closed_loop"))))
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
+    arm = [c for c in root.iter(f"{{{ns['ssd']}}}Component") if c.get("name") == "arm"][0]
+    kinds = {c.get("name"): c.get("kind") for c in arm.iter(f"{{{ns['ssd']}}}Connector")}
+    assert all(kinds[f"p_end[{k}]"] == "output" for k in range(1, 10))
+    assert "p_end[10]" not in kinds
+    mo = (ROOT / "modelica" / "ContinuumArm" / "Components" / "Section.mo").read_text()
+    assert re.search(r"Interfaces\.LengthOutput p_end\[3\]", mo)
+    assert re.search(r"^\s*p_end = p_tip;", mo, re.M)
