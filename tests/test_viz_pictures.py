@@ -154,3 +154,36 @@ def test_animate_cli_names_a_missing_run(tmp_path) -> None:
     from contarm.cli import main
 
     assert main(["animate", str(tmp_path)]) == 2
+
+
+def test_animation_draws_the_reference_of_a_closed_loop_scene() -> None:
+    """fig7: the joint references pid.r drive the arm; the animation's dashed reference is the
+    core's shape of the recorded references (straight before the step at 0.2 s, bent after)
+    and each frame's drawn lines are the shapes of that frame."""
+    from contarm.viz.animate import Scene2D3D, frames_of
+
+    _, result, d = scene_run("fig7_monolithic")
+    run = load_run(d)
+    assert run.l_ref_names == ["pid.r[1]", "pid.r[2]", "pid.r[3]"]
+    fr = frames_of(run, 1.0, 10.0)
+    assert fr.reference is not None
+    ref_l = run.lengths(run.l_ref_names)[fr.index]
+    expect = arm_shape(run.sections, ref_l, fr.shape.xi.size)
+    assert np.abs(fr.reference.backbone - expect.backbone).max() < 1e-12
+    before, after = fr.time < 0.2, fr.time > 0.25
+    assert np.abs(fr.reference.backbone[before, 0, -1, 0]).max() < 1e-12     # straight
+    assert np.abs(fr.reference.backbone[after, 0, -1, 0]).min() > 0.01       # bent
+    art = Scene2D3D(run, fr, (4.0, 4.0), 50)
+    k = len(fr.time) - 1
+    art.draw(k)
+    u = art.u
+    assert u is not None
+    drawn = np.column_stack(art.ref_lines[0].get_data())
+    assert np.abs(drawn - art._p(fr.reference.backbone[k, 0])).max() < 1e-12
+    drawn = np.column_stack(art.backbone[0].get_data())
+    assert np.abs(drawn - art._p(fr.shape.backbone[k, 0])).max() < 1e-12
+    trail = np.column_stack(art.trail.get_data())
+    assert len(trail) == fr.index[k] + 1                       # the tip's path so far
+    assert art.stamp.get_text() == f"t = {fr.time[k]:6.3f} s"
+    import matplotlib.pyplot as plt
+    plt.close(art.fig)

@@ -14,7 +14,7 @@ from contarm.cosim.scene import Scene, load_scene
 from contarm.viz.record import with_shape_record, write_arm_json
 
 SCRATCH = Path(tempfile.mkdtemp(prefix="contarm_viz_"))
-STOP = {"arm3_scurve": 1.0, "fig5_air": 0.6}
+STOP = {"arm3_scurve": 1.0, "fig5_air": 0.6, "fig7_monolithic": 0.4}
 
 
 @functools.lru_cache(maxsize=None)
