@@ -187,3 +187,17 @@ def test_animation_draws_the_reference_of_a_closed_loop_scene() -> None:
     assert art.stamp.get_text() == f"t = {fr.time[k]:6.3f} s"
     import matplotlib.pyplot as plt
     plt.close(art.fig)
+
+
+def test_snapshots_are_spaced_along_the_motion() -> None:
+    from contarm.viz.snapshots import snapshot_indices
+
+    t = np.linspace(0.0, 1.0, 1001)
+    ramp = np.clip((t - 0.2) / 0.1, 0.0, 1.0)          # all motion in [0.2, 0.3]
+    l = np.column_stack([0.03 * ramp, np.zeros_like(t), np.zeros_like(t)])
+    idx = snapshot_indices(t, l, 6)
+    assert idx[0] == 0 and idx[-1] == 1000
+    assert np.all((t[idx[1:-1]] >= 0.2) & (t[idx[1:-1]] <= 0.3))
+    assert np.allclose(np.diff(l[idx[:-1], 0]), 0.006, atol=3.5e-4)  # equal steps (one sample)
+    still = snapshot_indices(t, np.zeros((1001, 3)), 6)            # no motion: even in time
+    assert np.allclose(t[still], np.linspace(0.0, 1.0, 6))

@@ -19,7 +19,7 @@ from typing import Sequence
 from .. import paths
 from .record import with_shape_record, write_arm_json
 from .rundata import Run, RunDataError, load_run
-from .snapshots import N_SNAPSHOTS, draw_snapshots, snapshot_times
+from .snapshots import N_SNAPSHOTS, draw_snapshots, snapshot_indices
 from .shape import arm_shape, bending_plane
 
 GIF_SCENE = "arm3_scurve"
@@ -34,8 +34,7 @@ def picture(run: Run, path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    times = snapshot_times(float(run.time[0]), float(run.time[-1]), N_SNAPSHOTS)
-    idx = run.indices_at(times)
+    idx = snapshot_indices(run.time, run.lengths(), N_SNAPSHOTS)
     tip = (run.lengths(run.p_tip_names) if run.p_tip_names and
            all(n in run.columns for n in run.p_tip_names) else None)
     coarse = arm_shape(run.sections, run.lengths()[::max(1, len(run.time) // 400)], 5)
@@ -74,7 +73,7 @@ def ensure_run(scene_file: Path, out: Path, quiet: bool) -> Run:
 def markdown(entries: list[tuple[str, str, str]]) -> str:
     lines = ["# Gallery", "",
              "One picture per scene of `scenarios/`: the arm at six instants from the start "
-             "(light) to the end (dark) of its run, drawn from the recorded actuator "
+             "(light) to the end (dark) of its run, evenly spaced along its motion, drawn from the recorded actuator "
              "lengths with the C core's kinematics (`contarm/viz/`), with the tip's path "
              "dotted; in the bending plane where the motion stays in one vertical plane, "
              "else in 3D. Made by `python -m contarm gallery --update-docs` (it runs the "

@@ -1,4 +1,5 @@
-"""Shape snapshots: the arm at several instants, fading from early (light) to late (dark),
+"""Shape snapshots: the arm at several instants (evenly spaced along its motion), fading from
+early (light) to late (dark),
 equal axis scales; in its bending plane when the motion stays in one vertical plane, else in
 3D. ``draw_snapshots`` draws into an axes; ``add_shape_panel`` adds such a panel beside the
 time series of a scene figure (the one hook in contarm/analysis/plots.py).
@@ -18,9 +19,16 @@ N_SNAPSHOTS = 6
 CMAP = "viridis"
 
 
-def snapshot_times(t0: float, t1: float, n: int = N_SNAPSHOTS) -> FloatArray:
-    """``n`` instants from the start to the end of a run, evenly spaced."""
-    return np.linspace(t0, t1, n)
+def snapshot_indices(time: FloatArray, l: FloatArray, n: int = N_SNAPSHOTS) -> NDArray[np.intp]:
+    """``n`` recorded samples from the first to the last, evenly spaced along the motion (the
+    path length of ``l`` in joint space), so that a fast step shows its transient; evenly
+    spaced in time where the arm does not move."""
+    travel = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(l, axis=0), axis=1))])
+    if travel[-1] <= 1e-12:
+        return np.searchsorted(time, np.linspace(time[0], time[-1], n)).clip(0, len(time) - 1)
+    idx = np.searchsorted(travel, np.linspace(0.0, travel[-1], n)).clip(0, len(time) - 1)
+    idx[0], idx[-1] = 0, len(time) - 1
+    return idx
 
 
 def colors(n: int) -> list[Any]:
@@ -128,8 +136,7 @@ def add_shape_panel(fig: Any, scene: Any, result: Any, n: int = N_SNAPSHOTS) -> 
     ps = sections(unit, n_sec)
     time = np.asarray(result.time)
     l_all = np.column_stack([result.column(c) for c in names])
-    times = snapshot_times(float(time[0]), float(time[-1]), n)
-    idx = np.clip(np.searchsorted(time, times), 0, len(time) - 1)
+    idx = snapshot_indices(time, l_all, n)
     tip_names = [f"{unit.name}.p_tip[{k}]" for k in (1, 2, 3)]
     tip = (np.column_stack([result.column(c) for c in tip_names])
            if all(c in result.names for c in tip_names) else None)
