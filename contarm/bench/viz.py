@@ -10,6 +10,7 @@ docs/results/viz.md.
 from __future__ import annotations
 
 import dataclasses
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -23,12 +24,14 @@ STOP = 1.0
 
 
 def _best(fn: Callable[[], Any], repeat: int) -> tuple[float, float, Any]:
-    wall, cpu, out = float("inf"), float("inf"), None
+    """(wall, CPU, result) of the run with the least wall-clock time."""
+    best: tuple[float, float, Any] = (float("inf"), float("inf"), None)
     for _ in range(repeat):
         w0, c0 = time.perf_counter(), time.process_time()
         out = fn()
-        wall, cpu = min(wall, time.perf_counter() - w0), min(cpu, time.process_time() - c0)
-    return wall, cpu, out
+        run = (time.perf_counter() - w0, time.process_time() - c0, out)
+        best = min(best, run, key=lambda r: r[0])
+    return best
 
 
 def measure(scratch: Path, repeat: int) -> list[dict[str, Any]]:
@@ -63,8 +66,10 @@ def measure(scratch: Path, repeat: int) -> list[dict[str, Any]]:
 
 
 def table(rows: list[dict[str, Any]]) -> str:
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     lines = ["Each scene run to 1 s; animation at real time, 25 frames/s, MP4 and GIF from the "
-             "same frames. Seconds, best of the repeats: wall clock (CPU of this process).", "",
+             "same frames. Seconds, the repeat of least wall-clock time: wall clock (CPU of "
+             f"this process). Load average during the measurement: {load} (1, 5, 15 min).", "",
              "| scene | sections | figure with shape panel | animation: frames | drawn | encoded "
              "| animation total | viewer HTML | MP4 | GIF | HTML |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]

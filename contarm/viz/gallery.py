@@ -77,7 +77,8 @@ def markdown(entries: list[tuple[str, str, str]]) -> str:
              "lengths with the C core's kinematics (`contarm/viz/`), with the tip's path "
              "dotted; in the bending plane where the motion stays in one vertical plane, "
              "else in 3D. Made by `python -m contarm gallery --update-docs` (it runs the "
-             "scenes that `out/` lacks). To animate or explore any run: docs/scenes.md.", "",
+             "scenes that `out/` lacks). To animate or explore any run: "
+             "[scenes.md](scenes.md#seeing-the-arm-shape-panels-animations-the-3d-viewer).", "",
              f"![The three-section S-curve](figures/gallery/{GIF_SCENE}.gif)", ""]
     for name, title, png in entries:
         lines += [f"## {name}", "", title, "", f"![{name}](figures/gallery/{png})", ""]

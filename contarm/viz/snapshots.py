@@ -24,8 +24,9 @@ def snapshot_indices(time: FloatArray, l: FloatArray, n: int = N_SNAPSHOTS) -> N
     path length of ``l`` in joint space), so that a fast step shows its transient; evenly
     spaced in time where the arm does not move."""
     travel = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(l, axis=0), axis=1))])
-    axis, ends = (time, (time[0], time[-1])) if travel[-1] <= 1e-12 else (travel, (0.0, travel[-1]))
-    idx = np.abs(axis[None, :] - np.linspace(*ends, n)[:, None]).argmin(axis=1)
+    axis = time if travel[-1] <= 1e-12 else travel
+    targets = np.linspace(float(axis[0]), float(axis[-1]), n)
+    idx = np.abs(axis[None, :] - targets[:, None]).argmin(axis=1)
     idx[0], idx[-1] = 0, len(time) - 1
     return idx
 
