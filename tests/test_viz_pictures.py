@@ -201,3 +201,44 @@ def test_snapshots_are_spaced_along_the_motion() -> None:
     assert np.allclose(np.diff(l[idx[:-1], 0]), 0.006, atol=3.5e-4)  # equal steps (one sample)
     still = snapshot_indices(t, np.zeros((1001, 3)), 6)            # no motion: even in time
     assert np.allclose(t[still], np.linspace(0.0, 1.0, 6))
+
+
+def test_run_animate_writes_mp4_and_gif(tmp_path) -> None:
+    """`run --animate --speed 4`: a 1 s scene in 0.25 s of video, 25 frames/s: 7 frames."""
+    from PIL import Image
+
+    from contarm.cli import main
+
+    assert main(["run", str(ROOT / "scenarios" / "fig5_air.toml"), "--no-plot", "--quiet",
+                 "--animate", "--speed", "4", "--out", str(tmp_path)]) == 0
+    d = tmp_path / "fig5_air"
+    assert (d / "fig5_air.mp4").stat().st_size > 1000
+    with Image.open(d / "fig5_air.gif") as im:
+        assert im.n_frames == 7
+
+
+def test_sections_and_arm_json_keep_the_scene_parameters(tmp_path) -> None:
+    """Per-section values, shared ones and g_vec elements reach every section; the record
+    beside the CSV gives them back (the kinematics as the scene ran)."""
+    import dataclasses
+
+    from contarm.cosim.scene import load_scene
+    from contarm.model.params import KINEMATICS_MSF, ArmParams
+    from contarm.viz.record import arm_unit, read_arm_json, sections, write_arm_json
+    from contarm import paths
+
+    scene = load_scene(paths.scene_file("arm3_scurve"))
+    unit, n = arm_unit(scene)
+    assert n == 3
+    unit = dataclasses.replace(unit, parameters={**unit.parameters, "kinematics": KINEMATICS_MSF,
+                                                 "k1[2]": 900.0, "L0[3]": 0.12,
+                                                 "g_vec[1]": 1.0, "l_start[4]": 0.03})
+    ps = sections(unit, n)
+    assert [p.kinematics for p in ps] == [KINEMATICS_MSF] * 3
+    assert [p.k1 for p in ps] == [ArmParams().k1, 900.0, ArmParams().k1]
+    assert [p.L0 for p in ps] == [ArmParams().L0, ArmParams().L0, 0.12]
+    assert all(p.g_vec == (1.0,) + tuple(ArmParams().g_vec[1:]) for p in ps)
+    assert all(p.in_water for p in ps)
+    scene = dataclasses.replace(scene, units=(unit,))
+    write_arm_json(scene, tmp_path)
+    assert read_arm_json(tmp_path)["sections"] == ps
