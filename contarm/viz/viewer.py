@@ -76,12 +76,15 @@ def viewer_data(run: Run, fps: float = 25.0, n_points: int = 15) -> dict[str, An
     step = max(1, len(run.time) // MAX_SERIES_POINTS)
     series = []
     for panel in run.plots or _default_panels(run):
-        vs = [v for v in panel["variables"] + panel.get("references", []) if v in run.columns]
+        labels = dict(zip(panel["variables"], panel.get("labels") or []))
+        refs = panel.get("references", [])
+        vs = [v for v in panel["variables"] + refs if v in run.columns]
         if vs:
             series.append({"title": panel.get("title", ""), "ylabel": panel.get("ylabel", ""),
-                           "lines": [{"name": v, "y": [round(float(y), 7) for y in
-                                                       run.columns[v][::step]],
-                                      "dash": v in panel.get("references", [])} for v in vs]})
+                           "lines": [{"name": labels.get(v, v) + (" (reference)" if v in refs
+                                                                  else ""),
+                                      "y": [round(float(y), 7) for y in run.columns[v][::step]],
+                                      "dash": v in refs} for v in vs]})
     return {"scene": run.scene, "title": run.title or run.scene, "n": n,
             "colors": list(SECTION_COLORS[:n]) if n <= 8 else list(SECTION_COLORS) * n,
             "t": [round(float(t), 6) for t in run.time[idx]],
@@ -166,7 +169,7 @@ window.__viewerErrors = [];
     legend: {{x: 0, y: 1}},
     scene: {{aspectmode: "cube", xaxis: ax("x", D.range[0]), yaxis: ax("y", D.range[1]),
              zaxis: ax("z", D.range[2]),
-             camera: {{eye: {{x: 1.5, y: -1.5, z: 0.9}}}}}}}};
+             camera: {{eye: {{x: 0.6, y: -1.9, z: 0.5}}}}}}}};
   Plotly.newPlot(arm, traces(0), layout3d, {{displaylogo: false, responsive: false}});
   var m = D.series.length, st = [], lay = {{margin: {{l: 60, r: 10, t: 30, b: 40}},
     showlegend: true, legend: {{font: {{size: 9}}}}, shapes: []}};
