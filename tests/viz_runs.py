@@ -2,8 +2,10 @@
 into a scratch directory as ``python -m contarm run`` makes them (CSV and arm.json)."""
 from __future__ import annotations
 
+import atexit
 import dataclasses
 import functools
+import shutil
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -14,6 +16,7 @@ from contarm.cosim.scene import Scene, load_scene
 from contarm.viz.record import with_shape_record, write_arm_json
 
 SCRATCH = Path(tempfile.mkdtemp(prefix="contarm_viz_"))
+atexit.register(shutil.rmtree, SCRATCH, True)
 STOP = {"arm3_scurve": 1.0, "fig5_air": 0.6, "fig7_monolithic": 0.4}
 
 
