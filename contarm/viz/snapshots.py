@@ -1,7 +1,6 @@
 """Shape snapshots: the arm at several instants (evenly spaced along its motion), fading from
-early (light) to late (dark),
-equal axis scales; in its bending plane when the motion stays in one vertical plane, else in
-3D. ``draw_snapshots`` draws into an axes; ``add_shape_panel`` adds such a panel beside the
+early (light) to late (dark), equal axis scales; in its bending plane when the motion stays in
+one vertical plane, else in 3D. ``draw_snapshots`` draws into an axes; ``add_shape_panel`` adds such a panel beside the
 time series of a scene figure (the one hook in contarm/analysis/plots.py).
 """
 from __future__ import annotations
