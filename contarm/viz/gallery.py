@@ -111,7 +111,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             from .animate import animate
 
             res = animate(run, out / "gallery" / GIF_SCENE, GIF_SPEED, GIF_FPS, ("gif",),
-                          size=(4.8, 4.4), dpi=75)
+                          size=(4.8, 4.4), dpi=100)
             gif = res["files"]["gif"]
             print(f"written: {gif} ({res['frames']} frames)")
     if args.update_docs:
