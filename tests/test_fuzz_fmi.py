@@ -181,7 +181,9 @@ NAN, INF = math.nan, math.inf
 # value reference; fmu_src/pid/pid_state.c, fmu_src/arm_fmu/state.c). test_state_layouts
 # checks them against real states.
 HEADER = 20
-INTEGRATOR_L1 = {ARM: 648}     # ContinuumArm: l[1] of the integrator's saved state
+# ContinuumArm: l[1] of the integrator's saved state (after v[VR_COUNT]: 648 bytes before the
+# three p_end outputs were appended to the variables)
+INTEGRATOR_L1 = {ARM: 648 + 8 * 3}
 
 
 def offset(name: str, field: str) -> int:

@@ -16,6 +16,7 @@
  *
  * Version 2: t and t_tau are times since start_time (the integrator's time),
  * no longer absolute times. Version 3: the input F_tip (in v, der(u), u, du).
+ * Version 4: the outputs p_end (in v).
  * A state is only read by the version that wrote it.
  *
  * CVODE's history (Nordsieck array, step size, order) is not part of it: a
@@ -75,8 +76,8 @@ static void transfer(fmu_buf *b, void *payload, int reading)
 
 #undef io
 
-/* version 3: with F_tip */
-static const fmu_state_layout layout = {ARM_FMU_MODEL_NAME, {'C', 'A', 'R', 'M'},  3,
+/* version 4: with p_end */
+static const fmu_state_layout layout = {ARM_FMU_MODEL_NAME, {'C', 'A', 'R', 'M'},  4,
                                         VR_COUNT,           sizeof(arm_fmu_saved), transfer};
 
 fmi2Status arm_fmu_state_take(const fmu_base *b, const char *fn, const arm_fmu_saved *saved,
