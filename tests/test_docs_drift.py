@@ -110,13 +110,15 @@ def test_the_readme_lists_every_measured_table() -> None:
 
 
 def test_the_readme_names_the_command_that_writes_each_table() -> None:
-    """A table's header line ("Measured ... ; `command`.") and its README item name one command."""
+    """A table's header line ("Measured ... ; `command`.") and its README item name one command
+    (the header may add the options it was run with)."""
     items = dict(re.findall(r"\]\(docs/results/([^)]+)\) \(`([^`]+)`", README))
     checked = 0
     for path in sorted((ROOT / "docs" / "results").glob("*.md")):
         header = re.search(r"^Measured .*; `([^`]+)`\.?$", path.read_text(), re.M)
         if header:
-            assert items.get(path.name) == header.group(1), path.name
+            said, ran = items.get(path.name, ""), header.group(1)
+            assert said and (ran == said or ran.startswith(said + " -")), (path.name, said, ran)
             checked += 1
     assert checked >= 10
 
