@@ -236,9 +236,9 @@ class _CSystem:
             for pos, s in plan.signals[k]:
                 par = _c_signal(s)
                 assert par is not None             # usable(plan) said so
-                names = (ctypes.c_char_p * len(par))(*[n.encode() for n in par])
+                par_names = (ctypes.c_char_p * len(par))(*[n.encode() for n in par])
                 values = (c_double * len(par))(*[float(v) for v in par.values()])
-                self._ok(lib.mono_add_signal(self.ptr, k, pos, len(par), names, values),
+                self._ok(lib.mono_add_signal(self.ptr, k, pos, len(par), par_names, values),
                          "mono_add_signal")
         self._ok(lib.mono_set_order(self.ptr, (c_size_t * len(units))(*plan.resolve_order)),
                  "mono_set_order")
