@@ -1,5 +1,5 @@
 """docs/tools.md: the Python examples for fmpy, libcosim and ecos run as printed, and give the
-same l[1] at 1 s as one another and as the contarm master, to 1e-9 m (issue 11, item 6)."""
+same l[1] at 1 s as one another and as the contarm master, to 1e-9 m."""
 from __future__ import annotations
 
 import re
@@ -64,6 +64,7 @@ def test_every_tool_example_runs_and_agrees() -> None:
         assert abs(v - ref) < 1e-9, (name, v, ref)
 
 
+@pytest.mark.slow   # a cargo build: the longest test of the suite
 @pytest.mark.skipif(shutil.which("cargo") is None,
                     reason="no cargo on this machine: the Rust fmi crate cannot be built")
 def test_rust_fmi_crate_runs_the_example() -> None:

@@ -1,4 +1,4 @@
-"""The ContinuumArm FMU as an artefact (issue 3, items 1-3): validation, exported
+"""The ContinuumArm FMU as an artefact (docs/fmu.md, "Binary"): validation, exported
 symbols, linked libraries, modelDescription.xml against the C variable table and
 docs/model.md, documentation and licences (the rebuild from sources/ alone:
 tests/test_fmu_sources.py). The three-section ContinuumArm3, made of the same sources,
@@ -13,18 +13,19 @@ from pathlib import Path
 
 import pytest
 
-from test_fmu_helpers import ROOT
+from support import build
+from support.build import ROOT
 
-FMU = ROOT / "build" / "ContinuumArm.fmu"
+FMU = build.fmu("ContinuumArm")
 CANONICAL = ROOT / "modelDescription.xml"
-GENERATED = ROOT / "build" / "generated" / "ContinuumArm" / "modelDescription.xml"
-GENERATOR = ROOT / "build" / "bin" / "gen_model_description"
-FMU3 = ROOT / "build" / "ContinuumArm3.fmu"
+GENERATED = build.BUILD / "generated" / "ContinuumArm" / "modelDescription.xml"
+GENERATOR = build.BIN / "gen_model_description"
+FMU3 = build.fmu("ContinuumArm3")
 BOTH = pytest.mark.parametrize("fmu", [FMU, FMU3], ids=lambda p: p.stem)
 
 
 def _so(fmu: Path) -> Path:
-    return ROOT / "build" / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
+    return build.BUILD / "fmu_bin" / fmu.stem / f"{fmu.stem}.so"
 
 
 # docs/model.md section 9, ContinuumArm: name -> (causality, type, unit)
@@ -196,7 +197,7 @@ def test_model_structure():
     assert out_deps[names.index("l[2]") + 1] == str(names.index("l[2]") + 1)
     init = {int(u.get("index")): u.get("dependencies") for u in ms.find("InitialUnknowns")}
     lddot = [names.index(f"lddot[{i}]") + 1 for i in (1, 2, 3)]
-    assert sorted(init) == outputs + lddot   # and model exchange's derivatives
+    assert sorted(init) == sorted(outputs + lddot)   # and model exchange's derivatives
     assert names[int(init[names.index("l[2]") + 1]) - 1] == "l_start[2]"
     assert names[int(init[names.index("ldot[3]") + 1]) - 1] == "ldot_start[3]"
     cats = [c.get("name") for c in root.find("LogCategories")]

@@ -1,4 +1,4 @@
-"""What users and tools read from both FMUs besides the variables (issue 11, item 3): author,
+"""What users and tools read from the FMUs besides the variables (docs/tools.md): author,
 version (pyproject.toml's, the one source), copyright and licence (the repository's LICENSE,
 shipped in every FMU), a reproducible generationDateAndTime, display units, the solver
 statistics as local variables, described log categories."""
@@ -15,12 +15,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from test_fmu_helpers import ROOT
+from support import build
+from support.build import ROOT
 
-FMUS = {"ContinuumArm": ROOT / "build" / "ContinuumArm.fmu",
-        "JointPID": ROOT / "build" / "JointPID.fmu"}
-GENERATORS = {"ContinuumArm": ROOT / "build" / "bin" / "gen_model_description",
-              "JointPID": ROOT / "build" / "bin" / "pid_gen_md"}
+FMUS = {"ContinuumArm": build.fmu("ContinuumArm"), "JointPID": build.fmu("JointPID")}
+GENERATORS = {"ContinuumArm": build.BIN / "gen_model_description",
+              "JointPID": build.BIN / "pid_gen_md"}
 PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
 LICENSE = (ROOT / "LICENSE").read_bytes()
 

@@ -1,4 +1,5 @@
-"""JointPID and the shared FMI glue against bad states, overflow and illegal calls (issue 13).
+"""JointPID and the shared FMI glue against bad states, overflow and illegal calls (the
+defects of tests/fuzz_model.py's DEFECTS).
 
 - D1: a restored JointPID state is checked as the setters and the initialisation check what
   they take in (every value of its type, the parameters by the law's rules once initialised, a
@@ -28,9 +29,8 @@ from fmpy.fmi1 import FMICallException
 from contarm.control.pid_vrs import pid_value_references
 from contarm.control.pid import JointPID, PIDParams
 from contarm.cosim.fmu import FMU, Status
-from test_fmu_helpers import Arm
-from test_pid_fmu import _run as _drive  # n steps of 1e-4 with varying inputs; u before each
-from test_pid_law import PIDFMU, build_pid_fmu
+from support.fmu_helpers import Arm
+from support.pid_fmu import PIDFMU, build_pid_fmu, drive as _drive
 
 OK, ERROR = Status.OK, Status.ERROR
 status_of = FMU.call  # the status of one FMU2Slave call
@@ -218,7 +218,7 @@ def test_overflow_in_the_law_is_an_error_not_a_clamp_value(pid, r, y, text):
 
 
 def test_integral_cannot_latch(pid_fmu_path):
-    """Issue 13's sequence: r = 1e308, y = -1e308 for two steps drove the integral to +inf
+    """D4's sequence: r = 1e308, y = -1e308 for two steps drove the integral to +inf
     (through a NaN derivative, with fmi2OK), and u then stayed at u_max for any error."""
     f = PIDFMU(pid_fmu_path)
     try:

@@ -197,6 +197,8 @@ def plot_scene(scene: Scene, result: Result, path: Path,
     if not paths:
         axes[-1, 0].set_xlabel("time [s]")
         axes[-1, 0].set_xlim(result.time[0], result.time[-1])
+    from ..viz.snapshots import add_shape_panel
+    add_shape_panel(fig, scene, result)             # the arm's shape beside the series
     # a variant's title names every changed setting: wrapped, so that it fits the figure
     fig.suptitle(textwrap.fill(scene.title or scene.name, 80), fontsize=11)
     return save_figure(fig, path)
