@@ -28,15 +28,16 @@ Every verb has ``--help``. The built FMUs and programs are found through contarm
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import importlib
 import sys
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from . import paths
+from .atomic import write_text_atomic
 from .cosim.master import MasterError
-from .cosim.scene import SceneError, load_scene, with_parameters, with_python_pid
+from .cosim.scene import (SceneError, load_scene, with_parameters, with_python_pid,
+                          with_stop)
 
 # verbs whose options belong to a module's own main(argv): verb -> (module, help)
 DELEGATED: dict[str, tuple[str, str]] = {
@@ -64,6 +65,9 @@ BENCHES: dict[str, tuple[str, str]] = {
     "sweep": ("contarm.bench.sweep", "throughput of a Fig. 5 water sweep on 1, 2 and all "
               "workers, overhead per run"),
 }
+
+
+INTERRUPTED = 130       # the exit status of a command ended by Ctrl-C (128 + SIGINT)
 
 
 def parse_sets(items: list[str]) -> dict[str, float | int | bool]:
@@ -104,10 +108,11 @@ def _steps(args: argparse.Namespace) -> int:
     scene = load_scene(args.scene)
     if args.python_pid:
         scene = with_python_pid(scene)
+    with_stop(scene, args.stop)                 # checked as the scene's own stop time
     table = step_sweep(scene, args.steps, args.stop, args.grid)
     d = paths.out_dir(args.out) / scene.name
     d.mkdir(parents=True, exist_ok=True)
-    (d / "steps.md").write_text(table)
+    write_text_atomic(d / "steps.md", table)
     print(table)
     return 0
 
@@ -115,12 +120,10 @@ def _steps(args: argparse.Namespace) -> int:
 def _ssp(args: argparse.Namespace) -> int:
     from .cosim.ssp import compare_with_master
 
-    scene = load_scene(args.scene)
-    if args.stop is not None:
-        scene = dataclasses.replace(scene, stop_time=args.stop)
+    scene = with_stop(load_scene(args.scene), args.stop)
     out = paths.out_dir(args.out)
     table = compare_with_master(scene, out)
-    (out / scene.name / "ssp.md").write_text(table)
+    write_text_atomic(out / scene.name / "ssp.md", table)
     print(table)
     return 0
 
@@ -131,9 +134,19 @@ def _scene_for_many(args: argparse.Namespace) -> tuple[Any, dict[str, float | in
     sets = parse_sets(args.set)
     if sets:
         scene = with_parameters(scene, sets)
-    if args.stop is not None:
-        scene = dataclasses.replace(scene, stop_time=args.stop)
+    scene = with_stop(scene, args.stop)
+    warn_metrics_after_stop(scene)
     return scene, sets
+
+
+def warn_metrics_after_stop(scene: Any) -> None:
+    """A warning when the run ends before the step its metrics measure: each metric would
+    be NaN in every row, with status ok."""
+    m = scene.metrics
+    if m is not None and not scene.stop_time > m.step_time:
+        print(f"warning: the stop time {scene.stop_time:g} s is not after the metrics' step "
+              f"time {m.step_time:g} s ({scene.path}): every metric will be NaN",
+              file=sys.stderr)
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -162,6 +175,10 @@ def _sweep(args: argparse.Namespace) -> int:
     except (dz.DesignError, SweepError, ClusterError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"interrupted: the finished runs are in {args.out}; the same command runs the "
+              "rest", file=sys.stderr)
+        return INTERRUPTED
     counts = ", ".join(f"{n} {s}" for s, n in res.counts.items())
     print(f"{res.path}: {res.runs} runs ({counts}); {res.runs - res.skipped} run now in "
           f"{res.wall_time:.1f} s, {res.skipped} were done before")
@@ -352,3 +369,7 @@ def main(argv: list[str] | None = None) -> int:
     except (SceneError, MasterError, paths.MissingFileError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        # outputs are written whole or not at all (contarm.atomic): nothing cut short is left
+        print("interrupted: no output of the unfinished work was written", file=sys.stderr)
+        return INTERRUPTED

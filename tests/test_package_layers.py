@@ -4,8 +4,9 @@ the C core's rules).
 Every import of a ``contarm`` module, at the top of a file or inside a function, absolute or
 relative, is read with ``ast`` and mapped to the layer it lands in. From the bottom:
 
-- ``paths`` and ``param_rows`` (the rows of the C parameter tables) import nothing of the
-  package, and every layer may import them;
+- ``paths``, ``param_rows`` (the rows of the C parameter tables) and ``atomic`` (output
+  files written whole or not at all) import nothing of the package, and every layer may
+  import them;
 - ``model`` (parameters, twin, C binding) and ``control`` (the PID law) only those, and not
   each other;
 - ``cosim`` (FMU wrapper, scenes, master, SSP, libcosim) adds ``control`` (the Python PID
@@ -27,19 +28,22 @@ PACKAGE = Path(__file__).resolve().parents[1] / "contarm"
 ALLOWED: dict[str, set[str]] = {
     "paths": set(),
     "param_rows": set(),
-    "model": {"paths", "param_rows"},
-    "control": {"paths", "param_rows"},
-    "cosim": {"paths", "param_rows", "control"},
-    "analysis": {"paths", "param_rows", "model", "control", "cosim"},
-    "distributed": {"paths", "param_rows", "model", "control", "cosim", "analysis"},
-    "studies": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed"},
-    "bench": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed"},
-    "cli": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed",
+    "atomic": set(),
+    "model": {"paths", "param_rows", "atomic"},
+    "control": {"paths", "param_rows", "atomic"},
+    "cosim": {"paths", "param_rows", "atomic", "control"},
+    "analysis": {"paths", "param_rows", "atomic", "model", "control", "cosim"},
+    "distributed": {"paths", "param_rows", "atomic", "model", "control", "cosim", "analysis"},
+    "studies": {"paths", "param_rows", "atomic", "model", "control", "cosim", "analysis",
+                "distributed"},
+    "bench": {"paths", "param_rows", "atomic", "model", "control", "cosim", "analysis",
+              "distributed"},
+    "cli": {"paths", "param_rows", "atomic", "model", "control", "cosim", "analysis", "distributed",
             "studies", "bench"},
     "__main__": {"cli"},
-    "__init__": {"paths", "param_rows", "model", "control", "cosim", "analysis"},
+    "__init__": {"paths", "param_rows", "atomic", "model", "control", "cosim", "analysis"},
 }
-LIBRARY = ("paths", "param_rows", "model", "control", "cosim", "analysis")
+LIBRARY = ("paths", "param_rows", "atomic", "model", "control", "cosim", "analysis")
 
 
 def layer_of(path: Path) -> str:

@@ -10,6 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from ..atomic import atomic_path  # noqa: E402
 from ..cosim.master import Result  # noqa: E402
 from ..cosim.scene import Scene  # noqa: E402
 
@@ -18,9 +19,11 @@ from ..cosim.scene import Scene  # noqa: E402
 def save_figure(fig: Any, path: Path, dpi: int = 120) -> Path:
     """Lay out, write (creating the folder) and close a figure: the end of every plot."""
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
+    try:
+        with atomic_path(path) as tmp:      # the format from the real name's suffix
+            fig.savefig(tmp, dpi=dpi, format=path.suffix.lstrip(".") or "png")
+    finally:
+        plt.close(fig)
     return path
 
 def _label(var: str) -> str:

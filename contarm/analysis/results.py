@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Sequence
 
 from .. import paths
+from ..atomic import write_text_atomic
 
 
 def cpu_model(cpuinfo: Path = Path("/proc/cpuinfo")) -> str:
@@ -97,5 +98,5 @@ def write_results(name: str, title: str, body: str, command: str,
     (Markdown tables). Returns the path."""
     path = paths.results_dir(results_dir) / f"{name}.md"
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(f"# {title}\n\n{header(command)}\n\n{body.strip()}\n")
+    write_text_atomic(path, f"# {title}\n\n{header(command)}\n\n{body.strip()}\n")
     return path

@@ -35,9 +35,10 @@ from typing import Any, Callable, Protocol, Sequence
 
 import numpy as np
 
+from ..atomic import atomic_path
 from ..control.pid import N_CHANNELS, JointPID, PIDParams
 from .fmu import FMU, Status
-from .scene import Scene
+from .scene import Scene, parameter_problem
 
 MAX_HALVINGS = 10
 #: inputs that may stay unconnected: they keep their start value (the arm FMUs' external tip
@@ -300,6 +301,10 @@ def check_scene(scene: Scene, tables: dict[str, dict[str, VarInfo]]) -> None:
             if info.causality != "parameter":
                 raise MasterError(f"{where}: units.{spec.name}.parameters.{k}: '{k}' has "
                                   f"causality '{info.causality}', expected 'parameter'")
+            why = parameter_problem(spec.parameters[k], info.type)
+            if why is not None:
+                raise MasterError(f"{where}: units.{spec.name}.parameters.{k}: expected {why}, "
+                                  f"got {spec.parameters[k]!r}")
     for dst, sig_ in scene.inputs.items():
         info = lookup(dst, "input signal")
         if info.causality != "input" or info.type != "Real":
@@ -400,10 +405,11 @@ class Result:
 
     def write_csv(self, path: Path) -> Path:
         """time and the recorded variables; the header gives each unit in brackets."""
-        path.parent.mkdir(parents=True, exist_ok=True)
         head = ["time [s]"] + [f"{n} [{u}]" if u else n for n, u in zip(self.names, self.units)]
         data = np.column_stack([self.time, self.values])
-        np.savetxt(path, data, delimiter=",", header=",".join(head), comments="", fmt="%.15g")
+        with atomic_path(path) as tmp:      # never a cut-short CSV (Ctrl-C, a full disk)
+            np.savetxt(tmp, data, delimiter=",", header=",".join(head), comments="",
+                       fmt="%.15g")
         return path
 
 

@@ -49,6 +49,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -59,6 +60,12 @@ from ..control.pid import PIDParams
 ALGORITHMS = ("gauss-seidel", "jacobi", "delayed-jacobi", "monolithic")
 PYTHON_UNITS = ("JointPID",)
 METRIC_NAMES = ("overshoot", "rise_time", "settling_time", "final", "initial", "peak")
+# A run records (stop_time - start_time) / (step * record_every) + 1 rows: at most MAX_ROWS
+# (10^7 rows of ten variables are 800 MB of doubles), and takes at most MAX_STEPS
+# communication steps (about three hours at 10 us per step). A scene beyond either is refused
+# when it is loaded, before any memory is taken or any step made.
+MAX_ROWS = 10_000_000
+MAX_STEPS = 1_000_000_000
 
 
 class SceneError(ValueError):
@@ -273,6 +280,9 @@ def _unit(ctx: _Ctx, name: str, d: Any, base: Path) -> UnitSpec:
         if not fmu.is_file():
             raise ctx.fail(f"{path}.fmu", "an existing FMU file (build it with "
                            "'bash scripts/build.sh')", str(fmu))
+        if not zipfile.is_zipfile(fmu):
+            raise ctx.fail(f"{path}.fmu", "an FMU file (a zip archive; this file is not one)",
+                           str(fmu))
     else:
         python = ctx.string(d, "python", f"{path}.python")
         if python not in PYTHON_UNITS:
@@ -302,9 +312,39 @@ def load_scene(path: str | Path) -> Scene:
             doc = tomllib.load(f)
     except FileNotFoundError:
         raise SceneError(f"{path}: no such scene file") from None
+    except IsADirectoryError:
+        raise SceneError(f"{path}: a directory, not a scene file") from None
+    except UnicodeDecodeError as exc:
+        raise SceneError(f"{path}: not a text file in UTF-8 (byte {exc.start}: "
+                         f"{exc.reason})") from None
     except tomllib.TOMLDecodeError as exc:
         raise SceneError(f"{path}: not valid TOML: {exc}") from None
+    except OSError as exc:
+        raise SceneError(f"{path}: cannot read it ({exc.strerror or exc})") from None
     return parse_scene(doc, path)
+
+
+def check_times(path: Path, start: float, stop: float, step: float, every: int,
+                key: str = "stop_time") -> None:
+    """The run's times: finite, ``stop > start``, ``step > 0``, and a run that fits
+    (MAX_ROWS rows, MAX_STEPS steps); SceneError naming ``key`` otherwise."""
+    ctx = _Ctx(path)
+    for name, v in (("start_time", start), (key, stop), ("step", step)):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ctx.fail(name, "a finite number", v)
+    if not step > 0:
+        raise ctx.fail("step", "a positive number", step)
+    if not stop > start:
+        raise ctx.fail(key, f"a number > start_time = {start}", stop)
+    steps = (stop - start) / step
+    if not steps <= MAX_STEPS:
+        raise ctx.fail(key, f"a run of at most {MAX_STEPS:.0e} communication steps of "
+                       f"{step:g} s (this one has {steps:.3g})", stop)
+    rows = steps / every + 1
+    if not rows <= MAX_ROWS:
+        raise ctx.fail(key, f"a run of at most {MAX_ROWS:.0e} recorded rows (this one has "
+                       f"{rows:.3g}: {steps:.3g} steps of {step:g} s, record_every = "
+                       f"{every}); record fewer (record_every) or shorten it", stop)
 
 
 def _per_metric(ctx: _Ctx, md: dict[str, Any], key: str,
@@ -335,6 +375,7 @@ def parse_scene(doc: dict[str, Any], path: Path) -> Scene:
     every = doc.get("record_every", 1)
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise ctx.fail("record_every", "an integer >= 1", every)
+    check_times(path, start, stop, step, every)
     tols = {k: ctx.number(doc, k, k, 0.0) for k in ("rtol", "atol")}
     for tol_key, tol in tols.items():
         if tol_key in doc and algorithm != "monolithic":
@@ -456,4 +497,27 @@ def with_parameters(scene: Scene, changes: dict[str, float | int | bool]) -> Sce
 def with_step(scene: Scene, step: float, record_step: float | None = None) -> Scene:
     """The same scene at another communication step (recorded every ``record_step``)."""
     every = 1 if record_step is None else max(1, int(round(record_step / step)))
+    check_times(scene.path, scene.start_time, scene.stop_time, step, every)
     return dataclasses.replace(scene, step=step, record_every=every)
+
+
+def with_stop(scene: Scene, stop: float | None, key: str = "--stop") -> Scene:
+    """The same scene ending at ``stop`` (None: as it is), checked as the loader checks
+    ``stop_time``."""
+    if stop is None:
+        return scene
+    check_times(scene.path, scene.start_time, stop, scene.step, scene.record_every, key)
+    return dataclasses.replace(scene, stop_time=float(stop))
+
+
+def parameter_problem(value: float | int | bool, type_: str) -> str | None:
+    """Why ``value`` cannot be a parameter of the FMI type ``type_`` (None if it can): an
+    Integer takes only integral numbers (``n_quad = 12.9`` is not silently 12), a Real no
+    boolean."""
+    if type_ == "Integer":
+        if isinstance(value, bool) or float(value) != math.floor(value) or \
+                not -2**31 <= value < 2**31:
+            return "an integral number (an Integer parameter)"
+    elif type_ == "Real" and isinstance(value, bool):
+        return "a number (a Real parameter)"
+    return None

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from ..analysis.plots import plt, save_figure
+from ..atomic import write_text_atomic
 from .cluster import Executor
 from .fit import FitResult, Problem
 from .runner import OK
@@ -111,8 +112,8 @@ def write_fit(res: FitResult, problem: Problem, executor: Executor, out: Path,
     """fit.json, fit.md and fit.png in ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     j = out / "fit.json"
-    j.write_text(json.dumps(res.as_dict(), indent=2) + "\n")
+    write_text_atomic(j, json.dumps(res.as_dict(), indent=2) + "\n")
     md = out / "fit.md"
-    md.write_text(f"# {title}\n\n{fit_markdown(res, problem)}\n")
+    write_text_atomic(md, f"# {title}\n\n{fit_markdown(res, problem)}\n")
     png = plot_fit(res, problem, executor, out / "fit.png", title)
     return [j, md, png]

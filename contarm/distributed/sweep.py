@@ -126,6 +126,18 @@ def _stored(out: Path) -> list[pa.Table]:
     return tables
 
 
+def same_value(a: Any, b: Any) -> bool:
+    """``a == b``, where NaN equals NaN (also inside lists and dicts): a design or an
+    override may hold NaN, and a resumed sweep must recognise its own rows."""
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same_value(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(same_value(x, y) for x, y in zip(a, b))
+    return bool(a == b)
+
+
 def _check_same(tables: list[pa.Table], schema: pa.Schema, design: Design, out: Path
                 ) -> set[int]:
     """The runs already done; SweepError when ``out`` holds another sweep."""
@@ -134,13 +146,13 @@ def _check_same(tables: list[pa.Table], schema: pa.Schema, design: Design, out: 
     for t in tables:
         have = sweep_metadata(t)
         for key in ("scene", "stop_time", "sets", "parameters", "series", "runs"):
-            if have.get(key) != want.get(key):
+            if not same_value(have.get(key), want.get(key)):
                 raise SweepError(f"{out} holds another sweep ({key}: {have.get(key)!r} there, "
                                  f"{want.get(key)!r} here); give another --out or remove it")
         runs = t.column("run").to_pylist()
         for name in design.names:
             for run, v in zip(runs, t.column(name).to_pylist()):
-                if run >= len(design.rows) or design.rows[run][name] != v:
+                if run >= len(design.rows) or not same_value(design.rows[run][name], v):
                     raise SweepError(f"{out} holds another sweep (run {run}: {name} = {v!r} "
                                      "there); give another --out or remove it")
         done.update(runs)

@@ -16,6 +16,7 @@ from typing import Any
 from ..analysis.metrics import energy_drift, scene_metrics, summary_markdown
 from ..analysis.plots import plot_overlay, plot_scene
 from ..analysis.results import write_results
+from ..atomic import write_text_atomic
 from ..cosim.master import print_progress, run_scene
 from ..cosim.scene import SceneError, load_scene, with_parameters, with_python_pid
 
@@ -57,7 +58,7 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
         record["notes"] = scene.metrics.notes
     if sets:
         record["parameters_set"] = sets
-    (d / "metrics.json").write_text(json.dumps(record, indent=2) + "\n")
+    write_text_atomic(d / "metrics.json", json.dumps(record, indent=2) + "\n")
     if not quiet:
         print(f"[{scene.name}] {result.steps} steps in {result.wall_time:.1f} s -> {d}",
               file=sys.stderr)
@@ -87,7 +88,7 @@ def run_all(scenarios: Path, out: Path, quiet: bool = False, python_pid: bool = 
                      out / "fig5.png")
     path = out / "summary.md"
     text = summary_markdown(results)
-    path.write_text(text)
+    write_text_atomic(path, text)
     title, _, body = text.partition("\n")
     doc = write_results("summary", title.lstrip("# "), body, "python -m contarm run-all",
                         results_dir)

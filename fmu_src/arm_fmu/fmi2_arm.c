@@ -1,5 +1,6 @@
 /* fmi2_arm.c -- the FMI 2.0 Co-Simulation functions of the arm FMUs
    (ContinuumArm, ContinuumArm<N>; those not shared through fmu_common_fmi2.c). */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -79,6 +80,90 @@ static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY])
     }
 }
 
+/*
+ * Whether the model can be evaluated around the motion state y without input
+ * (the parameters' own model; an input that it cannot take is a failure of
+ * the step that takes it): finite accelerations at y, and at y moved by a
+ * tenth of each state's nominal value both ways (every actuator stretched,
+ * then compressed, at its nominal rate; an actuator that would lose its
+ * length stays at y). Every parameter set the table's ranges allow and the
+ * model evaluates this way is accepted; one that only overflows (K_b = 1.1e307
+ * gives infinite forces as soon as an actuator moves, m0 = 1e300 an infinite
+ * mass matrix) is refused here, at initialisation, instead of failing at the
+ * first step.
+ */
+static int evaluates(const arm_chain *chain, const double y[ARM_INTEG_NY])
+{
+    static const double shift[3] = {0.0, 0.1, -0.1};
+    const double u[ARM_FMU_NU] = {0.0};
+    double q[ARM_FMU_NQ], qdot[ARM_FMU_NQ], qddot[ARM_FMU_NQ];
+    int k, i;
+    for (k = 0; k < 3; k++) {
+        for (i = 0; i < ARM_FMU_NQ; i++) {
+            const arm_params *p = &chain->section[i / 3].p;
+            q[i] = y[i] + shift[k] * arm_fmu_nominal_l(p);
+            if (!(p->L0 + q[i] > 0)) q[i] = y[i];
+            qdot[i] = y[ARM_FMU_NQ + i] + shift[k] * arm_fmu_nominal_ldot(p);
+        }
+        if (arm_chain_qddot(chain, q, qdot, u, u + ARM_FMU_NQ, qddot) != 0) return 0;
+        for (i = 0; i < ARM_FMU_NQ; i++)
+            if (!isfinite(qddot[i])) return 0;
+    }
+    return 1;
+}
+
+/* The chain of valid parameters v and whether it evaluates at their start
+   state; 0 for parameters that are not valid. */
+static int evaluates_with(arm_instance *tmp)
+{
+    char msg[256];
+    arm_params p[ARM_FMU_NSEC];
+    double y0[ARM_INTEG_NY];
+    arm_fmu_params(tmp, p);
+    if (arm_fmu_init_chain(p, &tmp->chain, msg, sizeof msg) != 0) return 0;
+    initial_state(tmp, y0);
+    return evaluates(&tmp->chain, y0);
+}
+
+/* The parameters that the model cannot be evaluated with (evaluates()): each
+   one whose start value alone makes it evaluate again, named in msg; else
+   one line that says so. */
+static void name_unevaluable(const arm_instance *inst, char *msg, size_t size)
+{
+    arm_instance tmp = *inst; /* only its values and chain are used */
+    double start[VR_COUNT];
+    size_t used = 0;
+    int r, e;
+    msg[0] = '\0';
+    arm_fmu_start_values(start);
+    for (r = 0; r < ARM_FMU_NROWS; r++) {
+        const fmu_var *x = &arm_fmu_vars[r];
+        if (x->causality != FMU_PARAMETER) continue;
+        for (e = 0; e < x->p.count; e++) {
+            const fmi2ValueReference vr = x->vr + (fmi2ValueReference)e;
+            char name[64];
+            int ok;
+            if (inst->v[vr] == start[vr]) continue;
+            tmp.v[vr] = start[vr];
+            ok = evaluates_with(&tmp);
+            tmp.v[vr] = inst->v[vr];
+            if (!ok || used + 1 >= size) continue;
+            fmu_var_name(x, e, name, sizeof name);
+            used += (size_t)snprintf(msg + used, size - used,
+                                     "%s = %g: the model cannot be evaluated with it (its "
+                                     "accelerations overflow at the start state or a tenth of "
+                                     "a nominal value from it; with %s = %g they do not)\n",
+                                     name, inst->v[vr], name, start[vr]);
+            if (used >= size) used = size - 1;
+        }
+    }
+    if (used == 0)
+        snprintf(msg, size,
+                 "the model cannot be evaluated with these parameters (its accelerations "
+                 "overflow at the start state or a tenth of a nominal value from it), and no "
+                 "single parameter at its start value changes that");
+}
+
 /* Validates all parameters, the solver settings and the start values, and
    fills inst->chain; logs each problem. */
 static fmi2Status check_params(arm_instance *inst, const char *fn)
@@ -96,6 +181,11 @@ static fmi2Status check_params(arm_instance *inst, const char *fn)
     }
     initial_state(inst, y0);
     if (bad == 0 && arm_fmu_check_motion(p, y0, VR_L_START, VR_LDOT_START, msg, sizeof msg) != 0) {
+        log_lines(inst, fn, "invalid parameter", msg);
+        bad = 1;
+    }
+    if (bad == 0 && !evaluates(&inst->chain, y0)) {
+        name_unevaluable(inst, msg, sizeof msg);
         log_lines(inst, fn, "invalid parameter", msg);
         bad = 1;
     }
@@ -219,8 +309,10 @@ fmi2Status fmu_model_outputs(fmu_base *b, const char *fn, const fmi2ValueReferen
         if (st != fmi2OK) return st;
     }
     if ((groups & inst->stale) != 0 && arm_fmu_refresh_outputs(inst, groups) != 0) {
-        fmu_log_status(b, fmi2Error, fn, "non-finite outputs at t = %.17g", b->time);
-        return fmi2Error;
+        /* model exchange: at states of the importer that the model cannot evaluate */
+        const fmi2Status st = b->type == fmi2ModelExchange ? fmi2Discard : fmi2Error;
+        fmu_log_status(b, st, fn, "non-finite outputs at t = %.17g", b->time);
+        return st;
     }
     return fmi2OK;
 }
@@ -361,6 +453,12 @@ static fmi2Status check_saved(const arm_instance *inst, const char *fn, const ar
         log_lines(inst, fn, "invalid saved state", msg);
         return fmi2Error;
     }
+    if (!evaluates(&tmp.chain, s->integ.y)) {
+        fmu_log_status(&inst->base, fmi2Error, fn,
+                       "invalid saved state: the model cannot be evaluated at its state "
+                       "(accelerations not finite at it or a tenth of a nominal value from it)");
+        return fmi2Error;
+    }
     arm_integ_set_state(&tmp.integ, s->time, s->integ.y);
     if (arm_fmu_update_outputs(&tmp) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "invalid saved state: non-finite outputs");
@@ -411,9 +509,18 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
     FMU_END();
 }
 
-/* fmi2DeSerializeFMUstate (fmu_common_fmi2.c) takes a layout that reads. */
-int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size)
+/* fmi2DeSerializeFMUstate (fmu_common_fmi2.c) takes what fmi2SetFMUstate
+   would restore: the layout and all of its contents (check_saved). */
+fmi2Status fmu_model_state_check(const fmu_base *b, const char *fn, const unsigned char *buf,
+                                 size_t size)
 {
-    arm_fmu_saved saved;
-    return arm_fmu_state_read(buf, size, &saved, msg, msg_size);
+    const arm_instance *inst = (const arm_instance *)b;
+    char msg[MSG_SIZE];
+    arm_fmu_saved s;
+    arm_chain chain;
+    if (arm_fmu_state_read(buf, size, &s, msg, sizeof msg) != 0) {
+        fmu_log_status(b, fmi2Error, fn, "%s", msg);
+        return fmi2Error;
+    }
+    return check_saved(inst, fn, &s, &chain);
 }

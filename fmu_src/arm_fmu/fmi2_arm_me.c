@@ -44,17 +44,20 @@ fmi2Status fmu_me_set_states(fmu_base *b, const char *fn, const double x[])
     return fmi2OK;
 }
 
-/* Nominal magnitudes: arm_fmu_nominal_l and _ldot of each actuator's section. */
+/* Nominal magnitudes: arm_fmu_nominal_l and _ldot of each actuator's section,
+   from the parameters as they are (FMI 2.0 allows the call right after
+   instantiation, before any check; both are finite and >= 1e-3 for any finite
+   parameters, which is all the setters take). */
 fmi2Status fmu_me_nominals(fmu_base *b, const char *fn, double x[])
 {
     arm_instance *inst = (arm_instance *)b;
+    arm_params p[ARM_FMU_NSEC];
     int i;
-    const fmi2Status st = ready(inst, fn);
-    if (st != fmi2OK) return st;
+    (void)fn;
+    arm_fmu_params(inst, p);
     for (i = 0; i < ARM_FMU_NQ; i++) {
-        const arm_params *p = &inst->chain.section[i / 3].p; /* actuator i's section */
-        x[i] = arm_fmu_nominal_l(p);
-        x[ARM_FMU_NQ + i] = arm_fmu_nominal_ldot(p);
+        x[i] = arm_fmu_nominal_l(&p[i / 3]); /* actuator i's section */
+        x[ARM_FMU_NQ + i] = arm_fmu_nominal_ldot(&p[i / 3]);
     }
     return fmi2OK;
 }
@@ -66,25 +69,35 @@ fmi2Status arm_fmu_derivatives(arm_instance *inst, const char *fn, double dx[ARM
     arm_params p[ARM_FMU_NSEC];
     double u[ARM_FMU_NU];
     int i;
+    /* where the model cannot be evaluated: fmi2Discard in model exchange (the
+       states are the importer's, which may retry a smaller step), fmi2Error in
+       co-simulation (they are the FMU's own, checked where they were made) */
+    const fmi2Status cannot = inst->base.type == fmi2ModelExchange ? fmi2Discard : fmi2Error;
     const fmi2Status st = ready(inst, fn);
     if (st != fmi2OK) return st;
     /* finite (the setters' rule) and L0 + l_i > 0: the model ends at zero length */
     arm_fmu_params(inst, p);
     if (arm_fmu_check_motion(p, y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
-        fmu_log_lines(&inst->base, fn, "outside the model at the current states: ", msg);
+        fmu_log_lines_status(&inst->base, fmi2Discard, fn,
+                             "outside the model at the current states: ", msg);
         return fmi2Discard;
     }
     for (i = 0; i < ARM_FMU_NU; i++) u[i] = inst->v[arm_fmu_input_vr(i)]; /* tau_e, F_tip */
     for (i = 0; i < ARM_FMU_NQ; i++) dx[i] = y[ARM_FMU_NQ + i];
     if (arm_chain_qddot(&inst->chain, y, y + ARM_FMU_NQ, u, u + ARM_FMU_NQ, dx + ARM_FMU_NQ) != 0) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "the core failed at t = %.17g", inst->base.time);
-        return fmi2Error;
+        fmu_log_status(&inst->base, cannot, fn,
+                       "the model cannot be evaluated at the current states and inputs (t = "
+                       "%.17g): the mass matrix is not positive definite there",
+                       inst->base.time);
+        return cannot;
     }
     for (i = 0; i < ARM_FMU_NQ; i++) {
         if (!isfinite(dx[ARM_FMU_NQ + i])) {
-            fmu_log_status(&inst->base, fmi2Error, fn, "lddot[%d] = %g at t = %.17g: not finite",
-                           i + 1, dx[ARM_FMU_NQ + i], inst->base.time);
-            return fmi2Error;
+            fmu_log_status(&inst->base, cannot, fn,
+                           "the model cannot be evaluated at the current states and inputs (t = "
+                           "%.17g): lddot[%d] = %g, not finite",
+                           inst->base.time, i + 1, dx[ARM_FMU_NQ + i]);
+            return cannot;
         }
         inst->v[VR_LDDOT + i] = dx[ARM_FMU_NQ + i];
     }

@@ -180,6 +180,12 @@ void fmu_log_status(const fmu_base *b, fmi2Status status, const char *fn, const 
 
 void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const char *msg)
 {
+    fmu_log_lines_status(b, fmi2Error, fn, prefix, msg);
+}
+
+void fmu_log_lines_status(const fmu_base *b, fmi2Status status, const char *fn, const char *prefix,
+                          const char *msg)
+{
     char line[512];
     const char *p = msg;
     while (*p != '\0') {
@@ -187,7 +193,7 @@ void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const 
         size_t k = n < sizeof line - 1 ? n : sizeof line - 1;
         memcpy(line, p, k);
         line[k] = '\0';
-        if (k > 0) fmu_log_status(b, fmi2Error, fn, "%s%s", prefix, line);
+        if (k > 0) fmu_log_status(b, status, fn, "%s%s", prefix, line);
         p += n;
         if (*p == '\n') p++;
     }
@@ -195,9 +201,16 @@ void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const 
 
 int fmu_check_state(fmu_base *b, const char *fn, unsigned allowed)
 {
-    if ((b->state & allowed) != 0) return 0;
-    fmu_log(b, fmi2Error, FMU_LOG_ERROR, "%s: illegal call sequence (state %s)", fn,
-            state_name(b->state));
+    const int cs_only = (allowed & FMU_CS_ONLY) != 0 && b->type == fmi2ModelExchange;
+    if ((b->state & allowed) != 0 && !cs_only) return 0;
+    if (cs_only)
+        fmu_log(b, fmi2Error, FMU_LOG_ERROR,
+                "%s: illegal call sequence (a co-simulation function, but the instance is for "
+                "model exchange)",
+                fn);
+    else
+        fmu_log(b, fmi2Error, FMU_LOG_ERROR, "%s: illegal call sequence (state %s)", fn,
+                state_name(b->state));
     /* FMI 2.0, section 2.1.3: after fmi2Error the instance is in the error
        state, whatever caused it (a fatal one stays fatal) */
     if (b->state != FMU_ST_FATAL) b->state = FMU_ST_ERROR;

@@ -61,6 +61,9 @@ enum {
 };
 
 #define FMU_ST_ME_RUNNING (FMU_ST_EVENT_MODE | FMU_ST_CT_MODE)
+/* Not a state: a mask with this bit belongs to a co-simulation function, which
+   an instance for model exchange refuses in every state (fmu_check_state). */
+#define FMU_CS_ONLY       (1u << 31)
 #define FMU_ST_ANY_NONFATAL                                                               \
     (FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | \
      FMU_ST_TERMINATED | FMU_ST_ERROR | FMU_ST_ME_RUNNING)
@@ -78,20 +81,35 @@ enum {
      FMU_ST_ERROR | FMU_ST_ME_RUNNING)
 #define FMU_MASK_SET \
     (FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE | FMU_ST_ME_RUNNING)
-#define FMU_MASK_GET_FMU_STATE         FMU_ST_ANY_NONFATAL
-#define FMU_MASK_SET_FMU_STATE         FMU_ST_ANY_NONFATAL
-#define FMU_MASK_SERIALIZE             FMU_ST_ANY_NONFATAL
-#define FMU_MASK_DIRECTIONAL           FMU_MASK_GET
-#define FMU_MASK_SET_INPUT_DERIVATIVES FMU_MASK_SET
+/* fmi2SetInteger, fmi2SetBoolean, fmi2SetString: not in continuous-time mode
+   (discrete variables change only at events, FMI 2.0 section 3.2.3) */
+#define FMU_MASK_SET_DISCRETE  (FMU_MASK_SET & ~FMU_ST_CT_MODE)
+#define FMU_MASK_GET_FMU_STATE FMU_ST_ANY_NONFATAL
+#define FMU_MASK_SET_FMU_STATE FMU_ST_ANY_NONFATAL
+#define FMU_MASK_SERIALIZE     FMU_ST_ANY_NONFATAL
+#define FMU_MASK_DIRECTIONAL   FMU_MASK_GET
+/* co-simulation only (FMI 2.0 section 4.2.4) */
+#define FMU_MASK_SET_INPUT_DERIVATIVES \
+    (FMU_CS_ONLY | FMU_ST_INSTANTIATED | FMU_ST_INIT_MODE | FMU_ST_STEP_COMPLETE)
 #define FMU_MASK_GET_OUTPUT_DERIVATIVES \
-    (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | FMU_ST_ERROR)
-#define FMU_MASK_DO_STEP              FMU_ST_STEP_COMPLETE
-#define FMU_MASK_CANCEL_STEP          0u /* doStep is synchronous: never in progress */
-#define FMU_MASK_GET_STATUS           (FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED)
-/* model exchange (FMI 2.0, section 3.2.3) */
-#define FMU_MASK_SET_TIME             FMU_ST_ME_RUNNING
-#define FMU_MASK_SET_STATES           FMU_ST_CT_MODE
-#define FMU_MASK_GET_STATES           (FMU_MASK_GET & ~(FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED))
+    (FMU_CS_ONLY | FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED | FMU_ST_ERROR)
+#define FMU_MASK_DO_STEP     (FMU_CS_ONLY | FMU_ST_STEP_COMPLETE)
+#define FMU_MASK_CANCEL_STEP FMU_CS_ONLY /* doStep is synchronous: never in progress */
+#define FMU_MASK_GET_STATUS \
+    (FMU_CS_ONLY | FMU_ST_STEP_COMPLETE | FMU_ST_STEP_FAILED | FMU_ST_TERMINATED)
+/* model exchange (FMI 2.0, section 3.2.3; ME_BEGIN of fmu_common_me.c refuses
+   them on a co-simulation instance) */
+#define FMU_MASK_SET_TIME   FMU_ST_ME_RUNNING
+#define FMU_MASK_SET_STATES FMU_ST_CT_MODE
+/* fmi2GetContinuousStates, fmi2GetEventIndicators: also in initialisation mode */
+#define FMU_MASK_GET_STATES \
+    (FMU_ST_INIT_MODE | FMU_ST_ME_RUNNING | FMU_ST_TERMINATED | FMU_ST_ERROR)
+/* fmi2GetDerivatives: not in initialisation mode */
+#define FMU_MASK_GET_DERIVATIVES (FMU_ST_ME_RUNNING | FMU_ST_TERMINATED | FMU_ST_ERROR)
+/* fmi2GetNominalsOfContinuousStates: right after instantiation too, not in
+   initialisation mode */
+#define FMU_MASK_GET_NOMINALS \
+    (FMU_ST_INSTANTIATED | FMU_ST_ME_RUNNING | FMU_ST_TERMINATED | FMU_ST_ERROR)
 #define FMU_MASK_ENTER_EVENT_MODE     FMU_ST_ME_RUNNING
 #define FMU_MASK_NEW_DISCRETE_STATES  FMU_ST_EVENT_MODE
 #define FMU_MASK_ENTER_CT_MODE        FMU_ST_EVENT_MODE
@@ -219,6 +237,10 @@ int fmu_log_enabled(const fmu_base *b, fmu_log_category cat);
 /* Logs each line of msg as "<fn>: <prefix><line>" with status fmi2Error
    (for the "name = value: reason" lines of a parameter check). */
 void fmu_log_lines(const fmu_base *b, const char *fn, const char *prefix, const char *msg);
+/* The same with the status (and its category) of the call's result, for
+   example fmi2Discard. */
+void fmu_log_lines_status(const fmu_base *b, fmi2Status status, const char *fn, const char *prefix,
+                          const char *msg);
 
 /* ---- call checks ---- */
 

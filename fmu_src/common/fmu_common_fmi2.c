@@ -105,7 +105,7 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 /* ---- getters and setters: the FMU's variable table and values (fmu_vars.h) ---- */
 
 /* fmi2Get<Name> and fmi2Set<Name> for the FMI type ctype (fmu_type tag). */
-#define FMU_GET_SET(Name, ctype, tag)                                                           \
+#define FMU_GET_SET(Name, ctype, tag, set_mask)                                                 \
     fmi2Status fmi2Get##Name(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,        \
                              ctype value[])                                                     \
     {                                                                                           \
@@ -116,15 +116,15 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c)
     fmi2Status fmi2Set##Name(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,        \
                              const ctype value[])                                               \
     {                                                                                           \
-        FMU_BEGIN(c, "fmi2Set" #Name, FMU_MASK_SET);                                            \
+        FMU_BEGIN(c, "fmi2Set" #Name, set_mask);                                                \
         FMU_CHECK(fmu_vars_set(FMU_BASE, FMU_BASE->vars, fmu_values(FMU_BASE), FMU_FN, tag, vr, \
                                nvr, value));                                                    \
         FMU_END();                                                                              \
     }
 
-FMU_GET_SET(Real, fmi2Real, FMU_REAL)
-FMU_GET_SET(Integer, fmi2Integer, FMU_INTEGER)
-FMU_GET_SET(Boolean, fmi2Boolean, FMU_BOOLEAN)
+FMU_GET_SET(Real, fmi2Real, FMU_REAL, FMU_MASK_SET)
+FMU_GET_SET(Integer, fmi2Integer, FMU_INTEGER, FMU_MASK_SET_DISCRETE)
+FMU_GET_SET(Boolean, fmi2Boolean, FMU_BOOLEAN, FMU_MASK_SET_DISCRETE)
 
 #undef FMU_GET_SET
 
@@ -139,7 +139,7 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          const fmi2String value[])
 {
-    FMU_BEGIN(c, "fmi2SetString", FMU_MASK_SET);
+    FMU_BEGIN(c, "fmi2SetString", FMU_MASK_SET_DISCRETE);
     FMU_CHECK(fmu_no_variables(FMU_BASE, FMU_FN, "String", vr, nvr, value));
     FMU_END();
 }

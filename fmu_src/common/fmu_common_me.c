@@ -50,11 +50,11 @@ fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n
 }
 
 /* The getters of vectors: x[n] of length `expected` through get. */
-static fmi2Status get_vector(fmi2Component c, const char *name, double x[], size_t n,
+static fmi2Status get_vector(fmi2Component c, const char *name, unsigned mask, double x[], size_t n,
                              size_t expected, const char *what,
                              fmi2Status (*get)(fmu_base *, const char *, double *))
 {
-    ME_BEGIN(c, name, FMU_MASK_GET_STATES);
+    ME_BEGIN(c, name, mask);
     if (check_vector(FMU_BASE, FMU_FN, x, n, expected, what) != 0) FMU_CHECK(fmi2Error);
     if (n > 0) FMU_CHECK(get(FMU_BASE, FMU_FN, x));
     FMU_END();
@@ -62,25 +62,25 @@ static fmi2Status get_vector(fmi2Component c, const char *name, double x[], size
 
 fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx)
 {
-    return get_vector(c, "fmi2GetContinuousStates", x, nx, fmu_model_kind.n_states, "nx",
-                      fmu_me_get_states);
+    return get_vector(c, "fmi2GetContinuousStates", FMU_MASK_GET_STATES, x, nx,
+                      fmu_model_kind.n_states, "nx", fmu_me_get_states);
 }
 
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx)
 {
-    return get_vector(c, "fmi2GetNominalsOfContinuousStates", x_nominal, nx,
+    return get_vector(c, "fmi2GetNominalsOfContinuousStates", FMU_MASK_GET_NOMINALS, x_nominal, nx,
                       fmu_model_kind.n_states, "nx", fmu_me_nominals);
 }
 
 fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx)
 {
-    return get_vector(c, "fmi2GetDerivatives", derivatives, nx, fmu_model_kind.n_states, "nx",
-                      fmu_me_derivatives);
+    return get_vector(c, "fmi2GetDerivatives", FMU_MASK_GET_DERIVATIVES, derivatives, nx,
+                      fmu_model_kind.n_states, "nx", fmu_me_derivatives);
 }
 
 fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni)
 {
-    return get_vector(c, "fmi2GetEventIndicators", eventIndicators, ni,
+    return get_vector(c, "fmi2GetEventIndicators", FMU_MASK_GET_STATES, eventIndicators, ni,
                       fmu_model_kind.n_event_indicators, "ni", fmu_me_indicators);
 }
 

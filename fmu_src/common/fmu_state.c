@@ -28,19 +28,23 @@ fmu_snapshot *fmu_snapshot_slot(const fmu_base *b, const char *fn, fmi2FMUstate 
     return s;
 }
 
+fmi2Status fmu_state_check_lines(const fmu_base *b, const char *fn, int check_result,
+                                 const char *msg)
+{
+    if (check_result == 0) return fmi2OK;
+    fmu_log_lines(b, fn, "", msg); /* one log line per line of msg */
+    return fmi2Error;
+}
+
 fmi2Status fmu_snapshot_from_bytes(const fmu_base *b, const char *fn, const fmi2Byte data[],
                                    size_t size, fmu_state_check_fn check, fmi2FMUstate *FMUstate)
 {
-    char msg[1024];
     fmu_snapshot *s;
     if (data == NULL || FMUstate == NULL) {
         fmu_log_status(b, fmi2Error, fn, "NULL argument");
         return fmi2Error;
     }
-    if (check((const unsigned char *)data, size, msg, sizeof msg) != 0) {
-        fmu_log_lines(b, fn, "", msg); /* one log line per line of msg */
-        return fmi2Error;
-    }
+    if (check(b, fn, (const unsigned char *)data, size) != fmi2OK) return fmi2Error;
     s = fmu_snapshot_slot(b, fn, *FMUstate, size);
     if (s == NULL) return fmi2Error;
     memcpy(s->data, data, size);

@@ -36,9 +36,16 @@ typedef struct {
    that size), else a new one. NULL (logged) on a wrong size or no memory. */
 fmu_snapshot *fmu_snapshot_slot(const fmu_base *b, const char *fn, fmi2FMUstate given, size_t size);
 
-/* Checks a serialised layout: 0, or -1 with a message. */
-typedef int (*fmu_state_check_fn)(const unsigned char *buf, size_t size, char *msg,
-                                  size_t msg_size);
+/* Checks a serialised state for the instance b: fmi2OK, or fmi2Error after
+   logging why (as fn). */
+typedef fmi2Status (*fmu_state_check_fn)(const fmu_base *b, const char *fn,
+                                         const unsigned char *buf, size_t size);
+
+/* A check that writes its reasons into msg (0, or -1 with one reason per
+   line) as an fmu_state_check_fn's answer: fmi2OK, or fmi2Error with each
+   line logged. */
+fmi2Status fmu_state_check_lines(const fmu_base *b, const char *fn, int check_result,
+                                 const char *msg);
 
 /* The work of fmi2DeSerializeFMUstate: checks the bytes with `check`, then
    copies them into *FMUstate (a new snapshot if NULL). Logs what fails. */
@@ -46,9 +53,10 @@ fmi2Status fmu_snapshot_from_bytes(const fmu_base *b, const char *fn, const fmi2
                                    size_t size, fmu_state_check_fn check, fmi2FMUstate *FMUstate);
 
 /* Provided by each FMU, called by fmi2DeSerializeFMUstate of
-   fmu_common_fmi2.c: checks a serialised layout (magic, version, size,
-   contents). 0, or -1 with a message. */
-int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size);
+   fmu_common_fmi2.c: checks a serialised state (magic, version, size,
+   contents) as fmi2SetFMUstate would. An fmu_state_check_fn. */
+fmi2Status fmu_model_state_check(const fmu_base *b, const char *fn, const unsigned char *buf,
+                                 size_t size);
 
 /* Writes (reading = 0) or reads (reading = 1) every field of an FMU's
    payload, in layout order, through fmu_state_io: one function, so that

@@ -157,6 +157,27 @@ void fmu_vars_copy_out(const double v[], fmu_type type, const fmi2ValueReference
     }
 }
 
+/* fmi2Boolean values other than fmi2True (1) and fmi2False (0) are taken as
+   fmi2True (C's rule), with fmi2Warning and a message naming the variable:
+   a host that passes a wrong integer for a Boolean (fmi4j did) is told. */
+static fmi2Status boolean_warnings(const fmu_base *b, const fmu_var_table *t, const char *fn,
+                                   const fmi2ValueReference vr[], size_t nvr, const void *value)
+{
+    fmi2Status st = fmi2OK;
+    size_t i;
+    for (i = 0; i < nvr; i++) {
+        const fmi2Boolean x = ((const fmi2Boolean *)value)[i];
+        char name[64];
+        if (x == fmi2True || x == fmi2False) continue;
+        fmu_vars_name(t, vr[i], name, sizeof name);
+        fmu_log_status(b, fmi2Warning, fn,
+                       "%s = %d: neither fmi2True (1) nor fmi2False (0), taken as fmi2True", name,
+                       (int)x);
+        st = fmi2Warning;
+    }
+    return st;
+}
+
 fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], const char *fn,
                         fmu_type type, const fmi2ValueReference vr[], size_t nvr, const void *value)
 {
@@ -201,7 +222,7 @@ fmi2Status fmu_vars_set(const fmu_base *b, const fmu_var_table *t, double v[], c
             break;
         }
     }
-    return fmi2OK;
+    return type == FMU_BOOLEAN ? boolean_warnings(b, t, fn, vr, nvr, value) : fmi2OK;
 }
 
 fmi2Status fmu_vars_get(fmu_base *b, const char *fn, fmu_type type, const fmi2ValueReference vr[],

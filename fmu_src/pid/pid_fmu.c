@@ -166,7 +166,9 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 }
 
 /* fmi2DeSerializeFMUstate (fmu_common_fmi2.c) takes what a restore would. */
-int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size)
+fmi2Status fmu_model_state_check(const fmu_base *b, const char *fn, const unsigned char *buf,
+                                 size_t size)
 {
-    return pid_fmu_state_check(buf, size, msg, msg_size);
+    char msg[1024];
+    return fmu_state_check_lines(b, fn, pid_fmu_state_check(buf, size, msg, sizeof msg), msg);
 }

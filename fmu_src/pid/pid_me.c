@@ -44,9 +44,15 @@ fmi2Status pid_fmu_law(pid_instance *inst, const char *fn, const pid_params *p, 
         in.x_filt[i] = v[PID_VR_X_FILT + i];
     }
     if (pid_ct_eval(p, &in, &out, msg, sizeof msg) != 0) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "the continuous law at t = %.17g: %s",
-                       inst->base.time, msg);
-        return fmi2Error;
+        /* model exchange after initialisation: at states (or inputs) of the
+           importer, which may retry a smaller step: fmi2Discard */
+        const fmi2Status st =
+            inst->base.type == fmi2ModelExchange && inst->base.state != FMU_ST_INIT_MODE
+                ? fmi2Discard
+                : fmi2Error;
+        fmu_log_status(&inst->base, st, fn, "the continuous law at t = %.17g: %s", inst->base.time,
+                       msg);
+        return st;
     }
     for (i = 0; i < PID_N; i++) {
         if (set_u) v[PID_VR_U + i] = out.u[i];

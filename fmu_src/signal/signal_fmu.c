@@ -204,9 +204,11 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
     FMU_END();
 }
 
-int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size)
+fmi2Status fmu_model_state_check(const fmu_base *b, const char *fn, const unsigned char *buf,
+                                 size_t size)
 {
+    char msg[1024];
     payload p;
     sig_params par;
-    return read_checked(buf, size, &p, &par, msg, msg_size);
+    return fmu_state_check_lines(b, fn, read_checked(buf, size, &p, &par, msg, sizeof msg), msg);
 }
