@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ..atomic import atomic_path  # noqa: E402
-from ..cosim.master import Result  # noqa: E402
+from ..cosim.result import Result  # noqa: E402
 from ..cosim.scene import Scene  # noqa: E402
 
 
