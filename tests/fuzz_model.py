@@ -1,13 +1,21 @@
-"""The reference model of the FMI fuzzer: the FMI 2.0 Co-Simulation state machine and the
-invariants that every recorded call sequence (tests/fuzz_worker.py) must satisfy.
-No tests here.
+"""The reference model of the FMI fuzzer: the FMI 2.0 state machines of Co-Simulation and
+Model Exchange and the invariants that every recorded call sequence (tests/fuzz_worker.py)
+must satisfy. No tests here.
 
-State machine (FMI 2.0.4, section 4.2.4): the model tracks the *set* of states the
+State tables: STATE_TABLES[standard][interface] maps each function to the states it may
+be called in: "fmi2" "cs" (FMI 2.0.4, section 4.2.4) and "fmi2" "me" (section 3.2.3:
+eventMode and continuousTimeMode after initialisation; fmi2GetNominalsOfContinuousStates
+also right after instantiation, neither it nor fmi2GetDerivatives in initialisation mode;
+no co-simulation function). The transitions are the Model's on_<Function> methods. An FMI
+3.0 edition adds STATE_TABLES["fmi3"] (its own states and function names) and the
+on_<Function> methods of the functions that are new there; Model(standard="fmi3") then
+checks against it. The model tracks the *set* of states the
 instance may be in. It is one state, except after restoring a state that the host
 corrupted, when it is every live state and narrows as calls succeed (a call that returns
 OK cannot have been made in a state that forbids it). Transitions: fmi2Error from any
 call -> error (only Reset, FreeInstance, the getters, SetDebugLogging and the FMU-state
-functions allowed); fmi2Discard from DoStep -> stepFailed; fmi2Fatal -> fatal.
+functions allowed); fmi2Discard from DoStep -> stepFailed (from a model-exchange function:
+the state stays); fmi2Fatal -> fatal.
 
 Invariants (each violation names its kind):
   forbidden-ok        no OK (or Warning) for a call that the state machine forbids in
@@ -39,6 +47,14 @@ Invariants (each violation names its kind):
                       solver statistics >= 0
   invalid-params-ok   JointPID: ExitInitializationMode accepted parameters that the law's
                       own rules reject
+  (model exchange)
+  bad-arg-ok          also: a state vector of the wrong length or with NaN/Inf, a time
+                      that is not finite
+  nonfinite-ok        also: states, derivatives, nominals (> 0 too), event indicators
+  readback            also: fmi2GetContinuousStates gives the states last set
+  discard-undefined   fmi2Discard from a function for which FMI 2.0 (section 2.1.3) does not
+                      define it (in model exchange: Set*, SetContinuousStates, GetReal,
+                      GetDerivatives, GetContinuousStates, GetEventIndicators only)
 
 Known defects (issue 13): classify() names the defect a violation is an instance of;
 OPEN lists the defects not fixed yet. tolerate=OPEN makes the model put up with D6 (the
@@ -78,9 +94,14 @@ OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
 START, INST, INIT, DONE, FAILED, TERM, ERR, FATAL_ST = (
     "start", "instantiated", "initializationMode", "stepComplete", "stepFailed",
     "terminated", "error", "fatal")
+EVENT, CT = "eventMode", "continuousTimeMode"      # model exchange
 LIVE = frozenset({INST, INIT, DONE, FAILED, TERM, ERR})
 READ = frozenset({INIT, DONE, FAILED, TERM, ERR})
 WRITE = frozenset({INST, INIT, DONE})
+LIVE_ME = frozenset({INST, INIT, EVENT, CT, TERM, ERR})
+READ_ME = frozenset({INIT, EVENT, CT, TERM, ERR})
+READ_ANY = READ | READ_ME
+RUNNING = frozenset({DONE, EVENT, CT})          # after initialisation, before terminate
 
 # The states in which each function may be called (stepInProgress and stepCanceled do
 # not occur: doStep is synchronous).
@@ -103,6 +124,38 @@ ALLOWED: dict[str, frozenset[str]] = {
     **{f"fmi2Get{k}Status": frozenset({DONE, FAILED, TERM})
        for k in ("", "Real", "Integer", "Boolean", "String")},
 }
+# FMI 2.0, section 3.2.3 (the table of model exchange)
+ALLOWED_ME: dict[str, frozenset[str]] = {
+    "fmi2SetDebugLogging": LIVE_ME, "fmi2FreeInstance": LIVE_ME, "fmi2Reset": LIVE_ME,
+    "fmi2Instantiate": frozenset({START}),
+    "fmi2SetupExperiment": frozenset({INST}), "fmi2EnterInitializationMode": frozenset({INST}),
+    "fmi2ExitInitializationMode": frozenset({INIT}),
+    "fmi2Terminate": frozenset({EVENT, CT}),
+    **{f"fmi2Get{t}": READ_ME for t in ("Real", "Integer", "Boolean", "String")},
+    "fmi2SetReal": frozenset({INST, INIT, EVENT, CT}),
+    **{f"fmi2Set{t}": frozenset({INST, INIT, EVENT}) for t in ("Integer", "Boolean", "String")},
+    **{f: LIVE_ME for f in ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
+                            "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
+                            "fmi2DeSerializeFMUstate")},
+    "fmi2GetDirectionalDerivative": READ_ME,
+    "fmi2EnterEventMode": frozenset({EVENT, CT}),
+    "fmi2NewDiscreteStates": frozenset({EVENT}),
+    "fmi2EnterContinuousTimeMode": frozenset({EVENT}),
+    "fmi2CompletedIntegratorStep": frozenset({CT}),
+    "fmi2SetTime": frozenset({EVENT, CT}),
+    "fmi2SetContinuousStates": frozenset({CT}),
+    "fmi2GetEventIndicators": READ_ME, "fmi2GetContinuousStates": READ_ME,
+    "fmi2GetDerivatives": frozenset({EVENT, CT, TERM, ERR}),
+    "fmi2GetNominalsOfContinuousStates": frozenset({INST, EVENT, CT, TERM, ERR}),
+}
+# standard -> interface -> function -> the states it may be called in
+STATE_TABLES: dict[str, dict[str, dict[str, frozenset[str]]]] = {
+    "fmi2": {"cs": ALLOWED, "me": ALLOWED_ME},
+}
+# FMI 2.0, section 2.1.3: the model-exchange functions that may return fmi2Discard
+DISCARD_ME = frozenset({"fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString",
+                        "fmi2SetContinuousStates", "fmi2GetReal", "fmi2GetDerivatives",
+                        "fmi2GetContinuousStates", "fmi2GetEventIndicators"})
 NO_STATE = ("fmi2GetTypesPlatform", "fmi2GetVersion")   # callable without an instance
 TYPE_OF = {"Real": "r", "Integer": "i", "Boolean": "b", "String": "s"}
 STEP_TIME_TOL = 1e-6        # a communication point further off than this is wrong
@@ -147,13 +200,23 @@ class Model:
     blobs: dict[int, Snapshot] = field(default_factory=dict)
     taint: str | None = None              # a defect that made the model unreliable
     error_illegal: bool = False           # in the error state through an illegal call
-    unmodelled: bool = False              # a Model Exchange instance: not checked
+    standard: str = "fmi2"
+    interface: str = "cs"                 # of the live instance: "cs" or "me"
+    x: list[float] | None = None          # model exchange: the states last set with OK
     violations: list[Violation] = field(default_factory=list)
     index: int = 0
     rec: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.rules = RULES.get(self.fmu.name, Rules)(self)
+
+    @property
+    def table(self) -> dict[str, frozenset[str]]:
+        return STATE_TABLES[self.standard][self.interface]
+
+    @property
+    def live(self) -> frozenset[str]:
+        return LIVE_ME if self.interface == "me" else LIVE
 
     # ---- reporting ----
     def fail(self, kind: str, message: str) -> None:
@@ -188,9 +251,7 @@ class Model:
         if fn == "fmi2Instantiate":
             return self.instantiate(rec, op)
         if fn == "fmi2FreeInstance":
-            self.states, self.slots, self.unmodelled = frozenset({START}), {}, False
-            return
-        if self.unmodelled:
+            self.states, self.slots, self.x = frozenset({START}), {}, None
             return
         if st in (FATAL, PENDING):
             self.fail("fatal" if st == FATAL else "pending", "returned")
@@ -199,6 +260,9 @@ class Model:
         if st == DISCARD:
             if fn == "fmi2DoStep":
                 self.states, self.time, self.law = frozenset({FAILED}), None, None
+            if self.interface == "me" and fn not in DISCARD_ME:
+                self.fail("discard-undefined", "fmi2Discard is not defined for it in model "
+                          "exchange")
             return
         ok_in = frozenset(s for s in self.states if self.allowed(fn, s, rec))
         if not ok_in:
@@ -224,13 +288,13 @@ class Model:
     def failed(self, rec: dict[str, Any], fn: str, st: int | None) -> None:
         """fmi2Error (or Fatal) from a function."""
         illegal = any("illegal call sequence" in m for _, _, m in rec["log"])
-        if fn == "fmi2Reset" and self.states <= LIVE:
+        if fn == "fmi2Reset" and self.states <= self.live:
             self.fail("reset-failed", f"status {st}")
         if illegal and "D6" in self.tolerate:
             return                          # D6: the FMU keeps its state
         self.states = frozenset({FATAL_ST if st == FATAL else ERR})
         self.error_illegal = illegal
-        self.law = None
+        self.law, self.x = None, None
         if fn in ("fmi2DoStep", "fmi2SetFMUstate"):
             self.time = None
         if fn == "fmi2SetFMUstate":
@@ -240,7 +304,7 @@ class Model:
 
     # ---- which calls are allowed ----
     def allowed(self, fn: str, s: str, rec: dict[str, Any]) -> bool:
-        if s not in ALLOWED.get(fn, frozenset()):
+        if s not in self.table.get(fn, frozenset()):
             return False
         if fn[4:7] == "Set" and fn[7:] in TYPE_OF and "vrs" in rec:
             return all(self.settable(TYPE_OF[fn[7:]], vr, s) for vr in rec["vrs"])
@@ -252,7 +316,7 @@ class Model:
             return True                      # unknown: a bad-arg-ok of its own
         if v.variability == "constant" or v.causality not in ("parameter", "input"):
             return False
-        return s != DONE or v.causality == "input" or v.variability == "tunable"
+        return s not in RUNNING or v.causality == "input" or v.variability == "tunable"
 
     # ---- transitions and checks of successful calls ----
     def instantiate(self, rec: dict[str, Any], op: list[Any]) -> None:
@@ -265,10 +329,9 @@ class Model:
         if rec["null"] and variant not in ("nologger", "nullfns"):
             if max((s for s, _, _ in rec["log"]), default=OK) < ERROR:
                 self.fail("unlogged", "NULL without an Error message")
-        if not rec["null"] and variant == "me":
-            self.unmodelled = True   # the Model Exchange state machine is not modelled yet
-        elif not rec["null"]:
-            self.states, self.time, self.law = frozenset({INST}), 0.0, None
+        if not rec["null"]:
+            self.interface = "me" if variant == "me" else "cs"
+            self.states, self.time, self.law, self.x = frozenset({INST}), 0.0, None, None
             self.taint, self.error_illegal = None, False
             self.start_values()
 
@@ -282,14 +345,14 @@ class Model:
         self.states = frozenset({INIT})
 
     def on_ExitInitializationMode(self, rec: dict[str, Any], op: list[Any]) -> None:
-        self.states = frozenset({DONE})
+        self.states = frozenset({EVENT if self.interface == "me" else DONE})
         self.rules.initialised()
 
     def on_Terminate(self, rec: dict[str, Any], op: list[Any]) -> None:
         self.states = frozenset({TERM})
 
     def on_Reset(self, rec: dict[str, Any], op: list[Any]) -> None:
-        self.states, self.time, self.law = frozenset({INST}), 0.0, None
+        self.states, self.time, self.law, self.x = frozenset({INST}), 0.0, None, None
         self.taint, self.error_illegal = None, False
         self.start_values()
 
@@ -335,7 +398,7 @@ class Model:
         if key not in self.known:
             self.known[key] = (x, True)         # read from the FMU: believe it
             return
-        if not self.states <= READ - {ERR}:
+        if not self.states <= READ_ANY - {ERR}:
             return                              # values for debugging only
         want, exact = self.known[key]
         same = (bool(want) == bool(x)) if v.type == "b" else \
@@ -401,7 +464,7 @@ class Model:
         if rec.get("null") or snap is None:
             return self.fail("bad-arg-ok", "SetFMUstate of a NULL state")
         if snap.corrupt:
-            self.states, self.time, self.known, self.law = LIVE, None, {}, None
+            self.states, self.time, self.known, self.law = self.live, None, {}, None
             self.taint = self.rules.restore_defect
             self.error_illegal = False
             return
@@ -445,6 +508,64 @@ class Model:
         self.fail("bad-arg-ok", f"fmi2GetIntegerStatus of kind {op[2]} (none is defined)")
 
     on_GetStringStatus = on_GetIntegerStatus
+
+    # ---- model exchange ----
+    def length(self, rec: dict[str, Any], want: int, what: str) -> bool:
+        if rec["n"] != want:
+            self.fail("bad-arg-ok", f"{what} = {rec['n']}: the FMU has {want}")
+            return False
+        return True
+
+    def finite(self, rec: dict[str, Any], what: str, positive: bool = False) -> None:
+        for k, x in enumerate(rec["out"]):
+            if not math.isfinite(x) or (positive and not x > 0):
+                self.fail("nonfinite-ok", f"{what}[{k}] = {x}")
+
+    def on_SetTime(self, rec: dict[str, Any], op: list[Any]) -> None:
+        if not math.isfinite(rec["t"]):
+            self.fail("bad-arg-ok", f"time = {rec['t']}")
+        self.time = rec["t"]
+
+    def on_SetContinuousStates(self, rec: dict[str, Any], op: list[Any]) -> None:
+        if not self.length(rec, self.fmu.n_states, "nx"):
+            return
+        bad = [x for x in rec["vals"] if not math.isfinite(x)]
+        if bad:
+            self.fail("bad-arg-ok", f"states {bad}")
+        self.x = list(rec["vals"])
+
+    def on_GetContinuousStates(self, rec: dict[str, Any], op: list[Any]) -> None:
+        if self.length(rec, self.fmu.n_states, "nx"):
+            self.finite(rec, "x")
+            if self.x is not None and ERR not in self.states and rec["out"] != self.x:
+                self.fail("readback", f"states {rec['out']}, set to {self.x}")
+
+    def on_GetDerivatives(self, rec: dict[str, Any], op: list[Any]) -> None:
+        if self.length(rec, self.fmu.n_states, "nx"):
+            self.finite(rec, "der(x)")
+
+    def on_GetNominalsOfContinuousStates(self, rec: dict[str, Any], op: list[Any]) -> None:
+        if self.length(rec, self.fmu.n_states, "nx"):
+            self.finite(rec, "x_nominal", positive=True)
+
+    def on_GetEventIndicators(self, rec: dict[str, Any], op: list[Any]) -> None:
+        if self.length(rec, self.fmu.n_indicators, "ni"):
+            self.finite(rec, "z")
+
+    def on_EnterEventMode(self, rec: dict[str, Any], op: list[Any]) -> None:
+        self.states = frozenset({EVENT})
+
+    def on_EnterContinuousTimeMode(self, rec: dict[str, Any], op: list[Any]) -> None:
+        self.states = frozenset({CT})
+
+    def on_NewDiscreteStates(self, rec: dict[str, Any], op: list[Any]) -> None:
+        if any(f not in (0, 1) for f in rec.get("out", [])):
+            self.fail("readback", f"eventInfo flags {rec['out']}: not fmi2True or fmi2False")
+
+    def on_CompletedIntegratorStep(self, rec: dict[str, Any], op: list[Any]) -> None:
+        if any(f not in (0, 1) for f in rec.get("out", [])):
+            self.fail("readback", f"enterEventMode, terminateSimulation = {rec['out']}: not "
+                      "fmi2True or fmi2False")
 
 
 class Rules:
@@ -506,6 +627,8 @@ class ArmRules(Rules):
         for name, x in values.items():
             if not math.isfinite(x):
                 continue                         # a nonfinite-ok of its own
+            if name.startswith("l[") and self.m.interface == "me":
+                continue                         # the importer's states: any finite value
             if name.startswith("l["):
                 L0 = self.L0(int(name[2:-1]))   # (an invalid L0: initialisation rejects it)
                 if L0 is not None and L0 > 0 and not L0 + x > 0:
@@ -553,7 +676,8 @@ class PidRules(Rules):
         p = self.params()
         if p is not None and p.validate():
             self.m.fail("invalid-params-ok", "; ".join(p.validate()))
-        self.m.law = self.fresh_law()
+        # model exchange: the continuous law, which has no Python twin here
+        self.m.law = self.fresh_law() if self.m.interface == "cs" else None
 
     def input_set(self, v: Any, x: Any) -> None:
         law = self.m.law
@@ -583,7 +707,7 @@ class PidRules(Rules):
             if lo is not None and hi is not None and lo <= hi and not lo <= u <= hi:
                 self.m.fail("u-bounds", f"u[{i + 1}] = {u!r} outside [{lo!r}, {hi!r}]")
         m = self.m
-        law = m.law if m.states <= {DONE, FAILED, TERM} else \
+        law = None if m.interface == "me" else m.law if m.states <= {DONE, FAILED, TERM} else \
             self.fresh_law() if m.states == {INIT} else None
         if law is None:
             return

@@ -49,6 +49,8 @@ class FMU:
     max_output_derivative_order: int
     provides_directional_derivative: bool
     binary: Path = Path()
+    n_states: int = 0            # model exchange: continuous states, event indicators
+    n_indicators: int = 0
 
     def var(self, name: str) -> Var:
         for v in self.variables:
@@ -93,6 +95,8 @@ def load_fmu(path: Path, workdir: Path) -> FMU:
     with zipfile.ZipFile(path) as z:
         z.extract(binary, unpacked)
     fmu.binary = unpacked / binary
+    fmu.n_states = int(md.numberOfContinuousStates or 0)
+    fmu.n_indicators = int(md.numberOfEventIndicators or 0)
     # fmpy gives Category objects; keep the names
     fmu.categories = [getattr(c, "name", c) for c in fmu.categories]
     return fmu

@@ -263,3 +263,97 @@ class Ops:
         """A prefix, then chunks of ops: max_ops ops in all at most."""
         return st.tuples(self.prefix(), st.lists(self.chunk(), min_size=4, max_size=max_ops)).map(
             lambda a: (a[0] + [op for chunk in a[1] for op in chunk])[:max_ops])
+
+
+class MeOps(Ops):
+    """The strategies of Model Exchange sequences: an instance for model exchange, then what
+    an importer's solver does (time, states, derivatives, event indicators, completed steps,
+    event iterations), with the same bad ops as co-simulation and model-exchange calls in
+    every state, with wrong lengths and with states the model cannot evaluate."""
+
+    VECTORS = ("fmi2GetContinuousStates", "fmi2GetDerivatives",
+               "fmi2GetNominalsOfContinuousStates", "fmi2GetEventIndicators")
+
+    def n_of(self, fn: str) -> int:
+        return self.fmu.n_indicators if fn == "fmi2GetEventIndicators" else self.fmu.n_states
+
+    def states(self, extreme: bool = False) -> st.SearchStrategy[list[float]]:
+        n = self.fmu.n_states
+        small = st.floats(-0.02, 0.02, allow_subnormal=False)
+        value = st.one_of(small, small, st.sampled_from(EXTREME_REALS)) if extreme else small
+        return st.lists(value, min_size=n, max_size=n)
+
+    def mex(self, fn: str, n: int | None = None, vals: list[float] | None = None
+            ) -> list[Any]:
+        return ["mex", fn, self.n_of(fn) if n is None else n, vals or []]
+
+    def integrator_step(self) -> st.SearchStrategy[list[list[Any]]]:
+        """SetTime, SetContinuousStates, the derivatives and indicators, a completed step."""
+        t = st.floats(0.0, 10.0)
+        return st.tuples(t, self.states(), st.booleans()).map(lambda a: [
+            ["mex", "fmi2SetTime", 0, [a[0]]],
+            self.mex("fmi2SetContinuousStates", vals=a[1]),
+            self.mex("fmi2GetDerivatives"), self.mex("fmi2GetEventIndicators"),
+            *([self.mex("fmi2GetContinuousStates")] if a[2] else []),
+            self.mex("fmi2CompletedIntegratorStep")])
+
+    def event_iteration(self) -> list[list[Any]]:
+        return [self.mex("fmi2EnterEventMode"), self.mex("fmi2NewDiscreteStates"),
+                self.mex("fmi2EnterContinuousTimeMode")]
+
+    def me_good_chunk(self) -> st.SearchStrategy[list[list[Any]]]:
+        outputs = [v.vr for v in self.vars_of("r") if v.causality == "output"]
+        steps = st.lists(self.integrator_step(), min_size=1, max_size=3).map(
+            lambda chunks: [op for c in chunks for op in c] + [["get", "r", outputs]])
+        return st.one_of(
+            steps, steps, steps, st.just(self.event_iteration()),
+            self.get(True).map(lambda o: [o]), self.set(inputs=True).map(lambda o: [o]),
+            st.just([self.mex("fmi2GetNominalsOfContinuousStates")]),
+            st.just([["terminate"]]), self.me_reinit())
+
+    def me_reinit(self) -> st.SearchStrategy[list[list[Any]]]:
+        params = st.lists(self.set(plausible=True), max_size=3)
+        return st.tuples(params, self.setup(True)).map(lambda a: [
+            ["reset"], *a[0], a[1], ["enter"], self.mex("fmi2GetContinuousStates"),
+            ["exit"], self.mex("fmi2NewDiscreteStates"),
+            self.mex("fmi2EnterContinuousTimeMode")])
+
+    def me_bad_op(self) -> st.SearchStrategy[list[Any]]:
+        """Any model-exchange function with any length and any values, any time."""
+        fns = st.sampled_from(ME_FUNCTIONS)
+
+        def call(fn: str) -> st.SearchStrategy[list[Any]]:
+            n = self.n_of(fn)
+            lengths = st.sampled_from((n, n, n, n - 1, n + 1, 0))
+            if fn == "fmi2SetTime":
+                return real_values().map(lambda t: ["mex", fn, 0, [t]])
+            if fn == "fmi2SetContinuousStates":
+                return st.tuples(lengths, self.states(extreme=True)).map(
+                    lambda a: ["mex", fn, a[0], a[1]])
+            return lengths.map(lambda k: ["mex", fn, k, []])
+        return fns.flatmap(call)
+
+    def me_chunk(self) -> st.SearchStrategy[list[list[Any]]]:
+        good = self.me_good_chunk()
+        bad_one = st.one_of(self.me_bad_op(), self.me_bad_op(), self.me_bad_op(),
+                            self.bad_op())
+        bad = st.one_of(bad_one.map(lambda o: [o]),
+                        st.tuples(bad_one, self.me_reinit()).map(lambda a: [a[0], *a[1]]))
+        return st.one_of(good, good, bad)
+
+    def me_prefix(self) -> st.SearchStrategy[list[list[Any]]]:
+        inst = st.tuples(st.just("instantiate"), st.just("me"), st.booleans()).map(list)
+        params = st.lists(self.set(plausible=True), max_size=2)
+        nominals = st.sampled_from(([], [self.mex("fmi2GetNominalsOfContinuousStates")]))
+        happy = st.tuples(inst, nominals, params, self.setup(True), params).map(
+            lambda a: [a[0], *a[1], *a[2], a[3], ["enter"], *a[4], ["exit"],
+                       self.mex("fmi2NewDiscreteStates"),
+                       self.mex("fmi2EnterContinuousTimeMode")])
+        rough = st.tuples(inst, st.lists(self.set(), max_size=2), self.setup(False)).map(
+            lambda a: [a[0], *a[1], a[2], ["enter"], ["exit"]])
+        return st.one_of(happy, happy, happy, rough, inst.map(lambda o: [o]))
+
+    def sequences(self, max_ops: int) -> st.SearchStrategy[list[list[Any]]]:
+        return st.tuples(self.me_prefix(),
+                         st.lists(self.me_chunk(), min_size=4, max_size=max_ops)).map(
+            lambda a: (a[0] + [op for chunk in a[1] for op in chunk])[:max_ops])

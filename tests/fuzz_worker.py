@@ -349,6 +349,36 @@ class Host:
         self.call(fn, c, *args.get(fn, () if fn in ME_FUNCTIONS[:3] else (x, C.c_size_t(1))))
 
 
+    def op_mex(self, fn: str, n: int, vals: list[float]) -> None:
+        """A Model Exchange function called as an importer would: the arrays of length n
+        (the FMU's nx or ni, or a wrong length), vals the states to set (SetContinuousStates,
+        padded with zeros) or [time] (SetTime)."""
+        c = C.c_void_p(self.c)
+        if fn == "fmi2SetTime":
+            t = float(vals[0]) if vals else self.t
+            if self.call(fn, c, C.c_double(t), t=t) <= 1:
+                self.t = t
+        elif fn == "fmi2NewDiscreteStates":
+            info = EventInfo()
+            self.call(fn, c, C.byref(info))
+            self.record(out=[info.newDiscreteStatesNeeded, info.terminateSimulation,
+                             info.nominalsOfContinuousStatesChanged,
+                             info.valuesOfContinuousStatesChanged, info.nextEventTimeDefined])
+        elif fn == "fmi2CompletedIntegratorStep":
+            flags = (C.c_int * 2)(7, 7)
+            self.call(fn, c, 1, C.byref(flags, 0), C.byref(flags, 4))
+            self.record(out=[flags[0], flags[1]])
+        elif fn in ("fmi2EnterEventMode", "fmi2EnterContinuousTimeMode"):
+            self.call(fn, c)
+        else:
+            vals = list(vals[:max(n, 0)]) + [0.0] * max(n - len(vals), 0)
+            arr = (C.c_double * max(n, 1))(*vals)
+            self.call(fn, c, arr, C.c_size_t(n), n=n,
+                      **({"vals": vals} if fn == "fmi2SetContinuousStates" else {}))
+            if fn != "fmi2SetContinuousStates":
+                self.record(out=[arr[k] for k in range(n)])
+
+
 def main() -> int:
     lib = C.CDLL(os.path.abspath(sys.argv[1]))
     guid = sys.argv[2]

@@ -83,10 +83,11 @@ static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY])
 /*
  * Whether the model can be evaluated around the motion state y without input
  * (the parameters' own model; an input that it cannot take is a failure of
- * the step that takes it): finite accelerations at y, and at y moved by a
- * tenth of each state's nominal value both ways (every actuator stretched,
- * then compressed, at its nominal rate; an actuator that would lose its
- * length stays at y). Every parameter set the table's ranges allow and the
+ * the step that takes it): finite accelerations at y, and at y moved both
+ * ways by a tenth of each state's nominal value times the weights (1, -0.3,
+ * -0.6) of the section's three actuators (a bend in both planes and a little
+ * extension, at the nominal rates; an actuator that would lose its length
+ * stays at y). Every parameter set the table's ranges allow and the
  * model evaluates this way is accepted; one that only overflows (K_b = 1.1e307
  * gives infinite forces as soon as an actuator moves, m0 = 1e300 an infinite
  * mass matrix) is refused here, at initialisation, instead of failing at the
@@ -94,16 +95,17 @@ static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY])
  */
 static int evaluates(const arm_chain *chain, const double y[ARM_INTEG_NY])
 {
-    static const double shift[3] = {0.0, 0.1, -0.1};
+    static const double shift[3] = {0.0, 0.1, -0.1}, weight[3] = {1.0, -0.3, -0.6};
     const double u[ARM_FMU_NU] = {0.0};
     double q[ARM_FMU_NQ], qdot[ARM_FMU_NQ], qddot[ARM_FMU_NQ];
     int k, i;
     for (k = 0; k < 3; k++) {
         for (i = 0; i < ARM_FMU_NQ; i++) {
             const arm_params *p = &chain->section[i / 3].p;
-            q[i] = y[i] + shift[k] * arm_fmu_nominal_l(p);
+            const double s = shift[k] * weight[i % 3];
+            q[i] = y[i] + s * arm_fmu_nominal_l(p);
             if (!(p->L0 + q[i] > 0)) q[i] = y[i];
-            qdot[i] = y[ARM_FMU_NQ + i] + shift[k] * arm_fmu_nominal_ldot(p);
+            qdot[i] = y[ARM_FMU_NQ + i] + s * arm_fmu_nominal_ldot(p);
         }
         if (arm_chain_qddot(chain, q, qdot, u, u + ARM_FMU_NQ, qddot) != 0) return 0;
         for (i = 0; i < ARM_FMU_NQ; i++)
