@@ -52,6 +52,11 @@ Invariants (each violation names its kind):
                       that is not finite
   nonfinite-ok        also: states, derivatives, nominals (> 0 too), event indicators
   readback            also: fmi2GetContinuousStates gives the states last set
+  refused             fmi2Error from a model-exchange call that the table allows in every
+                      state the instance may be in and that cannot fail otherwise with the
+                      arguments given (NEVER_FAILS_ME: the mode changes, the event
+                      iteration, a completed step, the nominals with the right nx, a
+                      finite time)
   discard-undefined   fmi2Discard from a function for which FMI 2.0 (section 2.1.3) does not
                       define it (in model exchange: Set*, SetContinuousStates, GetReal,
                       GetDerivatives, GetContinuousStates, GetEventIndicators only)
@@ -156,6 +161,10 @@ STATE_TABLES: dict[str, dict[str, dict[str, frozenset[str]]]] = {
 DISCARD_ME = frozenset({"fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString",
                         "fmi2SetContinuousStates", "fmi2GetReal", "fmi2GetDerivatives",
                         "fmi2GetContinuousStates", "fmi2GetEventIndicators"})
+# model-exchange calls that, allowed and with valid arguments, have no reason to fail
+NEVER_FAILS_ME = frozenset({"fmi2EnterEventMode", "fmi2EnterContinuousTimeMode",
+                            "fmi2NewDiscreteStates", "fmi2CompletedIntegratorStep",
+                            "fmi2GetNominalsOfContinuousStates", "fmi2SetTime"})
 NO_STATE = ("fmi2GetTypesPlatform", "fmi2GetVersion")   # callable without an instance
 TYPE_OF = {"Real": "r", "Integer": "i", "Boolean": "b", "String": "s"}
 STEP_TIME_TOL = 1e-6        # a communication point further off than this is wrong
@@ -290,6 +299,11 @@ class Model:
         illegal = any("illegal call sequence" in m for _, _, m in rec["log"])
         if fn == "fmi2Reset" and self.states <= self.live:
             self.fail("reset-failed", f"status {st}")
+        if self.interface == "me" and fn in NEVER_FAILS_ME and \
+                all(s in self.table.get(fn, frozenset()) for s in self.states) and \
+                rec.get("n", self.fmu.n_states) == self.fmu.n_states and \
+                math.isfinite(rec.get("t", 0.0)):
+            self.fail("refused", f"status {st} in state {'/'.join(sorted(self.states))}")
         if illegal and "D6" in self.tolerate:
             return                          # D6: the FMU keeps its state
         self.states = frozenset({FATAL_ST if st == FATAL else ERR})

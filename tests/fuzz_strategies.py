@@ -345,8 +345,9 @@ class MeOps(Ops):
         inst = st.tuples(st.just("instantiate"), st.just("me"), st.booleans()).map(list)
         params = st.lists(self.set(plausible=True), max_size=2)
         nominals = st.sampled_from(([], [self.mex("fmi2GetNominalsOfContinuousStates")]))
-        happy = st.tuples(inst, nominals, params, self.setup(True), params).map(
-            lambda a: [a[0], *a[1], *a[2], a[3], ["enter"], *a[4], ["exit"],
+        in_init = st.lists(self.me_bad_op(), max_size=1)      # any ME call there, now and then
+        happy = st.tuples(inst, nominals, params, self.setup(True), params, in_init).map(
+            lambda a: [a[0], *a[1], *a[2], a[3], ["enter"], *a[4], *a[5], ["exit"],
                        self.mex("fmi2NewDiscreteStates"),
                        self.mex("fmi2EnterContinuousTimeMode")])
         rough = st.tuples(inst, st.lists(self.set(), max_size=2), self.setup(False)).map(

@@ -5,7 +5,10 @@ instantiate with good and bad arguments, setup, initialisation, Set/Get of every
 valid and invalid value references and extreme values, steps with good and bad
 communication points and step sizes, Get/Set/Free/Serialize/DeSerialize of FMU states
 with random corruption, Reset, Terminate, FreeInstance, SetDebugLogging, the status and
-derivative functions, and the Model Exchange functions on a Co-Simulation instance. Each
+derivative functions, and the Model Exchange functions on a Co-Simulation instance; and
+Model Exchange sequences (fuzz_strategies.MeOps: an importer's solver, event iterations,
+model-exchange calls in every state, wrong lengths, states the model cannot evaluate),
+checked against FMI 2.0's model-exchange table (fuzz_model.STATE_TABLES). Each
 sequence runs in a worker process (tests/fuzz_worker.py, reused, restarted when it dies),
 so that a crash or a hang is a failure that Hypothesis shrinks to a minimal sequence.
 The recorded calls must satisfy the invariants of tests/fuzz_model.py: the FMI 2.0
@@ -40,7 +43,7 @@ from hypothesis import strategies as st
 
 from fuzz_model import DEFECTS, OPEN, Violation, check, untolerated
 from fuzz_runner import FMU, Stats, Worker, fmu_path, load_fmu
-from fuzz_strategies import Ops
+from fuzz_strategies import MeOps, Ops
 
 PID, ARM, ARM3 = "JointPID", "ContinuumArm", "ContinuumArm3"
 HANG_BOUND = 20.0          # seconds per sequence (x4 under AddressSanitizer)
@@ -138,35 +141,72 @@ def sequences(name: str, asan: bool = False) -> st.SearchStrategy[list[list[Any]
     return st.deferred(lambda: Ops(fmu(name, asan)).sequences(MAX_OPS))
 
 
+def me_sequences(name: str, asan: bool = False) -> st.SearchStrategy[list[list[Any]]]:
+    return st.deferred(lambda: MeOps(fmu(name, asan)).sequences(MAX_OPS))
+
+
 # ---- the fuzzers ----
 
-@budget(1.0)
+@budget(0.8)
 @given(sequences(PID))
 def test_fuzz_jointpid(ops: list[list[Any]]) -> None:
     run(PID, ops)
 
 
-@budget(1.0)
+@budget(0.8)
 @given(sequences(ARM))
 def test_fuzz_continuum_arm(ops: list[list[Any]]) -> None:
     run(ARM, ops)
 
 
-@budget(0.3)
+@budget(0.25)
 @given(sequences(ARM3))
 def test_fuzz_continuum_arm3(ops: list[list[Any]]) -> None:
     run(ARM3, ops)
 
 
-@budget(0.5)
+@budget(0.4)
 @given(sequences(PID, asan=True))
 def test_fuzz_jointpid_asan(ops: list[list[Any]]) -> None:
     run(PID, ops, asan=True)
 
 
-@budget(0.5)
+@budget(0.4)
 @given(sequences(ARM, asan=True))
 def test_fuzz_continuum_arm_asan(ops: list[list[Any]]) -> None:
+    run(ARM, ops, asan=True)
+
+
+# Model Exchange: the FMI 2.0 table of section 3.2.3 (fuzz_model.ALLOWED_ME), a fifth of
+# each FMU's budget (the co-simulation fuzzers above gave it up)
+
+@budget(0.2)
+@given(me_sequences(PID))
+def test_fuzz_jointpid_me(ops: list[list[Any]]) -> None:
+    run(PID, ops)
+
+
+@budget(0.2)
+@given(me_sequences(ARM))
+def test_fuzz_continuum_arm_me(ops: list[list[Any]]) -> None:
+    run(ARM, ops)
+
+
+@budget(0.05)
+@given(me_sequences(ARM3))
+def test_fuzz_continuum_arm3_me(ops: list[list[Any]]) -> None:
+    run(ARM3, ops)
+
+
+@budget(0.1)
+@given(me_sequences(PID, asan=True))
+def test_fuzz_jointpid_me_asan(ops: list[list[Any]]) -> None:
+    run(PID, ops, asan=True)
+
+
+@budget(0.1)
+@given(me_sequences(ARM, asan=True))
+def test_fuzz_continuum_arm_me_asan(ops: list[list[Any]]) -> None:
     run(ARM, ops, asan=True)
 
 
@@ -391,3 +431,60 @@ def test_model_reports_each_invariant(kind: str, calls: list[dict[str, Any]]) ->
         c["op"] = i
     found = check(f, ops, calls, frozenset())
     assert [v.kind for v in found] == [kind] + (["u-twin"] if kind == "u-bounds" else []), found
+
+
+ME_INSTANCE = record("fmi2Instantiate", None, variant="me", null=False)
+ME_INIT = [record("fmi2SetupExperiment", 0), record("fmi2EnterInitializationMode", 0)]
+ME_RUN = [*ME_INIT, record("fmi2ExitInitializationMode", 0),
+          record("fmi2EnterContinuousTimeMode", 0)]
+
+
+@pytest.mark.parametrize("kind,calls", [
+    # FMI 2.0's model-exchange table: no derivatives in initialisation mode ...
+    ("forbidden-ok", [ME_INSTANCE, *ME_INIT, record("fmi2GetDerivatives", 0, n=6, out=[0.0] * 6)]),
+    # ... but the nominals right after instantiation
+    ("refused", [ME_INSTANCE, record("fmi2GetNominalsOfContinuousStates", 3, ERR_LOG, n=6,
+                                     out=[0.0] * 6)]),
+    ("forbidden-ok", [ME_INSTANCE, *ME_RUN, record("fmi2NewDiscreteStates", 0, out=[0] * 5)]),
+    ("forbidden-ok", [ME_INSTANCE, *ME_INIT, record("fmi2SetRealInputDerivatives", 0)]),
+    ("bad-arg-ok", [ME_INSTANCE, *ME_RUN,
+                    record("fmi2SetContinuousStates", 0, n=6, vals=[NAN] + [0.0] * 5)]),
+    ("bad-arg-ok", [ME_INSTANCE, *ME_RUN, record("fmi2GetDerivatives", 0, n=5, out=[0.0] * 5)]),
+    ("nonfinite-ok", [ME_INSTANCE, *ME_RUN, record("fmi2GetDerivatives", 0, n=6,
+                                                   out=[INF] + [0.0] * 5)]),
+    ("nonfinite-ok", [ME_INSTANCE, record("fmi2GetNominalsOfContinuousStates", 0, n=6,
+                                          out=[0.0] + [1.0] * 5)]),
+    ("readback", [ME_INSTANCE, *ME_RUN,
+                  record("fmi2SetContinuousStates", 0, n=6, vals=[1e-3] + [0.0] * 5),
+                  record("fmi2GetContinuousStates", 0, n=6, out=[0.0] * 6)]),
+    ("discard-undefined", [ME_INSTANCE, *ME_RUN,
+                           record("fmi2CompletedIntegratorStep", 2,
+                                  [[2, "logStatusDiscard", "fmi2X: why"]], out=[0, 0])]),
+])
+def test_model_reports_each_me_invariant(kind: str, calls: list[dict[str, Any]]) -> None:
+    """Hand-made JointPID model-exchange call records that break one invariant of the
+    model-exchange table are reported as it."""
+    f = fmu(PID)
+    ops = [["setup", False, 0.0, 0.0, False, 0.0] if c["fn"] == "fmi2SetupExperiment"
+           else ["inder", [], [], []] if c["fn"] == "fmi2SetRealInputDerivatives"
+           else ["x"] for c in calls]
+    for i, c in enumerate(calls):
+        c["op"] = i
+    assert [v.kind for v in check(f, ops, calls, frozenset())] == [kind]
+
+
+def test_me_table_is_fmi2s() -> None:
+    """The states of each model-exchange function as FMI 2.0.4 section 3.2.3 gives them,
+    for the functions issue 23 found the FMUs to differ on, and no co-simulation function
+    in it."""
+    from fuzz_model import ALLOWED, STATE_TABLES
+    me = STATE_TABLES["fmi2"]["me"]
+    assert me["fmi2GetNominalsOfContinuousStates"] == {"instantiated", "eventMode",
+                                                       "continuousTimeMode", "terminated",
+                                                       "error"}
+    assert me["fmi2GetDerivatives"] == {"eventMode", "continuousTimeMode", "terminated",
+                                        "error"}
+    assert "initializationMode" in me["fmi2GetContinuousStates"]
+    assert "continuousTimeMode" not in me["fmi2SetBoolean"]
+    assert not {f for f in ALLOWED if "Step" in f or "Status" in f or "Derivatives" in f
+                and "Real" in f} & set(me)
