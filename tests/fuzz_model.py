@@ -299,9 +299,9 @@ class Model:
         illegal = any("illegal call sequence" in m for _, _, m in rec["log"])
         if fn == "fmi2Reset" and self.states <= self.live:
             self.fail("reset-failed", f"status {st}")
-        if self.interface == "me" and fn in NEVER_FAILS_ME and \
+        nx_ok = fn != "fmi2GetNominalsOfContinuousStates" or rec.get("n") == self.fmu.n_states
+        if self.interface == "me" and fn in NEVER_FAILS_ME and nx_ok and \
                 all(s in self.table.get(fn, frozenset()) for s in self.states) and \
-                rec.get("n", self.fmu.n_states) == self.fmu.n_states and \
                 math.isfinite(rec.get("t", 0.0)):
             self.fail("refused", f"status {st} in state {'/'.join(sorted(self.states))}")
         if illegal and "D6" in self.tolerate:

@@ -423,13 +423,13 @@ def test_bad_restored_state_is_an_error_and_changes_nothing(arm3, field, value, 
     """As tests/test_fmu_hardening.py does for ContinuumArm: a corrupted state is refused,
     naming the element, and the instance is as it was."""
     from contarm.cosim.fmu import FMU
-    from test_fmu_hardening import _all_values, _patched
+    from test_fmu_hardening import _all_values, _corrupted, _patched
     arm3.init(in_water=True)
     arm3.set(**s_curve_inputs())
     run(arm3, 20)
     good = arm3.fmu.getFMUstate()
     data = bytes(arm3.fmu.serializeFMUstate(good))
-    bad = arm3.fmu.deSerializeFMUstate(_patched(data, arm3, field, value, index, nq=NQ))
+    bad = _corrupted(arm3, data, _patched(data, arm3, field, value, index, nq=NQ))
     t0 = arm3.time
     ahead = run(arm3, 10)
     before = _all_values(arm3)

@@ -14,6 +14,7 @@ This file also runs against the AddressSanitizer build (the last test starts it 
 """
 from __future__ import annotations
 
+import ctypes
 import math
 import struct
 from typing import Any
@@ -72,8 +73,9 @@ def _real_vrs(arm: Arm) -> list[int]:
 
 
 def test_failed_initialisation_leaves_no_non_finite_value_behind_ok(arm):
-    """l_start[1] = 1e300 gives non-finite outputs: exitInitializationMode fails, and a
-    getter then must not hand out NaN with fmi2OK."""
+    """l_start[1] = 1e300 gives non-finite outputs: exitInitializationMode fails (since
+    issue 23 naming the parameter: the model cannot be evaluated at that start state), and
+    a getter then must not hand out NaN with fmi2OK."""
     arm.fmu.setupExperiment(startTime=0.0)
     arm.set(l_start_1=1e300)
     arm.fmu.enterInitializationMode()
@@ -90,7 +92,8 @@ def test_failed_initialisation_leaves_no_non_finite_value_behind_ok(arm):
         assert math.isfinite(value), arm.md.modelVariables[vr].name
     assert non_finite > 0  # phi, p_tip, E_kin, ... are not finite: those calls fail
     assert status_of(arm.fmu.getReal, vrs) == ERROR  # all at once as well
-    assert "not a finite number" in arm.log.text()
+    assert "invalid parameter: l_start[1] = 1e+300: the model cannot be evaluated" in \
+        arm.log.text()
 
 
 # ------------------------------------------------------------ D5: restored states
@@ -126,6 +129,17 @@ def _patched(data: bytes, arm: Arm, field: str, value: float, index: int | str =
     out = bytearray(data)
     struct.pack_into("<" + scalar, out, pos, value)
     return bytes(out)
+
+
+def _corrupted(arm: Arm, good: bytes, bad: bytes) -> Any:
+    """An FMU state that holds the bytes ``bad``, for fmi2SetFMUstate's own checks:
+    fmi2DeSerializeFMUstate refuses such bytes since issue 23 (it checks what
+    fmi2SetFMUstate would, tests/test_fmu_me_states.py), so they are written into a
+    deserialised good state, as a host's corrupted memory would hold them."""
+    s = arm.fmu.deSerializeFMUstate(good)
+    data = ctypes.cast(s, ctypes.c_void_p).value + ctypes.sizeof(ctypes.c_size_t)
+    ctypes.memmove(data, bad, len(bad))
+    return s
 
 
 def _all_values(arm: Arm) -> tuple[list[float], list[int], list[bool]]:
@@ -178,7 +192,7 @@ def test_bad_restored_state_is_an_error_and_changes_nothing(arm, field, value, i
     data = bytes(arm.fmu.serializeFMUstate(good))
     if field == "tolerance":  # only a defined tolerance is used
         data = _patched(data, arm, "tolerance_defined", 1)
-    bad = arm.fmu.deSerializeFMUstate(_patched(data, arm, field, value, index))
+    bad = _corrupted(arm, data, _patched(data, arm, field, value, index))
     ahead = _continue(arm, 0.1)
     before = _all_values(arm)
     n_log = len(arm.log.records)
@@ -193,6 +207,26 @@ def test_bad_restored_state_is_an_error_and_changes_nothing(arm, field, value, i
     arm.fmu.freeFMUstate(good)
 
 
+@pytest.mark.parametrize("field,value,index,named", BAD_STATES,
+                         ids=[f"{f}[{i}]={v}" for f, v, i, _ in BAD_STATES])
+def test_bad_state_is_refused_by_deserialize_too(arm, field, value, index, named):
+    """fmi2DeSerializeFMUstate takes what fmi2SetFMUstate would restore, nothing else (it
+    used to check only the layout; issue 23, item 8)."""
+    arm.init(in_water=True, tolerance=1e-6 if field == "tolerance" else None)
+    _continue(arm, 0.0, 20)
+    good = arm.fmu.getFMUstate()
+    data = bytes(arm.fmu.serializeFMUstate(good))
+    if field == "tolerance":
+        data = _patched(data, arm, "tolerance_defined", 1)
+    n_log = len(arm.log.records)
+    assert status_of(arm.fmu.deSerializeFMUstate, _patched(data, arm, field, value, index)) \
+        == ERROR
+    text = "\n".join(m for _, _, m in arm.log.records[n_log:])
+    assert "fmi2DeSerializeFMUstate" in text and named in text, text
+    arm.fmu.setFMUstate(good)                  # the way back from the error state
+    arm.fmu.freeFMUstate(good)
+
+
 def test_restored_time_past_the_stop_time_is_an_error(arm):
     arm.fmu.setupExperiment(startTime=0.0, stopTime=1.0)
     arm.fmu.enterInitializationMode()
@@ -200,7 +234,7 @@ def test_restored_time_past_the_stop_time_is_an_error(arm):
     _continue(arm, 0.0, 10)
     s = arm.fmu.getFMUstate()
     data = bytes(arm.fmu.serializeFMUstate(s))
-    bad = arm.fmu.deSerializeFMUstate(_patched(data, arm, "stop_time", 0.005))
+    bad = _corrupted(arm, data, _patched(data, arm, "stop_time", 0.005))
     assert status_of(arm.fmu.setFMUstate, bad) == ERROR
     assert "stop" in arm.log.text()
     arm.fmu.freeFMUstate(bad)
@@ -211,7 +245,7 @@ def test_bad_state_saved_before_initialisation_is_an_error(arm):
     s = arm.fmu.getFMUstate()  # instantiated: no integrator yet
     data = bytes(arm.fmu.serializeFMUstate(s))
     for field, value, index in [("time", math.nan, 0), ("v", math.nan, "L0")]:
-        bad = arm.fmu.deSerializeFMUstate(_patched(data, arm, field, value, index))
+        bad = _corrupted(arm, data, _patched(data, arm, field, value, index))
         assert status_of(arm.fmu.setFMUstate, bad) == ERROR
         arm.fmu.freeFMUstate(bad)
     arm.fmu.setFMUstate(s)  # the good one restores, and the instance initialises from it
