@@ -161,7 +161,7 @@ def test_fmu_that_is_not_a_zip_file(tmp_path: Path, capsys: pytest.CaptureFixtur
         f'"{paths.build_dir()}/ContinuumArm.fmu"', f'"{fake}"'))
     assert main(["run", str(scene), "--out", str(tmp_path / "out"), "--quiet"]) == 2
     err = one_line_error(capsys)
-    assert "key 'units.arm.fmu'" in err and "not one" in err
+    assert f"{fake}: not an FMU that can be read (BadZipFile" in err
 
 
 def test_scene_file_that_is_not_utf8(tmp_path: Path, capsys: pytest.CaptureFixture[str]

@@ -49,7 +49,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -280,9 +279,6 @@ def _unit(ctx: _Ctx, name: str, d: Any, base: Path) -> UnitSpec:
         if not fmu.is_file():
             raise ctx.fail(f"{path}.fmu", "an existing FMU file (build it with "
                            "'bash scripts/build.sh')", str(fmu))
-        if not zipfile.is_zipfile(fmu):
-            raise ctx.fail(f"{path}.fmu", "an FMU file (a zip archive; this file is not one)",
-                           str(fmu))
     else:
         python = ctx.string(d, "python", f"{path}.python")
         if python not in PYTHON_UNITS:

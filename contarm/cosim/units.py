@@ -63,7 +63,12 @@ def describe_fmu(path: Path) -> tuple[Any, dict[str, VarInfo]]:
     """fmpy's model description and our variable table of an FMU file."""
     from fmpy import read_model_description
 
-    md = read_model_description(str(path))
+    try:
+        md = read_model_description(str(path))
+    except Exception as exc:        # fmpy's: not a zip (BadZipFile), no XML (KeyError), ...
+        why = str(exc) or type(exc).__name__
+        raise MasterError(f"{path}: not an FMU that can be read ({type(exc).__name__}: "
+                          f"{why})") from None
     if md.coSimulation is None:
         raise MasterError(f"{path}: the FMU has no co-simulation interface")
     inputs = {v.name for v in md.modelVariables if v.causality == "input"}
