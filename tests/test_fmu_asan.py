@@ -121,11 +121,14 @@ def test_three_section_tests_pass_against_the_asan_builds():
 @pytest.mark.slow
 def test_model_exchange_tests_pass_against_the_asan_builds():
     """tests/test_fmu_me.py (the FMUs' model exchange: state machine, bad states and
-    lengths, derivatives, events) against the sanitizer builds of all three FMUs."""
+    lengths, derivatives, events) and tests/test_fmu_me_states.py (FMI 2.0's table, states
+    and parameters the model cannot evaluate, restored states that hold them) against the
+    sanitizer builds of all three FMUs."""
     r = run_pytest_under_asan({"CONTARM_FMU": str(ASAN_FMU), "CONTARM_FMU3": str(ASAN_FMU3),
                                "CONTARM_PID_FMU": str(ROOT / "build" / "asan" / "JointPID.fmu"),
                                "CONTARM_ASAN": "1"},
-                              str(ROOT / "tests" / "test_fmu_me.py"))
+                              str(ROOT / "tests" / "test_fmu_me.py"),
+                              str(ROOT / "tests" / "test_fmu_me_states.py"))
     assert r.returncode == 0, (r.stdout[-4000:] + r.stderr[-4000:])
     assert "AddressSanitizer" not in r.stderr
     assert " passed" in r.stdout and " failed" not in r.stdout
