@@ -488,3 +488,71 @@ def test_me_table_is_fmi2s() -> None:
     assert "continuousTimeMode" not in me["fmi2SetBoolean"]
     assert not {f for f in ALLOWED if "Step" in f or "Status" in f or "Derivatives" in f
                 and "Real" in f} & set(me)
+
+
+# ---- the model-exchange table against the FMUs, function by function ----
+
+ME_REACH: dict[str, list[list[Any]]] = {     # a short way into each state
+    "instantiated": [["instantiate", "me", True]],
+    "initializationMode": [["instantiate", "me", True], INIT[0], INIT[1]],
+    "eventMode": [["instantiate", "me", True], *INIT],
+    "continuousTimeMode": [["instantiate", "me", True], *INIT,
+                           ["mex", "fmi2NewDiscreteStates", 0, []],
+                           ["mex", "fmi2EnterContinuousTimeMode", 0, []]],
+    "terminated": [["instantiate", "me", True], *INIT, ["terminate"]],
+    "error": [["instantiate", "me", True], ["exit"]],      # an illegal call
+}
+
+
+def me_call(f: FMU, fn: str) -> list[Any]:
+    """An op that calls fn with arguments valid in any state (empty value lists)."""
+    vectors = {"fmi2GetContinuousStates": f.n_states, "fmi2GetDerivatives": f.n_states,
+               "fmi2GetNominalsOfContinuousStates": f.n_states,
+               "fmi2SetContinuousStates": f.n_states,
+               "fmi2GetEventIndicators": f.n_indicators}
+    if fn in vectors:
+        return ["mex", fn, vectors[fn], []]
+    if fn in ("fmi2SetTime", "fmi2EnterEventMode", "fmi2NewDiscreteStates",
+              "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep"):
+        return ["mex", fn, 0, [0.0]]
+    kind = {"Real": "r", "Integer": "i", "Boolean": "b", "String": "s"}
+    if fn[4:7] in ("Get", "Set") and fn[7:] in kind:
+        return ["get", kind[fn[7:]], []] if fn[4:7] == "Get" else ["set", kind[fn[7:]], [], []]
+    return {"fmi2SetDebugLogging": ["debug", True, None], "fmi2Reset": ["reset"],
+            "fmi2SetupExperiment": INIT[0], "fmi2EnterInitializationMode": ["enter"],
+            "fmi2ExitInitializationMode": ["exit"], "fmi2Terminate": ["terminate"],
+            "fmi2GetDirectionalDerivative": ["dirder", [], []],
+            "fmi2DoStep": STEP, "fmi2CancelStep": ["cancel"],
+            "fmi2SetRealInputDerivatives": ["inder", [], [], []],
+            "fmi2GetRealOutputDerivatives": ["outder", [], []],
+            "fmi2GetRealStatus": ["status", "real", 2],
+            "fmi2GetBooleanStatus": ["status", "boolean", 3]}[fn]
+
+
+@pytest.mark.parametrize("name", [PID, ARM, ARM3])
+def test_me_table_matches_the_fmus(name: str) -> None:
+    """Every model-exchange and co-simulation function called in every state of a
+    model-exchange instance: refused as an illegal call sequence exactly where FMI 2.0's
+    table (fuzz_model.STATE_TABLES["fmi2"]["me"]) does not allow it (issue 23: the nominals
+    after instantiation were refused, the derivatives and nominals in initialisation mode
+    answered)."""
+    from fuzz_model import STATE_TABLES
+    table = STATE_TABLES["fmi2"]["me"]
+    f = fmu(name)
+    fns = sorted({*table} - {"fmi2Instantiate", "fmi2FreeInstance", "fmi2GetFMUstate",
+                             "fmi2SetFMUstate", "fmi2FreeFMUstate",
+                             "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
+                             "fmi2DeSerializeFMUstate"}
+                 | {"fmi2DoStep", "fmi2CancelStep", "fmi2SetRealInputDerivatives",
+                    "fmi2GetRealOutputDerivatives", "fmi2GetRealStatus",
+                    "fmi2GetBooleanStatus"})
+    wrong = []
+    for state, reach in ME_REACH.items():
+        for fn in fns:
+            out = worker(name).run([*reach, me_call(f, fn)], HANG_BOUND)
+            assert out.calls is not None
+            last = [c for c in out.calls if c["op"] == len(reach) and c["fn"] == fn][0]
+            refused = any("illegal call sequence" in m for _, _, m in last["log"])
+            if refused == (state in table.get(fn, frozenset())):
+                wrong.append(f"{fn} in {state}: {'refused' if refused else 'accepted'}")
+    assert not wrong, "\n".join(wrong)
