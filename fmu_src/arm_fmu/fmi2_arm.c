@@ -1,6 +1,5 @@
 /* fmi2_arm.c -- the FMI 2.0 Co-Simulation functions of the arm FMUs
    (ContinuumArm, ContinuumArm<N>; those not shared through fmu_common_fmi2.c). */
-#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -18,19 +17,7 @@ static void integ_log(void *ctx, int level, const char *msg)
         fmu_log(&inst->base, fmi2Warning, FMU_LOG_SOLVER, "%s", msg);
 }
 
-/* Logs each "name = value: reason" line of msg as "<fn>: <what>: <line>". */
-static void log_lines(const arm_instance *inst, const char *fn, const char *what, const char *msg)
-{
-    char prefix[64];
-    snprintf(prefix, sizeof prefix, "%s: ", what);
-    fmu_log_lines(&inst->base, fn, prefix, msg);
-}
-
 /* ---- the instance (fmi2Instantiate, fmi2Reset, fmi2FreeInstance: fmu_common_fmi2.c) ---- */
-
-const fmu_kind fmu_model_kind = {ARM_FMU_MODEL_NAME, sizeof(arm_instance),      ARM_FMU_GUID,
-                                 &arm_fmu_table,     offsetof(arm_instance, v), ARM_INTEG_NY,
-                                 ARM_INTEG_NROOTS};
 
 void fmu_model_reset(fmu_base *b)
 {
@@ -46,21 +33,22 @@ void fmu_model_reset(fmu_base *b)
     inst->base.time = 0.0;
 }
 
-void fmu_model_release(fmu_base *b)
+static void release(fmu_base *b)
 {
     arm_integ_free(&((arm_instance *)b)->integ);
 }
 
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
-                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
+/* fmi2SetupExperiment (fmu_common_fmi2.c): the tolerance, start and stop time, checked. */
+static fmi2Status setup_experiment(fmu_base *b, const char *fn, fmi2Boolean toleranceDefined,
+                                   fmi2Real tolerance, fmi2Real startTime,
+                                   fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
-    FMU_BEGIN(c, "fmi2SetupExperiment", FMU_MASK_SETUP_EXPERIMENT);
-    arm_instance *inst = (arm_instance *)c;
+    arm_instance *inst = (arm_instance *)b;
     char msg[MSG_SIZE];
     if (arm_fmu_check_experiment(toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime,
                                  msg, sizeof msg) != 0) {
-        log_lines(inst, FMU_FN, "invalid argument", msg);
-        FMU_CHECK(fmi2Error);
+        arm_fmu_log_lines(inst, fn, "invalid argument", msg);
+        return fmi2Error;
     }
     inst->tolerance_defined = toleranceDefined ? 1 : 0;
     inst->tolerance = tolerance;
@@ -68,152 +56,36 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     inst->stop_time_defined = stopTimeDefined ? 1 : 0;
     inst->stop_time = stopTime;
     inst->base.time = startTime;
-    FMU_END();
+    return fmi2OK;
 }
 
-static void initial_state(const arm_instance *inst, double y[ARM_INTEG_NY])
+/* fmi2Terminate (fmu_common_fmi2.c): the solver's statistics to the log. */
+static void terminate(fmu_base *b)
 {
-    int i;
-    for (i = 0; i < ARM_FMU_NQ; i++) {
-        y[i] = inst->v[VR_L_START + i];
-        y[ARM_FMU_NQ + i] = inst->v[VR_LDOT_START + i];
-    }
+    arm_integ_stats st = arm_integ_get_stats(&((arm_instance *)b)->integ);
+    fmu_log(b, fmi2OK, FMU_LOG_SOLVER,
+            "statistics at t = %g: %ld steps, %ld RHS evaluations, %ld Jacobians, "
+            "%ld error-test failures, %ld restarts, %ld limit events",
+            b->time, st.steps, st.rhs_evals, st.jac_evals, st.err_test_fails, st.restarts,
+            st.roots);
 }
 
-/*
- * Whether the model can be evaluated around the motion state y without input
- * (the parameters' own model; an input that it cannot take is a failure of
- * the step that takes it): finite accelerations at y, and at y moved both
- * ways by a tenth of each state's nominal value times the weights (1, -0.3,
- * -0.6) of the section's three actuators (a bend in both planes and a little
- * extension, at the nominal rates; an actuator that would lose its length
- * stays at y). Every parameter set the table's ranges allow and the
- * model evaluates this way is accepted; one that only overflows (K_b = 1.1e307
- * gives infinite forces as soon as an actuator moves, m0 = 1e300 an infinite
- * mass matrix) is refused here, at initialisation, instead of failing at the
- * first step.
- */
-static int evaluates(const arm_chain *chain, const double y[ARM_INTEG_NY])
-{
-    static const double shift[3] = {0.0, 0.1, -0.1}, weight[3] = {1.0, -0.3, -0.6};
-    const double u[ARM_FMU_NU] = {0.0};
-    double q[ARM_FMU_NQ], qdot[ARM_FMU_NQ], qddot[ARM_FMU_NQ];
-    int k, i;
-    for (k = 0; k < 3; k++) {
-        for (i = 0; i < ARM_FMU_NQ; i++) {
-            const arm_params *p = &chain->section[i / 3].p;
-            const double s = shift[k] * weight[i % 3];
-            q[i] = y[i] + s * arm_fmu_nominal_l(p);
-            if (!(p->L0 + q[i] > 0)) q[i] = y[i];
-            qdot[i] = y[ARM_FMU_NQ + i] + s * arm_fmu_nominal_ldot(p);
-        }
-        if (arm_chain_qddot(chain, q, qdot, u, u + ARM_FMU_NQ, qddot) != 0) return 0;
-        for (i = 0; i < ARM_FMU_NQ; i++)
-            if (!isfinite(qddot[i])) return 0;
-    }
-    return 1;
-}
-
-/* The chain of valid parameters v and whether it evaluates at their start
-   state; 0 for parameters that are not valid. */
-static int evaluates_with(arm_instance *tmp)
-{
-    char msg[256];
-    arm_params p[ARM_FMU_NSEC];
-    double y0[ARM_INTEG_NY];
-    arm_fmu_params(tmp, p);
-    if (arm_fmu_init_chain(p, &tmp->chain, msg, sizeof msg) != 0) return 0;
-    initial_state(tmp, y0);
-    return evaluates(&tmp->chain, y0);
-}
-
-/* The parameters that the model cannot be evaluated with (evaluates()): each
-   one whose start value alone makes it evaluate again, named in msg; else
-   one line that says so. */
-static void name_unevaluable(const arm_instance *inst, char *msg, size_t size)
-{
-    arm_instance tmp = *inst; /* only its values and chain are used */
-    double start[VR_COUNT];
-    size_t used = 0;
-    int r, e;
-    msg[0] = '\0';
-    arm_fmu_start_values(start);
-    for (r = 0; r < ARM_FMU_NROWS; r++) {
-        const fmu_var *x = &arm_fmu_vars[r];
-        if (x->causality != FMU_PARAMETER) continue;
-        for (e = 0; e < x->p.count; e++) {
-            const fmi2ValueReference vr = x->vr + (fmi2ValueReference)e;
-            char name[64];
-            int ok;
-            if (inst->v[vr] == start[vr]) continue;
-            tmp.v[vr] = start[vr];
-            ok = evaluates_with(&tmp);
-            tmp.v[vr] = inst->v[vr];
-            if (!ok || used + 1 >= size) continue;
-            fmu_var_name(x, e, name, sizeof name);
-            used += (size_t)snprintf(msg + used, size - used,
-                                     "%s = %g: the model cannot be evaluated with it (its "
-                                     "accelerations overflow at the start state or a tenth of "
-                                     "a nominal value from it; with %s = %g they do not)\n",
-                                     name, inst->v[vr], name, start[vr]);
-            if (used >= size) used = size - 1;
-        }
-    }
-    if (used == 0)
-        snprintf(msg, size,
-                 "the model cannot be evaluated with these parameters (its accelerations "
-                 "overflow at the start state or a tenth of a nominal value from it), and no "
-                 "single parameter at its start value changes that");
-}
-
-/* Validates all parameters, the solver settings and the start values, and
-   fills inst->chain; logs each problem. */
-static fmi2Status check_params(arm_instance *inst, const char *fn)
-{
-    char msg[MSG_SIZE];
-    arm_params p[ARM_FMU_NSEC];
-    double y0[ARM_INTEG_NY];
-    int bad;
-    arm_fmu_params(inst, p);
-    bad = arm_fmu_init_chain(p, &inst->chain, msg, sizeof msg);
-    if (bad != 0) log_lines(inst, fn, "invalid parameter", msg);
-    if (arm_fmu_check_solver(inst, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, "invalid parameter", msg);
-        bad = 1;
-    }
-    initial_state(inst, y0);
-    if (bad == 0 && arm_fmu_check_motion(p, y0, VR_L_START, VR_LDOT_START, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, "invalid parameter", msg);
-        bad = 1;
-    }
-    if (bad == 0 && !evaluates(&inst->chain, y0)) {
-        name_unevaluable(inst, msg, sizeof msg);
-        log_lines(inst, fn, "invalid parameter", msg);
-        bad = 1;
-    }
-    return bad ? fmi2Error : fmi2OK;
-}
+const fmu_kind fmu_model_kind = {.model_name = ARM_FMU_MODEL_NAME,
+                                 .size = sizeof(arm_instance),
+                                 .guid = ARM_FMU_GUID,
+                                 .vars = &arm_fmu_table,
+                                 .v_offset = offsetof(arm_instance, v),
+                                 .n_states = ARM_INTEG_NY,
+                                 .n_event_indicators = ARM_INTEG_NROOTS,
+                                 .setup_experiment = setup_experiment,
+                                 .terminate = terminate,
+                                 .release = release};
 
 /* The input variables: tau_e, then F_tip. */
 static void input_values(const arm_instance *inst, double u[ARM_FMU_NU])
 {
     int i;
     for (i = 0; i < ARM_FMU_NU; i++) u[i] = inst->v[arm_fmu_input_vr(i)];
-}
-
-/* Outputs during initialisation mode: from the start values. */
-fmi2Status arm_fmu_init_mode_outputs(arm_instance *inst, const char *fn)
-{
-    double y0[ARM_INTEG_NY];
-    fmi2Status st = check_params(inst, fn);
-    if (st != fmi2OK) return st;
-    initial_state(inst, y0);
-    arm_integ_set_state(&inst->integ, inst->start_time, y0); /* not created yet */
-    if (arm_fmu_update_outputs(inst) != 0) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "non-finite outputs at the start values");
-        return fmi2Error;
-    }
-    return fmi2OK;
 }
 
 /* The integrator's settings from the (validated) parameters. */
@@ -230,6 +102,7 @@ static void integ_config(const arm_instance *inst, arm_integ_config *cfg)
     cfg->t_stop_defined = inst->stop_time_defined;
     cfg->t_stop = inst->stop_time;
     cfg->t_origin = inst->start_time;
+    cfg->param_name = arm_fmu_section_param_name;
 }
 
 /* (Re)creates the integrator at (t0, y0) with the current input
@@ -254,8 +127,8 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     arm_instance *inst = (arm_instance *)c;
     double y0[ARM_INTEG_NY];
     arm_integ_config cfg;
-    FMU_CHECK(check_params(inst, FMU_FN));
-    initial_state(inst, y0);
+    FMU_CHECK(arm_fmu_check_params(inst, FMU_FN));
+    arm_fmu_initial_state(inst, y0);
     integ_config(inst, &cfg);
     /* model exchange: the importer integrates (fmi2_arm_me.c) */
     if (FMU_BASE->type == fmi2ModelExchange) cfg.solver = ARM_SOLVER_RK4;
@@ -267,19 +140,6 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     fmu_log(FMU_BASE, fmi2OK, FMU_LOG_EVENTS,
             "initialised at t = %g: solver %d, rtol %g, atol %g, in_water %d", inst->start_time,
             (int)cfg.solver, cfg.rtol, cfg.atol, inst->chain.section[0].p.in_water);
-    FMU_END();
-}
-
-fmi2Status fmi2Terminate(fmi2Component c)
-{
-    FMU_BEGIN(c, "fmi2Terminate", FMU_MASK_TERMINATE);
-    arm_integ_stats st = arm_integ_get_stats(&((arm_instance *)c)->integ);
-    fmu_log(FMU_BASE, fmi2OK, FMU_LOG_SOLVER,
-            "statistics at t = %g: %ld steps, %ld RHS evaluations, %ld Jacobians, "
-            "%ld error-test failures, %ld restarts, %ld limit events",
-            FMU_BASE->time, st.steps, st.rhs_evals, st.jac_evals, st.err_test_fails, st.restarts,
-            st.roots);
-    FMU_BASE->state = FMU_ST_TERMINATED;
     FMU_END();
 }
 
@@ -443,19 +303,19 @@ static fmi2Status check_saved(const arm_instance *inst, const char *fn, const ar
     arm_params p[ARM_FMU_NSEC];
     arm_instance tmp = *inst; /* only for the checks that read an instance */
     if (arm_fmu_check_saved(s, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, "invalid saved state", msg);
+        arm_fmu_log_lines(inst, fn, "invalid saved state", msg);
         return fmi2Error;
     }
     if (!arm_fmu_saved_initialised(s)) return fmi2OK;
     load(&tmp, s);
     memset(&tmp.integ, 0, sizeof tmp.integ); /* never run: holds the state for the outputs */
-    if (check_params(&tmp, fn) != fmi2OK) return fmi2Error;
+    if (arm_fmu_check_params(&tmp, fn) != fmi2OK) return fmi2Error;
     arm_fmu_params(&tmp, p);
     if (arm_fmu_check_motion(p, s->integ.y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
-        log_lines(inst, fn, "invalid saved state", msg);
+        arm_fmu_log_lines(inst, fn, "invalid saved state", msg);
         return fmi2Error;
     }
-    if (!evaluates(&tmp.chain, s->integ.y)) {
+    if (!arm_fmu_evaluates(&tmp.chain, s->integ.y)) {
         fmu_log_status(&inst->base, fmi2Error, fn,
                        "invalid saved state: the model cannot be evaluated at its state "
                        "(accelerations not finite at it or a tenth of a nominal value from it)");
@@ -511,8 +371,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
     FMU_END();
 }
 
-/* fmi2DeSerializeFMUstate (fmu_common_fmi2.c) takes what fmi2SetFMUstate
-   would restore: the layout and all of its contents (check_saved). */
+/* fmi2DeSerializeFMUstate (fmu_common_fmi2.c) takes a layout that reads. */
 fmi2Status fmu_model_state_check(const fmu_base *b, const char *fn, const unsigned char *buf,
                                  size_t size)
 {
