@@ -371,5 +371,5 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except KeyboardInterrupt:
         # outputs are written whole or not at all (contarm.atomic): nothing cut short is left
-        print("interrupted: no output of the unfinished work was written", file=sys.stderr)
+        print("interrupted: no output file was left half-written", file=sys.stderr)
         return INTERRUPTED

@@ -93,8 +93,8 @@ def test_ctrl_c_while_run_writes_its_csv(tmp_path: Path, monkeypatch: pytest.Mon
 
 @needs_fmus
 def test_sigint_in_run_is_one_line(tmp_path: Path) -> None:
-    """A real Ctrl-C (SIGINT) during a long run: exit 130, one line, nothing written."""
-    scene = scene_file(tmp_path, stop_time=30.0)
+    """A real Ctrl-C (SIGINT) during a long run: exit 130, one line, no file cut short."""
+    scene = scene_file(tmp_path, stop_time=3000.0)
     out = tmp_path / "out"
     p = subprocess.Popen([sys.executable, "-m", "contarm", "run", str(scene), "--out",
                           str(out), "--quiet"], cwd=ROOT, stderr=subprocess.PIPE, text=True,
@@ -104,7 +104,10 @@ def test_sigint_in_run_is_one_line(tmp_path: Path) -> None:
     _, err = p.communicate(timeout=120)
     assert p.returncode == INTERRUPTED, err
     assert "Traceback" not in err and err.strip().splitlines()[-1].startswith("interrupted:")
-    assert not (out / "fig5_water" / "fig5_water.csv").exists()
+    d = out / "fig5_water"
+    assert not d.exists() or not any(p.suffix == ".tmp" for p in d.iterdir())
+    if (d / "fig5_water.csv").exists():          # the signal came after it was complete
+        assert len((d / "fig5_water.csv").read_text().splitlines()) == 1 + 3000001
 
 
 # ---- scene values checked at load -------------------------------------------------------
