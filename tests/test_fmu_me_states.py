@@ -225,8 +225,9 @@ def test_pid_states_it_cannot_evaluate_are_discards(units: list[Unit], value: fl
     x = np.zeros(u.nx)
     x[0] = value
     assert u.vector("fmi2SetContinuousStates", x)[0] == OK
-    st, _ = u.vector("fmi2GetDerivatives")
-    assert st in (OK, DISCARD) and ERROR not in {s for s, _, _ in u.log}
+    st, _ = u.vector("fmi2GetDerivatives")          # Ki * integral overflows
+    assert st == DISCARD and ERROR not in {s for s, _, _ in u.log}, u.messages()
+    assert "the continuous law" in u.messages(DISCARD)
     assert u.vector("fmi2SetContinuousStates", np.zeros(u.nx))[0] == OK
     assert u.vector("fmi2GetDerivatives")[0] == OK
 
