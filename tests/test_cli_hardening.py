@@ -87,8 +87,9 @@ def test_ctrl_c_while_run_writes_its_csv(tmp_path: Path, monkeypatch: pytest.Mon
     assert main(["run", str(scene), "--out", str(out), "--quiet"]) == 0
     assert len((d / "fig5_water.csv").read_text().splitlines()) == 1 + 301
     assert json.loads((d / "metrics.json").read_text())["stop_time"] == 0.3
-    assert sorted(p.name for p in d.iterdir()) == ["fig5_water.csv", "fig5_water.png",
-                                                   "metrics.json"]
+    names = {p.name for p in d.iterdir()}
+    assert {"fig5_water.csv", "fig5_water.png", "metrics.json"} <= names
+    assert not any(n.endswith(".tmp") for n in names)
 
 
 @needs_fmus

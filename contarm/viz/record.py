@@ -14,6 +14,7 @@ import re
 from pathlib import Path
 from typing import Any
 
+from ..atomic import write_text_atomic
 from ..cosim.scene import Scene, UnitSpec
 from ..model.params import ArmParams
 
@@ -127,9 +128,7 @@ def write_arm_json(scene: Scene, directory: Path) -> Path | None:
     data = {"scene": scene.name, "title": scene.title, **cols, "plots": plots,
             "sections": [dataclasses.asdict(p) for p in sections(unit, n)]}
     path = directory / ARM_JSON
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(data, indent=1) + "\n")
-    return path
+    return write_text_atomic(path, json.dumps(data, indent=1) + "\n")   # whole or not at all
 
 
 def read_arm_json(directory: Path) -> dict[str, Any]:
