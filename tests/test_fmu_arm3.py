@@ -1,5 +1,5 @@
 """The three-section FMU ContinuumArm3 (docs/model.md section 10) and the external tip load
-F_tip of both arm FMUs, through fmpy (issue 9, items 4 and 8).
+F_tip of both arm FMUs, through fmpy (docs/fmu.md, "ContinuumArm3" and "External tip load").
 
 - the interface of section 10 (arrays per section, the shared parameters as scalars);
 - validation that names the element (``r[2]``, ``l_min[3] ... l_max[3]``), bad values;
@@ -25,7 +25,8 @@ from fmpy.fmi2 import fmi2Error
 
 from contarm.model import chain_twin
 from contarm.model.params import ArmParams
-from test_fmu_helpers import FMU3_PATH, FMU_PATH, UNDER_ASAN, Arm, model
+from support.fmu_helpers import FMU3_PATH, FMU_PATH, UNDER_ASAN, Arm, model
+from support.fmu_state import all_values, patched
 
 N = 3
 NQ = 3 * N
@@ -366,7 +367,7 @@ def test_hanging_payload_rests_at_the_static_balance(n):
         assert np.abs(y[:3 * n] - q_eq).max() < 1e-10, (y[:3 * n], q_eq)
 
 
-# ---------------------------------------------------------------- accuracy (issue 9, item 7)
+# ------------------------------------------------------- accuracy (results/arm3_accuracy.md)
 
 @pytest.mark.slow
 @pytest.mark.skipif(UNDER_ASAN, reason="accuracy is checked on the release build")
@@ -437,19 +438,19 @@ def test_bad_restored_state_is_an_error_and_changes_nothing(arm3, field, value, 
     """As tests/test_fmu_hardening.py does for ContinuumArm: a corrupted state is refused,
     naming the element, and the instance is as it was."""
     from contarm.cosim.fmu import FMU
-    from test_fmu_hardening import _all_values, _corrupted, _patched
+    from test_fmu_hardening import _corrupted
     arm3.init(in_water=True)
     arm3.set(**s_curve_inputs())
     run(arm3, 20)
     good = arm3.fmu.getFMUstate()
     data = bytes(arm3.fmu.serializeFMUstate(good))
-    bad = _corrupted(arm3, data, _patched(data, arm3, field, value, index, nq=NQ))
+    bad = _corrupted(arm3, data, patched(data, arm3, field, value, index, nq=NQ))
     t0 = arm3.time
     ahead = run(arm3, 10)
-    before = _all_values(arm3)
+    before = all_values(arm3)
     n_log = len(arm3.log.records)
     assert FMU.call(arm3.fmu.setFMUstate, bad) == fmi2Error
-    assert _all_values(arm3) == before
+    assert all_values(arm3) == before
     text = "\n".join(m for _, _, m in arm3.log.records[n_log:])
     assert "fmi2SetFMUstate" in text and named in text, text
     arm3.fmu.setFMUstate(good)

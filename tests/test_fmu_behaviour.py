@@ -1,4 +1,4 @@
-"""Behaviour of the ContinuumArm FMU through fmpy (issue 3, items 4-7).
+"""Behaviour of the ContinuumArm FMU through fmpy (docs/fmu.md, "ContinuumArm").
 
 This file also runs against the AddressSanitizer build of the FMU
 (tests/test_fmu_asan.py starts it with CONTARM_FMU=build/asan/ContinuumArm.fmu).
@@ -6,14 +6,14 @@ This file also runs against the AddressSanitizer build of the FMU
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Discard, fmi2Error, fmi2LastSuccessfulTime, fmi2Terminated
 
-from test_fmu_helpers import OUTPUTS, ROOT, STATE, UNDER_ASAN, Arm, model, water_scene
+from support.build import ROOT, TEST_CACHE
+from support.fmu_helpers import OUTPUTS, STATE, UNDER_ASAN, Arm, model, water_scene
 
 ERROR = fmi2Error
 DISCARD = fmi2Discard
@@ -40,7 +40,7 @@ def _twin_water(t: np.ndarray) -> np.ndarray:
     import hashlib
     key = hashlib.sha1(b"".join((ROOT / "contarm" / "model" / f).read_bytes()
                                 for f in ("twin.py", "params.py"))).hexdigest()[:12]
-    cache = ROOT / "build" / "test_cache" / f"twin_water_radau_1e-10_{key}.npy"
+    cache = TEST_CACHE / f"twin_water_radau_1e-10_{key}.npy"
     if cache.exists():
         Y = np.load(cache)
         if Y.shape == (len(t), 6):
@@ -389,10 +389,14 @@ def test_step_before_initialisation_is_an_error(arm):
 
 def test_step_after_terminate_is_an_error(arm):
     arm.init()
+    arm.set(tau_e_1=25.0)
     arm.step(1e-3)
+    state = arm.reals(STATE)
+    assert state[0] > 0.0   # the step moved the arm
     arm.fmu.terminate()
     fails(ERROR, arm.fmu.doStep, 1e-3, 1e-3)
-    assert arm.get("l[1]") == arm.get("l[1]")  # getters still work
+    assert "fmi2DoStep: illegal call sequence (state terminated)" in arm.log.text()
+    assert arm.reals(STATE) == state   # the getters still work, on the state at termination
 
 
 @pytest.mark.parametrize("t", [0.0, 2e-3, -1.0, math.nan])
@@ -461,8 +465,15 @@ def test_wrong_guid_gives_no_instance():
 
 
 def test_directional_derivatives_and_output_derivatives_are_not_provided(arm):
+    cs = arm.md.coSimulation
+    assert not cs.providesDirectionalDerivative and cs.maxOutputDerivativeOrder == 0
     arm.init()
     fails(ERROR, arm.fmu.getDirectionalDerivative, [arm.vr("l[1]")], [arm.vr("tau_e[1]")], [1.0])
+    assert "not provided (providesDirectionalDerivative is false)" in arm.log.text()
+    arm.fmu.reset()
+    arm.init()
+    fails(ERROR, arm.fmu.getRealOutputDerivatives, [arm.vr("l[1]")], [1])
+    assert "not provided (maxOutputDerivativeOrder is 0)" in arm.log.text()
 
 
 def test_overstep_interpolates_and_takes_fewer_steps():

@@ -90,10 +90,10 @@ def test_python_units_are_refused() -> None:
         run_scene(sc)
 
 
-def test_tolerances_belong_to_the_monolithic_master(tmp_path: Path) -> None:
+def test_tolerances_belong_to_the_monolithic_master(tmp_path: Path, build_dir: Path) -> None:
     doc = {"stop_time": 1.0, "step": 1e-3, "rtol": 1e-6,
            "record": {"variables": ["arm.l[1]"]},
-           "units": {"arm": {"fmu": str(ROOT / "build" / "ContinuumArm.fmu")}}}
+           "units": {"arm": {"fmu": str(build_dir / "ContinuumArm.fmu")}}}
     with pytest.raises(SceneError, match="only the monolithic master"):
         parse_scene(doc, tmp_path / "s.toml")
     with pytest.raises(SceneError, match=r"a number in \(0, 1\)"):
@@ -117,7 +117,8 @@ def test_the_c_right_hand_side_is_the_python_one(monkeypatch: pytest.MonkeyPatch
     assert np.array_equal(fast.event_times, slow.event_times)
 
 
-def test_every_signal_form_runs_in_the_c_right_hand_side(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_every_signal_form_runs_in_the_c_right_hand_side(monkeypatch: pytest.MonkeyPatch,
+                                                         build_dir: Path) -> None:
     """mono_system.c evaluates signals with the Signal FMU's law (signal_law.c) from the
     Signal FMU's parameters, so a table and a sum of sines run in C too, bit for bit as the
     Python loop with contarm/cosim/signals.py."""
@@ -125,7 +126,7 @@ def test_every_signal_form_runs_in_the_c_right_hand_side(monkeypatch: pytest.Mon
     from contarm.cosim.plan import make_plan
 
     doc = {"name": "signals", "stop_time": 0.3, "step": 1e-3, "algorithm": "monolithic",
-           "units": {"arm": {"fmu": str(ROOT / "build" / "ContinuumArm.fmu"),
+           "units": {"arm": {"fmu": str(build_dir / "ContinuumArm.fmu"),
                              "parameters": {"in_water": True}}},
            "inputs": {"arm.tau_e[1]": {"type": "table", "times": [0.0, 0.05, 0.12],
                                        "values": [0.0, 12.0, 4.0]},

@@ -1,13 +1,14 @@
 """One declaration per parameter: every layer agrees with the C tables.
 
 The tables are fmu_src/arm/arm_params_table.h (the core's parameters), fmu_src/arm_fmu/
-variables.h (the FMU's own parameters) and fmu_src/pid/pid_params_table.h (the PID's). The
-build writes the Python rows from them (contarm/model/arm_params_table.py,
-contarm/control/pid_params_table.py, committed); these tests check that the committed rows are
-what the tables give now, and that the C struct (through the core library), both
-modelDescription.xml files, both documentation pages, the Python records and the validation
-(the core's, both FMUs', the Python PID's) say what the rows say: names, order, types, units,
-quantities, defaults, ranges and descriptions.
+variables.h (the arm FMU's own parameters), fmu_src/pid/pid_params_table.h (the PID's) and
+fmu_src/signal/signal_params_table.h (the Signal FMU's). The build writes the Python rows from
+them (contarm/*/*_params_table.py, committed); these tests check that the committed rows are
+what the tables give now, and that the C struct (through the core library), the
+modelDescription.xml files of ContinuumArm, ContinuumArm3 and JointPID, both documentation
+pages, the Python records and the validation (the core's, the arm FMU's and JointPID's, the
+Python PID's) say what the rows say: names, order, types, units, quantities, defaults, ranges
+and descriptions.
 """
 from __future__ import annotations
 
@@ -29,12 +30,13 @@ from contarm.control.pid import PID_PARAM_ROWS, PIDParams
 from contarm.cosim.signal_params_table import SIGNAL_PARAM_ROWS
 from contarm.model import core
 from contarm.model.params import ARM_FMU_SETTING_ROWS, ARM_PARAM_ROWS, ArmParams, ParamRow
-from test_fmu_helpers import Arm
-from test_pid_law import PIDFMU, build_pid_fmu
+from support import build
+from support.fmu_helpers import Arm
+from support.pid_fmu import PIDFMU, build_pid_fmu
 
 ROOT = Path(__file__).resolve().parents[1]
-BIN = ROOT / "build" / "bin"
-ARM_FMU = ROOT / "build" / "ContinuumArm.fmu"
+BIN = build.BIN
+ARM_FMU = build.fmu("ContinuumArm")
 
 GENERATED = [
     (BIN / "gen_model_description", ROOT / "contarm" / "model" / "arm_params_table.py"),
@@ -177,7 +179,7 @@ def test_arm3_model_description_is_the_rows() -> None:
         if row.name in ("l_start", "ldot_start"):
             return dataclasses.replace(row, count=3 * n, default=(0.0,) * (3 * n))
         return row
-    svs = _model_variables(ROOT / "build" / "ContinuumArm3.fmu")
+    svs = _model_variables(build.fmu("ContinuumArm3"))
     _check_parameters(svs, [widened(r) for r in list(ARM_PARAM_ROWS) +
                             list(ARM_FMU_SETTING_ROWS)])
     assert [r.name for r in ARM_PARAM_ROWS[:len(PER_SECTION)]] == list(PER_SECTION)

@@ -1,5 +1,5 @@
-"""Pictures of the arm (issue 19 items 3, 4): the shape panel beside every scene figure draws
-the core's shape of the recorded l, the S-curve scene shows an S, animations have the frames
+"""Pictures of the arm (docs/scenes.md, "Seeing the arm"): the shape panel beside every scene
+figure draws the core's shape of the recorded l, the S-curve scene shows an S, animations have the frames
 of the chosen speed, and ``run --no-plot`` loads no matplotlib."""
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import pytest
 
 from contarm.viz.rundata import load_run
 from contarm.viz.shape import arm_shape
-from test_fmu_helpers import ROOT
+from support.build import ROOT
 from viz_runs import scene_run
 
 

@@ -1,4 +1,4 @@
-"""The arm's shape for pictures (contarm/viz/shape.py, issue 19 item 1): the C core's poses
+"""The arm's shape for pictures (contarm/viz/shape.py): the C core's poses
 through the binding agree with the numpy twin to 1e-12 m in exact and msf kinematics, for one
 and three sections; the actuator lines have the actuators' lengths L0 + l_i; the end plates
 and the tip are the FMUs' p_end and p_tip to round-off."""
@@ -13,10 +13,11 @@ from fmpy import simulate_fmu
 from contarm.model import chain_twin
 from contarm.model.params import KINEMATICS_MSF, ArmParams
 from contarm.viz.shape import ALPHA, arm_shape, bending_plane
-from test_fmu_helpers import ROOT
+from support import build
+from support.build import ROOT
 
-ARM3_FMU = ROOT / "build" / "ContinuumArm3.fmu"
-ARM1_FMU = ROOT / "build" / "ContinuumArm.fmu"
+ARM3_FMU = build.fmu("ContinuumArm3")
+ARM1_FMU = build.fmu("ContinuumArm")
 
 
 def _samples(n: int, k: int, seed: int, p: ArmParams = ArmParams()) -> np.ndarray:

@@ -1,7 +1,7 @@
-"""The interactive viewer (issue 19 item 5) in a real browser: headless Chromium (Debian's
-``chromium``, installed by scripts/setup.sh) loads the self-contained HTML file offline,
-reports no script or console error, and the screenshots of its 3D view show the arm: not
-blank, and different when the time slider is moved (``#t=...`` sets the slider through its
+"""The interactive viewer (docs/scenes.md, "Seeing the arm") in a real browser: headless
+Chromium (Debian's ``chromium``, installed by scripts/setup.sh) loads the self-contained HTML
+file offline, reports no script or console error, and the screenshots of its 3D view show the
+arm: not blank, and different when the time slider is moved (``#t=...`` sets the slider through its
 own input handler). One and three sections."""
 from __future__ import annotations
 
