@@ -1,4 +1,4 @@
-"""The command line against a hostile user (issue 23): one clear line and a non-zero exit,
+"""The command line against a hostile user (docs/scenes.md, the limits and interrupts): one clear line and a non-zero exit,
 never a traceback; outputs written whole or not at all; scene values checked when the scene
 is loaded; sweeps that resume with NaN in their design.
 """

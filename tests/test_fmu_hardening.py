@@ -74,8 +74,8 @@ def _real_vrs(arm: Arm) -> list[int]:
 
 
 def test_failed_initialisation_leaves_no_non_finite_value_behind_ok(arm):
-    """l_start[1] = 1e300 gives non-finite outputs: exitInitializationMode fails (since
-    issue 23 naming the parameter: the model cannot be evaluated at that start state), and
+    """l_start[1] = 1e300 gives non-finite outputs: exitInitializationMode fails (naming
+    the parameter: the model cannot be evaluated at that start state), and
     a getter then must not hand out NaN with fmi2OK."""
     arm.fmu.setupExperiment(startTime=0.0)
     arm.set(l_start_1=1e300)
@@ -134,7 +134,7 @@ BAD_STATES = [  # field, value, index, what the log names
 
 def _corrupted(arm: Arm, good: bytes, bad: bytes) -> Any:
     """An FMU state that holds the bytes ``bad``, for fmi2SetFMUstate's own checks:
-    fmi2DeSerializeFMUstate refuses such bytes since issue 23 (it checks what
+    fmi2DeSerializeFMUstate refuses such bytes too (it checks what
     fmi2SetFMUstate would, tests/test_fmu_me_states.py), so they are written into a
     deserialised good state, as a host's corrupted memory would hold them."""
     s = arm.fmu.deSerializeFMUstate(good)
@@ -171,7 +171,7 @@ def test_bad_restored_state_is_an_error_and_changes_nothing(arm, field, value, i
                          ids=[f"{f}[{i}]={v}" for f, v, i, _ in BAD_STATES])
 def test_bad_state_is_refused_by_deserialize_too(arm, field, value, index, named):
     """fmi2DeSerializeFMUstate takes what fmi2SetFMUstate would restore, nothing else (it
-    used to check only the layout; issue 23, item 8)."""
+    used to check only the layout: a state whose model cannot be evaluated got through)."""
     arm.init(in_water=True, tolerance=1e-6 if field == "tolerance" else None)
     _continue(arm, 0.0, 20)
     good = arm.fmu.getFMUstate()

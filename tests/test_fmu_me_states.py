@@ -1,5 +1,5 @@
 """Model Exchange against FMI 2.0's state table, and what the FMUs do with states and
-parameters the model cannot evaluate (issue 23).
+parameters the model cannot evaluate (docs/fmu.md, bad input).
 
 - the state table of FMI 2.0 section 3.2.3: fmi2GetNominalsOfContinuousStates right after
   instantiation (allowed there), neither it nor fmi2GetDerivatives in initialisation mode,
@@ -31,11 +31,11 @@ from fmpy.fmi2 import (FMU2Model, FMU2Slave, fmi2CallbackAllocateMemoryTYPE,
                        fmi2CallbackLoggerTYPE, fmi2EventInfo, fmi2FMUstate)
 
 from contarm.cosim.fmu import extracted
+from support import build
 
-ROOT = Path(__file__).resolve().parents[1]
-ARM_FMU = Path(os.environ.get("CONTARM_FMU", ROOT / "build" / "ContinuumArm.fmu"))
-ARM3_FMU = Path(os.environ.get("CONTARM_FMU3", ROOT / "build" / "ContinuumArm3.fmu"))
-PID_FMU = Path(os.environ.get("CONTARM_PID_FMU", ROOT / "build" / "JointPID.fmu"))
+ARM_FMU = Path(os.environ.get("CONTARM_FMU", build.fmu("ContinuumArm")))
+ARM3_FMU = Path(os.environ.get("CONTARM_FMU3", build.fmu("ContinuumArm3")))
+PID_FMU = Path(os.environ.get("CONTARM_PID_FMU", build.fmu("JointPID")))
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
 
 

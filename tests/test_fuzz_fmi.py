@@ -477,7 +477,7 @@ def test_model_reports_each_me_invariant(kind: str, calls: list[dict[str, Any]])
 
 def test_me_table_is_fmi2s() -> None:
     """The states of each model-exchange function as FMI 2.0.4 section 3.2.3 gives them,
-    for the functions issue 23 found the FMUs to differ on, and no co-simulation function
+    for the functions the FMUs once differed on (the nominals, the derivatives), and no co-simulation function
     in it."""
     from fuzz_model import ALLOWED, STATE_TABLES
     me = STATE_TABLES["fmi2"]["me"]
@@ -535,9 +535,9 @@ def me_call(f: FMU, fn: str) -> list[Any]:
 def test_me_table_matches_the_fmus(name: str) -> None:
     """Every model-exchange and co-simulation function called in every state of a
     model-exchange instance: refused as an illegal call sequence exactly where FMI 2.0's
-    table (fuzz_model.STATE_TABLES["fmi2"]["me"]) does not allow it (issue 23: the nominals
-    after instantiation were refused, the derivatives and nominals in initialisation mode
-    answered)."""
+    table (fuzz_model.STATE_TABLES["fmi2"]["me"]) does not allow it (the FMUs
+    once refused the nominals after instantiation and answered the derivatives and nominals
+    in initialisation mode)."""
     from fuzz_model import STATE_TABLES
     table = STATE_TABLES["fmi2"]["me"]
     f = fmu(name)
