@@ -5,7 +5,10 @@ instantiate with good and bad arguments, setup, initialisation, Set/Get of every
 valid and invalid value references and extreme values, steps with good and bad
 communication points and step sizes, Get/Set/Free/Serialize/DeSerialize of FMU states
 with random corruption, Reset, Terminate, FreeInstance, SetDebugLogging, the status and
-derivative functions, and the Model Exchange functions on a Co-Simulation instance. Each
+derivative functions, and the Model Exchange functions on a Co-Simulation instance; and
+Model Exchange sequences (fuzz_strategies.MeOps: an importer's solver, event iterations,
+model-exchange calls in every state, wrong lengths, states the model cannot evaluate),
+checked against FMI 2.0's model-exchange table (fuzz_model.STATE_TABLES). Each
 sequence runs in a worker process (tests/fuzz_worker.py, reused, restarted when it dies),
 so that a crash or a hang is a failure that Hypothesis shrinks to a minimal sequence.
 The recorded calls must satisfy the invariants of tests/fuzz_model.py: the FMI 2.0
@@ -40,7 +43,7 @@ from hypothesis import strategies as st
 
 from fuzz_model import DEFECTS, OPEN, Violation, check, untolerated
 from fuzz_runner import FMU, Stats, Worker, fmu_path, load_fmu
-from fuzz_strategies import Ops
+from fuzz_strategies import MeOps, Ops
 
 PID, ARM, ARM3 = "JointPID", "ContinuumArm", "ContinuumArm3"
 HANG_BOUND = 20.0          # seconds per sequence (x4 under AddressSanitizer)
@@ -138,35 +141,72 @@ def sequences(name: str, asan: bool = False) -> st.SearchStrategy[list[list[Any]
     return st.deferred(lambda: Ops(fmu(name, asan)).sequences(MAX_OPS))
 
 
+def me_sequences(name: str, asan: bool = False) -> st.SearchStrategy[list[list[Any]]]:
+    return st.deferred(lambda: MeOps(fmu(name, asan)).sequences(MAX_OPS))
+
+
 # ---- the fuzzers ----
 
-@budget(1.0)
+@budget(0.8)
 @given(sequences(PID))
 def test_fuzz_jointpid(ops: list[list[Any]]) -> None:
     run(PID, ops)
 
 
-@budget(1.0)
+@budget(0.8)
 @given(sequences(ARM))
 def test_fuzz_continuum_arm(ops: list[list[Any]]) -> None:
     run(ARM, ops)
 
 
-@budget(0.3)
+@budget(0.25)
 @given(sequences(ARM3))
 def test_fuzz_continuum_arm3(ops: list[list[Any]]) -> None:
     run(ARM3, ops)
 
 
-@budget(0.5)
+@budget(0.4)
 @given(sequences(PID, asan=True))
 def test_fuzz_jointpid_asan(ops: list[list[Any]]) -> None:
     run(PID, ops, asan=True)
 
 
-@budget(0.5)
+@budget(0.4)
 @given(sequences(ARM, asan=True))
 def test_fuzz_continuum_arm_asan(ops: list[list[Any]]) -> None:
+    run(ARM, ops, asan=True)
+
+
+# Model Exchange: the FMI 2.0 table of section 3.2.3 (fuzz_model.ALLOWED_ME), a fifth of
+# each FMU's budget (the co-simulation fuzzers above gave it up)
+
+@budget(0.2)
+@given(me_sequences(PID))
+def test_fuzz_jointpid_me(ops: list[list[Any]]) -> None:
+    run(PID, ops)
+
+
+@budget(0.2)
+@given(me_sequences(ARM))
+def test_fuzz_continuum_arm_me(ops: list[list[Any]]) -> None:
+    run(ARM, ops)
+
+
+@budget(0.05)
+@given(me_sequences(ARM3))
+def test_fuzz_continuum_arm3_me(ops: list[list[Any]]) -> None:
+    run(ARM3, ops)
+
+
+@budget(0.1)
+@given(me_sequences(PID, asan=True))
+def test_fuzz_jointpid_me_asan(ops: list[list[Any]]) -> None:
+    run(PID, ops, asan=True)
+
+
+@budget(0.1)
+@given(me_sequences(ARM, asan=True))
+def test_fuzz_continuum_arm_me_asan(ops: list[list[Any]]) -> None:
     run(ARM, ops, asan=True)
 
 
@@ -393,3 +433,128 @@ def test_model_reports_each_invariant(kind: str, calls: list[dict[str, Any]]) ->
         c["op"] = i
     found = check(f, ops, calls, frozenset())
     assert [v.kind for v in found] == [kind] + (["u-twin"] if kind == "u-bounds" else []), found
+
+
+ME_INSTANCE = record("fmi2Instantiate", None, variant="me", null=False)
+ME_INIT = [record("fmi2SetupExperiment", 0), record("fmi2EnterInitializationMode", 0)]
+ME_RUN = [*ME_INIT, record("fmi2ExitInitializationMode", 0),
+          record("fmi2EnterContinuousTimeMode", 0)]
+
+
+@pytest.mark.parametrize("kind,calls", [
+    # FMI 2.0's model-exchange table: no derivatives in initialisation mode ...
+    ("forbidden-ok", [ME_INSTANCE, *ME_INIT, record("fmi2GetDerivatives", 0, n=6, out=[0.0] * 6)]),
+    # ... but the nominals right after instantiation
+    ("refused", [ME_INSTANCE, record("fmi2GetNominalsOfContinuousStates", 3, ERR_LOG, n=6,
+                                     out=[0.0] * 6)]),
+    ("forbidden-ok", [ME_INSTANCE, *ME_RUN, record("fmi2NewDiscreteStates", 0, out=[0] * 5)]),
+    ("forbidden-ok", [ME_INSTANCE, *ME_INIT, record("fmi2SetRealInputDerivatives", 0)]),
+    ("bad-arg-ok", [ME_INSTANCE, *ME_RUN,
+                    record("fmi2SetContinuousStates", 0, n=6, vals=[NAN] + [0.0] * 5)]),
+    ("bad-arg-ok", [ME_INSTANCE, *ME_RUN, record("fmi2GetDerivatives", 0, n=5, out=[0.0] * 5)]),
+    ("nonfinite-ok", [ME_INSTANCE, *ME_RUN, record("fmi2GetDerivatives", 0, n=6,
+                                                   out=[INF] + [0.0] * 5)]),
+    ("nonfinite-ok", [ME_INSTANCE, record("fmi2GetNominalsOfContinuousStates", 0, n=6,
+                                          out=[0.0] + [1.0] * 5)]),
+    ("readback", [ME_INSTANCE, *ME_RUN,
+                  record("fmi2SetContinuousStates", 0, n=6, vals=[1e-3] + [0.0] * 5),
+                  record("fmi2GetContinuousStates", 0, n=6, out=[0.0] * 6)]),
+    ("discard-undefined", [ME_INSTANCE, *ME_RUN,
+                           record("fmi2CompletedIntegratorStep", 2,
+                                  [[2, "logStatusDiscard", "fmi2X: why"]], out=[0, 0])]),
+])
+def test_model_reports_each_me_invariant(kind: str, calls: list[dict[str, Any]]) -> None:
+    """Hand-made JointPID model-exchange call records that break one invariant of the
+    model-exchange table are reported as it."""
+    f = fmu(PID)
+    ops = [["setup", False, 0.0, 0.0, False, 0.0] if c["fn"] == "fmi2SetupExperiment"
+           else ["inder", [], [], []] if c["fn"] == "fmi2SetRealInputDerivatives"
+           else ["x"] for c in calls]
+    for i, c in enumerate(calls):
+        c["op"] = i
+    assert [v.kind for v in check(f, ops, calls, frozenset())] == [kind]
+
+
+def test_me_table_is_fmi2s() -> None:
+    """The states of each model-exchange function as FMI 2.0.4 section 3.2.3 gives them,
+    for the functions the FMUs once differed on (the nominals, the derivatives), and no co-simulation function
+    in it."""
+    from fuzz_model import ALLOWED, STATE_TABLES
+    me = STATE_TABLES["fmi2"]["me"]
+    assert me["fmi2GetNominalsOfContinuousStates"] == {"instantiated", "eventMode",
+                                                       "continuousTimeMode", "terminated",
+                                                       "error"}
+    assert me["fmi2GetDerivatives"] == {"eventMode", "continuousTimeMode", "terminated",
+                                        "error"}
+    assert "initializationMode" in me["fmi2GetContinuousStates"]
+    assert "continuousTimeMode" not in me["fmi2SetBoolean"]
+    assert not {f for f in ALLOWED if "Step" in f or "Status" in f or "Derivatives" in f
+                and "Real" in f} & set(me)
+
+
+# ---- the model-exchange table against the FMUs, function by function ----
+
+ME_REACH: dict[str, list[list[Any]]] = {     # a short way into each state
+    "instantiated": [["instantiate", "me", True]],
+    "initializationMode": [["instantiate", "me", True], INIT[0], INIT[1]],
+    "eventMode": [["instantiate", "me", True], *INIT],
+    "continuousTimeMode": [["instantiate", "me", True], *INIT,
+                           ["mex", "fmi2NewDiscreteStates", 0, []],
+                           ["mex", "fmi2EnterContinuousTimeMode", 0, []]],
+    "terminated": [["instantiate", "me", True], *INIT, ["terminate"]],
+    "error": [["instantiate", "me", True], ["exit"]],      # an illegal call
+}
+
+
+def me_call(f: FMU, fn: str) -> list[Any]:
+    """An op that calls fn with arguments valid in any state (empty value lists)."""
+    vectors = {"fmi2GetContinuousStates": f.n_states, "fmi2GetDerivatives": f.n_states,
+               "fmi2GetNominalsOfContinuousStates": f.n_states,
+               "fmi2SetContinuousStates": f.n_states,
+               "fmi2GetEventIndicators": f.n_indicators}
+    if fn in vectors:
+        return ["mex", fn, vectors[fn], []]
+    if fn in ("fmi2SetTime", "fmi2EnterEventMode", "fmi2NewDiscreteStates",
+              "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep"):
+        return ["mex", fn, 0, [0.0]]
+    kind = {"Real": "r", "Integer": "i", "Boolean": "b", "String": "s"}
+    if fn[4:7] in ("Get", "Set") and fn[7:] in kind:
+        return ["get", kind[fn[7:]], []] if fn[4:7] == "Get" else ["set", kind[fn[7:]], [], []]
+    return {"fmi2SetDebugLogging": ["debug", True, None], "fmi2Reset": ["reset"],
+            "fmi2SetupExperiment": INIT[0], "fmi2EnterInitializationMode": ["enter"],
+            "fmi2ExitInitializationMode": ["exit"], "fmi2Terminate": ["terminate"],
+            "fmi2GetDirectionalDerivative": ["dirder", [], []],
+            "fmi2DoStep": STEP, "fmi2CancelStep": ["cancel"],
+            "fmi2SetRealInputDerivatives": ["inder", [], [], []],
+            "fmi2GetRealOutputDerivatives": ["outder", [], []],
+            "fmi2GetRealStatus": ["status", "real", 2],
+            "fmi2GetBooleanStatus": ["status", "boolean", 3]}[fn]
+
+
+@pytest.mark.parametrize("name", [PID, ARM, ARM3])
+def test_me_table_matches_the_fmus(name: str) -> None:
+    """Every model-exchange and co-simulation function called in every state of a
+    model-exchange instance: refused as an illegal call sequence exactly where FMI 2.0's
+    table (fuzz_model.STATE_TABLES["fmi2"]["me"]) does not allow it (the FMUs
+    once refused the nominals after instantiation and answered the derivatives and nominals
+    in initialisation mode)."""
+    from fuzz_model import STATE_TABLES
+    table = STATE_TABLES["fmi2"]["me"]
+    f = fmu(name)
+    fns = sorted({*table} - {"fmi2Instantiate", "fmi2FreeInstance", "fmi2GetFMUstate",
+                             "fmi2SetFMUstate", "fmi2FreeFMUstate",
+                             "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
+                             "fmi2DeSerializeFMUstate"}
+                 | {"fmi2DoStep", "fmi2CancelStep", "fmi2SetRealInputDerivatives",
+                    "fmi2GetRealOutputDerivatives", "fmi2GetRealStatus",
+                    "fmi2GetBooleanStatus"})
+    wrong = []
+    for state, reach in ME_REACH.items():
+        for fn in fns:
+            out = worker(name).run([*reach, me_call(f, fn)], HANG_BOUND)
+            assert out.calls is not None
+            last = [c for c in out.calls if c["op"] == len(reach) and c["fn"] == fn][0]
+            refused = any("illegal call sequence" in m for _, _, m in last["log"])
+            if refused == (state in table.get(fn, frozenset())):
+                wrong.append(f"{fn} in {state}: {'refused' if refused else 'accepted'}")
+    assert not wrong, "\n".join(wrong)

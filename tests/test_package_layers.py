@@ -4,8 +4,9 @@ the C core's rules).
 Every import of a ``contarm`` module, at the top of a file or inside a function, absolute or
 relative, is read with ``ast`` and mapped to the layer it lands in. From the bottom:
 
-- ``paths`` and ``param_rows`` (the rows of the C parameter tables) import nothing of the
-  package, and every layer may import them;
+- ``paths``, ``param_rows`` (the rows of the C parameter tables) and ``atomic`` (output
+  files written whole or not at all) import nothing of the package, and every layer may
+  import them;
 - ``model`` (parameters, twin, C binding) and ``control`` (the PID law) only those, and not
   each other;
 - ``cosim`` (FMU wrapper, scenes, master, SSP, libcosim) adds ``control`` (the Python PID
@@ -30,22 +31,24 @@ PACKAGE = Path(__file__).resolve().parents[1] / "contarm"
 ALLOWED: dict[str, set[str]] = {
     "paths": set(),
     "param_rows": set(),
-    "model": {"paths", "param_rows"},
-    "control": {"paths", "param_rows"},
-    "cosim": {"paths", "param_rows", "control"},
-    "viz": {"paths", "param_rows", "model", "control", "cosim"},
-    "analysis": {"paths", "param_rows", "model", "control", "cosim", "viz"},
-    "distributed": {"paths", "param_rows", "model", "control", "cosim", "analysis", "viz"},
-    "studies": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed",
-                "viz"},
-    "bench": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed",
-              "viz"},
-    "cli": {"paths", "param_rows", "model", "control", "cosim", "analysis", "distributed",
-            "studies", "bench", "viz"},
+    "atomic": set(),
+    "model": {"paths", "param_rows", "atomic"},
+    "control": {"paths", "param_rows", "atomic"},
+    "cosim": {"paths", "param_rows", "atomic", "control"},
+    "viz": {"paths", "param_rows", "atomic", "model", "control", "cosim"},
+    "analysis": {"paths", "param_rows", "atomic", "model", "control", "cosim", "viz"},
+    "distributed": {"paths", "param_rows", "atomic", "model", "control", "cosim", "analysis",
+                    "viz"},
+    "studies": {"paths", "param_rows", "atomic", "model", "control", "cosim", "analysis",
+                "distributed", "viz"},
+    "bench": {"paths", "param_rows", "atomic", "model", "control", "cosim", "analysis",
+              "distributed", "viz"},
+    "cli": {"paths", "param_rows", "atomic", "model", "control", "cosim", "analysis",
+            "distributed", "studies", "bench", "viz"},
     "__main__": {"cli"},
-    "__init__": {"paths", "param_rows", "model", "control", "cosim", "analysis"},
+    "__init__": {"paths", "param_rows", "atomic", "model", "control", "cosim", "analysis"},
 }
-LIBRARY = ("paths", "param_rows", "model", "control", "cosim", "viz", "analysis")
+LIBRARY = ("paths", "param_rows", "atomic", "model", "control", "cosim", "viz", "analysis")
 
 
 def layer_of(path: Path) -> str:

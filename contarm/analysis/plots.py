@@ -21,6 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.legend_handler import HandlerTuple  # noqa: E402
 
+from ..atomic import atomic_path  # noqa: E402
 from ..cosim.result import Result  # noqa: E402
 from ..cosim.scene import Scene  # noqa: E402
 
@@ -39,10 +40,12 @@ def save_figure(fig: Any, path: Path, dpi: int = DPI) -> Path:
     """Lay out, write (creating the folder) and close a figure: the end of every plot. Writes
     ``path`` (PNG at ``dpi``) and the same figure as SVG beside it; returns ``path``."""
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi)
-    fig.savefig(path.with_suffix(VECTOR))
-    plt.close(fig)
+    try:
+        for target in (path, path.with_suffix(VECTOR)):   # PNG at dpi, then the vector copy
+            with atomic_path(target) as tmp:    # the format from the real name's suffix
+                fig.savefig(tmp, dpi=dpi, format=target.suffix.lstrip(".") or "png")
+    finally:
+        plt.close(fig)
     return path
 
 

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from .python_pid import pid_unit_table
-from .scene import Scene
+from .scene import Scene, parameter_problem
 from .units import OPTIONAL_INPUTS, MasterError, VarInfo, describe_fmu
 
 
@@ -63,6 +63,10 @@ def check_scene(scene: Scene, tables: dict[str, dict[str, VarInfo]]) -> None:
             if info.causality != "parameter":
                 raise MasterError(f"{where}: units.{spec.name}.parameters.{k}: '{k}' has "
                                   f"causality '{info.causality}', expected 'parameter'")
+            why = parameter_problem(spec.parameters[k], info.type)
+            if why is not None:
+                raise MasterError(f"{where}: units.{spec.name}.parameters.{k}: expected {why}, "
+                                  f"got {spec.parameters[k]!r}")
     for dst, sig_ in scene.inputs.items():
         info = lookup(dst, "input signal")
         if info.causality != "input" or info.type != "Real":

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import atomic_path
+
 
 @dataclass
 class Result:
@@ -28,8 +30,9 @@ class Result:
 
     def write_csv(self, path: Path) -> Path:
         """time and the recorded variables; the header gives each unit in brackets."""
-        path.parent.mkdir(parents=True, exist_ok=True)
         head = ["time [s]"] + [f"{n} [{u}]" if u else n for n, u in zip(self.names, self.units)]
         data = np.column_stack([self.time, self.values])
-        np.savetxt(path, data, delimiter=",", header=",".join(head), comments="", fmt="%.15g")
+        with atomic_path(path) as tmp:      # never a cut-short CSV (Ctrl-C, a full disk)
+            np.savetxt(tmp, data, delimiter=",", header=",".join(head), comments="",
+                       fmt="%.15g")
         return path

@@ -24,6 +24,7 @@ from typing import Any
 from ..analysis.metrics import energy_drift, scene_metrics, summary_markdown
 from .. import paths
 from ..analysis.results import write_results
+from ..atomic import write_text_atomic
 from ..cosim.master import print_progress, run_scene
 from ..cosim.scene import SceneError, load_scene, with_parameters, with_python_pid
 from ..viz.record import with_shape_record, write_arm_json
@@ -99,7 +100,7 @@ def run_one(scene_path: Path, out: Path, quiet: bool = False, python_pid: bool =
                    None if sets else record["metrics"])
     if sets:
         record["parameters_set"] = sets
-    (d / "metrics.json").write_text(json.dumps(record, indent=2) + "\n")
+    write_text_atomic(d / "metrics.json", json.dumps(record, indent=2) + "\n")
     if not quiet:
         print(f"[{scene.name}] {result.steps} steps in {result.wall_time:.1f} s -> {d}",
               file=sys.stderr)
@@ -133,7 +134,7 @@ def run_all(scenarios: Path, out: Path, quiet: bool = False, python_pid: bool = 
                      out / "fig5.png")
     path = out / "summary.md"
     text = summary_markdown(results)
-    path.write_text(text)
+    write_text_atomic(path, text)
     if update_docs or results_dir is not None:
         title, _, body = text.partition("\n")
         doc = write_results("summary", title.lstrip("# "), body, "python -m contarm run-all "

@@ -93,6 +93,10 @@ fmi2Status arm_fmu_ready(arm_instance *inst, const char *fn);
 void arm_fmu_log_lines(const arm_instance *inst, const char *fn, const char *what, const char *msg);
 void arm_fmu_initial_state(const arm_instance *inst, double y[ARM_INTEG_NY]);
 fmi2Status arm_fmu_check_params(arm_instance *inst, const char *fn);
+/* Whether the model gives finite accelerations without input at the motion
+   state y and a tenth of a nominal value from it, bent both ways (checks.c;
+   part of arm_fmu_check_params, and of the checks of a restored state). */
+int arm_fmu_evaluates(const arm_chain *chain, const double y[ARM_INTEG_NY]);
 
 /* The contents of an FMU state: what fmi2GetFMUstate saves of an instance
    and fmi2SetFMUstate gives back (not the callbacks, not the model, which

@@ -243,6 +243,91 @@ void arm_fmu_initial_state(const arm_instance *inst, double y[ARM_INTEG_NY])
     }
 }
 
+/*
+ * Whether the model can be evaluated around the motion state y without input
+ * (the parameters' own model; an input that it cannot take is a failure of
+ * the step that takes it): finite accelerations at y, and at y moved both
+ * ways by a tenth of each state's nominal value times the weights (1, -0.3,
+ * -0.6) of the section's three actuators (a bend in both planes and a little
+ * extension, at the nominal rates; an actuator that would lose its length
+ * stays at y). Every parameter set the table's ranges allow and the model
+ * evaluates this way is accepted; one that only overflows (K_b = 1.1e307
+ * gives infinite forces as soon as the arm bends, m0 = 1e300 an infinite mass
+ * matrix) is refused at initialisation instead of failing at the first step.
+ */
+int arm_fmu_evaluates(const arm_chain *chain, const double y[ARM_INTEG_NY])
+{
+    static const double shift[3] = {0.0, 0.1, -0.1}, weight[3] = {1.0, -0.3, -0.6};
+    const double u[ARM_FMU_NU] = {0.0};
+    double q[ARM_FMU_NQ], qdot[ARM_FMU_NQ], qddot[ARM_FMU_NQ];
+    int k, i;
+    for (k = 0; k < 3; k++) {
+        for (i = 0; i < ARM_FMU_NQ; i++) {
+            const arm_params *p = &chain->section[i / 3].p;
+            const double s = shift[k] * weight[i % 3];
+            q[i] = y[i] + s * arm_fmu_nominal_l(p);
+            if (!(p->L0 + q[i] > 0)) q[i] = y[i];
+            qdot[i] = y[ARM_FMU_NQ + i] + s * arm_fmu_nominal_ldot(p);
+        }
+        if (arm_chain_qddot(chain, q, qdot, u, u + ARM_FMU_NQ, qddot) != 0) return 0;
+        for (i = 0; i < ARM_FMU_NQ; i++)
+            if (!isfinite(qddot[i])) return 0;
+    }
+    return 1;
+}
+
+/* Whether valid parameters in tmp's values give a model that evaluates at
+   their start state (into tmp->chain); 0 for parameters that are not valid. */
+static int evaluates_with(arm_instance *tmp)
+{
+    char msg[256];
+    arm_params p[ARM_FMU_NSEC];
+    double y0[ARM_INTEG_NY];
+    arm_fmu_params(tmp, p);
+    if (arm_fmu_init_chain(p, &tmp->chain, msg, sizeof msg) != 0) return 0;
+    arm_fmu_initial_state(tmp, y0);
+    return arm_fmu_evaluates(&tmp->chain, y0);
+}
+
+/* The parameters that the model cannot be evaluated with (arm_fmu_evaluates):
+   each one whose start value alone makes it evaluate again, named in msg;
+   else one line that says so. */
+static void name_unevaluable(const arm_instance *inst, char *msg, size_t size)
+{
+    arm_instance tmp = *inst; /* only its values and chain are used */
+    double start[VR_COUNT];
+    size_t used = 0;
+    int r, e;
+    msg[0] = '\0';
+    arm_fmu_start_values(start);
+    for (r = 0; r < ARM_FMU_NROWS; r++) {
+        const fmu_var *x = &arm_fmu_vars[r];
+        if (x->causality != FMU_PARAMETER) continue;
+        for (e = 0; e < x->p.count; e++) {
+            const fmi2ValueReference vr = x->vr + (fmi2ValueReference)e;
+            char name[64];
+            int ok;
+            if (inst->v[vr] == start[vr]) continue;
+            tmp.v[vr] = start[vr];
+            ok = evaluates_with(&tmp);
+            tmp.v[vr] = inst->v[vr];
+            if (!ok || used + 1 >= size) continue;
+            fmu_var_name(x, e, name, sizeof name);
+            used += (size_t)snprintf(msg + used, size - used,
+                                     "%s = %g: the model cannot be evaluated with it (its "
+                                     "accelerations overflow at the start state or a tenth of "
+                                     "a nominal value from it; with %s = %g they do not)\n",
+                                     name, inst->v[vr], name, start[vr]);
+            if (used >= size) used = size - 1;
+        }
+    }
+    if (used == 0)
+        snprintf(msg, size,
+                 "the model cannot be evaluated with these parameters (its accelerations "
+                 "overflow at the start state or a tenth of a nominal value from it), and no "
+                 "single parameter at its start value changes that");
+}
+
 /* Validates all parameters, the solver settings and the start values, and
    fills inst->chain; logs each problem. */
 fmi2Status arm_fmu_check_params(arm_instance *inst, const char *fn)
@@ -260,6 +345,11 @@ fmi2Status arm_fmu_check_params(arm_instance *inst, const char *fn)
     }
     arm_fmu_initial_state(inst, y0);
     if (bad == 0 && arm_fmu_check_motion(p, y0, VR_L_START, VR_LDOT_START, msg, sizeof msg) != 0) {
+        arm_fmu_log_lines(inst, fn, "invalid parameter", msg);
+        bad = 1;
+    }
+    if (bad == 0 && !arm_fmu_evaluates(&inst->chain, y0)) {
+        name_unevaluable(inst, msg, sizeof msg);
         arm_fmu_log_lines(inst, fn, "invalid parameter", msg);
         bad = 1;
     }

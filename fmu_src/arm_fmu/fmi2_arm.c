@@ -171,8 +171,10 @@ fmi2Status fmu_model_outputs(fmu_base *b, const char *fn, const fmi2ValueReferen
         if (st != fmi2OK) return st;
     }
     if ((groups & inst->stale) != 0 && arm_fmu_refresh_outputs(inst, groups) != 0) {
-        fmu_log_status(b, fmi2Error, fn, "non-finite outputs at t = %.17g", b->time);
-        return fmi2Error;
+        /* model exchange: at states of the importer that the model cannot evaluate */
+        const fmi2Status st = b->type == fmi2ModelExchange ? fmi2Discard : fmi2Error;
+        fmu_log_status(b, st, fn, "non-finite outputs at t = %.17g", b->time);
+        return st;
     }
     return fmi2OK;
 }
@@ -313,6 +315,12 @@ static fmi2Status check_saved(const arm_instance *inst, const char *fn, const ar
         arm_fmu_log_lines(inst, fn, "invalid saved state", msg);
         return fmi2Error;
     }
+    if (!arm_fmu_evaluates(&tmp.chain, s->integ.y)) {
+        fmu_log_status(&inst->base, fmi2Error, fn,
+                       "invalid saved state: the model cannot be evaluated at its state "
+                       "(accelerations not finite at it or a tenth of a nominal value from it)");
+        return fmi2Error;
+    }
     arm_integ_set_state(&tmp.integ, s->time, s->integ.y);
     if (arm_fmu_update_outputs(&tmp) != 0) {
         fmu_log_status(&inst->base, fmi2Error, fn, "invalid saved state: non-finite outputs");
@@ -364,8 +372,16 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 }
 
 /* fmi2DeSerializeFMUstate (fmu_common_fmi2.c) takes a layout that reads. */
-int fmu_model_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size)
+fmi2Status fmu_model_state_check(const fmu_base *b, const char *fn, const unsigned char *buf,
+                                 size_t size)
 {
-    arm_fmu_saved saved;
-    return arm_fmu_state_read(buf, size, &saved, msg, msg_size);
+    const arm_instance *inst = (const arm_instance *)b;
+    char msg[MSG_SIZE];
+    arm_fmu_saved s;
+    arm_chain chain;
+    if (arm_fmu_state_read(buf, size, &s, msg, sizeof msg) != 0) {
+        fmu_log_status(b, fmi2Error, fn, "%s", msg);
+        return fmi2Error;
+    }
+    return check_saved(inst, fn, &s, &chain);
 }

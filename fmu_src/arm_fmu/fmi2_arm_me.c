@@ -33,17 +33,20 @@ fmi2Status fmu_me_set_states(fmu_base *b, const char *fn, const double x[])
     return fmi2OK;
 }
 
-/* Nominal magnitudes: arm_fmu_nominal_l and _ldot of each actuator's section. */
+/* Nominal magnitudes: arm_fmu_nominal_l and _ldot of each actuator's section,
+   from the parameters as they are (FMI 2.0 allows the call right after
+   instantiation, before any check; both are finite and >= 1e-3 for any finite
+   parameters, which is all the setters take). */
 fmi2Status fmu_me_nominals(fmu_base *b, const char *fn, double x[])
 {
     arm_instance *inst = (arm_instance *)b;
+    arm_params p[ARM_FMU_NSEC];
     int i;
-    const fmi2Status st = arm_fmu_ready(inst, fn);
-    if (st != fmi2OK) return st;
+    (void)fn;
+    arm_fmu_params(inst, p);
     for (i = 0; i < ARM_FMU_NQ; i++) {
-        const arm_params *p = &inst->chain.section[i / 3].p; /* actuator i's section */
-        x[i] = arm_fmu_nominal_l(p);
-        x[ARM_FMU_NQ + i] = arm_fmu_nominal_ldot(p);
+        x[i] = arm_fmu_nominal_l(&p[i / 3]); /* actuator i's section */
+        x[ARM_FMU_NQ + i] = arm_fmu_nominal_ldot(&p[i / 3]);
     }
     return fmi2OK;
 }

@@ -108,25 +108,35 @@ fmi2Status arm_fmu_derivatives(arm_instance *inst, const char *fn, double dx[ARM
     arm_params p[ARM_FMU_NSEC];
     double u[ARM_FMU_NU];
     int i;
+    /* where the model cannot be evaluated: fmi2Discard in model exchange (the
+       states are the importer's, which may retry a smaller step), fmi2Error in
+       co-simulation (they are the FMU's own, checked where they were made) */
+    const fmi2Status cannot = inst->base.type == fmi2ModelExchange ? fmi2Discard : fmi2Error;
     const fmi2Status st = arm_fmu_ready(inst, fn);
     if (st != fmi2OK) return st;
     /* finite (the setters' rule) and L0 + l_i > 0: the model ends at zero length */
     arm_fmu_params(inst, p);
     if (arm_fmu_check_motion(p, y, VR_L, VR_LDOT, msg, sizeof msg) != 0) {
-        fmu_log_lines(&inst->base, fn, "outside the model at the current states: ", msg);
+        fmu_log_lines_status(&inst->base, fmi2Discard, fn,
+                             "outside the model at the current states: ", msg);
         return fmi2Discard;
     }
     for (i = 0; i < ARM_FMU_NU; i++) u[i] = inst->v[arm_fmu_input_vr(i)]; /* tau_e, F_tip */
     for (i = 0; i < ARM_FMU_NQ; i++) dx[i] = y[ARM_FMU_NQ + i];
     if (arm_chain_qddot(&inst->chain, y, y + ARM_FMU_NQ, u, u + ARM_FMU_NQ, dx + ARM_FMU_NQ) != 0) {
-        fmu_log_status(&inst->base, fmi2Error, fn, "the core failed at t = %.17g", inst->base.time);
-        return fmi2Error;
+        fmu_log_status(&inst->base, cannot, fn,
+                       "the model cannot be evaluated at the current states and inputs (t = "
+                       "%.17g): the mass matrix is not positive definite there",
+                       inst->base.time);
+        return cannot;
     }
     for (i = 0; i < ARM_FMU_NQ; i++) {
         if (!isfinite(dx[ARM_FMU_NQ + i])) {
-            fmu_log_status(&inst->base, fmi2Error, fn, "lddot[%d] = %g at t = %.17g: not finite",
-                           i + 1, dx[ARM_FMU_NQ + i], inst->base.time);
-            return fmi2Error;
+            fmu_log_status(&inst->base, cannot, fn,
+                           "the model cannot be evaluated at the current states and inputs (t = "
+                           "%.17g): lddot[%d] = %g, not finite",
+                           inst->base.time, i + 1, dx[ARM_FMU_NQ + i]);
+            return cannot;
         }
         inst->v[VR_LDDOT + i] = dx[ARM_FMU_NQ + i];
     }
