@@ -197,6 +197,30 @@ def test_the_three_section_scenes_load() -> None:
     assert b.metrics is not None and (b.metrics.step_time, b.metrics.end_time) == (0.5, 2.0)
 
 
+@pytest.mark.slow
+@pytest.mark.skipif(not paths.arm3_fmu(check=False).is_file(),
+                    reason="build the FMUs first: bash scripts/build.sh")
+def test_the_open_loop_s_curve_settles_hanging_and_topples_upright() -> None:
+    """Why scene (a) hangs (docs/scenes.md): hanging from its base the S settles (sections 1
+    and 3 bend one way, 2 the other, each by more than 0.2 rad, moving by less than 5 mrad over the last 2 s);
+    upright (gravity against the arm) the same drives topple the base section past 1 rad."""
+    import dataclasses
+
+    from contarm.cosim.master import run_scene
+    from contarm.cosim.scene import with_parameters
+
+    hanging = load_scene(paths.scene_file("arm3_scurve"))
+    assert hanging.unit("arm").parameters["g_vec[3]"] == 9.81
+    r = run_scene(hanging)
+    half = len(r.time) // 2
+    for j, theta in ((1, math.pi), (2, 0.0), (3, math.pi)):
+        phi = r.column(f"arm.phi[{j}]")
+        assert phi[-1] > 0.2 and abs(phi[-1] - phi[half]) < 5e-3, (j, phi[half], phi[-1])
+        assert abs(math.cos(r.column(f"arm.theta[{j}]")[-1]) - math.cos(theta)) < 1e-6
+    upright = dataclasses.replace(with_parameters(hanging, {"arm.g_vec[3]": -9.81}), stop_time=2.0)
+    assert run_scene(upright).column("arm.phi[1]")[-1] > 1.0
+
+
 @pytest.mark.parametrize("extra,key,expected", [
     ('[metrics]\nstep_time = 0.2\nend_time = 0.1\nvariables = ["arm.l[1]"]\n',
      "'metrics.end_time'", "a time after step_time"),
