@@ -211,6 +211,8 @@ def test_the_open_loop_s_curve_settles_hanging_and_topples_upright() -> None:
 
     hanging = load_scene(paths.scene_file("arm3_scurve"))
     assert hanging.unit("arm").parameters["g_vec[3]"] == 9.81
+    from contarm.analysis.sections import sections   # the references' model of the scene
+    assert [p.g_vec for p in sections(hanging)] == [(0.0, 0.0, 9.81)] * 3
     r = run_scene(hanging)
     half = len(r.time) // 2
     for j, theta in ((1, math.pi), (2, 0.0), (3, math.pi)):

@@ -44,7 +44,16 @@ def sections(sc: Scene) -> list[ArmParams]:
         base, _, idx = key.partition("[")
         if base not in fields:
             continue
-        if idx and base != "g_vec":
+        if base == "g_vec":         # one vector for the arm: element idx of every section's
+            k = int(idx[:-1]) - 1 if idx else None
+            for d in per:
+                g = list(d.get("g_vec", ArmParams().g_vec))
+                if k is None:
+                    g = list(value)
+                else:
+                    g[k] = float(value)
+                d["g_vec"] = tuple(g)
+        elif idx:
             per[int(idx[:-1]) - 1][base] = value
         else:
             for d in per:
