@@ -346,7 +346,10 @@ class Host:
             "fmi2CompletedIntegratorStep": (1, C.byref(flags, 0), C.byref(flags, 4)),
             "fmi2SetTime": (C.c_double(0.0),),
         }
-        self.call(fn, c, *args.get(fn, () if fn in ME_FUNCTIONS[:3] else (x, C.c_size_t(1))))
+        # the record of a SetTime carries its time, as op_mex's does (the model checks it)
+        extra = {"t": 0.0} if fn == "fmi2SetTime" else {}
+        self.call(fn, c, *args.get(fn, () if fn in ME_FUNCTIONS[:3] else (x, C.c_size_t(1))),
+                  **extra)
 
 
     def op_mex(self, fn: str, n: int, vals: list[float]) -> None:

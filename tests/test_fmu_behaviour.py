@@ -39,7 +39,7 @@ def _twin_water(t: np.ndarray) -> np.ndarray:
     """The numpy twin on the Fig. 5 water scene, scipy Radau at rtol 1e-10 (cached)."""
     import hashlib
     key = hashlib.sha1(b"".join((ROOT / "contarm" / "model" / f).read_bytes()
-                                for f in ("twin.py", "params.py"))).hexdigest()[:12]
+                                for f in ("twin.py", "params.py", "arm_params_table.py"))).hexdigest()[:12]
     cache = TEST_CACHE / f"twin_water_radau_1e-10_{key}.npy"
     if cache.exists():
         Y = np.load(cache)

@@ -145,8 +145,12 @@ def test_fig5_water_under_wine_agrees_with_linux64(tmp_path: Path) -> None:
     assert np.array_equal(win[:, 0], lin.time)
     l_lin = np.column_stack([lin.column(f"arm.{n}") for n in recorded[:3]])
     assert l_lin[:, 0].max() > 0.02                       # the step response happened
-    assert np.abs(win[:, 1:4] - l_lin).max() <= 1e-9      # [m]
-    assert np.abs(win[:, 4] - lin.column("arm.phi")).max() <= 1e-9   # [rad]
+    # not bit for bit: MinGW's C runtime rounds sin, cos and exp in the last bit differently
+    # from glibc's, and CVODE (rtol 1e-6 on a 30 mm stroke, i.e. ~3e-8 m) may then take other
+    # steps; measured 4.1e-9 m and 4.6e-7 rad with the default bore r_h = 5 mm
+    assert np.abs(win[:, 1:4] - l_lin).max() <= 1e-8      # [m]
+    # phi is a difference of lengths over r = 9 mm: the same bound divided by r (and a margin)
+    assert np.abs(win[:, 4] - lin.column("arm.phi")).max() <= 2e-6   # [rad]
 
 
 def _replay_on_linux64(fmu: Path, items: list[str], stop: float, step: float,

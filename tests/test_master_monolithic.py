@@ -182,3 +182,15 @@ def test_the_c_system_refuses_an_unknown_signal_parameter() -> None:
                                    (ctypes.c_double * 1)(1.0)) == -1   # 1-based elements
     finally:
         lib.mono_free(system)
+
+
+def test_fmpy_model_exchange_still_works_after_a_monolithic_run() -> None:
+    """The monolithic master types SUNDIALS functions of its own: retyping fmpy's (the objects
+    that getattr on the library returns) made fmpy's own CVODE refuse its callbacks in the same
+    process (ctypes.ArgumentError in CVodeInit)."""
+    from fmpy import simulate_fmu
+
+    run_scene(load_scene(SCENES / "fig9_monolithic.toml"))
+    res = simulate_fmu(str(ROOT / "build" / "ContinuumArm.fmu"), fmi_type="ModelExchange",
+                       stop_time=0.01, output_interval=1e-3, output=["l[1]"])
+    assert len(res) >= 10

@@ -237,7 +237,8 @@ def test_sections_and_arm_json_keep_the_scene_parameters(tmp_path) -> None:
     assert [p.kinematics for p in ps] == [KINEMATICS_MSF] * 3
     assert [p.k1 for p in ps] == [ArmParams().k1, 900.0, ArmParams().k1]
     assert [p.L0 for p in ps] == [ArmParams().L0, ArmParams().L0, 0.12]
-    assert all(p.g_vec == (1.0,) + tuple(ArmParams().g_vec[1:]) for p in ps)
+    # the scene hangs the arm (g_vec[3] = +9.81); g_vec[1] is set here
+    assert all(p.g_vec == (1.0, ArmParams().g_vec[1], 9.81) for p in ps)
     assert all(p.in_water for p in ps)
     scene = dataclasses.replace(scene, units=(unit,))
     write_arm_json(scene, tmp_path)

@@ -49,7 +49,7 @@ def sections(sc: Scene) -> list[ArmParams]:
             for d in per:
                 g = list(d.get("g_vec", ArmParams().g_vec))
                 if k is None:
-                    g = list(value)
+                    g = [float(x) for x in value]  # type: ignore[union-attr]
                 else:
                     g[k] = float(value)
                 d["g_vec"] = tuple(g)

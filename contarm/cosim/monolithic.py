@@ -282,7 +282,10 @@ class _CVode:
         self.ctx_mod, self.types = sundials_context, sundials_types
 
         def bind(name: str, argtypes: list[Any], restype: Any = c_int) -> Any:
-            f = getattr(lib, name)
+            # lib[name] is a function object of our own: getattr(lib, name) is the one that
+            # fmpy's sundials module has already typed, and retyping it would break fmpy's own
+            # model-exchange solver in the same process
+            f = lib[name]
             f.argtypes, f.restype = argtypes, restype
             return f
         self.set_stop_time = bind("CVodeSetStopTime", [c_void_p, c_double])
@@ -300,10 +303,10 @@ class _CVode:
         self.root_init = bind("CVodeRootInit", [c_void_p, c_int, self.root_type])
         core = libraries.sundials_core
         self.n_vdestroy, self.sunmat_destroy, self.sunlinsol_free, self.context_free = (
-            bind_free(getattr(core, name)) for name in
+            bind_free(core[name]) for name in
             ("N_VDestroy", "SUNMatDestroy", "SUNLinSolFree", "SUNContext_Free"))
         nv = libraries.sundials_nvecserial
-        self.data = getattr(nv, "N_VGetArrayPointer_Serial")
+        self.data = nv["N_VGetArrayPointer_Serial"]
         self.data.argtypes, self.data.restype = [c_void_p], c_void_p
 
 
